@@ -1,0 +1,234 @@
+//! `gpsnoise`: the command line over the GPS Noise Lab core.
+//!
+//! Exit status: 0 on success; 2 with one line on stderr for bad usage, an unreadable file, or a
+//! log with nothing usable in it (the summary is still printed, so that its diagnostics say why).
+
+use std::io::{Read, Write};
+use std::process::ExitCode;
+
+use gpsnoise::geodesy::Geodetic;
+use gpsnoise::series::{self, Summary};
+use gpsnoise::{epochs, nmea, sim, LogOptions};
+
+const USAGE: &str = "\
+gpsnoise — GPS receiver error analysis (GPS Noise Lab)
+
+USAGE:
+  gpsnoise summary FILE [--reference LAT,LON,H] [--ignore-checksums] [--json]
+      Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
+      and why, and the North/East/Up error statistics about the reference (default: the mean
+      of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
+  gpsnoise simulate [--hours H] [--rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
+      Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
+      white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1).
+  gpsnoise --version | --help
+";
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("gpsnoise: {msg}");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args_os().skip(1);
+    let Some(cmd) = args.next() else {
+        eprint!("{USAGE}");
+        return ExitCode::from(2);
+    };
+    let rest: Vec<_> = args.collect();
+    let r = match cmd.to_str() {
+        Some("summary") => summary(rest),
+        Some("simulate") => simulate(rest),
+        Some("--help" | "-h" | "help") => {
+            print!("{USAGE}");
+            Ok(ExitCode::SUCCESS)
+        }
+        Some("--version" | "-V") => {
+            println!("gpsnoise {}", env!("CARGO_PKG_VERSION"));
+            Ok(ExitCode::SUCCESS)
+        }
+        _ => Err(format!("unknown command {:?}; try gpsnoise --help", cmd)),
+    };
+    r.unwrap_or_else(fail)
+}
+
+fn parse_f64(what: &str, v: &str) -> Result<f64, String> {
+    v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("{what}: not a number: {v:?}"))
+}
+
+fn value(p: &mut lexopt::Parser) -> Result<String, String> {
+    p.value().map_err(|e| e.to_string())?.into_string().map_err(|v| format!("not UTF-8: {v:?}"))
+}
+
+fn parse_reference(v: &str) -> Result<Geodetic, String> {
+    let parts: Vec<&str> = v.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("--reference wants LAT,LON,H, got {v:?}"));
+    }
+    let g = Geodetic {
+        lat_deg: parse_f64("latitude", parts[0])?,
+        lon_deg: parse_f64("longitude", parts[1])?,
+        height_m: parse_f64("height", parts[2])?,
+    };
+    if g.lat_deg.abs() > 90.0 || g.lon_deg.abs() > 360.0 {
+        return Err(format!("--reference out of range: {v:?}"));
+    }
+    Ok(g)
+}
+
+fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) -> Result<(), String> {
+    let mut f: Box<dyn Read> = if path == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        Box::new(std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.to_string_lossy()))?)
+    };
+    let mut buf = vec![0u8; 1 << 20];
+    loop {
+        match f.read(&mut buf) {
+            Ok(0) => return Ok(()),
+            Ok(n) => reader.feed(&buf[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(format!("{}: {e}", path.to_string_lossy())),
+        }
+    }
+}
+
+fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
+    use lexopt::prelude::*;
+    let mut p = lexopt::Parser::from_args(args);
+    let mut file = None;
+    let mut json = false;
+    let mut opts = LogOptions::default();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Long("json") => json = true,
+            Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
+            Long("ignore-checksums") => opts.ignore_checksums = true,
+            Value(v) if file.is_none() => file = Some(v),
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    let file = file.ok_or("summary: FILE missing (use - for stdin)")?;
+    let mut reader = epochs::Reader::new(opts.read_options());
+    read_input(&file, &mut reader)?;
+    let mut log = reader.finish();
+    let (s, _) = series::summarize(&mut log, opts.reference);
+    let mut out = std::io::stdout().lock();
+    let written = if json {
+        serde_json::to_writer_pretty(&mut out, &s).map_err(|e| e.to_string()).and_then(|_| writeln!(out).map_err(|e| e.to_string()))
+    } else {
+        write!(out, "{}", text(&s)).map_err(|e| e.to_string())
+    };
+    written?;
+    if !series::usable(&s) {
+        return Err(format!(
+            "{}: nothing usable: {} lines, {} epochs, no epoch with a position fix",
+            file.to_string_lossy(),
+            s.lines,
+            s.epochs
+        ));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".into(), |x| format!("{x:.digits$}"))
+}
+
+fn text(s: &Summary) -> String {
+    let mut o = String::new();
+    use std::fmt::Write as _;
+    let _ = writeln!(o, "lines            {} ({} bytes), used {}", s.lines, s.bytes, s.used);
+    let sentences: Vec<String> = s.sentences.iter().map(|(k, v)| format!("{k} {v}")).collect();
+    let _ = writeln!(o, "sentences        {}", sentences.join(", "));
+    for d in &s.diagnostics {
+        let kind = match d.kind {
+            series::DiagnosticKind::Rejected => "rejected",
+            series::DiagnosticKind::NotUsed => "not used",
+            series::DiagnosticKind::Note => "note",
+        };
+        let _ = writeln!(o, "{kind:<9}{:>7}  {}: {}", d.count, d.reason, d.message);
+        for e in d.examples.iter().take(2) {
+            let _ = writeln!(o, "                   line {}: {}", e.line, e.text);
+        }
+    }
+    let _ = writeln!(o, "epochs           {} ({} with a fix)", s.epochs, s.fixed_epochs);
+    let _ = writeln!(
+        o,
+        "time             {} … {} ({} s), {} Hz, {} gaps, {} backwards",
+        s.start_utc.as_deref().unwrap_or("–"),
+        s.end_utc.as_deref().unwrap_or("–"),
+        opt(s.duration_s, 1),
+        opt(s.rate_hz, 3),
+        s.gaps.count,
+        s.time_backwards
+    );
+    if let Some(r) = &s.reference {
+        let kind = match r.kind {
+            series::ReferenceKind::Mean => "mean of the fixed positions",
+            series::ReferenceKind::MeanHorizontal => "mean of the fixed positions (no heights: h = 0)",
+            series::ReferenceKind::User => "given",
+        };
+        let _ = writeln!(o, "reference        {:.9}°, {:.9}°, {:.3} m ({kind})", r.lat_deg, r.lon_deg, r.height_m);
+    }
+    if let Some(p) = &s.position {
+        let _ = writeln!(o, "position error   mean (m)   std (m)    RMS (m)");
+        for (name, a) in [("north", Some(p.north)), ("east", Some(p.east)), ("up", p.up)] {
+            if let Some(a) = a {
+                let _ = writeln!(o, "  {name:<14} {:>9.3} {:>9} {:>9.3}", a.mean_m, opt(a.std_m, 3), a.rms_m);
+            }
+        }
+        let _ = writeln!(
+            o,
+            "horizontal       CEP50 {:.3} m, CEP95 {:.3} m, 2DRMS {:.3} m; vertical 95 % {} m",
+            p.cep50_m,
+            p.cep95_m,
+            p.drms2_m,
+            opt(p.vertical95_m, 3)
+        );
+    }
+    let v = &s.velocity;
+    if v.north.is_some() || v.up.is_some() {
+        let _ = writeln!(o, "velocity         mean (m/s) std (m/s)");
+        for (name, a) in [("north", v.north), ("east", v.east), ("up", v.up)] {
+            if let Some(a) = a {
+                let _ = writeln!(o, "  {name:<14} {:>9.4} {:>9}", a.mean_mps, opt(a.std_mps, 4));
+            }
+        }
+    }
+    o
+}
+
+/// `YYYY-MM-DDTHH:MM:SS` (UTC, optional trailing Z) to seconds since 1970.
+fn parse_start(v: &str) -> Result<f64, String> {
+    let bad = || format!("--start wants YYYY-MM-DDTHH:MM:SS, got {v:?}");
+    let v = v.trim_end_matches('Z');
+    let (date, time) = v.split_once('T').unwrap_or((v, "00:00:00"));
+    let d: Vec<u32> = date.split('-').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
+    let t: Vec<f64> = time.split(':').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
+    if d.len() != 3 || t.len() != 3 || !(1..=12).contains(&d[1]) || !(1..=31).contains(&d[2]) {
+        return Err(bad());
+    }
+    let days = nmea::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
+    Ok(days * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
+}
+
+fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
+    use lexopt::prelude::*;
+    let mut p = lexopt::Parser::from_args(args);
+    let mut o = sim::SimOptions::default();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Long("hours") => o.hours = parse_f64("--hours", &value(&mut p)?)?,
+            Long("rate") => o.rate_hz = parse_f64("--rate", &value(&mut p)?)?,
+            Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
+            Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    sim::validate(&o)?;
+    let (bytes, _) = sim::simulate(&o);
+    let mut out = std::io::stdout().lock();
+    out.write_all(&bytes).and_then(|_| out.flush()).map_err(|e| format!("writing the log: {e}"))?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,45 @@
+//! GPS Noise Lab: the core.
+//!
+//! Plain Rust with no WebAssembly dependency; `wasm` (compiled for wasm32 only) is the one
+//! module that knows JavaScript, and `src/bin/gpsnoise.rs` is the command line over the same
+//! functions. See ARCHITECTURE.md for the code map and invariants, and docs/reading-nmea.md for
+//! the reading rules.
+//!
+//! Conventions: SI units, named in identifiers (`north_m`, `beta_per_s`, `rate_hz`); positions
+//! on WGS-84 with ellipsoidal heights; local frames North/East/Up; randomness only from explicit
+//! seeds.
+
+pub mod epochs;
+pub mod geodesy;
+pub mod nmea;
+pub mod series;
+pub mod sim;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+use serde::Deserialize;
+
+/// Options shared by the CLI and the wasm API for reading a log.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(default)]
+pub struct LogOptions {
+    /// Reference point; the mean of the fixed positions when absent.
+    pub reference: Option<geodesy::Geodetic>,
+    /// Accept sentences whose checksum does not match (counted in a note).
+    pub ignore_checksums: bool,
+}
+
+impl LogOptions {
+    pub fn read_options(&self) -> epochs::ReadOptions {
+        epochs::ReadOptions {
+            checksums: if self.ignore_checksums { nmea::ChecksumPolicy::Ignore } else { nmea::ChecksumPolicy::Verify },
+        }
+    }
+}
+
+/// Reads a whole log and summarises it.
+pub fn summarize_bytes(bytes: &[u8], opts: &LogOptions) -> (series::Summary, series::Series) {
+    let mut log = epochs::read(bytes, opts.read_options());
+    series::summarize(&mut log, opts.reference)
+}

@@ -1,0 +1,747 @@
+//! NMEA 0183 lines and sentences, from bytes.
+//!
+//! The rules are those of `docs/reading-nmea.md`; this module covers its "Lines" part: splitting
+//! bytes into lines (LF, CR or CRLF, across chunk boundaries), finding the sentence in a line
+//! (logger prefixes, `$$`, GnssLogger's `NMEA,` wrapper), verifying the checksum, and turning the
+//! fields of the sentences we use into [`Sentence`] values. Nothing here aborts: every line ends
+//! as a [`Sentence`] or as a [`Reason`] it was not used for.
+
+use std::fmt;
+
+/// Longest line accepted, in bytes. NMEA allows 82 characters; logger prefixes and
+/// high-precision receivers make real lines longer, binary junk makes them much longer.
+pub const MAX_LINE: usize = 1024;
+
+/// Why a line (or a sentence) was not used. Rejected reasons are errors in the input;
+/// the others are valid input this program has no use for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Reason {
+    Overlong,
+    NoSentence,
+    BadChecksum,
+    NonAscii,
+    BadAddress,
+    Malformed,
+    Comment,
+    UnusedType,
+    BeforeFirstEpoch,
+    DuplicateInEpoch,
+}
+
+impl Reason {
+    pub const ALL: [Reason; 10] = [
+        Reason::Overlong,
+        Reason::NoSentence,
+        Reason::BadChecksum,
+        Reason::NonAscii,
+        Reason::BadAddress,
+        Reason::Malformed,
+        Reason::Comment,
+        Reason::UnusedType,
+        Reason::BeforeFirstEpoch,
+        Reason::DuplicateInEpoch,
+    ];
+
+    /// The key used in JSON output (`rejected` / `not_used` maps).
+    pub fn key(self) -> &'static str {
+        match self {
+            Reason::Overlong => "overlong",
+            Reason::NoSentence => "no_sentence",
+            Reason::BadChecksum => "bad_checksum",
+            Reason::NonAscii => "non_ascii",
+            Reason::BadAddress => "bad_address",
+            Reason::Malformed => "malformed",
+            Reason::Comment => "comment",
+            Reason::UnusedType => "unused_type",
+            Reason::BeforeFirstEpoch => "before_first_epoch",
+            Reason::DuplicateInEpoch => "duplicate_in_epoch",
+        }
+    }
+
+    /// True for input errors, false for valid lines that are not used.
+    pub fn is_rejection(self) -> bool {
+        matches!(
+            self,
+            Reason::Overlong
+                | Reason::NoSentence
+                | Reason::BadChecksum
+                | Reason::NonAscii
+                | Reason::BadAddress
+                | Reason::Malformed
+        )
+    }
+
+    pub fn message(self) -> &'static str {
+        match self {
+            Reason::Overlong => "line longer than 1024 bytes (binary data or lines run together)",
+            Reason::NoSentence => "no '$' in the line: not an NMEA sentence (binary data, garbage or another format)",
+            Reason::BadChecksum => "checksum after '*' missing, not hexadecimal or not matching the sentence",
+            Reason::NonAscii => "sentence contains bytes outside printable ASCII",
+            Reason::BadAddress => "sentence address (talker + type) empty or shorter than 3 characters",
+            Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
+            Reason::Comment => "comment line starting with '#'",
+            Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
+            Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
+            Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
+        }
+    }
+
+    pub(crate) fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+/// Splits a byte stream into lines at LF, CR or CRLF, in chunks of any size.
+///
+/// Lines keep the number an editor would show (blank lines count, CRLF is one break).
+/// Empty lines are not emitted. A line longer than [`MAX_LINE`] is emitted truncated to
+/// `MAX_LINE + 1` bytes so that the caller can tell it was overlong without holding it all.
+#[derive(Default)]
+pub struct LineSplitter {
+    carry: Vec<u8>,
+    carry_len: usize,
+    after_cr: bool,
+    line_no: u64,
+}
+
+impl LineSplitter {
+    pub fn new() -> Self {
+        LineSplitter { carry: Vec::new(), carry_len: 0, after_cr: false, line_no: 1 }
+    }
+
+    /// Feeds a chunk; `f(line_number, bytes)` is called for each complete non-empty line.
+    pub fn feed(&mut self, chunk: &[u8], mut f: impl FnMut(u64, &[u8])) {
+        let mut start = 0;
+        while let Some(off) = memchr::memchr2(b'\n', b'\r', &chunk[start..]) {
+            let i = start + off;
+            let seg = &chunk[start..i];
+            let crlf = chunk[i] == b'\n' && self.after_cr && seg.is_empty() && self.carry_len == 0;
+            if self.carry_len > 0 {
+                self.push_carry(seg);
+                f(self.line_no, &self.carry);
+                self.carry.clear();
+                self.carry_len = 0;
+            } else if !seg.is_empty() {
+                if seg.len() > MAX_LINE {
+                    f(self.line_no, &seg[..MAX_LINE + 1]);
+                } else {
+                    f(self.line_no, seg);
+                }
+            }
+            if !crlf {
+                self.line_no += 1;
+            }
+            self.after_cr = chunk[i] == b'\r';
+            start = i + 1;
+        }
+        let rest = &chunk[start..];
+        if !rest.is_empty() {
+            self.after_cr = false;
+            self.push_carry(rest);
+        }
+    }
+
+    fn push_carry(&mut self, seg: &[u8]) {
+        let room = (MAX_LINE + 1).saturating_sub(self.carry.len());
+        self.carry.extend_from_slice(&seg[..seg.len().min(room)]);
+        self.carry_len += seg.len();
+    }
+
+    /// Emits the last line if the input did not end with a line break.
+    pub fn finish(&mut self, mut f: impl FnMut(u64, &[u8])) {
+        if self.carry_len > 0 {
+            f(self.line_no, &self.carry);
+            self.carry.clear();
+            self.carry_len = 0;
+        }
+    }
+}
+
+/// How a line's checksum stood.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Checksum {
+    Valid,
+    Missing,
+}
+
+/// Whether checksums are enforced. `Ignore` accepts lines whose checksum does not match
+/// (some reference systems write wrong ones); such lines are still counted as bad in the
+/// diagnostics' notes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ChecksumPolicy {
+    #[default]
+    Verify,
+    Ignore,
+}
+
+/// A framed sentence: the body between `$` and `*` (exclusive), verified.
+#[derive(Debug, PartialEq, Eq)]
+pub struct Framed<'a> {
+    pub body: &'a [u8],
+    pub checksum: Checksum,
+    /// True when a wrong checksum was accepted under [`ChecksumPolicy::Ignore`].
+    pub checksum_ignored: bool,
+}
+
+/// Finds and verifies the sentence in one line.
+pub fn frame(line: &[u8], policy: ChecksumPolicy) -> Result<Framed<'_>, Reason> {
+    if line.len() > MAX_LINE {
+        return Err(Reason::Overlong);
+    }
+    let first_non_blank = line.iter().position(|b| !b.is_ascii_whitespace());
+    match first_non_blank {
+        None => return Err(Reason::NoSentence),
+        Some(i) if line[i] == b'#' => return Err(Reason::Comment),
+        _ => {}
+    }
+    let dollar = memchr::memchr(b'$', line).ok_or(Reason::NoSentence)?;
+    let star = memchr::memchr(b'*', &line[dollar..]).map(|i| i + dollar);
+    let end = match star {
+        Some(s) => s,
+        None => {
+            // No checksum: the sentence runs to the end of the line (trailing blanks dropped).
+            let mut e = line.len();
+            while e > dollar && line[e - 1].is_ascii_whitespace() {
+                e -= 1;
+            }
+            e
+        }
+    };
+    let start = memchr::memrchr(b'$', &line[..end]).unwrap_or(dollar) + 1;
+    let body = &line[start..end];
+    let mut checksum_ignored = false;
+    let checksum = match star {
+        Some(s) => {
+            let want = line.get(s + 1..s + 3).and_then(|h| {
+                let hi = hex(h[0])?;
+                let lo = hex(h[1])?;
+                Some(hi << 4 | lo)
+            });
+            let got = body.iter().fold(0u8, |x, b| x ^ b);
+            match want {
+                Some(w) if w == got => Checksum::Valid,
+                Some(_) if policy == ChecksumPolicy::Ignore => {
+                    checksum_ignored = true;
+                    Checksum::Valid
+                }
+                _ => return Err(Reason::BadChecksum),
+            }
+        }
+        None => Checksum::Missing,
+    };
+    if body.iter().any(|&b| !(0x20..=0x7e).contains(&b)) {
+        return Err(Reason::NonAscii);
+    }
+    Ok(Framed { body, checksum, checksum_ignored })
+}
+
+fn hex(b: u8) -> Option<u8> {
+    match b {
+        b'0'..=b'9' => Some(b - b'0'),
+        b'a'..=b'f' => Some(b - b'a' + 10),
+        b'A'..=b'F' => Some(b - b'A' + 10),
+        _ => None,
+    }
+}
+
+/// The address of a sentence: its type (`GGA`, `PUBX,00`, `PGRME`) and talker (`GN`, or empty
+/// for proprietary sentences).
+#[derive(Debug, PartialEq, Eq)]
+pub struct Address<'a> {
+    pub talker: &'a str,
+    pub kind: &'a str,
+}
+
+/// Splits the address off a framed body (printable ASCII).
+pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
+    // Bodies are printable ASCII (checked by `frame`), hence valid UTF-8.
+    let s = std::str::from_utf8(body).map_err(|_| Reason::NonAscii)?;
+    let (addr, rest) = match s.find(',') {
+        Some(i) => (&s[..i], &s[i + 1..]),
+        None => (s, ""),
+    };
+    if addr.starts_with('P') && addr.len() >= 2 {
+        if addr == "PUBX" {
+            let id_end = rest.find(',').unwrap_or(rest.len());
+            let kind_end = 5 + id_end; // "PUBX," + id
+            let kind = &s[..kind_end.min(s.len())];
+            let after = rest.get(id_end + 1..).unwrap_or("");
+            return Ok((Address { talker: "", kind }, after));
+        }
+        return Ok((Address { talker: "", kind: addr }, rest));
+    }
+    if addr.len() < 3 {
+        return Err(Reason::BadAddress);
+    }
+    let split = addr.len() - 3;
+    Ok((Address { talker: &addr[..split], kind: &addr[split..] }, rest))
+}
+
+/// Milliseconds since midnight.
+pub type TimeOfDayMs = u32;
+
+/// Days since 1970-01-01 (proleptic Gregorian).
+pub type Days = i32;
+
+/// Days from a civil date (Howard Hinnant's algorithm).
+pub fn days_from_civil(y: i32, m: u32, d: u32) -> Days {
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = (if y >= 0 { y } else { y - 399 }) / 400;
+    let yoe = (y - era * 400) as u32;
+    let mp = (m + 9) % 12;
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    era * 146_097 + doe as i32 - 719_468
+}
+
+/// Civil date from days since 1970-01-01.
+pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = (if z >= 0 { z } else { z - 146_096 }) / 146_097;
+    let doe = (z - era * 146_097) as u64;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe as i64 + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = (if mp < 10 { mp + 3 } else { mp - 9 }) as u32;
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+/// A position as a receiver reported it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LatLon {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+}
+
+/// The fields of the sentences used, parsed. `None` means the field was empty.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sentence {
+    Gga { time: Option<TimeOfDayMs>, pos: Option<LatLon>, quality: u8, altitude_m: Option<f64>, separation_m: Option<f64> },
+    Rmc { time: Option<TimeOfDayMs>, valid: bool, pos: Option<LatLon>, speed_knots: Option<f64>, course_deg: Option<f64>, date: Option<Days> },
+    Vtg { course_deg: Option<f64>, speed_mps: Option<f64> },
+    Gns { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, altitude_m: Option<f64>, separation_m: Option<f64> },
+    Gll { time: Option<TimeOfDayMs>, pos: Option<LatLon>, valid: bool },
+    Gst { time: Option<TimeOfDayMs>, sd_lat_m: Option<f64>, sd_lon_m: Option<f64>, sd_alt_m: Option<f64> },
+    Gsa { fix_type: Option<u8>, pdop: Option<f64>, hdop: Option<f64>, vdop: Option<f64> },
+    Zda { time: Option<TimeOfDayMs>, date: Option<Days> },
+    Pubx00 { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, height_m: Option<f64>, sog_kmh: Option<f64>, cog_deg: Option<f64>, vvel_down_mps: Option<f64> },
+}
+
+/// Kinds of used sentences, for per-epoch duplicate detection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Gga = 0,
+    Rmc,
+    Vtg,
+    Gns,
+    Gll,
+    Gst,
+    Gsa,
+    Zda,
+    Pubx00,
+}
+
+impl Kind {
+    pub fn from_type(kind: &str) -> Option<Kind> {
+        Some(match kind {
+            "GGA" => Kind::Gga,
+            "RMC" => Kind::Rmc,
+            "VTG" => Kind::Vtg,
+            "GNS" => Kind::Gns,
+            "GLL" => Kind::Gll,
+            "GST" => Kind::Gst,
+            "GSA" => Kind::Gsa,
+            "ZDA" => Kind::Zda,
+            "PUBX,00" => Kind::Pubx00,
+            _ => return None,
+        })
+    }
+}
+
+impl Sentence {
+    /// The UTC time of day this sentence carries, if any.
+    pub fn time(&self) -> Option<TimeOfDayMs> {
+        match *self {
+            Sentence::Gga { time, .. }
+            | Sentence::Rmc { time, .. }
+            | Sentence::Gns { time, .. }
+            | Sentence::Gll { time, .. }
+            | Sentence::Gst { time, .. }
+            | Sentence::Zda { time, .. }
+            | Sentence::Pubx00 { time, .. } => time,
+            Sentence::Vtg { .. } | Sentence::Gsa { .. } => None,
+        }
+    }
+}
+
+/// A field cursor over comma-separated fields.
+struct Fields<'a> {
+    it: std::str::Split<'a, char>,
+}
+
+impl<'a> Fields<'a> {
+    fn new(s: &'a str) -> Self {
+        Fields { it: s.split(',') }
+    }
+    /// Next field, empty string when past the end.
+    fn next(&mut self) -> &'a str {
+        self.it.next().unwrap_or("")
+    }
+    fn skip(&mut self, n: usize) {
+        for _ in 0..n {
+            self.next();
+        }
+    }
+}
+
+type R<T> = Result<T, Reason>;
+
+fn opt_f64(s: &str) -> R<Option<f64>> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(Some(v)),
+        _ => Err(Reason::Malformed),
+    }
+}
+
+fn opt_time(s: &str) -> R<Option<TimeOfDayMs>> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    let b = s.as_bytes();
+    if b.len() < 6 || !b[..6].iter().all(u8::is_ascii_digit) {
+        return Err(Reason::Malformed);
+    }
+    let d = |i: usize| (b[i] - b'0') as u32;
+    let (h, m, sec) = (d(0) * 10 + d(1), d(2) * 10 + d(3), d(4) * 10 + d(5));
+    if h > 23 || m > 59 || sec > 60 {
+        return Err(Reason::Malformed);
+    }
+    let mut ms = 0u32;
+    if b.len() > 6 {
+        if b[6] != b'.' || !b[7..].iter().all(u8::is_ascii_digit) {
+            return Err(Reason::Malformed);
+        }
+        if b.len() > 7 {
+            let frac: f64 = s[6..].parse().map_err(|_| Reason::Malformed)?;
+            ms = (frac * 1000.0).round() as u32;
+        }
+    }
+    Ok(Some((h * 3600 + m * 60 + sec) * 1000 + ms))
+}
+
+/// `ddmm.mmmm` or `dddmm.mmmm` with its hemisphere letter.
+fn opt_angle(value: &str, hemi: &str, pos: char, neg: char, max_deg: f64) -> R<Option<f64>> {
+    if value.is_empty() {
+        return Ok(None);
+    }
+    let dot = value.find('.').unwrap_or(value.len());
+    if dot < 2 {
+        return Err(Reason::Malformed);
+    }
+    let (deg_s, min_s) = value.split_at(dot - 2);
+    let deg: f64 = if deg_s.is_empty() {
+        0.0
+    } else {
+        if !deg_s.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(Reason::Malformed);
+        }
+        deg_s.parse().map_err(|_| Reason::Malformed)?
+    };
+    if !min_s.bytes().all(|b| b.is_ascii_digit() || b == b'.') {
+        return Err(Reason::Malformed);
+    }
+    let min: f64 = min_s.parse().map_err(|_| Reason::Malformed)?;
+    if min >= 60.0 {
+        return Err(Reason::Malformed);
+    }
+    let v = deg + min / 60.0;
+    if v > max_deg {
+        return Err(Reason::Malformed);
+    }
+    let sign = match hemi.chars().next() {
+        Some(c) if c == pos && hemi.len() == 1 => 1.0,
+        Some(c) if c == neg && hemi.len() == 1 => -1.0,
+        _ => return Err(Reason::Malformed),
+    };
+    Ok(Some(sign * v))
+}
+
+fn opt_latlon(lat: &str, ns: &str, lon: &str, ew: &str) -> R<Option<LatLon>> {
+    let lat = opt_angle(lat, ns, 'N', 'S', 90.0)?;
+    let lon = opt_angle(lon, ew, 'E', 'W', 180.0)?;
+    Ok(match (lat, lon) {
+        (Some(lat_deg), Some(lon_deg)) => Some(LatLon { lat_deg, lon_deg }),
+        _ => None,
+    })
+}
+
+fn date(day: u32, month: u32, year: i32) -> R<Days> {
+    if !(1..=12).contains(&month) || !(1..=31).contains(&day) {
+        return Err(Reason::Malformed);
+    }
+    Ok(days_from_civil(year, month, day))
+}
+
+fn opt_ddmmyy(s: &str) -> R<Option<Days>> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    let b = s.as_bytes();
+    if b.len() != 6 || !b.iter().all(u8::is_ascii_digit) {
+        return Err(Reason::Malformed);
+    }
+    let d = |i: usize| (b[i] - b'0') as u32;
+    let yy = (d(4) * 10 + d(5)) as i32;
+    let year = if yy < 80 { 2000 + yy } else { 1900 + yy };
+    date(d(0) * 10 + d(1), d(2) * 10 + d(3), year).map(Some)
+}
+
+fn opt_uint(s: &str) -> R<Option<u32>> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    s.parse().map(Some).map_err(|_| Reason::Malformed)
+}
+
+/// Parses the fields after the address of a used sentence.
+pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
+    let mut f = Fields::new(fields);
+    Ok(match kind {
+        Kind::Gga => {
+            let time = opt_time(f.next())?;
+            let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
+            let pos = opt_latlon(lat, ns, lon, ew)?;
+            let quality = opt_uint(f.next())?.unwrap_or(0).min(255) as u8;
+            f.skip(2);
+            let altitude_m = opt_f64(f.next())?;
+            f.skip(1);
+            let separation_m = opt_f64(f.next())?;
+            Sentence::Gga { time, pos, quality, altitude_m, separation_m }
+        }
+        Kind::Rmc => {
+            let time = opt_time(f.next())?;
+            let valid = f.next() == "A";
+            let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
+            let pos = opt_latlon(lat, ns, lon, ew)?;
+            let speed_knots = opt_f64(f.next())?;
+            let course_deg = opt_f64(f.next())?;
+            let date = opt_ddmmyy(f.next())?;
+            Sentence::Rmc { time, valid, pos, speed_knots, course_deg, date }
+        }
+        Kind::Vtg => {
+            let course_true = f.next();
+            let second = f.next();
+            if second == "T" {
+                // NMEA 2.x: course,T,course,M,knots,N,km/h,K[,mode]
+                let course_deg = opt_f64(course_true)?;
+                f.skip(2);
+                let knots = opt_f64(f.next())?;
+                f.skip(1);
+                let kmh = opt_f64(f.next())?;
+                let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
+                Sentence::Vtg { course_deg, speed_mps }
+            } else {
+                // NMEA 1.x: course true, course magnetic, knots, km/h
+                let course_deg = opt_f64(course_true)?;
+                let knots = opt_f64(f.next())?;
+                let kmh = opt_f64(f.next())?;
+                let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
+                Sentence::Vtg { course_deg, speed_mps }
+            }
+        }
+        Kind::Gns => {
+            let time = opt_time(f.next())?;
+            let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
+            let pos = opt_latlon(lat, ns, lon, ew)?;
+            let mode = f.next();
+            let fix = !mode.is_empty() && mode.bytes().any(|c| c != b'N');
+            f.skip(2);
+            let altitude_m = opt_f64(f.next())?;
+            let separation_m = opt_f64(f.next())?;
+            Sentence::Gns { time, pos, fix, altitude_m, separation_m }
+        }
+        Kind::Gll => {
+            let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
+            let pos = opt_latlon(lat, ns, lon, ew)?;
+            let time = opt_time(f.next())?;
+            let valid = f.next() == "A";
+            Sentence::Gll { time, pos, valid }
+        }
+        Kind::Gst => {
+            let time = opt_time(f.next())?;
+            f.skip(4);
+            let sd_lat_m = opt_f64(f.next())?;
+            let sd_lon_m = opt_f64(f.next())?;
+            let sd_alt_m = opt_f64(f.next())?;
+            Sentence::Gst { time, sd_lat_m, sd_lon_m, sd_alt_m }
+        }
+        Kind::Gsa => {
+            f.skip(1);
+            let fix_type = opt_uint(f.next())?.map(|v| v.min(255) as u8);
+            f.skip(12);
+            let pdop = opt_f64(f.next())?;
+            let hdop = opt_f64(f.next())?;
+            let vdop = opt_f64(f.next())?;
+            Sentence::Gsa { fix_type, pdop, hdop, vdop }
+        }
+        Kind::Zda => {
+            let time = opt_time(f.next())?;
+            let (d, m, y) = (opt_uint(f.next())?, opt_uint(f.next())?, opt_uint(f.next())?);
+            let date = match (d, m, y) {
+                (Some(d), Some(m), Some(y)) if y <= 9999 => Some(date(d, m, y as i32)?),
+                _ => None,
+            };
+            Sentence::Zda { time, date }
+        }
+        Kind::Pubx00 => {
+            let time = opt_time(f.next())?;
+            let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
+            let pos = opt_latlon(lat, ns, lon, ew)?;
+            let height_m = opt_f64(f.next())?;
+            let nav = f.next();
+            let fix = !nav.is_empty() && nav != "NF";
+            f.skip(2);
+            let sog_kmh = opt_f64(f.next())?;
+            let cog_deg = opt_f64(f.next())?;
+            let vvel_down_mps = opt_f64(f.next())?;
+            Sentence::Pubx00 { time, pos, fix, height_m, sog_kmh, cog_deg, vvel_down_mps }
+        }
+    })
+}
+
+/// One international knot in m/s.
+pub const KNOT_MPS: f64 = 1852.0 / 3600.0;
+
+/// Appends `*hh` and CRLF to a sentence body written after `$`.
+pub fn checksum_of(body: &[u8]) -> u8 {
+    body.iter().fold(0u8, |x, b| x ^ b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines(chunks: &[&[u8]]) -> Vec<(u64, Vec<u8>)> {
+        let mut s = LineSplitter::new();
+        let mut out = Vec::new();
+        for c in chunks {
+            s.feed(c, |n, l| out.push((n, l.to_vec())));
+        }
+        s.finish(|n, l| out.push((n, l.to_vec())));
+        out
+    }
+
+    #[test]
+    fn line_endings_and_numbers_like_an_editor() {
+        let want = vec![(1, b"a".to_vec()), (2, b"b".to_vec()), (4, b"c".to_vec()), (5, b"d".to_vec())];
+        assert_eq!(lines(&[b"a\r\nb\n\nc\rd"]), want);
+        // Same bytes split at every position give the same lines.
+        let all = b"a\r\nb\n\nc\rd";
+        for cut in 0..all.len() {
+            assert_eq!(lines(&[&all[..cut], &all[cut..]]), want, "cut at {cut}");
+        }
+    }
+
+    #[test]
+    fn overlong_lines_are_cut_but_flagged() {
+        let long = vec![b'x'; 5000];
+        let out = lines(&[&long[..2000], &long[2000..], b"\n$GPGGA"]);
+        assert_eq!(out.len(), 2);
+        assert_eq!(out[0].1.len(), MAX_LINE + 1);
+        assert_eq!(frame(&out[0].1, ChecksumPolicy::Verify), Err(Reason::Overlong));
+        assert_eq!(out[1], (2, b"$GPGGA".to_vec()));
+    }
+
+    #[test]
+    fn framing_prefixes_doubling_and_checksums() {
+        let gga = b"$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47";
+        let f = frame(gga, ChecksumPolicy::Verify).unwrap();
+        assert_eq!(f.checksum, Checksum::Valid);
+        assert!(f.body.starts_with(b"GPGGA,"));
+        let prefixed = b"2017-05-25T15:04:20.081 -->> $GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47";
+        assert_eq!(frame(prefixed, ChecksumPolicy::Verify).unwrap().body, f.body);
+        let logger = b"NMEA,$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47,1496123456789";
+        assert_eq!(frame(logger, ChecksumPolicy::Verify).unwrap().body, f.body);
+        let doubled = b"$$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47";
+        assert_eq!(frame(doubled, ChecksumPolicy::Verify).unwrap().body, f.body);
+        let bad = b"$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48";
+        assert_eq!(frame(bad, ChecksumPolicy::Verify), Err(Reason::BadChecksum));
+        assert!(frame(bad, ChecksumPolicy::Ignore).unwrap().checksum_ignored);
+        let lower = b"$GPRMC,,V,,,,,,,,,,N*53";
+        assert_eq!(frame(lower, ChecksumPolicy::Verify).unwrap().checksum, Checksum::Valid);
+        let missing = b"$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,, ";
+        assert_eq!(frame(missing, ChecksumPolicy::Verify).unwrap().checksum, Checksum::Missing);
+        assert_eq!(frame(b"# comment $GPGGA", ChecksumPolicy::Verify), Err(Reason::Comment));
+        assert_eq!(frame(b"\xb5b\x01\x07garbage", ChecksumPolicy::Verify), Err(Reason::NoSentence));
+        assert_eq!(frame(b"$GPGGA*zz", ChecksumPolicy::Verify), Err(Reason::BadChecksum));
+        assert_eq!(frame(b"$GPGGA*4", ChecksumPolicy::Verify), Err(Reason::BadChecksum));
+        assert_eq!(frame(b"$GP\xffGGA", ChecksumPolicy::Verify), Err(Reason::NonAscii));
+    }
+
+    #[test]
+    fn addresses() {
+        assert_eq!(address(b"GNGGA,1").unwrap().0, Address { talker: "GN", kind: "GGA" });
+        assert_eq!(address(b"PUBX,00,1,2").unwrap(), (Address { talker: "", kind: "PUBX,00" }, "1,2"));
+        assert_eq!(address(b"PGRME,1").unwrap().0, Address { talker: "", kind: "PGRME" });
+        assert_eq!(address(b"GPGSV").unwrap().0.kind, "GSV");
+        assert_eq!(address(b",1,2"), Err(Reason::BadAddress));
+    }
+
+    #[test]
+    fn gga_fields() {
+        let s = parse(Kind::Gga, "123519.25,4807.038,N,01131.000,W,1,08,0.9,545.4,M,46.9,M,,").unwrap();
+        let Sentence::Gga { time, pos, quality, altitude_m, separation_m } = s else { panic!() };
+        assert_eq!(time, Some(((12 * 3600 + 35 * 60 + 19) * 1000) + 250));
+        let p = pos.unwrap();
+        assert!((p.lat_deg - (48.0 + 7.038 / 60.0)).abs() < 1e-15);
+        assert!((p.lon_deg + (11.0 + 31.0 / 60.0)).abs() < 1e-15);
+        assert_eq!((quality, altitude_m, separation_m), (1, Some(545.4), Some(46.9)));
+        assert_eq!(parse(Kind::Gga, "123519,48x7.038,N,01131.000,E,1"), Err(Reason::Malformed));
+        assert_eq!(parse(Kind::Gga, "253519,4807.038,N,01131.000,E,1"), Err(Reason::Malformed));
+        assert_eq!(parse(Kind::Gga, "123519,4807.038,X,01131.000,E,1"), Err(Reason::Malformed));
+        assert_eq!(parse(Kind::Gga, "123519,4867.038,N,01131.000,E,1"), Err(Reason::Malformed));
+        let empty = parse(Kind::Gga, ",,,,,0,00,99.99,,,,,,").unwrap();
+        assert_eq!(empty, Sentence::Gga { time: None, pos: None, quality: 0, altitude_m: None, separation_m: None });
+    }
+
+    #[test]
+    fn rmc_vtg_zda_pubx_fields() {
+        let s = parse(Kind::Rmc, "225446,A,4916.45,N,12311.12,W,000.5,054.7,191194,020.3,E").unwrap();
+        let Sentence::Rmc { valid, speed_knots, course_deg, date, .. } = s else { panic!() };
+        assert!(valid);
+        assert_eq!((speed_knots, course_deg), (Some(0.5), Some(54.7)));
+        assert_eq!(date, Some(days_from_civil(1994, 11, 19)));
+        let Sentence::Vtg { course_deg, speed_mps } = parse(Kind::Vtg, "054.7,T,034.4,M,005.5,N,010.2,K,A").unwrap() else { panic!() };
+        assert_eq!(course_deg, Some(54.7));
+        assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);
+        let Sentence::Vtg { speed_mps, .. } = parse(Kind::Vtg, "054.7,034.4,005.5,010.2").unwrap() else { panic!() };
+        assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);
+        let Sentence::Zda { date, .. } = parse(Kind::Zda, "213712.000,12,02,2026,,").unwrap() else { panic!() };
+        assert_eq!(date, Some(days_from_civil(2026, 2, 12)));
+        let p = parse(Kind::Pubx00, "081350.00,4717.113210,N,00833.915187,E,546.589,G3,2.1,2.0,0.007,77.52,0.007,,0.92,1.19,0.77,9,0,0").unwrap();
+        let Sentence::Pubx00 { fix, height_m, sog_kmh, vvel_down_mps, .. } = p else { panic!() };
+        assert!(fix);
+        assert_eq!((height_m, sog_kmh, vvel_down_mps), (Some(546.589), Some(0.007), Some(0.007)));
+    }
+
+    #[test]
+    fn civil_dates_round_trip() {
+        for z in [-719_468i64, -1, 0, 1, 3652, 10_957, 19_000, 2_932_896] {
+            let (y, m, d) = civil_from_days(z);
+            assert_eq!(days_from_civil(y as i32, m, d) as i64, z);
+        }
+        assert_eq!(days_from_civil(1970, 1, 1), 0);
+        assert_eq!(days_from_civil(2000, 3, 1), 11_017);
+    }
+}

@@ -1,0 +1,390 @@
+//! North/East/Up error series of a read log, and their statistics.
+//!
+//! [`Series`] is columnar (one `Vec<f64>` per quantity, `NaN` where an epoch lacks it), one entry
+//! per fixed epoch. [`Summary`] is what `gpsnoise summary --json` prints and what the wasm
+//! `summarize` returns; its field names carry units (`_m`, `_mps`, `_s`, `_hz`).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::epochs::{Example, Log, Note};
+use crate::geodesy::{self, Geodetic, LocalFrame};
+use crate::nmea::{self, Reason};
+
+/// How the reference point was chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceKind {
+    /// Geodetic point of the mean ECEF position of the fixed epochs with a height.
+    Mean,
+    /// No epoch had a height: mean of the horizontal positions, at height 0.
+    MeanHorizontal,
+    /// Given by the user.
+    User,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Reference {
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    pub height_m: f64,
+    pub kind: ReferenceKind,
+}
+
+/// Per-epoch errors of the fixed epochs, columnar.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Seconds since the first epoch of the log.
+    pub t_s: Vec<f64>,
+    pub north_m: Vec<f64>,
+    pub east_m: Vec<f64>,
+    /// `NaN` for epochs without height.
+    pub up_m: Vec<f64>,
+    pub vel_north_mps: Vec<f64>,
+    pub vel_east_mps: Vec<f64>,
+    pub vel_up_mps: Vec<f64>,
+}
+
+/// Chooses the reference and computes the series.
+pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Series) {
+    let fixed = || log.epochs.iter().filter_map(|e| e.pos.map(|(p, _)| (e, p)));
+    let reference = match user {
+        Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::User }),
+        None => {
+            let mean = |with_height: bool| {
+                let mut sum = [0.0; 3];
+                let mut n = 0usize;
+                for (e, p) in fixed() {
+                    let h = match (with_height, e.height_m) {
+                        (true, Some(h)) => h,
+                        (true, None) => continue,
+                        (false, _) => 0.0,
+                    };
+                    let x = geodesy::to_ecef(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: h });
+                    for i in 0..3 {
+                        sum[i] += x[i];
+                    }
+                    n += 1;
+                }
+                (n > 0).then(|| geodesy::from_ecef(sum.map(|s| s / n as f64)))
+            };
+            if let Some(g) = mean(true) {
+                Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::Mean })
+            } else {
+                mean(false).map(|g| Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: 0.0, kind: ReferenceKind::MeanHorizontal })
+            }
+        }
+    };
+    let mut s = Series::default();
+    let Some(r) = reference else { return (None, s) };
+    let frame = LocalFrame::new(Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
+    let t0 = log.epochs.first().map_or(0.0, |e| e.t_s);
+    let n = log.fixed_epochs();
+    for v in [&mut s.t_s, &mut s.north_m, &mut s.east_m, &mut s.up_m, &mut s.vel_north_mps, &mut s.vel_east_mps, &mut s.vel_up_mps] {
+        v.reserve_exact(n);
+    }
+    for (e, p) in fixed() {
+        let neu = frame.neu(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: e.height_m.unwrap_or(r.height_m) });
+        s.t_s.push(e.t_s - t0);
+        s.north_m.push(neu[0]);
+        s.east_m.push(neu[1]);
+        s.up_m.push(if e.height_m.is_some() { neu[2] } else { f64::NAN });
+        let v = e.vel_ne.map_or([f64::NAN; 2], |(v, _)| v);
+        s.vel_north_mps.push(v[0]);
+        s.vel_east_mps.push(v[1]);
+        s.vel_up_mps.push(e.vel_up_mps.unwrap_or(f64::NAN));
+    }
+    (Some(r), s)
+}
+
+/// Mean, standard deviation (n − 1) and RMS of one axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AxisStats {
+    pub mean_m: f64,
+    pub std_m: Option<f64>,
+    pub rms_m: f64,
+    pub n: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct VelStats {
+    pub mean_mps: f64,
+    pub std_mps: Option<f64>,
+    pub rms_mps: f64,
+    pub n: usize,
+}
+
+/// Mean, sample standard deviation, RMS of the finite values; `None` if there are none.
+pub fn moments(x: &[f64]) -> Option<(f64, Option<f64>, f64, usize)> {
+    let (mut n, mut sum, mut sq) = (0usize, 0.0, 0.0);
+    for &v in x.iter().filter(|v| v.is_finite()) {
+        n += 1;
+        sum += v;
+        sq += v * v;
+    }
+    if n == 0 {
+        return None;
+    }
+    let mean = sum / n as f64;
+    // Second pass for the variance: stable when the mean is large against the spread.
+    let ss: f64 = x.iter().filter(|v| v.is_finite()).map(|v| (v - mean) * (v - mean)).sum();
+    let std = (n > 1).then(|| (ss / (n - 1) as f64).sqrt());
+    Some((mean, std, (sq / n as f64).sqrt(), n))
+}
+
+/// Percentile with linear interpolation between order statistics (numpy's default, "type 7").
+/// `sorted` must be ascending and non-empty.
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let h = (sorted.len() - 1) as f64 * q / 100.0;
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(sorted.len() - 1);
+    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PositionStats {
+    pub north: AxisStats,
+    pub east: AxisStats,
+    pub up: Option<AxisStats>,
+    /// Median horizontal radial error, m (empirical).
+    pub cep50_m: f64,
+    /// 95th percentile of the horizontal radial error, m (empirical).
+    pub cep95_m: f64,
+    /// Twice the RMS horizontal radial error, m.
+    pub drms2_m: f64,
+    /// 95th percentile of |up|, m.
+    pub vertical95_m: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VelocityStats {
+    pub north: Option<VelStats>,
+    pub east: Option<VelStats>,
+    pub up: Option<VelStats>,
+}
+
+pub fn position_stats(s: &Series) -> Option<PositionStats> {
+    let axis = |x: &[f64]| moments(x).map(|(mean_m, std_m, rms_m, n)| AxisStats { mean_m, std_m, rms_m, n });
+    let north = axis(&s.north_m)?;
+    let east = axis(&s.east_m)?;
+    let mut r: Vec<f64> = s.north_m.iter().zip(&s.east_m).map(|(n, e)| n.hypot(*e)).collect();
+    r.sort_by(f64::total_cmp);
+    let drms2_m = 2.0 * (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
+    let mut au: Vec<f64> = s.up_m.iter().filter(|v| v.is_finite()).map(|v| v.abs()).collect();
+    au.sort_by(f64::total_cmp);
+    Some(PositionStats {
+        north,
+        east,
+        up: axis(&s.up_m),
+        cep50_m: percentile(&r, 50.0),
+        cep95_m: percentile(&r, 95.0),
+        drms2_m,
+        vertical95_m: (!au.is_empty()).then(|| percentile(&au, 95.0)),
+    })
+}
+
+pub fn velocity_stats(s: &Series) -> VelocityStats {
+    let axis = |x: &[f64]| moments(x).map(|(mean_mps, std_mps, rms_mps, n)| VelStats { mean_mps, std_mps, rms_mps, n });
+    VelocityStats { north: axis(&s.vel_north_mps), east: axis(&s.vel_east_mps), up: axis(&s.vel_up_mps) }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Gaps {
+    pub count: u64,
+    pub longest_s: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiagnosticKind {
+    Rejected,
+    NotUsed,
+    Note,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Diagnostic {
+    pub reason: &'static str,
+    pub kind: DiagnosticKind,
+    pub count: u64,
+    pub message: &'static str,
+    pub examples: Vec<Example>,
+}
+
+/// The log summary: what `gpsnoise summary --json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub lines: u64,
+    pub bytes: u64,
+    /// Accepted sentences by type (`GGA`, `PUBX,00`, …), any talker.
+    pub sentences: BTreeMap<String, u64>,
+    pub talkers: BTreeMap<String, u64>,
+    /// Lines that went into epochs (all lines less rejected and not used).
+    pub used: u64,
+    pub missing_checksum: u64,
+    /// Input errors, by reason (only reasons that occurred).
+    pub rejected: BTreeMap<&'static str, u64>,
+    /// Valid lines not used, by reason.
+    pub not_used: BTreeMap<&'static str, u64>,
+    pub diagnostics: Vec<Diagnostic>,
+    pub epochs: u64,
+    pub fixed_epochs: u64,
+    pub date_known: bool,
+    pub start_utc: Option<String>,
+    pub end_utc: Option<String>,
+    pub duration_s: Option<f64>,
+    /// Nominal sample rate: inverse of the median positive interval between epochs.
+    pub rate_hz: Option<f64>,
+    pub interval_s: Option<f64>,
+    pub time_backwards: u64,
+    pub gaps: Gaps,
+    pub reference: Option<Reference>,
+    pub position: Option<PositionStats>,
+    pub velocity: VelocityStats,
+}
+
+/// Formats seconds on the log's time line as ISO 8601 UTC.
+pub fn format_utc(t_s: f64, date_known: bool) -> String {
+    let ms_total = (t_s * 1000.0).round() as i64;
+    let days = ms_total.div_euclid(86_400_000);
+    let ms = ms_total.rem_euclid(86_400_000);
+    let (h, m, s, frac) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
+    if date_known {
+        let (y, mo, d) = nmea::civil_from_days(days);
+        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{m:02}:{s:02}.{frac:03}Z")
+    } else {
+        format!("{h:02}:{m:02}:{s:02}.{frac:03}Z")
+    }
+}
+
+/// Builds the summary and the series of a log.
+pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
+    let (reference, series) = neu_series(log, user);
+    // Timing: backwards steps, nominal interval, gaps.
+    let t: Vec<f64> = log.epochs.iter().map(|e| e.t_s).collect();
+    let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    dts.sort_by(f64::total_cmp);
+    let interval = (!dts.is_empty()).then(|| {
+        let m = dts.len() / 2;
+        if dts.len() % 2 == 1 { dts[m] } else { 0.5 * (dts[m - 1] + dts[m]) }
+    });
+    let mut backwards = crate::epochs::Tally::default();
+    let mut gaps = crate::epochs::Tally::default();
+    let mut longest: Option<f64> = None;
+    for (i, w) in t.windows(2).enumerate() {
+        let d = w[1] - w[0];
+        let e = &log.epochs[i + 1];
+        if d < 0.0 {
+            backwards.count += 1;
+            if backwards.examples.len() < crate::epochs::EXAMPLES {
+                backwards.examples.push(Example { line: e.line, text: format!("{:.3} s back", -d) });
+            }
+        } else if let Some(iv) = interval {
+            if d > 1.5 * iv {
+                gaps.count += 1;
+                longest = Some(longest.map_or(d, |l: f64| l.max(d)));
+                if gaps.examples.len() < crate::epochs::EXAMPLES {
+                    gaps.examples.push(Example { line: e.line, text: format!("{d:.3} s since the previous epoch") });
+                }
+            }
+        }
+    }
+    for (note, tally) in [(Note::TimeBackwards, backwards), (Note::Gap, gaps)] {
+        if tally.count > 0 {
+            log.notes.push((note, tally));
+        }
+    }
+    log.notes.sort_by_key(|(n, _)| *n);
+
+    let mut rejected = BTreeMap::new();
+    let mut not_used = BTreeMap::new();
+    let mut diagnostics = Vec::new();
+    let mut lost = 0;
+    for (r, tally) in &log.reasons {
+        lost += tally.count;
+        let kind = if r.is_rejection() { DiagnosticKind::Rejected } else { DiagnosticKind::NotUsed };
+        if r.is_rejection() {
+            rejected.insert(r.key(), tally.count);
+        } else {
+            not_used.insert(r.key(), tally.count);
+        }
+        diagnostics.push(Diagnostic { reason: r.key(), kind, count: tally.count, message: r.message(), examples: tally.examples.clone() });
+    }
+    for (n, tally) in &log.notes {
+        diagnostics.push(Diagnostic { reason: n.key(), kind: DiagnosticKind::Note, count: tally.count, message: n.message(), examples: tally.examples.clone() });
+    }
+    let (first, last) = (log.epochs.first(), log.epochs.last());
+    let summary = Summary {
+        lines: log.lines,
+        bytes: log.bytes,
+        sentences: log.sentences.clone(),
+        talkers: log.talkers.clone(),
+        used: log.lines - lost,
+        missing_checksum: log.missing_checksum,
+        rejected,
+        not_used,
+        diagnostics,
+        epochs: log.epochs.len() as u64,
+        fixed_epochs: series.t_s.len() as u64,
+        date_known: log.date_known,
+        start_utc: first.map(|e| format_utc(e.t_s, log.date_known)),
+        end_utc: last.map(|e| format_utc(e.t_s, log.date_known)),
+        duration_s: first.zip(last).map(|(a, b)| b.t_s - a.t_s),
+        rate_hz: interval.map(|i| 1.0 / i),
+        interval_s: interval,
+        time_backwards: log.note(Note::TimeBackwards),
+        gaps: Gaps { count: log.note(Note::Gap), longest_s: longest },
+        reference,
+        position: position_stats(&series),
+        velocity: velocity_stats(&series),
+    };
+    (summary, series)
+}
+
+/// Whether a summary holds anything to analyse (the CLI exits 2 otherwise).
+pub fn usable(s: &Summary) -> bool {
+    s.fixed_epochs > 0
+}
+
+#[allow(dead_code)]
+fn _reason_keys_are_unique() -> bool {
+    let mut keys: Vec<_> = Reason::ALL.iter().map(|r| r.key()).collect();
+    keys.sort();
+    keys.windows(2).all(|w| w[0] != w[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_like_numpy() {
+        // numpy.percentile([1, 2, 3, 4], [50, 95]) == [2.5, 3.85]
+        let x = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile(&x, 50.0), 2.5);
+        assert!((percentile(&x, 95.0) - 3.85).abs() < 1e-12);
+        assert_eq!(percentile(&[7.0], 95.0), 7.0);
+    }
+
+    #[test]
+    fn moments_ignore_nan_and_use_n_minus_1() {
+        let (mean, std, rms, n) = moments(&[1.0, f64::NAN, 3.0]).unwrap();
+        assert_eq!((mean, n), (2.0, 2));
+        assert!((std.unwrap() - 2f64.sqrt()).abs() < 1e-15);
+        assert!((rms - 5f64.sqrt()).abs() < 1e-15);
+        assert!(moments(&[f64::NAN]).is_none());
+    }
+
+    #[test]
+    fn utc_formatting() {
+        let t = nmea::days_from_civil(2017, 5, 25) as f64 * 86400.0 + 6.0 * 3600.0 + 22.0 * 60.0 + 15.09;
+        assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
+        assert_eq!(format_utc(86400.0 + 5.0, false), "00:00:05.000Z");
+    }
+
+    #[test]
+    fn reason_keys_unique() {
+        assert!(_reason_keys_are_unique());
+    }
+}

@@ -1,0 +1,233 @@
+//! Synthetic static receiver logs with known error models.
+//!
+//! Position errors per axis are first-order Gauss-Markov processes, discretised exactly:
+//! x(k+1) = Ψ x(k) + σ √(1 − Ψ²) u(k), Ψ = e^{−β Δt}, u ~ N(0, 1), x(0) ~ N(0, σ²), so the
+//! process is stationary with variance σ² at any step Δt (the paper's eq. 12 gain is a
+//! zero-order-hold approximation that is right only at Δt = 1 s; see the paper notes).
+//! Velocity errors are white, N(0, σ_v²) per axis. The log is written as GGA + RMC and read back
+//! by the same reader as any receiver's log. Randomness comes from a seeded ChaCha8 generator:
+//! the same options give the same bytes on every platform.
+
+use std::io::Write;
+
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::geodesy::{Geodetic, LocalFrame};
+use crate::nmea::{self, KNOT_MPS};
+
+/// First-order Gauss-Markov parameters of one axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gm1 {
+    pub sigma_m: f64,
+    pub beta_per_s: f64,
+}
+
+/// Options of the synthetic static log. Defaults: the paper's Table 2 (Kim & Suk 2012).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SimOptions {
+    pub hours: f64,
+    pub rate_hz: f64,
+    pub seed: u64,
+    pub north: Gm1,
+    pub east: Gm1,
+    pub up: Gm1,
+    /// Standard deviation of the white velocity error per horizontal axis, m/s.
+    pub vel_sigma_mps: f64,
+    /// Where the antenna truly is.
+    pub truth: Geodetic,
+    /// UTC start, seconds since 1970-01-01.
+    pub start_unix_s: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            hours: 24.0,
+            rate_hz: 1.0,
+            seed: 1,
+            north: Gm1 { sigma_m: 4.053, beta_per_s: 0.0023 },
+            east: Gm1 { sigma_m: 3.023, beta_per_s: 0.0020 },
+            up: Gm1 { sigma_m: 10.93, beta_per_s: 0.0016 },
+            vel_sigma_mps: 0.03,
+            // Busan, Korea (the paper's authors' region); ellipsoidal height.
+            truth: Geodetic { lat_deg: 35.2340, lon_deg: 129.0790, height_m: 50.0 },
+            // 2012-03-01T00:00:00Z
+            start_unix_s: 1_330_560_000.0,
+        }
+    }
+}
+
+/// A first-order Gauss-Markov sequence, exactly discretised (see the module docs).
+pub struct Gm1Process {
+    psi: f64,
+    gain: f64,
+    x: f64,
+}
+
+impl Gm1Process {
+    pub fn new(p: Gm1, dt_s: f64, rng: &mut ChaCha8Rng) -> Self {
+        let psi = (-p.beta_per_s * dt_s).exp();
+        let x0: f64 = StandardNormal.sample(rng);
+        Gm1Process { psi, gain: p.sigma_m * (1.0 - psi * psi).sqrt(), x: p.sigma_m * x0 }
+    }
+    /// Returns the current value and steps once.
+    pub fn next(&mut self, rng: &mut ChaCha8Rng) -> f64 {
+        let v = self.x;
+        let u: f64 = StandardNormal.sample(rng);
+        self.x = self.psi * self.x + self.gain * u;
+        v
+    }
+}
+
+/// The true errors of a simulated log, per epoch (for tests and teaching).
+#[derive(Clone, Debug, Default)]
+pub struct Truth {
+    pub north_m: Vec<f64>,
+    pub east_m: Vec<f64>,
+    pub up_m: Vec<f64>,
+    pub vel_north_mps: Vec<f64>,
+    pub vel_east_mps: Vec<f64>,
+}
+
+fn push_angle(out: &mut Vec<u8>, deg: f64, width: usize, pos: u8, neg: u8) {
+    let hemi = if deg < 0.0 { neg } else { pos };
+    let a = deg.abs();
+    let mut d = a.trunc();
+    let mut min = (a - d) * 60.0;
+    // Round to the 6 decimals written, carrying into the degrees.
+    if (min * 1e6).round() >= 60e6 {
+        d += 1.0;
+        min = 0.0;
+    }
+    let _ = write!(out, "{:0w$}{:09.6},{}", d as u32, min, hemi as char, w = width);
+}
+
+fn finish_sentence(out: &mut Vec<u8>, start: usize) {
+    let cs = nmea::checksum_of(&out[start + 1..]);
+    let _ = write!(out, "*{cs:02X}\r\n");
+}
+
+/// Largest number of epochs a simulation may write (about 1.5 GB of NMEA).
+pub const MAX_EPOCHS: f64 = 1e7;
+
+/// Checks options before a simulation; the message names the bad option.
+pub fn validate(o: &SimOptions) -> Result<(), String> {
+    let pos = |v: f64| v.is_finite() && v > 0.0;
+    if !pos(o.hours) {
+        return Err(format!("hours must be a positive number, not {}", o.hours));
+    }
+    if !pos(o.rate_hz) || o.rate_hz > 100.0 {
+        return Err(format!("rate_hz must be in (0, 100], not {}", o.rate_hz));
+    }
+    if o.hours * 3600.0 * o.rate_hz > MAX_EPOCHS {
+        return Err(format!("{} h at {} Hz is more than {MAX_EPOCHS:e} epochs", o.hours, o.rate_hz));
+    }
+    for (name, g) in [("north", o.north), ("east", o.east), ("up", o.up)] {
+        if !(g.sigma_m.is_finite() && g.sigma_m >= 0.0 && pos(g.beta_per_s)) {
+            return Err(format!("{name}: sigma_m must be ≥ 0 and beta_per_s > 0"));
+        }
+    }
+    if !(o.vel_sigma_mps.is_finite() && o.vel_sigma_mps >= 0.0) {
+        return Err("vel_sigma_mps must be ≥ 0".into());
+    }
+    Ok(())
+}
+
+/// Writes the log; returns the NMEA bytes and the true errors.
+pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
+    let dt = 1.0 / o.rate_hz;
+    let n = (o.hours * 3600.0 * o.rate_hz).round().max(0.0) as usize;
+    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
+    let mut gn = Gm1Process::new(o.north, dt, &mut rng);
+    let mut ge = Gm1Process::new(o.east, dt, &mut rng);
+    let mut gu = Gm1Process::new(o.up, dt, &mut rng);
+    let frame = LocalFrame::new(o.truth);
+    let mut out = Vec::with_capacity(n * 150);
+    let mut truth = Truth::default();
+    let start_cs = (o.start_unix_s * 100.0).round() as i64;
+    let step_cs = (dt * 100.0).round() as i64;
+    for k in 0..n {
+        let (en, ee, eu) = (gn.next(&mut rng), ge.next(&mut rng), gu.next(&mut rng));
+        let (un, ue): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
+        let (vn, ve) = (o.vel_sigma_mps * un, o.vel_sigma_mps * ue);
+        truth.north_m.push(en);
+        truth.east_m.push(ee);
+        truth.up_m.push(eu);
+        truth.vel_north_mps.push(vn);
+        truth.vel_east_mps.push(ve);
+        let g = frame.geodetic_at([en, ee, eu]);
+        // Time in centiseconds (exact for rates that divide 100 Hz).
+        let t_cs = if step_cs > 0 && (dt * 100.0 - step_cs as f64).abs() < 1e-9 {
+            start_cs + k as i64 * step_cs
+        } else {
+            ((o.start_unix_s + k as f64 * dt) * 100.0).round() as i64
+        };
+        let day = t_cs.div_euclid(8_640_000);
+        let cs = t_cs.rem_euclid(8_640_000);
+        let (hh, mm, ss, cc) = (cs / 360_000, cs / 6000 % 60, cs / 100 % 60, cs % 100);
+        let (y, mo, d) = nmea::civil_from_days(day);
+        // GGA: altitude above the geoid with separation 0, so the height is ellipsoidal.
+        let s = out.len();
+        let _ = write!(out, "$GPGGA,{hh:02}{mm:02}{ss:02}.{cc:02},");
+        push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
+        out.push(b',');
+        push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
+        let _ = write!(out, ",1,10,0.9,{:.3},M,0.0,M,,", g.height_m);
+        finish_sentence(&mut out, s);
+        let speed_kn = vn.hypot(ve) / KNOT_MPS;
+        let mut course = ve.atan2(vn).to_degrees();
+        if course < 0.0 {
+            course += 360.0;
+        }
+        let s = out.len();
+        let _ = write!(out, "$GPRMC,{hh:02}{mm:02}{ss:02}.{cc:02},A,");
+        push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
+        out.push(b',');
+        push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
+        let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,A", y % 100);
+        finish_sentence(&mut out, s);
+    }
+    (out, truth)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gm1_has_stationary_variance_and_lag_one_correlation() {
+        // Monte Carlo bounds: with N = 200 000 and Ψ = e^{-0.05}, the sample variance and the
+        // lag-1 autocorrelation are within a few standard errors of σ² and Ψ.
+        let p = Gm1 { sigma_m: 2.0, beta_per_s: 0.5 };
+        let dt = 0.1;
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut g = Gm1Process::new(p, dt, &mut rng);
+        let x: Vec<f64> = (0..200_000).map(|_| g.next(&mut rng)).collect();
+        let n = x.len() as f64;
+        let mean = x.iter().sum::<f64>() / n;
+        let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+        let c1 = x.windows(2).map(|w| (w[0] - mean) * (w[1] - mean)).sum::<f64>() / (n - 1.0);
+        let psi = (-p.beta_per_s * dt).exp();
+        // Effective sample size of a GM1 series for the variance: N (1 − Ψ²)/(1 + Ψ²).
+        let neff = n * (1.0 - psi * psi) / (1.0 + psi * psi);
+        assert!((var / 4.0 - 1.0).abs() < 4.0 * (2.0 / neff).sqrt(), "var {var}");
+        assert!((c1 / var - psi).abs() < 4.0 * ((1.0 - psi * psi) / n).sqrt() + 0.01, "rho1 {}", c1 / var);
+    }
+
+    #[test]
+    fn same_seed_same_bytes_and_checksums_verify() {
+        let o = SimOptions { hours: 0.01, ..SimOptions::default() };
+        let (a, _) = simulate(&o);
+        let (b, _) = simulate(&o);
+        assert_eq!(a, b);
+        let (c, _) = simulate(&SimOptions { seed: 2, ..o });
+        assert_ne!(a, c);
+        for line in a.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
+            assert!(nmea::frame(line, nmea::ChecksumPolicy::Verify).is_ok());
+        }
+    }
+}

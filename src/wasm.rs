@@ -1,0 +1,104 @@
+//! The JavaScript binding: the only module that knows about wasm-bindgen.
+//!
+//! Inputs arrive as `Uint8Array` (never a JS string: copying a string costs as much as the
+//! parse) and option objects; outputs are plain objects made by serde-wasm-bindgen in its
+//! JSON-compatible mode (so they equal `gpsnoise … --json`), with series as `Float64Array`s.
+
+use js_sys::{Float64Array, Object, Reflect, Uint8Array};
+use wasm_bindgen::prelude::*;
+
+use crate::{epochs, series, sim, LogOptions};
+
+fn to_js<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> Result<T, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(T::default());
+    }
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("bad options: {e}")))
+}
+
+#[wasm_bindgen(start)]
+fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("gpsnoise panicked: {info}")));
+    }));
+}
+
+/// The crate version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_owned()
+}
+
+/// Summarises a whole log: the same object as `gpsnoise summary --json`.
+#[wasm_bindgen]
+pub fn summarize(bytes: &[u8], options_js: JsValue) -> Result<JsValue, JsError> {
+    let opts: LogOptions = options(options_js)?;
+    let (summary, _) = crate::summarize_bytes(bytes, &opts);
+    to_js(&summary)
+}
+
+fn set(obj: &Object, key: &str, v: &JsValue) {
+    let _ = Reflect::set(obj, &JsValue::from_str(key), v);
+}
+
+fn series_js(s: &series::Series) -> Object {
+    let o = Object::new();
+    for (k, v) in [
+        ("t_s", &s.t_s),
+        ("north_m", &s.north_m),
+        ("east_m", &s.east_m),
+        ("up_m", &s.up_m),
+        ("vel_north_mps", &s.vel_north_mps),
+        ("vel_east_mps", &s.vel_east_mps),
+        ("vel_up_mps", &s.vel_up_mps),
+    ] {
+        set(&o, k, &Float64Array::from(v.as_slice()).into());
+    }
+    o
+}
+
+/// A log read in chunks (for progress on large files): `feed` any number of times, then
+/// `finish` once, which returns `{summary, series}`.
+#[wasm_bindgen]
+pub struct LogReader {
+    reader: Option<epochs::Reader>,
+    opts: LogOptions,
+}
+
+#[wasm_bindgen]
+impl LogReader {
+    #[wasm_bindgen(constructor)]
+    pub fn new(options_js: JsValue) -> Result<LogReader, JsError> {
+        let opts: LogOptions = options(options_js)?;
+        Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts })
+    }
+
+    pub fn feed(&mut self, chunk: &[u8]) -> Result<(), JsError> {
+        self.reader.as_mut().ok_or_else(|| JsError::new("LogReader already finished"))?.feed(chunk);
+        Ok(())
+    }
+
+    pub fn finish(&mut self) -> Result<JsValue, JsError> {
+        let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
+        let mut log = reader.finish();
+        let (summary, s) = series::summarize(&mut log, self.opts.reference);
+        let o = Object::new();
+        set(&o, "summary", &to_js(&summary)?);
+        set(&o, "series", &series_js(&s).into());
+        Ok(o.into())
+    }
+}
+
+/// A synthetic static log (NMEA bytes): `{hours, rate_hz, seed, …}`, defaults 24 h, 1 Hz,
+/// seed 1, the paper's Table 2 errors.
+#[wasm_bindgen(js_name = simulateLog)]
+pub fn simulate_log(options_js: JsValue) -> Result<Uint8Array, JsError> {
+    let o: sim::SimOptions = options(options_js)?;
+    sim::validate(&o).map_err(|e| JsError::new(&e))?;
+    let (bytes, _) = sim::simulate(&o);
+    Ok(Uint8Array::from(bytes.as_slice()))
+}

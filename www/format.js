@@ -1,0 +1,104 @@
+// Number and value formatting, and the "field cell" convention used by tests:
+// every displayed Summary value carries data-field="dotted.path.into.summary" and
+// data-value="<full-precision value>" next to its human-friendly text.
+
+import { h } from './dom.js';
+
+const intFmt = new Intl.NumberFormat(undefined, { maximumFractionDigits: 0 });
+
+export const DASH = '\u2014';
+
+/** Look up a dotted path ("position.north.std_m", "diagnostics.0.count") in an object. */
+export function getPath(obj, path) {
+  let cur = obj;
+  for (const key of path.split('.')) {
+    if (cur == null) return undefined;
+    cur = cur[key];
+  }
+  return cur;
+}
+
+export function formatInt(n) {
+  return Number.isFinite(n) ? intFmt.format(n) : DASH;
+}
+
+/** Fixed decimals, but switch to fewer decimals for large magnitudes so numbers stay readable. */
+export function formatFixed(x, decimals) {
+  if (!Number.isFinite(x)) return DASH;
+  const a = Math.abs(x);
+  let d = decimals;
+  if (a >= 1e5) d = 0; else if (a >= 1e3) d = Math.min(d, 1);
+  const s = new Intl.NumberFormat(undefined, { minimumFractionDigits: d, maximumFractionDigits: d }).format(x);
+  // Avoid "-0.000".
+  return /^-[0.,\s]*$/.test(s) ? s.slice(1) : s.replace('-', '\u2212');
+}
+
+export function formatBytes(n) {
+  if (!Number.isFinite(n)) return DASH;
+  if (n < 1024) return `${intFmt.format(n)} B`;
+  const units = ['KiB', 'MiB', 'GiB', 'TiB'];
+  let v = n, i = -1;
+  do { v /= 1024; i++; } while (v >= 1024 && i < units.length - 1);
+  return `${v.toFixed(v < 10 ? 2 : 1)} ${units[i]}`;
+}
+
+/** Seconds as "1 d 2 h 03 min 04.5 s" style, compact. */
+export function formatDuration(s) {
+  if (!Number.isFinite(s)) return DASH;
+  const neg = s < 0; s = Math.abs(s);
+  const d = Math.floor(s / 86400); s -= d * 86400;
+  const hh = Math.floor(s / 3600); s -= hh * 3600;
+  const mm = Math.floor(s / 60); s -= mm * 60;
+  const secs = Number.isInteger(Math.round(s * 1000) / 1000) ? String(Math.round(s)) : s.toFixed(3).replace(/0+$/, '');
+  const parts = [];
+  if (d) parts.push(`${d} d`);
+  if (d || hh) parts.push(`${hh} h`);
+  if (d || hh || mm) parts.push(`${mm} min`);
+  parts.push(`${secs} s`);
+  return (neg ? '\u2212' : '') + parts.join(' ');
+}
+
+export function formatHz(hz) {
+  if (!Number.isFinite(hz)) return DASH;
+  return `${Number(hz.toPrecision(4))} Hz`;
+}
+
+/** Value kinds: how a Summary value is shown. */
+const KINDS = {
+  count: (v) => formatInt(v),
+  bytes: (v) => `${formatInt(v)} (${formatBytes(v)})`,
+  m: (v) => `${formatFixed(v, 3)} m`,
+  mps: (v) => `${formatFixed(v, 3)} m/s`,
+  deg: (v) => `${formatFixed(v, 8)}\u00b0`,
+  seconds: (v) => formatDuration(v),
+  secondsShort: (v) => `${formatFixed(v, v % 1 === 0 ? 0 : 3)} s`,
+  hz: (v) => formatHz(v),
+  bool: (v) => (v ? 'yes' : 'no'),
+  text: (v) => String(v),
+};
+
+export function formatValue(value, kind = 'text') {
+  if (value == null || (typeof value === 'number' && Number.isNaN(value))) return DASH;
+  return (KINDS[kind] || KINDS.text)(value);
+}
+
+/** The raw value as stored in data-value: full precision (JS shortest round-trip form). */
+export function rawValue(value) {
+  if (value == null) return '';
+  return String(value);
+}
+
+/**
+ * A cell (td by default) showing summary[path] formatted as `kind`, with data-field / data-value.
+ * `display` overrides the text (e.g. a friendlier wording of an enum).
+ */
+export function fieldCell(summary, path, kind, { tag = 'td', display, className } = {}) {
+  const value = getPath(summary, path);
+  const cell = h(tag, {
+    class: ['num', className, value == null ? 'missing' : null],
+    dataset: { field: path, value: rawValue(value) },
+    text: display ?? formatValue(value, kind),
+  });
+  if (value == null) cell.title = 'not available in this log';
+  return cell;
+}
