@@ -47,14 +47,17 @@ pub struct Epoch {
     /// North, east velocity (m/s).
     pub vel_ne: Option<([f64; 2], VelSource)>,
     pub vel_up_mps: Option<f64>,
-    /// Seconds on the log's time line (see [`Log`]); set by [`Reader::finish`].
+    /// Milliseconds on the log's time line (see [`Log`]); set by [`Reader::finish`].
+    pub t_ms: i64,
+    /// `t_ms` in seconds.
     pub t_s: f64,
     seen: u16,
+    date_from_rmc: bool,
 }
 
 impl Epoch {
     fn new(line: u64, tod_ms: TimeOfDayMs) -> Self {
-        Epoch { line, tod_ms, date: None, pos: None, height_m: None, vel_ne: None, vel_up_mps: None, t_s: 0.0, seen: 0 }
+        Epoch { line, tod_ms, date: None, pos: None, height_m: None, vel_ne: None, vel_up_mps: None, t_ms: 0, t_s: 0.0, seen: 0, date_from_rmc: false }
     }
     pub fn is_fixed(&self) -> bool {
         self.pos.is_some()
@@ -264,16 +267,8 @@ impl State {
         self.reasons[r.index()].add(n, line);
     }
 
-    fn line(&mut self, n: u64, line: &[u8], policy: ChecksumPolicy) {
-        self.lines += 1;
-        let framed = match nmea::frame(line, policy) {
-            Ok(f) => f,
-            Err(r) => return self.reject(r, n, line),
-        };
-        let (addr, rest) = match nmea::address(framed.body) {
-            Ok(a) => a,
-            Err(r) => return self.reject(r, n, line),
-        };
+    /// Counts a sentence that passed every check (it is in `sentences`).
+    fn accept(&mut self, framed: &nmea::Framed, addr: &nmea::Address, n: u64, line: &[u8]) {
         if framed.checksum == Checksum::Missing {
             self.missing_checksum += 1;
             self.notes[Note::MissingChecksum as usize].add(n, line);
@@ -285,13 +280,27 @@ impl State {
         if !addr.talker.is_empty() {
             bump(&mut self.talkers, addr.talker);
         }
+    }
+
+    fn line(&mut self, n: u64, line: &[u8], policy: ChecksumPolicy) {
+        self.lines += 1;
+        let framed = match nmea::frame(line, policy) {
+            Ok(f) => f,
+            Err(r) => return self.reject(r, n, line),
+        };
+        let (addr, rest) = match nmea::address(framed.body) {
+            Ok(a) => a,
+            Err(r) => return self.reject(r, n, line),
+        };
         let Some(kind) = Kind::from_type(addr.kind) else {
+            self.accept(&framed, &addr, n, line);
             return self.reject(Reason::UnusedType, n, line);
         };
         let s = match nmea::parse(kind, rest) {
             Ok(s) => s,
             Err(r) => return self.reject(r, n, line),
         };
+        self.accept(&framed, &addr, n, line);
         if let Some(t) = s.time() {
             if self.current.as_ref().is_none_or(|e| e.tod_ms != t) {
                 if let Some(e) = self.current.take() {
@@ -349,11 +358,9 @@ fn apply(e: &mut Epoch, s: Sentence) {
         }
         Sentence::Pubx00 { pos, fix, height_m, sog_kmh, cog_deg, vvel_down_mps, .. } => {
             set_pos(e, pos, fix, PosSource::Pubx00, height_m);
-            if fix {
-                set_vel(e, sog_kmh.map(|k| k / 3.6), cog_deg, VelSource::Pubx00);
-                if let Some(v) = vvel_down_mps {
-                    e.vel_up_mps = Some(-v);
-                }
+            set_vel(e, sog_kmh.map(|k| k / 3.6), cog_deg, VelSource::Pubx00);
+            if let Some(v) = vvel_down_mps {
+                e.vel_up_mps = Some(-v);
             }
         }
         Sentence::Rmc { valid, pos, speed_knots, course_deg, date, .. } => {
@@ -361,14 +368,16 @@ fn apply(e: &mut Epoch, s: Sentence) {
             if valid {
                 set_vel(e, speed_knots.map(|k| k * KNOT_MPS), course_deg, VelSource::Rmc);
             }
+            // The RMC date outranks ZDA's.
             if date.is_some() {
                 e.date = date;
+                e.date_from_rmc = true;
             }
         }
         Sentence::Gll { pos, valid, .. } => set_pos(e, pos, valid, PosSource::Gll, None),
         Sentence::Vtg { course_deg, speed_mps } => set_vel(e, speed_mps, course_deg, VelSource::Vtg),
         Sentence::Zda { date, .. } => {
-            if date.is_some() {
+            if date.is_some() && !e.date_from_rmc {
                 e.date = date;
             }
         }
@@ -403,7 +412,8 @@ fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
     let anchor = offsets.iter().max_by_key(|(off, n)| (**n, **off)).map(|(off, _)| *off);
     for (e, d) in epochs.iter_mut().zip(&days) {
         let base = anchor.unwrap_or(0) + d;
-        e.t_s = (base * DAY_MS + e.tod_ms as i64) as f64 / 1000.0;
+        e.t_ms = base * DAY_MS + e.tod_ms as i64;
+        e.t_s = e.t_ms as f64 / 1000.0;
         if let (Some(a), Some(date)) = (anchor, e.date) {
             if date as i64 - d != a {
                 let (y, m, dd) = nmea::civil_from_days(date as i64);

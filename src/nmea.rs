@@ -266,7 +266,10 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
         Some(i) => (&s[..i], &s[i + 1..]),
         None => (s, ""),
     };
-    if addr.starts_with('P') && addr.len() >= 2 {
+    if addr.len() < 3 {
+        return Err(Reason::BadAddress);
+    }
+    if addr.starts_with('P') {
         if addr == "PUBX" {
             let id_end = rest.find(',').unwrap_or(rest.len());
             let kind_end = 5 + id_end; // "PUBX," + id
@@ -275,9 +278,6 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
             return Ok((Address { talker: "", kind }, after));
         }
         return Ok((Address { talker: "", kind: addr }, rest));
-    }
-    if addr.len() < 3 {
-        return Err(Reason::BadAddress);
     }
     let split = addr.len() - 3;
     Ok((Address { talker: &addr[..split], kind: &addr[split..] }, rest))
@@ -404,14 +404,31 @@ impl<'a> Fields<'a> {
 
 type R<T> = Result<T, Reason>;
 
+/// Is `s` a plain decimal number, `[+-]?(\d+\.?\d*|\.\d+)` (no exponent, no inf/NaN)?
+fn is_decimal(s: &str) -> bool {
+    let b = s.strip_prefix(['+', '-']).unwrap_or(s).as_bytes();
+    let (int, frac) = match b.iter().position(|&c| c == b'.') {
+        Some(i) => (&b[..i], Some(&b[i + 1..])),
+        None => (b, None),
+    };
+    int.iter().all(u8::is_ascii_digit)
+        && frac.is_none_or(|f| f.iter().all(u8::is_ascii_digit))
+        && (!int.is_empty() || frac.is_some_and(|f| !f.is_empty()))
+}
+
 fn opt_f64(s: &str) -> R<Option<f64>> {
     if s.is_empty() {
         return Ok(None);
     }
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(Some(v)),
-        _ => Err(Reason::Malformed),
+    if !is_decimal(s) {
+        return Err(Reason::Malformed);
     }
+    s.parse::<f64>().map(Some).map_err(|_| Reason::Malformed)
+}
+
+/// A number where one is wanted but a bad one is no reason to drop the sentence.
+fn lenient_f64(s: &str) -> Option<f64> {
+    opt_f64(s).ok().flatten()
 }
 
 fn opt_time(s: &str) -> R<Option<TimeOfDayMs>> {
@@ -424,7 +441,7 @@ fn opt_time(s: &str) -> R<Option<TimeOfDayMs>> {
     }
     let d = |i: usize| (b[i] - b'0') as u32;
     let (h, m, sec) = (d(0) * 10 + d(1), d(2) * 10 + d(3), d(4) * 10 + d(5));
-    if h > 23 || m > 59 || sec > 60 {
+    if h > 23 || m > 59 || sec > 59 {
         return Err(Reason::Malformed);
     }
     let mut ms = 0u32;
@@ -432,9 +449,9 @@ fn opt_time(s: &str) -> R<Option<TimeOfDayMs>> {
         if b[6] != b'.' || !b[7..].iter().all(u8::is_ascii_digit) {
             return Err(Reason::Malformed);
         }
-        if b.len() > 7 {
-            let frac: f64 = s[6..].parse().map_err(|_| Reason::Malformed)?;
-            ms = (frac * 1000.0).round() as u32;
+        // Milliseconds from the first three fraction digits (truncated, not rounded).
+        for i in 0..3 {
+            ms = ms * 10 + b.get(7 + i).map_or(0, |c| (c - b'0') as u32);
         }
     }
     Ok(Some((h * 3600 + m * 60 + sec) * 1000 + ms))
@@ -445,22 +462,13 @@ fn opt_angle(value: &str, hemi: &str, pos: char, neg: char, max_deg: f64) -> R<O
     if value.is_empty() {
         return Ok(None);
     }
+    // At least one degree digit and two minute digits before the point.
     let dot = value.find('.').unwrap_or(value.len());
-    if dot < 2 {
+    if dot < 3 || !value[..dot].bytes().all(|b| b.is_ascii_digit()) || !value[dot..].bytes().skip(1).all(|b| b.is_ascii_digit()) {
         return Err(Reason::Malformed);
     }
     let (deg_s, min_s) = value.split_at(dot - 2);
-    let deg: f64 = if deg_s.is_empty() {
-        0.0
-    } else {
-        if !deg_s.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(Reason::Malformed);
-        }
-        deg_s.parse().map_err(|_| Reason::Malformed)?
-    };
-    if !min_s.bytes().all(|b| b.is_ascii_digit() || b == b'.') {
-        return Err(Reason::Malformed);
-    }
+    let deg: f64 = deg_s.parse().map_err(|_| Reason::Malformed)?;
     let min: f64 = min_s.parse().map_err(|_| Reason::Malformed)?;
     if min >= 60.0 {
         return Err(Reason::Malformed);
@@ -487,7 +495,15 @@ fn opt_latlon(lat: &str, ns: &str, lon: &str, ew: &str) -> R<Option<LatLon>> {
 }
 
 fn date(day: u32, month: u32, year: i32) -> R<Days> {
-    if !(1..=12).contains(&month) || !(1..=31).contains(&day) {
+    let leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+    let days_in_month = match month {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => return Err(Reason::Malformed),
+    };
+    if year < 1 || day < 1 || day > days_in_month {
         return Err(Reason::Malformed);
     }
     Ok(days_from_civil(year, month, day))
@@ -508,8 +524,16 @@ fn opt_ddmmyy(s: &str) -> R<Option<Days>> {
 }
 
 fn opt_uint(s: &str) -> R<Option<u32>> {
+    opt_digits(s, 1, 9)
+}
+
+/// An unsigned integer of `min..=max` digits.
+fn opt_digits(s: &str, min: usize, max: usize) -> R<Option<u32>> {
     if s.is_empty() {
         return Ok(None);
+    }
+    if s.len() < min || s.len() > max || !s.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(Reason::Malformed);
     }
     s.parse().map(Some).map_err(|_| Reason::Malformed)
 }
@@ -540,25 +564,16 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             Sentence::Rmc { time, valid, pos, speed_knots, course_deg, date }
         }
         Kind::Vtg => {
-            let course_true = f.next();
-            let second = f.next();
-            if second == "T" {
-                // NMEA 2.x: course,T,course,M,knots,N,km/h,K[,mode]
-                let course_deg = opt_f64(course_true)?;
-                f.skip(2);
-                let knots = opt_f64(f.next())?;
-                f.skip(1);
-                let kmh = opt_f64(f.next())?;
-                let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
-                Sentence::Vtg { course_deg, speed_mps }
-            } else {
-                // NMEA 1.x: course true, course magnetic, knots, km/h
-                let course_deg = opt_f64(course_true)?;
-                let knots = opt_f64(f.next())?;
-                let kmh = opt_f64(f.next())?;
-                let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
-                Sentence::Vtg { course_deg, speed_mps }
-            }
+            let v: Vec<&str> = (0..9).map(|_| f.next()).collect();
+            // NMEA 2.x: course,T,course,M,knots,N,km/h,K[,mode]; NMEA 1.x: course true,
+            // course magnetic, knots, km/h.
+            let modern = v[1] == "T" || v[3] == "M" || v[5] == "N" || v[7] == "K";
+            let (course, knots, kmh) = if modern { (v[0], v[4], v[6]) } else { (v[0], v[2], v[3]) };
+            let course_deg = opt_f64(course)?;
+            let knots = opt_f64(knots)?;
+            let kmh = opt_f64(kmh)?;
+            let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
+            Sentence::Vtg { course_deg, speed_mps }
         }
         Kind::Gns => {
             let time = opt_time(f.next())?;
@@ -581,25 +596,26 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
         Kind::Gst => {
             let time = opt_time(f.next())?;
             f.skip(4);
-            let sd_lat_m = opt_f64(f.next())?;
-            let sd_lon_m = opt_f64(f.next())?;
-            let sd_alt_m = opt_f64(f.next())?;
+            let sd_lat_m = lenient_f64(f.next());
+            let sd_lon_m = lenient_f64(f.next());
+            let sd_alt_m = lenient_f64(f.next());
             Sentence::Gst { time, sd_lat_m, sd_lon_m, sd_alt_m }
         }
         Kind::Gsa => {
+            // Nothing in GSA is needed: read what parses.
             f.skip(1);
-            let fix_type = opt_uint(f.next())?.map(|v| v.min(255) as u8);
+            let fix_type = opt_uint(f.next()).ok().flatten().map(|v| v.min(255) as u8);
             f.skip(12);
-            let pdop = opt_f64(f.next())?;
-            let hdop = opt_f64(f.next())?;
-            let vdop = opt_f64(f.next())?;
+            let pdop = lenient_f64(f.next());
+            let hdop = lenient_f64(f.next());
+            let vdop = lenient_f64(f.next());
             Sentence::Gsa { fix_type, pdop, hdop, vdop }
         }
         Kind::Zda => {
             let time = opt_time(f.next())?;
-            let (d, m, y) = (opt_uint(f.next())?, opt_uint(f.next())?, opt_uint(f.next())?);
+            let (d, m, y) = (opt_digits(f.next(), 1, 2)?, opt_digits(f.next(), 1, 2)?, opt_digits(f.next(), 4, 4)?);
             let date = match (d, m, y) {
-                (Some(d), Some(m), Some(y)) if y <= 9999 => Some(date(d, m, y as i32)?),
+                (Some(d), Some(m), Some(y)) => Some(date(d, m, y as i32)?),
                 _ => None,
             };
             Sentence::Zda { time, date }

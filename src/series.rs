@@ -10,7 +10,9 @@ use serde::Serialize;
 
 use crate::epochs::{Example, Log, Note};
 use crate::geodesy::{self, Geodetic, LocalFrame};
-use crate::nmea::{self, Reason};
+use crate::nmea;
+#[cfg(test)]
+use crate::nmea::Reason;
 
 /// How the reference point was chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -262,8 +264,9 @@ pub fn format_utc(t_s: f64, date_known: bool) -> String {
 pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
     let (reference, series) = neu_series(log, user);
     // Timing: backwards steps, nominal interval, gaps.
-    let t: Vec<f64> = log.epochs.iter().map(|e| e.t_s).collect();
-    let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    let t_ms: Vec<i64> = log.epochs.iter().map(|e| e.t_ms).collect();
+    let dt_s = |w: &[i64]| (w[1] - w[0]) as f64 / 1000.0;
+    let mut dts: Vec<f64> = t_ms.windows(2).map(dt_s).filter(|d| *d > 0.0).collect();
     dts.sort_by(f64::total_cmp);
     let interval = (!dts.is_empty()).then(|| {
         let m = dts.len() / 2;
@@ -272,8 +275,8 @@ pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
     let mut backwards = crate::epochs::Tally::default();
     let mut gaps = crate::epochs::Tally::default();
     let mut longest: Option<f64> = None;
-    for (i, w) in t.windows(2).enumerate() {
-        let d = w[1] - w[0];
+    for (i, w) in t_ms.windows(2).enumerate() {
+        let d = dt_s(w);
         let e = &log.epochs[i + 1];
         if d < 0.0 {
             backwards.count += 1;
@@ -330,7 +333,7 @@ pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
         date_known: log.date_known,
         start_utc: first.map(|e| format_utc(e.t_s, log.date_known)),
         end_utc: last.map(|e| format_utc(e.t_s, log.date_known)),
-        duration_s: first.zip(last).map(|(a, b)| b.t_s - a.t_s),
+        duration_s: first.zip(last).map(|(a, b)| (b.t_ms - a.t_ms) as f64 / 1000.0),
         rate_hz: interval.map(|i| 1.0 / i),
         interval_s: interval,
         time_backwards: log.note(Note::TimeBackwards),
@@ -347,12 +350,6 @@ pub fn usable(s: &Summary) -> bool {
     s.fixed_epochs > 0
 }
 
-#[allow(dead_code)]
-fn _reason_keys_are_unique() -> bool {
-    let mut keys: Vec<_> = Reason::ALL.iter().map(|r| r.key()).collect();
-    keys.sort();
-    keys.windows(2).all(|w| w[0] != w[1])
-}
 
 #[cfg(test)]
 mod tests {
@@ -385,6 +382,8 @@ mod tests {
 
     #[test]
     fn reason_keys_unique() {
-        assert!(_reason_keys_are_unique());
+        let mut keys: Vec<_> = Reason::ALL.iter().map(|r| r.key()).collect();
+        keys.sort();
+        assert!(keys.windows(2).all(|w| w[0] != w[1]));
     }
 }

@@ -67,6 +67,7 @@ export function formatHz(hz) {
 const KINDS = {
   count: (v) => formatInt(v),
   bytes: (v) => `${formatInt(v)} (${formatBytes(v)})`,
+  bare3: (v) => formatFixed(v, 3),
   m: (v) => `${formatFixed(v, 3)} m`,
   mps: (v) => `${formatFixed(v, 3)} m/s`,
   deg: (v) => `${formatFixed(v, 8)}\u00b0`,

@@ -1,0 +1,137 @@
+// The log-health panel: what was read, what was kept, what was dropped and why.
+
+import { h } from './dom.js';
+import { fieldCell, formatInt, formatBytes } from './format.js';
+
+export const REASONS = {
+  bad_checksum: ['Bad checksum', 'The *hh checksum does not match the sentence.'],
+  no_sentence: ['No NMEA sentence', 'No $ in the line (binary bytes, garbage, other text).'],
+  overlong: ['Line too long', 'Longer than 1024 bytes.'],
+  non_ascii: ['Non-ASCII bytes', 'A byte outside printable ASCII in the sentence.'],
+  bad_address: ['Bad address', 'The sentence address is empty or too short.'],
+  malformed: ['Malformed fields', 'A needed field is present but does not parse.'],
+  comment: ['Comment', 'Lines starting with #.'],
+  unused_type: ['Sentence type not used', 'Valid, but not a type the analysis uses (GSV, TXT, \u2026).'],
+  before_first_epoch: ['Before the first epoch', 'A time-less sentence before any time-bearing one.'],
+  duplicate_in_epoch: ['Duplicate in epoch', 'A second sentence of the same type in one epoch; the first is kept.'],
+};
+
+const KIND_LABEL = { rejected: 'rejected', not_used: 'not used', note: 'note' };
+
+export const reasonLabel = (r) => REASONS[r]?.[0] ?? r.replace(/_/g, ' ');
+
+const sum = (obj) => Object.values(obj || {}).reduce((a, b) => a + (Number(b) || 0), 0);
+
+/** Lines used = all lines minus rejected minus not used. */
+export function lineBreakdown(summary) {
+  const rejected = sum(summary.rejected);
+  const notUsed = sum(summary.not_used);
+  const lines = summary.lines || 0;
+  return { lines, rejected, notUsed, used: Math.max(0, lines - rejected - notUsed) };
+}
+
+function tile(label, valueEl, sub) {
+  return h('div', { class: 'tile' },
+    h('div', { class: 'tile-label', text: label }),
+    valueEl,
+    sub ? h('div', { class: 'tile-sub', text: sub }) : null);
+}
+
+function derived(name, value, text) {
+  return h('div', { class: 'tile-value num', dataset: { derived: name, value: String(value) }, text: text ?? formatInt(value) });
+}
+
+function pct(n, total) {
+  return total > 0 ? `${((100 * n) / total).toFixed(n === total || n === 0 ? 0 : 1)} %` : '';
+}
+
+function breakdownBar({ lines, used, notUsed, rejected }) {
+  const bar = h('div', { class: 'stackbar', attrs: { 'aria-hidden': 'true' } });
+  for (const [cls, n] of [['used', used], ['not-used', notUsed], ['rejected', rejected]]) {
+    if (!n) continue;
+    const seg = h('span', { class: `seg seg-${cls}` });
+    seg.style.flexGrow = String(n); // CSSOM, allowed by the CSP (no inline style attribute)
+    bar.append(seg);
+  }
+  if (!lines) bar.append(h('span', { class: 'seg seg-empty' }));
+  return bar;
+}
+
+export function renderHealth(summary) {
+  const b = lineBreakdown(summary);
+  const root = h('div', { class: 'health' });
+
+  root.append(
+    h('div', { class: 'tiles' },
+      tile('Lines', fieldCell(summary, 'lines', 'count', { tag: 'div', className: 'tile-value' }), 'non-empty lines read'),
+      tile('Bytes', fieldCell(summary, 'bytes', 'count', { tag: 'div', className: 'tile-value', display: formatBytes(summary.bytes) }), `${formatInt(summary.bytes)} bytes`),
+      tile('Used', derived('used', b.used), pct(b.used, b.lines)),
+      tile('Not used', derived('not_used', b.notUsed), pct(b.notUsed, b.lines)),
+      tile('Rejected', derived('rejected', b.rejected), pct(b.rejected, b.lines)),
+    ),
+    breakdownBar(b),
+    h('ul', { class: 'legend-keys' },
+      h('li', {}, h('span', { class: 'key seg-used' }), 'used'),
+      h('li', {}, h('span', { class: 'key seg-not-used' }), 'valid but not used'),
+      h('li', {}, h('span', { class: 'key seg-rejected' }), 'rejected'),
+    ),
+  );
+
+  // Sentences by type.
+  const types = Object.entries(summary.sentences || {}).sort((a, b2) => b2[1] - a[1] || a[0].localeCompare(b2[0]));
+  const sentTable = h('table', { class: 'data compact' },
+    h('caption', { text: 'Accepted sentences by type' }),
+    h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: 'Type' }), h('th', { scope: 'col', class: 'num', text: 'Count' }))),
+    h('tbody', {}, types.length
+      ? types.map(([type]) => h('tr', {}, h('th', { scope: 'row', class: 'mono', text: type }), fieldCell(summary, `sentences.${type}`, 'count')))
+      : h('tr', {}, h('td', { attrs: { colspan: 2 }, class: 'missing', text: 'No valid NMEA sentence.' }))),
+    h('tfoot', {}, h('tr', {}, h('th', { scope: 'row', text: 'Without checksum' }), fieldCell(summary, 'missing_checksum', 'count'))),
+  );
+
+  // Lines dropped, by reason.
+  const dropRows = [];
+  for (const group of ['rejected', 'not_used']) {
+    for (const [reason] of Object.entries(summary[group] || {}).sort((a, c) => c[1] - a[1])) {
+      dropRows.push(h('tr', {},
+        h('th', { scope: 'row' }, reasonLabel(reason), h('span', { class: `badge badge-${group}`, text: KIND_LABEL[group] })),
+        fieldCell(summary, `${group}.${reason}`, 'count')));
+    }
+  }
+  const dropTable = h('table', { class: 'data compact' },
+    h('caption', { text: 'Lines not used, by reason' }),
+    h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: 'Reason' }), h('th', { scope: 'col', class: 'num', text: 'Lines' }))),
+    h('tbody', {}, dropRows.length ? dropRows : h('tr', {}, h('td', { attrs: { colspan: 2 }, class: 'missing', text: 'Every line was used.' }))),
+  );
+
+  root.append(h('div', { class: 'two-tables' }, sentTable, dropTable));
+
+  // Diagnostics with examples.
+  const diags = summary.diagnostics || [];
+  if (diags.length) {
+    root.append(h('h3', { class: 'subhead', text: 'Diagnostics' }));
+    root.append(h('ul', { class: 'diagnostics' }, diags.map((d, i) => renderDiagnostic(summary, d, i))));
+  }
+  return root;
+}
+
+function renderDiagnostic(summary, d, i) {
+  const examples = d.examples || [];
+  const head = h('summary', {},
+    h('span', { class: `badge badge-${d.kind}`, text: KIND_LABEL[d.kind] ?? d.kind }),
+    h('span', { class: 'diag-reason', text: reasonLabel(d.reason) }),
+    h('span', { class: 'diag-count num', dataset: { field: `diagnostics.${i}.count`, value: String(d.count) }, text: `\u00d7 ${formatInt(d.count)}` }),
+    h('span', { class: 'diag-message', text: d.message || REASONS[d.reason]?.[1] || '' }),
+  );
+  const body = examples.length
+    ? h('table', { class: 'examples' },
+      h('caption', { class: 'visually-hidden', text: `First examples of ${reasonLabel(d.reason)}` }),
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col', class: 'num', text: 'Line' }), h('th', { scope: 'col', text: 'Text' }))),
+      h('tbody', {}, examples.map((ex) => h('tr', {},
+        h('td', { class: 'num mono', text: ex.line != null ? String(ex.line) : '' }),
+        h('td', {}, h('code', { class: 'example-text', text: ex.text ?? '' })))),
+      ))
+    : h('p', { class: 'missing', text: 'No examples.' });
+  const details = h('details', { class: `diag diag-${d.kind}`, dataset: { reason: d.reason } }, head, body,
+    examples.length < d.count ? h('p', { class: 'diag-more', text: `First ${examples.length} of ${formatInt(d.count)} shown.` }) : null);
+  return h('li', {}, details);
+}

@@ -1,0 +1,74 @@
+// The statistics panel: position errors, accuracy measures, velocities, time line, reference.
+
+import { h } from './dom.js';
+import { fieldCell, getPath } from './format.js';
+
+const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
+
+export const REFERENCE_KIND = {
+  mean: 'mean of fixed positions',
+  mean_horizontal: 'mean of fixed horizontal positions (no heights in the log; height 0)',
+  user: 'given',
+};
+
+function axisTable(summary, group, unit, kind, caption, unitLabel) {
+  const cols = [['mean', 'Mean'], ['std', 'Std. dev.'], ['rms', 'RMS']];
+  return h('table', { class: 'data stats-axes' },
+    h('caption', { text: caption }),
+    h('thead', {}, h('tr', {},
+      h('th', { scope: 'col', text: 'Axis' }),
+      cols.map(([, label]) => h('th', { scope: 'col', class: 'num', text: `${label} (${unitLabel})` })))),
+    h('tbody', {}, AXES.map(([axis, label]) => h('tr', {},
+      h('th', { scope: 'row', text: label }),
+      cols.map(([stat]) => fieldCell(summary, `${group}.${axis}.${stat}_${unit}`, kind, { className: 'plain' }))))),
+  );
+}
+
+function kvTable(summary, caption, rows) {
+  return h('table', { class: 'data kv' },
+    h('caption', { text: caption }),
+    h('tbody', {}, rows.map(([label, path, kind, opts]) => h('tr', {},
+      h('th', { scope: 'row' }, label, opts?.hint ? h('span', { class: 'hint', text: opts.hint }) : null),
+      fieldCell(summary, path, kind, opts)))),
+  );
+}
+
+export function renderStats(summary) {
+  const root = h('div', { class: 'stats' });
+  const pos = summary.position;
+  // Numbers in axis tables carry their unit in the header; show bare numbers there.
+  const posTable = axisTable(summary, 'position', 'm', 'bare3', 'Position error about the reference', 'm');
+  const velTable = axisTable(summary, 'velocity', 'mps', 'bare3', 'Velocity', 'm/s');
+  root.append(
+    h('div', { class: 'stats-grid' },
+      posTable,
+      kvTable(summary, 'Accuracy', [
+        ['CEP50', 'position.cep50_m', 'm', { hint: 'median horizontal error' }],
+        ['CEP95', 'position.cep95_m', 'm', { hint: '95 % of horizontal errors are smaller' }],
+        ['2DRMS', 'position.drms2_m', 'm', { hint: 'twice the horizontal RMS' }],
+        ['Vertical 95 %', 'position.vertical95_m', 'm', { hint: '95th percentile of |up|' }],
+      ]),
+      velTable,
+      kvTable(summary, 'Time line', [
+        ['Epochs', 'epochs', 'count'],
+        ['Fixed epochs', 'fixed_epochs', 'count', { hint: 'epochs with a position' }],
+        ['Start', 'start_utc', 'text', { className: 'mono' }],
+        ['End', 'end_utc', 'text', { className: 'mono' }],
+        ['Duration', 'duration_s', 'seconds'],
+        ['Rate', 'rate_hz', 'hz', { hint: 'from the median interval' }],
+        ['Gaps', 'gaps.count', 'count', { hint: 'intervals over 1.5 \u00d7 nominal' }],
+        ['Longest gap', 'gaps.longest_s', 'seconds'],
+        ['Time going backwards', 'time_backwards', 'count'],
+        ['Date known', 'date_known', 'bool', { hint: 'from RMC or ZDA' }],
+      ]),
+      kvTable(summary, 'Reference', [
+        ['Latitude', 'reference.lat_deg', 'deg'],
+        ['Longitude', 'reference.lon_deg', 'deg'],
+        ['Ellipsoidal height', 'reference.height_m', 'm'],
+        ['Kind', 'reference.kind', 'text', { display: REFERENCE_KIND[getPath(summary, 'reference.kind')] ?? getPath(summary, 'reference.kind') ?? undefined }],
+      ]),
+    ),
+  );
+  if (!pos) root.prepend(h('p', { class: 'missing', text: 'No fixed positions: no position statistics.' }));
+  return root;
+}

@@ -1,0 +1,73 @@
+// The view (tab) bar. Each view is a module with `create(panel, ctx)` returning a controller
+// { update(result), clear(), refresh() }. Only "Log" is live in this version; the others are
+// placeholders for later versions (spectra, model fitting, Kalman filtering).
+
+import { h } from './dom.js';
+import { createLogView } from './log-view.js';
+
+export const VIEWS = [
+  { id: 'log', label: 'Log', create: createLogView },
+  { id: 'spectra', label: 'Spectra', soon: 'Power spectra and Allan deviation of the errors' },
+  { id: 'model', label: 'Model fit', soon: 'Fitting Gauss\u2013Markov error models' },
+  { id: 'kalman', label: 'Kalman filter', soon: 'Kalman filtering of the positions' },
+];
+
+export function mountViews(tablist, panels, ctx) {
+  const controllers = new Map();
+  const tabs = [];
+  for (const view of VIEWS) {
+    const tabId = `tab-${view.id}`, panelId = `view-${view.id}`;
+    const live = typeof view.create === 'function';
+    const tab = h('button', {
+      type: 'button', id: tabId, class: 'tab',
+      attrs: {
+        role: 'tab', 'aria-controls': live ? panelId : null,
+        'aria-selected': 'false', 'aria-disabled': live ? null : 'true', tabindex: '-1',
+        title: live ? null : `${view.soon} \u2014 coming in a later version`,
+      },
+    }, view.label, live ? null : h('span', { class: 'tab-soon', text: 'soon' }));
+    tab.addEventListener('click', () => live && select(view.id));
+    tabs.push(tab);
+    tablist.append(tab);
+    if (live) {
+      const panel = h('section', { id: panelId, class: 'view', attrs: { role: 'tabpanel', 'aria-labelledby': tabId, tabindex: '-1' }, hidden: true });
+      panels.append(panel);
+      controllers.set(view.id, { tab, panel, ctl: view.create(panel, ctx) });
+    }
+  }
+
+  tablist.addEventListener('keydown', (e) => {
+    const i = tabs.indexOf(document.activeElement);
+    if (i < 0) return;
+    let j = null;
+    if (e.key === 'ArrowRight') j = (i + 1) % tabs.length;
+    else if (e.key === 'ArrowLeft') j = (i - 1 + tabs.length) % tabs.length;
+    else if (e.key === 'Home') j = 0;
+    else if (e.key === 'End') j = tabs.length - 1;
+    if (j == null) return;
+    e.preventDefault();
+    tabs.forEach((t, k) => t.setAttribute('tabindex', k === j ? '0' : '-1'));
+    tabs[j].focus();
+  });
+
+  let current = null;
+  function select(id) {
+    current = id;
+    for (const [vid, { tab, panel }] of controllers) {
+      const on = vid === id;
+      tab.setAttribute('aria-selected', String(on));
+      panel.hidden = !on;
+    }
+    tabs.forEach((t) => t.setAttribute('tabindex', t.getAttribute('aria-selected') === 'true' ? '0' : '-1'));
+    controllers.get(id)?.ctl.refresh?.();
+  }
+  select(VIEWS[0].id);
+
+  const each = (fn) => { for (const { ctl } of controllers.values()) fn(ctl); };
+  return {
+    update: (result) => each((c) => c.update(result)),
+    clear: () => each((c) => c.clear()),
+    refresh: () => each((c) => c.refresh?.()),
+    get current() { return current; },
+  };
+}
