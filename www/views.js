@@ -26,7 +26,7 @@ export function mountViews(tablist, panels, ctx) {
         title: live ? null : `${view.soon} \u2014 coming in a later version`,
       },
     }, view.label, live ? null : h('span', { class: 'tab-soon', text: 'soon' }));
-    tab.addEventListener('click', () => live && select(view.id));
+    tab.addEventListener('click', () => { if (live && current !== view.id) select(view.id); });
     tabs.push(tab);
     tablist.append(tab);
     if (live) {

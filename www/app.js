@@ -1,0 +1,229 @@
+// GPS Noise Lab, main thread: input (file picker, drag and drop, sample, options), progress,
+// messages, and handing results to the views. All the work happens in worker.js.
+
+import { Engine } from './engine.js';
+import { mountViews } from './views.js';
+import { createAlerts } from './alerts.js';
+import { onThemeChange } from './theme.js';
+import { $ } from './dom.js';
+import { formatBytes, formatInt } from './format.js';
+import { lineBreakdown } from './health.js';
+
+const SAMPLE_PARAMS = { hours: 24, rate_hz: 1, seed: 1 };
+
+const els = {
+  fileInput: $('#file-input'),
+  sampleBtn: $('#sample-btn'),
+  form: $('#options'),
+  lat: $('#ref-lat'), lon: $('#ref-lon'), height: $('#ref-height'),
+  refError: $('#ref-error'),
+  refClear: $('#ref-clear'),
+  ignore: $('#ignore-checksums'),
+  progress: $('#progress'), progressBar: $('#progress-bar'), progressLabel: $('#progress-label'),
+  alerts: $('#alerts'),
+  tabs: $('#tabs'),
+  views: $('#views'),
+  overlay: $('#drop-overlay'),
+  engineStatus: $('#engine-status'),
+};
+
+const alerts = createAlerts(els.alerts);
+
+// Anything that escapes is still shown in the page, not only in the console.
+window.addEventListener('error', (e) => {
+  alerts.show({ kind: 'error', title: 'Something went wrong in the page', message: e.message || String(e.error) });
+});
+window.addEventListener('unhandledrejection', (e) => {
+  alerts.show({ kind: 'error', title: 'Something went wrong in the page', message: e.reason?.message || String(e.reason) });
+});
+
+const views = mountViews(els.tabs, els.views, {});
+onThemeChange(() => views.refresh());
+
+const engine = new Engine(new URL('./worker.js', import.meta.url), (status) => {
+  if (status.state === 'loading') {
+    els.engineStatus.textContent = 'Loading the WebAssembly core\u2026';
+  } else if (status.state === 'ready') {
+    els.engineStatus.textContent = `WebAssembly core gpsnoise ${status.version} ready, running in a background worker.`;
+    document.body.dataset.engine = 'ready';
+  } else if (status.state === 'failed') {
+    els.engineStatus.textContent = 'The WebAssembly core is not available.';
+    document.body.dataset.engine = 'failed';
+    hideProgress();
+    alerts.show({ kind: 'error', id: 'engine', title: 'The analysis engine could not start', message: status.message, details: 'Reload the page to try again. A recent browser with WebAssembly and module workers is needed.' });
+  }
+});
+
+// ---------------------------------------------------------------- options
+
+/** Read and validate the options form. Returns { ok, options } or { ok: false, error, field }. */
+function readOptions() {
+  const raw = [els.lat, els.lon, els.height].map((el) => el.value.trim());
+  const options = { ignore_checksums: els.ignore.checked };
+  [els.lat, els.lon, els.height].forEach((el) => el.removeAttribute('aria-invalid'));
+  if (raw.every((v) => v === '')) return { ok: true, options };
+  const empty = raw.findIndex((v) => v === '');
+  const fields = [els.lat, els.lon, els.height];
+  if (empty >= 0) return { ok: false, field: fields[empty], error: 'Give latitude, longitude and height, or leave all three empty to use the mean position.' };
+  const [lat, lon, height] = raw.map(Number);
+  if (!Number.isFinite(lat) || lat < -90 || lat > 90) return { ok: false, field: els.lat, error: 'Latitude must be a number of degrees between \u221290 and 90.' };
+  if (!Number.isFinite(lon) || lon < -180 || lon > 180) return { ok: false, field: els.lon, error: 'Longitude must be a number of degrees between \u2212180 and 180.' };
+  if (!Number.isFinite(height) || Math.abs(height) > 1e7) return { ok: false, field: els.height, error: 'Height must be a number of metres (ellipsoidal).' };
+  options.reference = { lat_deg: lat, lon_deg: lon, height_m: height };
+  return { ok: true, options };
+}
+
+function onOptionsChange() {
+  const r = readOptions();
+  els.refError.textContent = r.ok ? '' : r.error;
+  if (!r.ok) { r.field.setAttribute('aria-invalid', 'true'); return; }
+  if (source) analyse(source);
+}
+
+els.form.addEventListener('submit', (e) => { e.preventDefault(); onOptionsChange(); });
+els.form.addEventListener('change', onOptionsChange);
+els.refClear.addEventListener('click', () => {
+  [els.lat, els.lon, els.height].forEach((el) => { el.value = ''; });
+  onOptionsChange();
+});
+
+// ---------------------------------------------------------------- progress
+
+let progressTimer = 0;
+function showProgress(text, loaded, total) {
+  els.progressLabel.textContent = text;
+  if (total > 0) {
+    els.progressBar.max = total;
+    els.progressBar.value = loaded;
+  } else {
+    els.progressBar.removeAttribute('value'); // indeterminate
+  }
+  if (els.progress.hidden && !progressTimer) {
+    // Only show the bar when the work takes a moment, so small logs do not flash it.
+    progressTimer = setTimeout(() => { progressTimer = 0; els.progress.hidden = false; }, 120);
+  }
+}
+function hideProgress() {
+  clearTimeout(progressTimer);
+  progressTimer = 0;
+  els.progress.hidden = true;
+}
+
+function progressText(name, p) {
+  if (p.phase === 'generating') return 'Generating the synthetic 24-hour log in this browser\u2026';
+  if (p.phase === 'finishing') return 'Computing errors and statistics\u2026';
+  const pct = p.total > 0 ? ` (${Math.floor((100 * p.loaded) / p.total)} %)` : '';
+  return `Reading ${name}: ${formatBytes(p.loaded)} of ${formatBytes(p.total)}${pct}`;
+}
+
+// ---------------------------------------------------------------- running
+
+let source = null;
+let runSeq = 0;
+
+async function analyse(src) {
+  const opts = readOptions();
+  if (!opts.ok) {
+    els.refError.textContent = opts.error;
+    opts.field.setAttribute('aria-invalid', 'true');
+    opts.field.focus();
+    return;
+  }
+  source = src;
+  const seq = ++runSeq;
+  alerts.clear('error'); alerts.clear('warning'); alerts.clear('info');
+  if (engine.fatal) {
+    alerts.show({ kind: 'error', id: 'engine', title: 'The analysis engine could not start', message: engine.fatal.message });
+    return;
+  }
+  const name = src.kind === 'file' ? src.file.name : 'the sample';
+  els.views.setAttribute('aria-busy', 'true');
+  document.body.dataset.state = 'running';
+  showProgress(src.kind === 'sample' ? progressText(name, { phase: 'generating' }) : `Reading ${name}\u2026`, 0, src.kind === 'file' ? src.file.size : 0);
+  try {
+    const res = await engine.run(
+      src.kind === 'file' ? { kind: 'file', file: src.file } : { kind: 'sample', params: SAMPLE_PARAMS },
+      opts.options,
+      (p) => { if (seq === runSeq) showProgress(progressText(name, p), p.loaded, p.total); },
+    );
+    if (res.cancelled || seq !== runSeq) return;
+    hideProgress();
+    views.update(res);
+    reportProblems(res, name);
+    document.body.dataset.state = 'done';
+  } catch (err) {
+    if (seq !== runSeq) return;
+    hideProgress();
+    views.clear();
+    document.body.dataset.state = 'error';
+    if (!err.fatal) alerts.show({ kind: 'error', title: `Could not analyse ${name}`, message: err.message });
+  } finally {
+    if (seq === runSeq) els.views.removeAttribute('aria-busy');
+  }
+}
+
+function reportProblems({ summary }, name) {
+  const b = lineBreakdown(summary);
+  if (!(summary.fixed_epochs > 0)) {
+    let message;
+    if (!summary.lines) message = 'The file is empty: it has no text lines.';
+    else if (!Object.keys(summary.sentences || {}).length) {
+      message = `None of its ${formatInt(summary.lines)} lines is an NMEA 0183 sentence (text lines such as $GPGGA,\u2026*hh). Is this an NMEA log?`;
+    } else {
+      message = `${formatInt(summary.lines)} lines read (${formatInt(b.rejected)} rejected, ${formatInt(b.notUsed)} not used) and ${formatInt(summary.epochs)} epochs found, but none has a position fix (GGA quality \u2265 1, RMC status A, \u2026).`;
+    }
+    alerts.show({ kind: 'error', title: `No usable positions in ${name}`, message, details: 'The log health below shows what was read and why lines were dropped.' });
+    return;
+  }
+  const bad = summary.rejected?.bad_checksum || 0;
+  if (!els.ignore.checked && bad > 0 && bad >= 0.2 * summary.lines) {
+    alerts.show({ kind: 'warning', title: `${formatInt(bad)} lines failed the checksum`, message: 'If the logger altered the lines but the data are good, tick \u201cIgnore checksums\u201d to use them.' });
+  }
+}
+
+// ---------------------------------------------------------------- input
+
+function selectFile(file) {
+  if (!file) return;
+  analyse({ kind: 'file', file });
+}
+
+els.fileInput.addEventListener('change', () => {
+  const file = els.fileInput.files?.[0];
+  if (file) selectFile(file);
+  els.fileInput.value = ''; // choosing the same file again still triggers a run
+});
+
+els.sampleBtn.addEventListener('click', () => analyse({ kind: 'sample' }));
+
+// Drag and drop anywhere on the page.
+const hasFiles = (e) => !!e.dataTransfer && Array.from(e.dataTransfer.types || []).includes('Files');
+let dragDepth = 0;
+document.addEventListener('dragenter', (e) => {
+  if (!hasFiles(e)) return;
+  e.preventDefault();
+  dragDepth++;
+  els.overlay.hidden = false;
+});
+document.addEventListener('dragover', (e) => {
+  if (!hasFiles(e)) return;
+  e.preventDefault();
+  e.dataTransfer.dropEffect = 'copy';
+});
+document.addEventListener('dragleave', (e) => {
+  if (!hasFiles(e)) return;
+  dragDepth = Math.max(0, dragDepth - 1);
+  if (!dragDepth) els.overlay.hidden = true;
+});
+document.addEventListener('drop', (e) => {
+  e.preventDefault(); // never let the browser navigate to the dropped file
+  dragDepth = 0;
+  els.overlay.hidden = true;
+  const files = e.dataTransfer?.files;
+  if (!files || !files.length) {
+    alerts.show({ kind: 'warning', title: 'Nothing to read', message: 'Drop a log file (not text or a link).' });
+    return;
+  }
+  if (files.length > 1) alerts.show({ kind: 'info', title: `${files.length} files dropped`, message: `Only the first, ${files[0].name}, is analysed.` });
+  selectFile(files[0]);
+});

@@ -1,0 +1,122 @@
+// The "Log" view: log health, statistics and the three charts for one analysed log.
+
+import { h, clear, uniqueId } from './dom.js';
+import { formatInt, formatBytes, formatDuration, formatFixed } from './format.js';
+import { renderHealth } from './health.js';
+import { renderStats } from './stats.js';
+import { TimeChart, ScatterChart, ZoomGroup, timeOfDay } from './charts.js';
+import { prepareTimeSeries, prepareScatter } from './series.js';
+import { chartTheme } from './theme.js';
+
+function card(title, sub, ...content) {
+  const id = uniqueId('card');
+  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
+    h('h2', { id, text: title }),
+    sub ? h('p', { class: 'card-sub', text: sub }) : null,
+    ...content);
+}
+
+function describeSource(meta, summary) {
+  if (meta.kind === 'sample') {
+    return `Synthetic sample log \u00b7 ${formatBytes(meta.bytes)} generated in this browser`;
+  }
+  return `${meta.name} \u00b7 ${formatBytes(meta.bytes)}`;
+}
+
+export function createLogView(panel) {
+  let result = null;
+  let charts = [];
+  let chartHosts = null;
+
+  const empty = h('div', { class: 'empty' },
+    h('h2', { text: 'No log yet' }),
+    h('p', { text: 'Choose or drop an NMEA 0183 log above, or try the synthetic sample. Results appear here: the log\u2019s health, North/East/Up position errors, velocities and accuracy statistics.' }));
+  panel.append(empty);
+
+  function destroyCharts() {
+    charts.forEach((c) => c.destroy());
+    charts = [];
+  }
+
+  function render() {
+    destroyCharts();
+    clear(panel);
+    if (!result) { panel.append(empty); return; }
+    const { summary, meta } = result;
+
+    panel.append(h('div', { class: 'result-head' },
+      h('h2', { class: 'result-title', text: describeSource(meta, summary) }),
+      h('p', { class: 'result-meta' },
+        `${formatInt(summary.fixed_epochs)} fixed of ${formatInt(summary.epochs)} epochs`,
+        summary.duration_s != null ? ` over ${formatDuration(summary.duration_s)}` : '',
+        ` \u00b7 analysed in ${formatFixed(meta.ms / 1000, 2)} s by the gpsnoise core ${meta.version}, in this browser`)));
+
+    panel.append(h('div', { class: 'cards-2' },
+      card('Log health', 'Every line is accounted for: used, valid but not used, or rejected (with the reason).', renderHealth(summary)),
+      card('Statistics', 'Errors are North/East/Up metres about the reference; velocities in metres per second.', renderStats(summary))));
+
+    chartHosts = {
+      position: h('div', { class: 'chart-host' }),
+      scatter: h('div', { class: 'chart-host chart-host-square' }),
+      velocity: h('div', { class: 'chart-host' }),
+    };
+    const hasFix = summary.fixed_epochs > 0;
+    if (hasFix) {
+      panel.append(card('Position error against time', 'North, east and up errors about the reference, in metres.', chartHosts.position));
+      panel.append(card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter));
+      panel.append(card('Velocity against time', 'North, east and up velocity, in metres per second.', chartHosts.velocity));
+    } else {
+      panel.append(card('Charts', null, h('p', { class: 'missing', text: 'No fixed epochs in this log, so there is nothing to plot. The log health above shows what was read.' })));
+    }
+    buildCharts();
+  }
+
+  function buildCharts() {
+    destroyCharts();
+    if (!result || !chartHosts || !(result.summary.fixed_epochs > 0)) return;
+    for (const host of Object.values(chartHosts)) clear(host);
+    const { summary, series } = result;
+    const theme = chartTheme();
+    const interval = summary.rate_hz > 0 ? 1 / summary.rate_hz : NaN;
+    const startTod = timeOfDay(summary.start_utc);
+    const group = new ZoomGroup(`time-${uniqueId('sync')}`);
+    const axisCols = [['North', theme.north], ['East', theme.east], ['Up', theme.up]];
+    const span = summary.duration_s != null ? formatDuration(summary.duration_s) : '';
+
+    const timeChart = (host, cols, title, yLabel, unit, decimals, what) => {
+      const prepared = prepareTimeSeries(series.t_s, cols, interval);
+      const keep = prepared.finite.map((n) => n > 0);
+      if (!keep.some(Boolean)) {
+        host.append(h('p', { class: 'missing', text: `No ${what} in this log.` }));
+        return;
+      }
+      const columns = axisCols.filter((_, i) => keep[i]).map(([label, color]) => ({ label, color }));
+      prepared.ys = prepared.ys.filter((_, i) => keep[i]);
+      const missing = axisCols.filter((_, i) => !keep[i]).map(([l]) => l.toLowerCase());
+      if (missing.length) host.append(h('p', { class: 'chart-note', text: `No ${missing.join(' or ')} ${what} in this log.` }));
+      charts.push(new TimeChart(host, {
+        title, yLabel, unit, decimals, columns, prepared, theme, group, startTod,
+        describe: `Line chart of ${columns.map((c) => c.label.toLowerCase()).join(', ')} ${what} against time over ${span}, ${formatInt(prepared.points)} epochs. The numbers are in the statistics table.`,
+      }));
+    };
+
+    timeChart(chartHosts.position, [series.north_m, series.east_m, series.up_m], 'Position error', 'Error', 'm', 3, 'position errors');
+    const sc = prepareScatter(series.east_m, series.north_m);
+    if (sc.count) {
+      const pos = summary.position || {};
+      charts.push(new ScatterChart(chartHosts.scatter, {
+        prepared: sc, cep50: pos.cep50_m, cep95: pos.cep95_m, theme,
+        describe: `Scatter plot of ${formatInt(sc.count)} horizontal errors, north against east, with CEP50 ${formatFixed(pos.cep50_m, 2)} m and CEP95 ${formatFixed(pos.cep95_m, 2)} m circles.`,
+      }));
+    } else {
+      chartHosts.scatter.append(h('p', { class: 'missing', text: 'No horizontal positions to plot.' }));
+    }
+    timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], 'Velocity', 'Velocity', 'm/s', 3, 'velocity');
+  }
+
+  return {
+    update(r) { result = r; render(); },
+    clear() { result = null; render(); },
+    refresh() { if (result) buildCharts(); },
+  };
+}
