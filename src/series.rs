@@ -81,14 +81,14 @@ pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Seri
     let mut s = Series::default();
     let Some(r) = reference else { return (None, s) };
     let frame = LocalFrame::new(Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
-    let t0 = log.epochs.first().map_or(0.0, |e| e.t_s);
+    let t0_ms = log.epochs.first().map_or(0, |e| e.t_ms);
     let n = log.fixed_epochs();
     for v in [&mut s.t_s, &mut s.north_m, &mut s.east_m, &mut s.up_m, &mut s.vel_north_mps, &mut s.vel_east_mps, &mut s.vel_up_mps] {
         v.reserve_exact(n);
     }
     for (e, p) in fixed() {
         let neu = frame.neu(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: e.height_m.unwrap_or(r.height_m) });
-        s.t_s.push(e.t_s - t0);
+        s.t_s.push((e.t_ms - t0_ms) as f64 / 1000.0);
         s.north_m.push(neu[0]);
         s.east_m.push(neu[1]);
         s.up_m.push(if e.height_m.is_some() { neu[2] } else { f64::NAN });

@@ -25,12 +25,14 @@ const els = {
   views: $('#views'),
   overlay: $('#drop-overlay'),
   engineStatus: $('#engine-status'),
+  srStatus: $('#sr-status'),
 };
 
 const alerts = createAlerts(els.alerts);
 
 // Anything that escapes is still shown in the page, not only in the console.
 window.addEventListener('error', (e) => {
+  if (/ResizeObserver loop/.test(e.message || '')) return; // benign layout notice, not an error
   alerts.show({ kind: 'error', title: 'Something went wrong in the page', message: e.message || String(e.error) });
 });
 window.addEventListener('unhandledrejection', (e) => {
@@ -149,6 +151,7 @@ async function analyse(src) {
     if (res.cancelled || seq !== runSeq) return;
     hideProgress();
     views.update(res);
+    els.srStatus.textContent = `Analysed ${name}: ${formatInt(res.summary.fixed_epochs)} fixed epochs of ${formatInt(res.summary.epochs)}.`;
     reportProblems(res, name);
     document.body.dataset.state = 'done';
   } catch (err) {
@@ -224,6 +227,6 @@ document.addEventListener('drop', (e) => {
     alerts.show({ kind: 'warning', title: 'Nothing to read', message: 'Drop a log file (not text or a link).' });
     return;
   }
-  if (files.length > 1) alerts.show({ kind: 'info', title: `${files.length} files dropped`, message: `Only the first, ${files[0].name}, is analysed.` });
   selectFile(files[0]);
+  if (files.length > 1) alerts.show({ kind: 'info', title: `${files.length} files dropped`, message: `Only the first, ${files[0].name}, is analysed.` });
 });

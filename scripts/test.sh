@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# One command from a fresh machine to every test: installs what is missing, builds, then runs
+#   1. native cargo test (unit tests; golden tests on real logs against the independent
+#      reference; simulator checks against Monte Carlo bounds)
+#   2. the reference script's --check (the golden files are what the reference computes)
+#   3. wasm-bindgen-test in headless Node (the same golden logs, through the core and the binding)
+#   4. the browser end-to-end test (Debian's Chromium via playwright-core, node --test)
+#   5. the robustness check on ../shared/data/nmea (skipped, saying so, when absent)
+set -uo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ROOT"
+set -e
+bash scripts/setup.sh test
+bash scripts/build.sh
+set +e
+status=0
+run() { say "$*"; "$@" || { echo "FAILED: $*" >&2; status=1; }; }
+run cargo test --release --locked
+run python3 scripts/reference/summary_ref.py --check
+run cargo test --locked --target wasm32-unknown-unknown --test wasm
+run node --test tests/e2e/
+run python3 scripts/check-shared.py
+if [ $status -eq 0 ]; then say "all test layers passed"; else say "some test layer FAILED"; fi
+exit $status
