@@ -177,8 +177,8 @@ pub struct Reader {
 struct State {
     bytes: u64,
     lines: u64,
-    sentences: BTreeMap<String, u64>,
-    talkers: BTreeMap<String, u64>,
+    sentences: Counter,
+    talkers: Counter,
     missing_checksum: u64,
     reasons: [Tally; 10],
     notes: [Tally; 6],
@@ -186,11 +186,36 @@ struct State {
     current: Option<Epoch>,
 }
 
-fn bump(map: &mut BTreeMap<String, u64>, key: &str) {
-    if let Some(v) = map.get_mut(key) {
-        *v += 1;
-    } else {
-        map.insert(key.to_owned(), 1);
+/// Counts by short string key. Keys of up to 7 bytes are packed into a `u64` with their length,
+/// so a lookup is a few integer compares (a `BTreeMap<String, _>` lookup per line showed in the
+/// reading profile); longer keys compare as strings.
+#[derive(Default)]
+struct Counter {
+    entries: Vec<(u64, String, u64)>,
+}
+
+impl Counter {
+    fn pack(key: &str) -> u64 {
+        let b = key.as_bytes();
+        if b.len() > 7 {
+            return u64::MAX;
+        }
+        let mut v = (b.len() as u64) << 56;
+        for (i, &c) in b.iter().enumerate() {
+            v |= (c as u64) << (8 * i);
+        }
+        v
+    }
+    fn bump(&mut self, key: &str) {
+        let p = Self::pack(key);
+        let hit = self.entries.iter_mut().find(|(k, s, _)| *k == p && (p != u64::MAX || s == key));
+        match hit {
+            Some((_, _, n)) => *n += 1,
+            None => self.entries.push((p, key.to_owned(), 1)),
+        }
+    }
+    fn into_map(self) -> BTreeMap<String, u64> {
+        self.entries.into_iter().map(|(_, k, n)| (k, n)).collect()
     }
 }
 
@@ -202,8 +227,8 @@ impl Reader {
             state: State {
                 bytes: 0,
                 lines: 0,
-                sentences: BTreeMap::new(),
-                talkers: BTreeMap::new(),
+                sentences: Counter::default(),
+                talkers: Counter::default(),
                 missing_checksum: 0,
                 reasons: Default::default(),
                 notes: Default::default(),
@@ -244,8 +269,8 @@ impl Reader {
         Log {
             bytes: st.bytes,
             lines: st.lines,
-            sentences: st.sentences,
-            talkers: st.talkers,
+            sentences: st.sentences.into_map(),
+            talkers: st.talkers.into_map(),
             missing_checksum: st.missing_checksum,
             reasons,
             notes,
@@ -276,9 +301,9 @@ impl State {
         if framed.checksum_ignored {
             self.notes[Note::ChecksumIgnored as usize].add(n, line);
         }
-        bump(&mut self.sentences, addr.kind);
+        self.sentences.bump(addr.kind);
         if !addr.talker.is_empty() {
-            bump(&mut self.talkers, addr.talker);
+            self.talkers.bump(addr.talker);
         }
     }
 

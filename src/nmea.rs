@@ -384,22 +384,71 @@ impl Sentence {
 
 /// A field cursor over comma-separated fields.
 struct Fields<'a> {
-    it: std::str::Split<'a, char>,
+    rest: Option<&'a str>,
 }
 
 impl<'a> Fields<'a> {
     fn new(s: &'a str) -> Self {
-        Fields { it: s.split(',') }
+        Fields { rest: Some(s) }
     }
-    /// Next field, empty string when past the end.
+    /// Next field, empty string when past the end. (A byte loop: `str::split(',')` was the
+    /// largest item in the reading profile.)
     fn next(&mut self) -> &'a str {
-        self.it.next().unwrap_or("")
+        let Some(s) = self.rest else { return "" };
+        match s.as_bytes().iter().position(|&b| b == b',') {
+            Some(i) => {
+                self.rest = Some(&s[i + 1..]);
+                &s[..i]
+            }
+            None => {
+                self.rest = None;
+                s
+            }
+        }
     }
     fn skip(&mut self, n: usize) {
         for _ in 0..n {
             self.next();
         }
     }
+}
+
+/// Exact powers of ten for the fast decimal path.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
+];
+
+/// Parses a plain decimal (already checked by [`is_decimal`]). Clinger's fast path: when the
+/// digits fit in 2^53 and there are at most 22 decimals, mantissa / 10^k is one correctly rounded
+/// IEEE division of two exact values, hence equal to `str::parse`; otherwise `str::parse`.
+fn decimal(s: &str) -> f64 {
+    let (neg, digits) = match s.as_bytes().first() {
+        Some(b'-') => (true, &s[1..]),
+        Some(b'+') => (false, &s[1..]),
+        _ => (false, s),
+    };
+    let mut m: u64 = 0;
+    let mut frac_digits = 0usize;
+    let mut seen_dot = false;
+    let mut n = 0usize;
+    for &b in digits.as_bytes() {
+        if b == b'.' {
+            seen_dot = true;
+            continue;
+        }
+        n += 1;
+        if n > 19 {
+            return s.parse().unwrap_or(f64::NAN);
+        }
+        m = m * 10 + (b - b'0') as u64;
+        frac_digits += seen_dot as usize;
+    }
+    if m >= 1 << 53 || frac_digits > 22 {
+        return s.parse().unwrap_or(f64::NAN);
+    }
+    let v = m as f64 / POW10[frac_digits];
+    if neg { -v } else { v }
 }
 
 type R<T> = Result<T, Reason>;
@@ -423,7 +472,7 @@ fn opt_f64(s: &str) -> R<Option<f64>> {
     if !is_decimal(s) {
         return Err(Reason::Malformed);
     }
-    s.parse::<f64>().map(Some).map_err(|_| Reason::Malformed)
+    Ok(Some(decimal(s)))
 }
 
 /// A number where one is wanted but a bad one is no reason to drop the sentence.
@@ -468,8 +517,8 @@ fn opt_angle(value: &str, hemi: &str, pos: char, neg: char, max_deg: f64) -> R<O
         return Err(Reason::Malformed);
     }
     let (deg_s, min_s) = value.split_at(dot - 2);
-    let deg: f64 = deg_s.parse().map_err(|_| Reason::Malformed)?;
-    let min: f64 = min_s.parse().map_err(|_| Reason::Malformed)?;
+    let deg = decimal(deg_s);
+    let min = decimal(min_s);
     if min >= 60.0 {
         return Err(Reason::Malformed);
     }
@@ -749,6 +798,33 @@ mod tests {
         let Sentence::Pubx00 { fix, height_m, sog_kmh, vvel_down_mps, .. } = p else { panic!() };
         assert!(fix);
         assert_eq!((height_m, sog_kmh, vvel_down_mps), (Some(546.589), Some(0.007), Some(0.007)));
+    }
+
+    #[test]
+    fn fast_decimals_equal_std_parse() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let digits = (x % 1_000_000_000_000_000) as u64;
+            let point = (x >> 60) as usize % 17;
+            let mut s = digits.to_string();
+            if point < s.len() {
+                s.insert(s.len() - point, '.');
+            }
+            if x & 1 == 1 {
+                s.insert(0, '-');
+            }
+            assert!(is_decimal(&s), "{s}");
+            assert_eq!(decimal(&s).to_bits(), s.parse::<f64>().unwrap().to_bits(), "{s}");
+        }
+        for s in ["0", "0.", ".5", "00012.500", "12345678901234567890.5", "1.00000000000000000000000001"] {
+            assert_eq!(decimal(s), s.parse::<f64>().unwrap(), "{s}");
+        }
+        for s in ["", ".", "+", "1e5", "inf", "NaN", "1.2.3", "1,2", " 1"] {
+            assert!(!is_decimal(s), "{s}");
+        }
     }
 
     #[test]

@@ -171,10 +171,10 @@ pub fn position_stats(s: &Series) -> Option<PositionStats> {
     let north = axis(&s.north_m)?;
     let east = axis(&s.east_m)?;
     let mut r: Vec<f64> = s.north_m.iter().zip(&s.east_m).map(|(n, e)| n.hypot(*e)).collect();
-    r.sort_by(f64::total_cmp);
+    r.sort_unstable_by(f64::total_cmp);
     let drms2_m = 2.0 * (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
     let mut au: Vec<f64> = s.up_m.iter().filter(|v| v.is_finite()).map(|v| v.abs()).collect();
-    au.sort_by(f64::total_cmp);
+    au.sort_unstable_by(f64::total_cmp);
     Some(PositionStats {
         north,
         east,
@@ -267,7 +267,7 @@ pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
     let t_ms: Vec<i64> = log.epochs.iter().map(|e| e.t_ms).collect();
     let dt_s = |w: &[i64]| (w[1] - w[0]) as f64 / 1000.0;
     let mut dts: Vec<f64> = t_ms.windows(2).map(dt_s).filter(|d| *d > 0.0).collect();
-    dts.sort_by(f64::total_cmp);
+    dts.sort_unstable_by(f64::total_cmp);
     let interval = (!dts.is_empty()).then(|| {
         let m = dts.len() / 2;
         if dts.len() % 2 == 1 { dts[m] } else { 0.5 * (dts[m - 1] + dts[m]) }

@@ -1,0 +1,33 @@
+//! Native side of the reading benchmark (scripts/bench_read.py drives it):
+//! `cargo bench --bench read -- FILE [REPEATS]` prints one JSON line with the median time of
+//! reading, epoch assembly, NEU conversion and statistics of FILE held in memory.
+
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let path = args.first().expect("usage: read FILE [REPEATS]");
+    let repeats: usize = args.get(1).and_then(|r| r.parse().ok()).unwrap_or(15);
+    let bytes = std::fs::read(path).expect("read the file");
+    let mut times = Vec::new();
+    let mut fixed = 0;
+    for _ in 0..repeats {
+        let t = Instant::now();
+        let mut r = gpsnoise::epochs::Reader::new(Default::default());
+        for c in bytes.chunks(1 << 20) {
+            r.feed(c);
+        }
+        let mut log = r.finish();
+        let (s, series) = gpsnoise::series::summarize(&mut log, None);
+        times.push(t.elapsed().as_secs_f64());
+        fixed = s.fixed_epochs;
+        std::hint::black_box(series);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{{\"median_s\": {}, \"min_s\": {}, \"repeats\": {repeats}, \"fixed_epochs\": {fixed}, \"bytes\": {}}}",
+        times[times.len() / 2],
+        times[0],
+        bytes.len()
+    );
+}
