@@ -42,25 +42,28 @@ pub struct Epoch {
     pub tod_ms: TimeOfDayMs,
     pub date: Option<Days>,
     pub pos: Option<(LatLon, PosSource)>,
-    /// Ellipsoidal height, m, from the position source.
-    pub height_m: Option<f64>,
+    /// Ellipsoidal height, m, from the position source; `NaN` when not given.
+    pub height_m: f64,
     /// North, east velocity (m/s).
     pub vel_ne: Option<([f64; 2], VelSource)>,
-    pub vel_up_mps: Option<f64>,
+    /// Up velocity, m/s; `NaN` when not given.
+    pub vel_up_mps: f64,
     /// Milliseconds on the log's time line (see [`Log`]); set by [`Reader::finish`].
     pub t_ms: i64,
-    /// `t_ms` in seconds.
-    pub t_s: f64,
     seen: u16,
     date_from_rmc: bool,
 }
 
 impl Epoch {
     fn new(line: u64, tod_ms: TimeOfDayMs) -> Self {
-        Epoch { line, tod_ms, date: None, pos: None, height_m: None, vel_ne: None, vel_up_mps: None, t_ms: 0, t_s: 0.0, seen: 0, date_from_rmc: false }
+        Epoch { line, tod_ms, date: None, pos: None, height_m: f64::NAN, vel_ne: None, vel_up_mps: f64::NAN, t_ms: 0, seen: 0, date_from_rmc: false }
     }
     pub fn is_fixed(&self) -> bool {
         self.pos.is_some()
+    }
+    /// Seconds on the log's time line.
+    pub fn t_s(&self) -> f64 {
+        self.t_ms as f64 / 1000.0
     }
 }
 
@@ -150,8 +153,8 @@ pub struct Log {
     pub reasons: Vec<(Reason, Tally)>,
     pub notes: Vec<(Note, Tally)>,
     pub epochs: Vec<Epoch>,
-    /// True when epoch times are on a calendar (a date came from RMC or ZDA); then `t_s` is
-    /// seconds since 1970-01-01 UTC. Otherwise `t_s` counts from midnight of the first day.
+    /// True when epoch times are on a calendar (a date came from RMC or ZDA); then `t_ms` is
+    /// milliseconds since 1970-01-01 UTC. Otherwise `t_ms` counts from midnight of the first day.
     pub date_known: bool,
 }
 
@@ -257,7 +260,7 @@ impl Reader {
         }
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
         for e in &st.epochs {
-            if e.pos.is_some() && e.height_m.is_none() {
+            if e.pos.is_some() && e.height_m.is_nan() {
                 st.notes[Note::NoHeight as usize].add(e.line, b"");
             }
         }
@@ -350,7 +353,7 @@ fn set_pos(e: &mut Epoch, pos: Option<LatLon>, ok: bool, src: PosSource, height:
     if let (true, Some(p)) = (ok, pos) {
         if e.pos.is_none_or(|(_, s)| src < s) {
             e.pos = Some((p, src));
-            e.height_m = height;
+            e.height_m = height.unwrap_or(f64::NAN);
         }
     }
 }
@@ -385,7 +388,7 @@ fn apply(e: &mut Epoch, s: Sentence) {
             set_pos(e, pos, fix, PosSource::Pubx00, height_m);
             set_vel(e, sog_kmh.map(|k| k / 3.6), cog_deg, VelSource::Pubx00);
             if let Some(v) = vvel_down_mps {
-                e.vel_up_mps = Some(-v);
+                e.vel_up_mps = -v;
             }
         }
         Sentence::Rmc { valid, pos, speed_knots, course_deg, date, .. } => {
@@ -412,7 +415,7 @@ fn apply(e: &mut Epoch, s: Sentence) {
 
 const DAY_MS: i64 = 86_400_000;
 
-/// Sets `t_s` of every epoch; returns whether a date anchored the time line.
+/// Sets `t_ms` of every epoch; returns whether a date anchored the time line.
 fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
     let mut day = 0i64;
     let mut days = Vec::with_capacity(epochs.len());
@@ -438,7 +441,6 @@ fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
     for (e, d) in epochs.iter_mut().zip(&days) {
         let base = anchor.unwrap_or(0) + d;
         e.t_ms = base * DAY_MS + e.tod_ms as i64;
-        e.t_s = e.t_ms as f64 / 1000.0;
         if let (Some(a), Some(date)) = (anchor, e.date) {
             if date as i64 - d != a {
                 let (y, m, dd) = nmea::civil_from_days(date as i64);
@@ -484,7 +486,7 @@ mod tests {
         // RMC (speed 0, no course) outranks VTG.
         assert_eq!(e.vel_ne, Some(([0.0, 0.0], VelSource::Rmc)));
         assert!(log.date_known);
-        assert_eq!(e.t_s, (nmea::days_from_civil(2024, 1, 1) as f64) * 86400.0 + 43200.0);
+        assert_eq!(e.t_s(), (nmea::days_from_civil(2024, 1, 1) as f64) * 86400.0 + 43200.0);
         assert_eq!(log.sentences["GGA"], 3);
     }
 
@@ -495,7 +497,7 @@ mod tests {
         lines.push(with_checksum("GPRMC,000000.00,A,3514.04,N,12904.74,E,0.0,0.0,010124,,,A"));
         lines.push(with_checksum("GPGGA,000000.50,3514.04,N,12904.74,E,1,08,0.9,50.0,M,0.0,M,,"));
         let log = read(lines.join("\n").as_bytes(), ReadOptions::default());
-        let t: Vec<f64> = log.epochs.iter().map(|e| e.t_s).collect();
+        let t: Vec<f64> = log.epochs.iter().map(|e| e.t_s()).collect();
         let base = nmea::days_from_civil(2024, 1, 1) as f64 * 86400.0;
         assert_eq!(t, vec![base - 1.0, base - 0.5, base, base + 0.5]);
         assert_eq!(log.note(Note::DateDisagrees), 1);

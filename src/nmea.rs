@@ -223,7 +223,10 @@ pub fn frame(line: &[u8], policy: ChecksumPolicy) -> Result<Framed<'_>, Reason> 
                 let lo = hex(h[1])?;
                 Some(hi << 4 | lo)
             });
-            let got = body.iter().fold(0u8, |x, b| x ^ b);
+            let (got, printable) = scan(body);
+            if !printable && want == Some(got) {
+                return Err(Reason::NonAscii);
+            }
             match want {
                 Some(w) if w == got => Checksum::Valid,
                 Some(_) if policy == ChecksumPolicy::Ignore => {
@@ -235,10 +238,21 @@ pub fn frame(line: &[u8], policy: ChecksumPolicy) -> Result<Framed<'_>, Reason> 
         }
         None => Checksum::Missing,
     };
-    if body.iter().any(|&b| !(0x20..=0x7e).contains(&b)) {
+    if (checksum == Checksum::Missing || checksum_ignored) && !scan(body).1 {
         return Err(Reason::NonAscii);
     }
     Ok(Framed { body, checksum, checksum_ignored })
+}
+
+/// XOR of the bytes, and whether all are printable ASCII (0x20..=0x7E), in one pass.
+fn scan(body: &[u8]) -> (u8, bool) {
+    let mut x = 0u8;
+    let mut ok = true;
+    for &b in body {
+        x ^= b;
+        ok &= (0x20..=0x7e).contains(&b);
+    }
+    (x, ok)
 }
 
 fn hex(b: u8) -> Option<u8> {
@@ -260,8 +274,11 @@ pub struct Address<'a> {
 
 /// Splits the address off a framed body (printable ASCII).
 pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
-    // Bodies are printable ASCII (checked by `frame`), hence valid UTF-8.
-    let s = std::str::from_utf8(body).map_err(|_| Reason::NonAscii)?;
+    if !body.is_ascii() {
+        return Err(Reason::NonAscii);
+    }
+    // SAFETY: ASCII is valid UTF-8 (checked just above; `frame` also guarantees it).
+    let s = unsafe { std::str::from_utf8_unchecked(body) };
     let (addr, rest) = match s.find(',') {
         Some(i) => (&s[..i], &s[i + 1..]),
         None => (s, ""),
@@ -419,60 +436,50 @@ const POW10: [f64; 23] = [
     1e21, 1e22,
 ];
 
-/// Parses a plain decimal (already checked by [`is_decimal`]). Clinger's fast path: when the
-/// digits fit in 2^53 and there are at most 22 decimals, mantissa / 10^k is one correctly rounded
-/// IEEE division of two exact values, hence equal to `str::parse`; otherwise `str::parse`.
-fn decimal(s: &str) -> f64 {
-    let (neg, digits) = match s.as_bytes().first() {
-        Some(b'-') => (true, &s[1..]),
-        Some(b'+') => (false, &s[1..]),
-        _ => (false, s),
+/// Parses a plain decimal, `[+-]?(\d+\.?\d*|\.\d+)` (no exponent, no inf/NaN), in one pass.
+/// Clinger's fast path: when the digits fit in 2^53 and there are at most 22 decimals,
+/// mantissa / 10^k is one correctly rounded IEEE division of two exact values, hence equal to
+/// `str::parse`; otherwise `str::parse`.
+fn parse_decimal(s: &str) -> Option<f64> {
+    let b = s.as_bytes();
+    let (neg, start) = match b.first() {
+        Some(b'-') => (true, 1),
+        Some(b'+') => (false, 1),
+        _ => (false, 0),
     };
     let mut m: u64 = 0;
-    let mut frac_digits = 0usize;
+    let (mut n, mut frac_digits) = (0usize, 0usize);
     let mut seen_dot = false;
-    let mut n = 0usize;
-    for &b in digits.as_bytes() {
-        if b == b'.' {
-            seen_dot = true;
-            continue;
+    for &c in &b[start..] {
+        match c {
+            b'0'..=b'9' => {
+                n += 1;
+                if n <= 19 {
+                    m = m * 10 + (c - b'0') as u64;
+                }
+                frac_digits += seen_dot as usize;
+            }
+            b'.' if !seen_dot => seen_dot = true,
+            _ => return None,
         }
-        n += 1;
-        if n > 19 {
-            return s.parse().unwrap_or(f64::NAN);
-        }
-        m = m * 10 + (b - b'0') as u64;
-        frac_digits += seen_dot as usize;
     }
-    if m >= 1 << 53 || frac_digits > 22 {
-        return s.parse().unwrap_or(f64::NAN);
+    if n == 0 {
+        return None;
+    }
+    if n > 19 || m >= 1 << 53 || frac_digits > 22 {
+        return s.parse().ok();
     }
     let v = m as f64 / POW10[frac_digits];
-    if neg { -v } else { v }
+    Some(if neg { -v } else { v })
 }
 
 type R<T> = Result<T, Reason>;
-
-/// Is `s` a plain decimal number, `[+-]?(\d+\.?\d*|\.\d+)` (no exponent, no inf/NaN)?
-fn is_decimal(s: &str) -> bool {
-    let b = s.strip_prefix(['+', '-']).unwrap_or(s).as_bytes();
-    let (int, frac) = match b.iter().position(|&c| c == b'.') {
-        Some(i) => (&b[..i], Some(&b[i + 1..])),
-        None => (b, None),
-    };
-    int.iter().all(u8::is_ascii_digit)
-        && frac.is_none_or(|f| f.iter().all(u8::is_ascii_digit))
-        && (!int.is_empty() || frac.is_some_and(|f| !f.is_empty()))
-}
 
 fn opt_f64(s: &str) -> R<Option<f64>> {
     if s.is_empty() {
         return Ok(None);
     }
-    if !is_decimal(s) {
-        return Err(Reason::Malformed);
-    }
-    Ok(Some(decimal(s)))
+    parse_decimal(s).map(Some).ok_or(Reason::Malformed)
 }
 
 /// A number where one is wanted but a bad one is no reason to drop the sentence.
@@ -517,8 +524,8 @@ fn opt_angle(value: &str, hemi: &str, pos: char, neg: char, max_deg: f64) -> R<O
         return Err(Reason::Malformed);
     }
     let (deg_s, min_s) = value.split_at(dot - 2);
-    let deg = decimal(deg_s);
-    let min = decimal(min_s);
+    let deg = parse_decimal(deg_s).ok_or(Reason::Malformed)?;
+    let min = parse_decimal(min_s).ok_or(Reason::Malformed)?;
     if min >= 60.0 {
         return Err(Reason::Malformed);
     }
@@ -816,14 +823,13 @@ mod tests {
             if x & 1 == 1 {
                 s.insert(0, '-');
             }
-            assert!(is_decimal(&s), "{s}");
-            assert_eq!(decimal(&s).to_bits(), s.parse::<f64>().unwrap().to_bits(), "{s}");
+            assert_eq!(parse_decimal(&s).unwrap().to_bits(), s.parse::<f64>().unwrap().to_bits(), "{s}");
         }
         for s in ["0", "0.", ".5", "00012.500", "12345678901234567890.5", "1.00000000000000000000000001"] {
-            assert_eq!(decimal(s), s.parse::<f64>().unwrap(), "{s}");
+            assert_eq!(parse_decimal(s), Some(s.parse::<f64>().unwrap()), "{s}");
         }
         for s in ["", ".", "+", "1e5", "inf", "NaN", "1.2.3", "1,2", " 1"] {
-            assert!(!is_decimal(s), "{s}");
+            assert_eq!(parse_decimal(s), None, "{s}");
         }
     }
 

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::epochs::{Example, Log, Note};
-use crate::geodesy::{self, Geodetic, LocalFrame};
+use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
 use crate::nmea;
 #[cfg(test)]
 use crate::nmea::Reason;
@@ -51,51 +51,53 @@ pub struct Series {
 /// Chooses the reference and computes the series.
 pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Series) {
     let fixed = || log.epochs.iter().filter_map(|e| e.pos.map(|(p, _)| (e, p)));
+    // ECEF of every fixed epoch, computed once (at the reference height where an epoch has no
+    // height, which needs the reference first: those are filled in below).
+    let mut ecef: Vec<Ecef> = fixed()
+        .map(|(e, p)| geodesy::to_ecef(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: if e.height_m.is_nan() { 0.0 } else { e.height_m } }))
+        .collect();
+    let mean = |with_height: bool| {
+        let mut sum = [0.0; 3];
+        let mut n = 0usize;
+        for ((e, _), x) in fixed().zip(&ecef) {
+            if with_height && e.height_m.is_nan() {
+                continue;
+            }
+            for i in 0..3 {
+                sum[i] += x[i];
+            }
+            n += 1;
+        }
+        (n > 0).then(|| geodesy::from_ecef(sum.map(|s| s / n as f64)))
+    };
     let reference = match user {
         Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::User }),
-        None => {
-            let mean = |with_height: bool| {
-                let mut sum = [0.0; 3];
-                let mut n = 0usize;
-                for (e, p) in fixed() {
-                    let h = match (with_height, e.height_m) {
-                        (true, Some(h)) => h,
-                        (true, None) => continue,
-                        (false, _) => 0.0,
-                    };
-                    let x = geodesy::to_ecef(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: h });
-                    for i in 0..3 {
-                        sum[i] += x[i];
-                    }
-                    n += 1;
-                }
-                (n > 0).then(|| geodesy::from_ecef(sum.map(|s| s / n as f64)))
-            };
-            if let Some(g) = mean(true) {
-                Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::Mean })
-            } else {
-                mean(false).map(|g| Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: 0.0, kind: ReferenceKind::MeanHorizontal })
-            }
-        }
+        None => match mean(true) {
+            Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::Mean }),
+            None => mean(false).map(|g| Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: 0.0, kind: ReferenceKind::MeanHorizontal }),
+        },
     };
     let mut s = Series::default();
     let Some(r) = reference else { return (None, s) };
     let frame = LocalFrame::new(Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
     let t0_ms = log.epochs.first().map_or(0, |e| e.t_ms);
-    let n = log.fixed_epochs();
+    let n = ecef.len();
     for v in [&mut s.t_s, &mut s.north_m, &mut s.east_m, &mut s.up_m, &mut s.vel_north_mps, &mut s.vel_east_mps, &mut s.vel_up_mps] {
         v.reserve_exact(n);
     }
-    for (e, p) in fixed() {
-        let neu = frame.neu(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: e.height_m.unwrap_or(r.height_m) });
+    for ((e, p), x) in fixed().zip(ecef.iter_mut()) {
+        if e.height_m.is_nan() && r.height_m != 0.0 {
+            *x = geodesy::to_ecef(Geodetic { lat_deg: p.lat_deg, lon_deg: p.lon_deg, height_m: r.height_m });
+        }
+        let neu = frame.neu_of_ecef(*x);
         s.t_s.push((e.t_ms - t0_ms) as f64 / 1000.0);
         s.north_m.push(neu[0]);
         s.east_m.push(neu[1]);
-        s.up_m.push(if e.height_m.is_some() { neu[2] } else { f64::NAN });
+        s.up_m.push(if e.height_m.is_nan() { f64::NAN } else { neu[2] });
         let v = e.vel_ne.map_or([f64::NAN; 2], |(v, _)| v);
         s.vel_north_mps.push(v[0]);
         s.vel_east_mps.push(v[1]);
-        s.vel_up_mps.push(e.vel_up_mps.unwrap_or(f64::NAN));
+        s.vel_up_mps.push(e.vel_up_mps);
     }
     (Some(r), s)
 }
@@ -135,13 +137,14 @@ pub fn moments(x: &[f64]) -> Option<(f64, Option<f64>, f64, usize)> {
     Some((mean, std, (sq / n as f64).sqrt(), n))
 }
 
-/// Percentile with linear interpolation between order statistics (numpy's default, "type 7").
-/// `sorted` must be ascending and non-empty.
-pub fn percentile(sorted: &[f64], q: f64) -> f64 {
-    let h = (sorted.len() - 1) as f64 * q / 100.0;
+/// Percentile with linear interpolation between order statistics (numpy's default, "type 7"),
+/// by selection (O(n); reorders `x`). `x` must be non-empty and free of NaN.
+pub fn percentile(x: &mut [f64], q: f64) -> f64 {
+    let h = (x.len() - 1) as f64 * q / 100.0;
     let lo = h.floor() as usize;
-    let hi = (lo + 1).min(sorted.len() - 1);
-    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+    let (_, &mut a, right) = x.select_nth_unstable_by(lo, f64::total_cmp);
+    let b = right.iter().copied().min_by(f64::total_cmp).unwrap_or(a);
+    a + (h - lo as f64) * (b - a)
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -171,18 +174,16 @@ pub fn position_stats(s: &Series) -> Option<PositionStats> {
     let north = axis(&s.north_m)?;
     let east = axis(&s.east_m)?;
     let mut r: Vec<f64> = s.north_m.iter().zip(&s.east_m).map(|(n, e)| n.hypot(*e)).collect();
-    r.sort_unstable_by(f64::total_cmp);
     let drms2_m = 2.0 * (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
     let mut au: Vec<f64> = s.up_m.iter().filter(|v| v.is_finite()).map(|v| v.abs()).collect();
-    au.sort_unstable_by(f64::total_cmp);
     Some(PositionStats {
         north,
         east,
         up: axis(&s.up_m),
-        cep50_m: percentile(&r, 50.0),
-        cep95_m: percentile(&r, 95.0),
+        cep50_m: percentile(&mut r, 50.0),
+        cep95_m: percentile(&mut r, 95.0),
         drms2_m,
-        vertical95_m: (!au.is_empty()).then(|| percentile(&au, 95.0)),
+        vertical95_m: (!au.is_empty()).then(|| percentile(&mut au, 95.0)),
     })
 }
 
@@ -331,8 +332,8 @@ pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
         epochs: log.epochs.len() as u64,
         fixed_epochs: series.t_s.len() as u64,
         date_known: log.date_known,
-        start_utc: first.map(|e| format_utc(e.t_s, log.date_known)),
-        end_utc: last.map(|e| format_utc(e.t_s, log.date_known)),
+        start_utc: first.map(|e| format_utc(e.t_s(), log.date_known)),
+        end_utc: last.map(|e| format_utc(e.t_s(), log.date_known)),
         duration_s: first.zip(last).map(|(a, b)| (b.t_ms - a.t_ms) as f64 / 1000.0),
         rate_hz: interval.map(|i| 1.0 / i),
         interval_s: interval,
@@ -358,10 +359,11 @@ mod tests {
     #[test]
     fn percentiles_like_numpy() {
         // numpy.percentile([1, 2, 3, 4], [50, 95]) == [2.5, 3.85]
-        let x = [1.0, 2.0, 3.0, 4.0];
-        assert_eq!(percentile(&x, 50.0), 2.5);
-        assert!((percentile(&x, 95.0) - 3.85).abs() < 1e-12);
-        assert_eq!(percentile(&[7.0], 95.0), 7.0);
+        let mut x = [4.0, 1.0, 3.0, 2.0];
+        assert_eq!(percentile(&mut x, 50.0), 2.5);
+        assert!((percentile(&mut x, 95.0) - 3.85).abs() < 1e-12);
+        assert_eq!(percentile(&mut [7.0], 95.0), 7.0);
+        assert_eq!(percentile(&mut [3.0, 1.0, 2.0], 100.0), 3.0);
     }
 
     #[test]
