@@ -20,6 +20,44 @@ fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> Result<T, Js
     serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("bad options: {e}")))
 }
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+/** Options for reading a log. */
+export interface LogOptions {
+  /** Reference point; default: the mean of the fixed positions. Height is ellipsoidal. */
+  reference?: { lat_deg: number; lon_deg: number; height_m: number };
+  /** Accept sentences whose checksum does not match (counted in a note). */
+  ignore_checksums?: boolean;
+}
+export interface AxisStats { mean_m: number; std_m: number | null; rms_m: number; n: number }
+export interface VelStats { mean_mps: number; std_mps: number | null; rms_mps: number; n: number }
+export interface Diagnostic {
+  reason: string; kind: "rejected" | "not_used" | "note"; count: number; message: string;
+  examples: { line: number; text: string }[];
+}
+/** The object `gpsnoise summary --json` prints. */
+export interface Summary {
+  lines: number; bytes: number; sentences: Record<string, number>; talkers: Record<string, number>;
+  used: number; missing_checksum: number;
+  rejected: Record<string, number>; not_used: Record<string, number>; diagnostics: Diagnostic[];
+  epochs: number; fixed_epochs: number; date_known: boolean;
+  start_utc: string | null; end_utc: string | null; duration_s: number | null;
+  rate_hz: number | null; interval_s: number | null; time_backwards: number;
+  gaps: { count: number; longest_s: number | null };
+  reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user" } | null;
+  position: { north: AxisStats; east: AxisStats; up: AxisStats | null; cep50_m: number; cep95_m: number; drms2_m: number; vertical95_m: number | null } | null;
+  velocity: { north: VelStats | null; east: VelStats | null; up: VelStats | null };
+}
+/** Per fixed epoch, columnar; NaN where missing. t_s counts from the first epoch. */
+export interface Series {
+  t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; up_m: Float64Array;
+  vel_north_mps: Float64Array; vel_east_mps: Float64Array; vel_up_mps: Float64Array;
+}
+export interface SimOptions { hours?: number; rate_hz?: number; seed?: number; vel_sigma_mps?: number;
+  north?: { sigma_m: number; beta_per_s: number }; east?: { sigma_m: number; beta_per_s: number };
+  up?: { sigma_m: number; beta_per_s: number }; start_unix_s?: number }
+"#;
+
 #[wasm_bindgen(start)]
 fn start() {
     std::panic::set_hook(Box::new(|info| {
@@ -34,8 +72,8 @@ pub fn version() -> String {
 }
 
 /// Summarises a whole log: the same object as `gpsnoise summary --json`.
-#[wasm_bindgen]
-pub fn summarize(bytes: &[u8], options_js: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(unchecked_return_type = "Summary")]
+pub fn summarize(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "LogOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let opts: LogOptions = options(options_js)?;
     let (summary, _) = crate::summarize_bytes(bytes, &opts);
     to_js(&summary)
@@ -72,7 +110,7 @@ pub struct LogReader {
 #[wasm_bindgen]
 impl LogReader {
     #[wasm_bindgen(constructor)]
-    pub fn new(options_js: JsValue) -> Result<LogReader, JsError> {
+    pub fn new(#[wasm_bindgen(unchecked_param_type = "LogOptions | undefined")] options_js: JsValue) -> Result<LogReader, JsError> {
         let opts: LogOptions = options(options_js)?;
         Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts })
     }
@@ -82,6 +120,7 @@ impl LogReader {
         Ok(())
     }
 
+    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series }")]
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let mut log = reader.finish();
@@ -96,7 +135,7 @@ impl LogReader {
 /// A synthetic static log (NMEA bytes): `{hours, rate_hz, seed, …}`, defaults 24 h, 1 Hz,
 /// seed 1, the paper's Table 2 errors.
 #[wasm_bindgen(js_name = simulateLog)]
-pub fn simulate_log(options_js: JsValue) -> Result<Uint8Array, JsError> {
+pub fn simulate_log(#[wasm_bindgen(unchecked_param_type = "SimOptions | undefined")] options_js: JsValue) -> Result<Uint8Array, JsError> {
     let o: sim::SimOptions = options(options_js)?;
     sim::validate(&o).map_err(|e| JsError::new(&e))?;
     let (bytes, _) = sim::simulate(&o);
