@@ -33,6 +33,13 @@ if (!Number.isInteger(port) || port < 0 || port > 65535) {
 }
 const root = path.resolve(arg('root') ?? path.join(repo, 'site'));
 
+try {
+  readFileSync(path.join(root, 'index.html'));
+} catch {
+  console.error(`serve: ${path.join(root, 'index.html')} not found. Assemble the site first: scripts/build-site.sh`);
+  process.exit(2);
+}
+
 let headers;
 try {
   headers = JSON.parse(readFileSync(path.join(repo, 'pkg-config', 'headers.json'), 'utf8'));
@@ -113,4 +120,6 @@ server.listen(port, '127.0.0.1', () => {
   process.stdout.write(`Serving GPS Noise Lab at http://127.0.0.1:${actual}/\n`);
 });
 
-for (const sig of ['SIGINT', 'SIGTERM']) process.on(sig, () => server.close(() => process.exit(0)));
+for (const sig of ['SIGINT', 'SIGTERM']) {
+  process.on(sig, () => { server.close(() => process.exit(0)); server.closeAllConnections(); });
+}

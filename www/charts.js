@@ -30,7 +30,7 @@ export function formatElapsed(t, incr = 1, span = Infinity) {
   const mm = Math.floor(s / 60); s -= mm * 60;
   let ss = s.toFixed(dec);
   if (parseFloat(ss) >= 60) ss = (0).toFixed(dec); // rounding edge; cosmetic only
-  const secs = (ss.indexOf('.') === 1 || ss.length === 1) ? `0${ss}` : ss;
+  const secs = ss.length === 1 || ss.indexOf('.') === 1 ? `0${ss}` : ss;
   return `${neg ? '\u2212' : ''}${hh}:${String(mm).padStart(2, '0')}:${secs}`;
 }
 
@@ -40,7 +40,8 @@ function clockOf(t, startTod) {
   let s = (((startTod + t) % 86400) + 86400) % 86400;
   const hh = Math.floor(s / 3600); s -= hh * 3600;
   const mm = Math.floor(s / 60); s -= mm * 60;
-  return `${String(hh).padStart(2, '0')}:${String(mm).padStart(2, '0')}:${s.toFixed(s % 1 ? 3 : 0).padStart(2, '0')} UTC`;
+  const sec = Math.abs(s - Math.round(s)) < 5e-4 ? String(Math.round(s)).padStart(2, '0') : s.toFixed(3).padStart(6, '0');
+  return `${String(hh).padStart(2, '0')}:${String(mm).padStart(2, '0')}:${sec} UTC`;
 }
 
 /** Parse the time of day (seconds) out of "YYYY-MM-DDThh:mm:ss.sssZ" or "hh:mm:ss.sssZ". */
@@ -142,8 +143,10 @@ export class TimeChart {
   }
 
   options() {
-    const { theme, unit, decimals, columns, startTod } = this.opts;
+    const { theme, unit, decimals, columns, startTod, interval } = this.opts;
     const span = this.fullRange[1] - this.fullRange[0];
+    // Read-out precision follows the epoch interval: whole seconds at 1 Hz, tenths at 10 Hz, ...
+    const readIncr = interval > 0 && interval < 1 ? interval : 1;
     return {
       width: this.width,
       height: this.height(),
@@ -177,7 +180,7 @@ export class TimeChart {
       series: [
         {
           label: 'Time',
-          value: (u, v) => (v == null ? '\u2014' : `${formatElapsed(v, 0.1, span)}${startTod != null ? ` (${clockOf(v, startTod)})` : ''}`),
+          value: (u, v) => (v == null ? '\u2014' : `${formatElapsed(v, readIncr, span)}${startTod != null ? ` (${clockOf(v, startTod)})` : ''}`),
         },
         ...columns.map((c) => ({
           label: c.label,
@@ -307,7 +310,7 @@ export class ScatterChart {
     return {
       width: this.size.width,
       height: this.size.height,
-      class: 'gn-uplot gn-scatter',
+      class: 'gn-scatter',
       legend: { show: false },
       cursor: {
         drag: { x: true, y: true, setScale: false, uni: 10 },
@@ -330,7 +333,7 @@ export class ScatterChart {
           stroke: theme.points,
           fill: theme.points,
           paths: () => null,
-          points: { show: true, size: 3, width: 0, fill: theme.points, stroke: theme.points },
+          points: { show: true, size: this.p.count > 3000 ? 3 : 5, width: 0, fill: theme.points, stroke: theme.points },
         },
       ],
       hooks: {
@@ -443,4 +446,70 @@ export class ScatterChart {
     this.unwatch?.();
     this.u?.destroy();
   }
+}
+
+export class CdfChart {
+  /** opts: { cdf (from radialCdf), cep50, cep95, theme, describe } */
+  constructor(host, opts) {
+    this.opts = opts;
+    this.plotEl = h('div', { class: 'chart-plot', attrs: { role: 'img', 'aria-label': opts.describe } });
+    this.note = h('p', { class: 'chart-note' });
+    host.append(h('div', { class: 'chart-toolbar' }, h('p', { class: 'chart-hint', text: 'Drag to zoom \u00b7 double-click to reset' })), this.plotEl, this.note);
+    const { cdf } = opts;
+    this.note.textContent = cdf.shown < cdf.count
+      ? `The curve is drawn through ${formatInt(cdf.shown)} of the ${formatInt(cdf.count)} sorted errors, evenly by rank.`
+      : `All ${formatInt(cdf.count)} errors are drawn.`;
+    this.width = Math.max(260, host.clientWidth || 480);
+    this.u = new uPlot(this.options(), cdf.data, this.plotEl);
+    this.unwatch = watchWidth(host, (w) => { this.width = w; this.u.setSize({ width: w, height: this.height() }); });
+  }
+
+  height() { return Math.round(Math.min(420, Math.max(240, this.width * 0.7))); }
+
+  options() {
+    const { theme, cep50, cep95 } = this.opts;
+    return {
+      width: this.width,
+      height: this.height(),
+      class: 'gn-uplot',
+      legend: { live: true },
+      cursor: { drag: { x: true, y: false } },
+      scales: {
+        x: { time: false, range: (u, min, max) => [0, max > 0 ? max : 1] },
+        y: { auto: false, range: [0, 100] },
+      },
+      axes: [
+        { ...baseAxis(theme), label: 'Horizontal error (m)', labelSize: 18, values: (u, sp) => sp.map((v) => formatFixed(v, 2).replace(/\s/g, '')) },
+        { ...baseAxis(theme), label: 'Epochs within (%)', labelSize: 18, size: 56, splits: () => [0, 25, 50, 75, 100], values: (u, sp) => sp.map((v) => `${v}`) },
+      ],
+      series: [
+        { label: 'Error', value: (u, v) => (v == null ? '\u2014' : `${formatFixed(v, 3)} m`) },
+        { label: 'Within', stroke: theme.north, width: 2, value: (u, v) => (v == null ? '\u2014' : `${v.toFixed(1)} %`) },
+      ],
+      hooks: {
+        draw: [(u) => {
+          const ctx = u.ctx, k = dpr();
+          const { left, top, width, height } = u.bbox;
+          ctx.save();
+          ctx.beginPath(); ctx.rect(left, top, width, height); ctx.clip();
+          ctx.font = `${11 * k}px ${theme.font.replace(/^\d+px\s*/, '')}`;
+          for (const [name, r, p, color, dash] of [['CEP50', cep50, 50, theme.cep50, [6, 4]], ['CEP95', cep95, 95, theme.cep95, []]]) {
+            if (!Number.isFinite(r)) continue;
+            const x = u.valToPos(r, 'x', true), y = u.valToPos(p, 'y', true);
+            ctx.strokeStyle = color; ctx.lineWidth = 1.5 * k; ctx.setLineDash(dash.map((d) => d * k));
+            ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(x, y); ctx.lineTo(x, top + height); ctx.stroke();
+            ctx.setLineDash([]);
+            // Above the level line and left of the vertical one: the curve never goes there.
+            const label = `${name} ${formatFixed(r, 2)} m`;
+            ctx.fillStyle = color; ctx.textBaseline = 'bottom';
+            const tw = ctx.measureText(label).width;
+            ctx.fillText(label, Math.max(left + 4 * k, x - 6 * k - tw), y - 3 * k);
+          }
+          ctx.restore();
+        }],
+      },
+    };
+  }
+
+  destroy() { this.unwatch?.(); this.u?.destroy(); }
 }

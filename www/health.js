@@ -14,11 +14,18 @@ export const REASONS = {
   unused_type: ['Sentence type not used', 'Valid, but not a type the analysis uses (GSV, TXT, \u2026).'],
   before_first_epoch: ['Before the first epoch', 'A time-less sentence before any time-bearing one.'],
   duplicate_in_epoch: ['Duplicate in epoch', 'A second sentence of the same type in one epoch; the first is kept.'],
+  // Notes: lines kept, but worth knowing about.
+  missing_checksum: ['No checksum', 'Accepted without a *hh checksum.'],
+  checksum_ignored: ['Checksum ignored', 'A wrong checksum, accepted because checksums are ignored.'],
+  time_backwards: ['Time went backwards', 'An epoch earlier than the one before it.'],
+  gap: ['Gap in time', 'More than 1.5 nominal intervals since the previous epoch.'],
+  date_disagrees: ['Date disagrees', 'A date that does not fit the rest of the log.'],
+  no_height: ['No height', 'A fix without a height; its up error is not defined.'],
 };
 
 const KIND_LABEL = { rejected: 'rejected', not_used: 'not used', note: 'note' };
 
-export const reasonLabel = (r) => REASONS[r]?.[0] ?? r.replace(/_/g, ' ');
+export const reasonLabel = (r) => REASONS[r]?.[0] ?? (String(r).charAt(0).toUpperCase() + String(r).slice(1).replace(/_/g, ' '));
 
 const sum = (obj) => Object.values(obj || {}).reduce((a, b) => a + (Number(b) || 0), 0);
 
@@ -27,7 +34,8 @@ export function lineBreakdown(summary) {
   const rejected = sum(summary.rejected);
   const notUsed = sum(summary.not_used);
   const lines = summary.lines || 0;
-  return { lines, rejected, notUsed, used: Math.max(0, lines - rejected - notUsed) };
+  const used = Number.isFinite(summary.used) ? summary.used : Math.max(0, lines - rejected - notUsed);
+  return { lines, rejected, notUsed, used };
 }
 
 function tile(label, valueEl, sub) {
@@ -63,9 +71,11 @@ export function renderHealth(summary) {
 
   root.append(
     h('div', { class: 'tiles' },
-      tile('Lines', fieldCell(summary, 'lines', 'count', { tag: 'div', className: 'tile-value' }), 'non-empty lines read'),
-      tile('Bytes', fieldCell(summary, 'bytes', 'count', { tag: 'div', className: 'tile-value', display: formatBytes(summary.bytes) }), `${formatInt(summary.bytes)} bytes`),
-      tile('Used', derived('used', b.used), pct(b.used, b.lines)),
+      tile('Lines', fieldCell(summary, 'lines', 'count', { tag: 'div', className: 'tile-value' }), 'non-empty'),
+      tile('Bytes', fieldCell(summary, 'bytes', 'count', { tag: 'div', className: 'tile-value', display: formatBytes(summary.bytes) }), 'in the file'),
+      tile('Used', Number.isFinite(summary.used)
+        ? fieldCell(summary, 'used', 'count', { tag: 'div', className: 'tile-value' })
+        : derived('used', b.used), pct(b.used, b.lines)),
       tile('Not used', derived('not_used', b.notUsed), pct(b.notUsed, b.lines)),
       tile('Rejected', derived('rejected', b.rejected), pct(b.rejected, b.lines)),
     ),
@@ -103,7 +113,13 @@ export function renderHealth(summary) {
     h('tbody', {}, dropRows.length ? dropRows : h('tr', {}, h('td', { attrs: { colspan: 2 }, class: 'missing', text: 'Every line was used.' }))),
   );
 
-  root.append(h('div', { class: 'two-tables' }, sentTable, dropTable));
+  const talkers = Object.entries(summary.talkers || {}).sort((a, c) => c[1] - a[1]);
+  const talkerList = talkers.length
+    ? h('p', { class: 'talkers' }, h('span', { class: 'talkers-label', text: 'Talkers' }),
+      talkers.map(([t]) => h('span', { class: 'talker' },
+        h('span', { class: 'mono', text: t }), ' ', fieldCell(summary, `talkers.${t}`, 'count', { tag: 'span' }))))
+    : null;
+  root.append(h('div', { class: 'two-tables' }, h('div', {}, sentTable, talkerList), dropTable));
 
   // Diagnostics with examples.
   const diags = summary.diagnostics || [];

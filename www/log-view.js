@@ -4,8 +4,8 @@ import { h, clear, uniqueId } from './dom.js';
 import { formatInt, formatBytes, formatDuration, formatFixed } from './format.js';
 import { renderHealth } from './health.js';
 import { renderStats } from './stats.js';
-import { TimeChart, ScatterChart, ZoomGroup, timeOfDay } from './charts.js';
-import { prepareTimeSeries, prepareScatter } from './series.js';
+import { TimeChart, ScatterChart, CdfChart, ZoomGroup, timeOfDay } from './charts.js';
+import { prepareTimeSeries, prepareScatter, radialCdf } from './series.js';
 import { chartTheme } from './theme.js';
 
 function card(title, sub, ...content) {
@@ -58,12 +58,15 @@ export function createLogView(panel) {
     chartHosts = {
       position: h('div', { class: 'chart-host' }),
       scatter: h('div', { class: 'chart-host chart-host-square' }),
+      cdf: h('div', { class: 'chart-host' }),
       velocity: h('div', { class: 'chart-host' }),
     };
     const hasFix = summary.fixed_epochs > 0;
     if (hasFix) {
       panel.append(card('Position error against time', 'North, east and up errors about the reference, in metres.', chartHosts.position));
-      panel.append(card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter));
+      panel.append(h('div', { class: 'cards-2 even' },
+        card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter),
+        card('Horizontal error distribution', 'Share of fixed epochs whose horizontal error is within a distance: it crosses 50 % at CEP50 and 95 % at CEP95.', chartHosts.cdf)));
       panel.append(card('Velocity against time', 'North, east and up velocity, in metres per second.', chartHosts.velocity));
     } else {
       panel.append(card('Charts', null, h('p', { class: 'missing', text: 'No fixed epochs in this log, so there is nothing to plot. The log health above shows what was read.' })));
@@ -95,7 +98,7 @@ export function createLogView(panel) {
       const missing = axisCols.filter((_, i) => !keep[i]).map(([l]) => l.toLowerCase());
       if (missing.length) host.append(h('p', { class: 'chart-note', text: `No ${missing.join(' or ')} ${what} in this log.` }));
       charts.push(new TimeChart(host, {
-        title, yLabel, unit, decimals, columns, prepared, theme, group, startTod,
+        title, yLabel, unit, decimals, columns, prepared, theme, group, startTod, interval,
         describe: `Line chart of ${columns.map((c) => c.label.toLowerCase()).join(', ')} ${what} against time over ${span}, ${formatInt(prepared.points)} epochs. The numbers are in the statistics table.`,
       }));
     };
@@ -108,8 +111,14 @@ export function createLogView(panel) {
         prepared: sc, cep50: pos.cep50_m, cep95: pos.cep95_m, theme,
         describe: `Scatter plot of ${formatInt(sc.count)} horizontal errors, north against east, with CEP50 ${formatFixed(pos.cep50_m, 2)} m and CEP95 ${formatFixed(pos.cep95_m, 2)} m circles.`,
       }));
+      const cdf = radialCdf(sc.ex, sc.ny);
+      charts.push(new CdfChart(chartHosts.cdf, {
+        cdf, cep50: pos.cep50_m, cep95: pos.cep95_m, theme,
+        describe: `Cumulative distribution of ${formatInt(sc.count)} horizontal errors; 50 % are within ${formatFixed(pos.cep50_m, 2)} m and 95 % within ${formatFixed(pos.cep95_m, 2)} m.`,
+      }));
     } else {
       chartHosts.scatter.append(h('p', { class: 'missing', text: 'No horizontal positions to plot.' }));
+      chartHosts.cdf.append(h('p', { class: 'missing', text: 'No horizontal positions.' }));
     }
     timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], 'Velocity', 'Velocity', 'm/s', 3, 'velocity');
   }

@@ -187,3 +187,27 @@ export function prepareScatter(east, north) {
   }
   return { ex, ny, bounds: { minX, maxX, minY, maxY }, count: ex.length };
 }
+
+/**
+ * Empirical distribution of the horizontal radial error r = sqrt(e^2 + n^2): the k-th smallest of
+ * n values is plotted at k / (n - 1), the same linear interpolation numpy's percentile uses, so the
+ * curve crosses 50 % at CEP50 and 95 % at CEP95. Thinned to at most `maxPoints` by rank.
+ */
+export function radialCdf(ex, ny, maxPoints = 2000) {
+  const n = ex.length;
+  const r = new Float64Array(n);
+  for (let i = 0; i < n; i++) r[i] = Math.hypot(ex[i], ny[i]);
+  r.sort();
+  const X = [], Y = [];
+  if (n === 1) { X.push(r[0]); Y.push(100); }
+  const K = Math.min(n - 1, maxPoints);
+  let prev = -1;
+  for (let k = 0; k <= K && n > 1; k++) {
+    const i = Math.round((k * (n - 1)) / K);
+    if (i === prev) continue;
+    prev = i;
+    X.push(r[i]);
+    Y.push((100 * i) / (n - 1));
+  }
+  return { data: [X, Y], count: n, shown: X.length };
+}

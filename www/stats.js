@@ -13,14 +13,18 @@ export const REFERENCE_KIND = {
 
 function axisTable(summary, group, unit, kind, caption, unitLabel) {
   const cols = [['mean', 'Mean'], ['std', 'Std. dev.'], ['rms', 'RMS']];
+  // Newer cores also report how many epochs each axis has (n).
+  const withN = AXES.some(([axis]) => Number.isFinite(getPath(summary, `${group}.${axis}.n`)));
   return h('table', { class: 'data stats-axes' },
     h('caption', { text: caption }),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col', text: 'Axis' }),
-      cols.map(([, label]) => h('th', { scope: 'col', class: 'num', text: `${label} (${unitLabel})` })))),
+      cols.map(([, label]) => h('th', { scope: 'col', class: 'num', text: `${label} (${unitLabel})` })),
+      withN ? h('th', { scope: 'col', class: 'num', text: 'Epochs' }) : null)),
     h('tbody', {}, AXES.map(([axis, label]) => h('tr', {},
       h('th', { scope: 'row', text: label }),
-      cols.map(([stat]) => fieldCell(summary, `${group}.${axis}.${stat}_${unit}`, kind, { className: 'plain' }))))),
+      cols.map(([stat]) => fieldCell(summary, `${group}.${axis}.${stat}_${unit}`, kind, { className: 'plain' })),
+      withN ? fieldCell(summary, `${group}.${axis}.n`, 'count', { className: 'muted-num' }) : null))),
   );
 }
 
@@ -45,27 +49,30 @@ export function renderStats(summary) {
       kvTable(summary, 'Accuracy', [
         ['CEP50', 'position.cep50_m', 'm', { hint: 'median horizontal error' }],
         ['CEP95', 'position.cep95_m', 'm', { hint: '95 % of horizontal errors are smaller' }],
-        ['2DRMS', 'position.drms2_m', 'm', { hint: 'twice the horizontal RMS' }],
+        ['2DRMS', 'position.drms2_m', 'm', { hint: 'twice the horizontal RMS error' }],
         ['Vertical 95 %', 'position.vertical95_m', 'm', { hint: '95th percentile of |up|' }],
-      ]),
-      velTable,
-      kvTable(summary, 'Time line', [
-        ['Epochs', 'epochs', 'count'],
-        ['Fixed epochs', 'fixed_epochs', 'count', { hint: 'epochs with a position' }],
-        ['Start', 'start_utc', 'text', { className: 'mono' }],
-        ['End', 'end_utc', 'text', { className: 'mono' }],
-        ['Duration', 'duration_s', 'seconds'],
-        ['Rate', 'rate_hz', 'hz', { hint: 'from the median interval' }],
-        ['Gaps', 'gaps.count', 'count', { hint: 'intervals over 1.5 \u00d7 nominal' }],
-        ['Longest gap', 'gaps.longest_s', 'seconds'],
-        ['Time going backwards', 'time_backwards', 'count'],
-        ['Date known', 'date_known', 'bool', { hint: 'from RMC or ZDA' }],
       ]),
       kvTable(summary, 'Reference', [
         ['Latitude', 'reference.lat_deg', 'deg'],
         ['Longitude', 'reference.lon_deg', 'deg'],
         ['Ellipsoidal height', 'reference.height_m', 'm'],
         ['Kind', 'reference.kind', 'text', { display: REFERENCE_KIND[getPath(summary, 'reference.kind')] ?? getPath(summary, 'reference.kind') ?? undefined }],
+      ]),
+      velTable,
+      kvTable(summary, 'Epochs', [
+        ['Epochs', 'epochs', 'count'],
+        ['Fixed epochs', 'fixed_epochs', 'count', { hint: 'epochs with a position' }],
+        ['Rate', 'rate_hz', 'hz', { hint: 'from the median interval' }],
+        ...(summary.interval_s !== undefined ? [['Nominal interval', 'interval_s', 'secondsShort', { hint: 'median of the positive steps' }]] : []),
+        ['Gaps', 'gaps.count', 'count', { hint: 'intervals over 1.5 \u00d7 nominal' }],
+        ['Longest gap', 'gaps.longest_s', 'seconds'],
+        ['Time going backwards', 'time_backwards', 'count', { hint: 'intervals with a negative step' }],
+      ]),
+      kvTable(summary, 'Time span', [
+        ['Start', 'start_utc', 'text', { className: 'mono' }],
+        ['End', 'end_utc', 'text', { className: 'mono' }],
+        ['Duration', 'duration_s', 'seconds'],
+        ['Date known', 'date_known', 'bool', { hint: 'from RMC or ZDA' }],
       ]),
     ),
   );

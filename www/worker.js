@@ -107,7 +107,6 @@ async function run({ id, source, options }) {
   }
 
   const reader = new wasm.LogReader(options || undefined);
-  let finished = false;
   try {
     let offset = 0;
     let lastPost = 0;
@@ -126,7 +125,6 @@ async function run({ id, source, options }) {
     }
     post({ type: 'progress', id, phase: 'finishing', loaded: total, total });
     const out = reader.finish();
-    finished = true;
     const summary = plain(out.summary);
     const { series, transfer } = packSeries(out.series);
     post({
@@ -134,9 +132,8 @@ async function run({ id, source, options }) {
       meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm) },
     }, transfer);
   } finally {
-    if (!finished) {
-      try { reader.free(); } catch { /* already freed */ }
-    }
+    // finish() leaves the reader alive (it takes &mut self): always release its wasm memory.
+    try { reader.free(); } catch { /* already freed */ }
   }
 }
 

@@ -1,0 +1,261 @@
+// Browser tests of the GPS Noise Lab page: node --test tests/e2e/
+//
+// Needs: site/ assembled by scripts/build-site.sh (run here first unless SKIP_BUILD=1; it needs
+// pkg/ from `wasm-pack build --target web`), the CLI target/release/gpsnoise (`cargo build --release`;
+// GPSNOISE_BIN overrides the path), playwright-core from node_modules and a system Chromium
+// (`command -v chromium`, or CHROMIUM=/path). Never downloads a browser.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const LOG = path.join(ROOT, 'tests', 'data', 'logs', 'gpsd_telit-he910.log');
+const CLI = process.env.GPSNOISE_BIN || path.join(ROOT, 'target', 'release', 'gpsnoise');
+const HEADERS = JSON.parse(readFileSync(path.join(ROOT, 'pkg-config', 'headers.json'), 'utf8'));
+const REL = 1e-9;
+
+let server;
+let baseUrl;
+let browser;
+
+function findChromium() {
+  if (process.env.CHROMIUM) return process.env.CHROMIUM;
+  const r = spawnSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' });
+  const found = r.stdout.trim().split('\n')[0];
+  if (!found) throw new Error('No Chromium found (command -v chromium). Install the distribution\'s chromium package or set CHROMIUM=/path/to/chromium.');
+  return found;
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '', err = '';
+    const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /^Serving GPS Noise Lab at (http:\/\/127\.0\.0\.1:\d+\/)$/m.exec(out);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1], firstLine: out.split('\n')[0] }); }
+    });
+    child.stderr.on('data', (d) => { err += d; });
+    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited with ${code}.\n${err}`)); });
+  });
+}
+
+before(async () => {
+  if (!process.env.SKIP_BUILD) {
+    const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
+  }
+  if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
+  const s = await startServer();
+  server = s.child;
+  baseUrl = s.url;
+  browser = await chromium.launch({
+    executablePath: findChromium(),
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+/** A fresh context and page that records console errors, page errors and every request. */
+async function openPage() {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await context.newPage();
+  const problems = [];
+  const requests = new Set();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('crash', () => problems.push('page crashed'));
+  page.on('request', (r) => requests.add(r.url()));
+  context.on('request', (r) => requests.add(r.url()));
+  const response = await page.goto(baseUrl);
+  assert.equal(response.status(), 200);
+  await page.waitForFunction(() => document.body.dataset.engine === 'ready' || document.body.dataset.engine === 'failed', null, { timeout: 30000 });
+  const engine = await page.evaluate(() => document.body.dataset.engine);
+  assert.equal(engine, 'ready', `the WebAssembly core did not load: ${await page.locator('#alerts').innerText()}`);
+  return { context, page, problems, requests, response };
+}
+
+function assertClean({ problems, requests }) {
+  assert.deepEqual(problems, [], 'no console error, page error or crash');
+  const origin = new URL(baseUrl).origin;
+  const foreign = [...requests].filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('blob:') && !u.startsWith('data:'));
+  assert.deepEqual(foreign, [], 'every request stays on the page\'s origin');
+}
+
+async function waitForResults(page, timeout = 60000) {
+  await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state), null, { timeout });
+}
+
+// A path under a null object (e.g. velocity.up.mean_mps when velocity.up is null) reads as null.
+const getPath = (obj, p) => p.split('.').reduce((o, k) => (o == null ? o : o[k]), obj);
+
+function assertSameValue(field, shown, expected) {
+  if (typeof expected === 'number') {
+    const got = Number(shown);
+    assert.ok(shown !== '' && Number.isFinite(got), `${field}: shown ${JSON.stringify(shown)}, expected ${expected}`);
+    const tol = REL * Math.max(Math.abs(expected), Number.MIN_VALUE);
+    assert.ok(Math.abs(got - expected) <= tol || got === expected, `${field}: shown ${got}, CLI ${expected}`);
+  } else if (typeof expected === 'boolean') {
+    assert.equal(shown, String(expected), field);
+  } else if (expected === null) {
+    assert.equal(shown, '', `${field}: CLI has null`);
+  } else if (typeof expected === 'string') {
+    assert.equal(shown, expected, field);
+  } else {
+    assert.fail(`${field}: shown ${JSON.stringify(shown)} but the CLI summary has ${JSON.stringify(expected)} there`);
+  }
+}
+
+/** Every uPlot canvas: its size and how many clearly coloured (series) pixels it has. */
+async function canvasStats(page) {
+  return page.evaluate(() => [...document.querySelectorAll('.uplot canvas')].map((c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let painted = 0, coloured = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i + 3] === 0) continue;
+      painted++;
+      const mx = Math.max(data[i], data[i + 1], data[i + 2]), mn = Math.min(data[i], data[i + 1], data[i + 2]);
+      if (data[i + 3] > 100 && mx - mn > 60) coloured++;
+    }
+    return { width: c.width, height: c.height, painted, coloured };
+  }));
+}
+
+test('the served page sends the headers of pkg-config/headers.json', async () => {
+  const res = await fetch(baseUrl);
+  for (const [name, value] of Object.entries(HEADERS)) assert.equal(res.headers.get(name), value, name);
+  const wasm = await fetch(new URL('pkg/gpsnoise_bg.wasm', baseUrl));
+  assert.equal(wasm.headers.get('content-type'), 'application/wasm');
+  const js = await fetch(new URL('app.js', baseUrl));
+  assert.match(js.headers.get('content-type'), /^text\/javascript/);
+});
+
+test('the telit log: the page shows the numbers of `gpsnoise summary --json`, draws the charts, stays on its origin', { timeout: 120000 }, async () => {
+  if (!existsSync(CLI)) assert.fail(`The CLI ${CLI} is missing: run \`cargo build --release\` first (or set GPSNOISE_BIN).`);
+  const cli = JSON.parse(execFileSync(CLI, ['summary', LOG, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 }));
+
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.setInputFiles('#file-input', LOG);
+    await waitForResults(page);
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
+
+    const shown = await page.$$eval('[data-field]', (els) => els.map((e) => [e.dataset.field, e.dataset.value]));
+    const fields = new Map(shown);
+    assert.equal(fields.size, shown.length, 'each data-field appears once');
+
+    const required = ['epochs', 'fixed_epochs', 'lines', 'bytes', 'position.north.std_m', 'position.cep50_m', 'position.up.rms_m',
+      ...Object.keys(cli.rejected || {}).map((k) => `rejected.${k}`),
+      ...Object.keys(cli.not_used || {}).map((k) => `not_used.${k}`),
+      ...Object.keys(cli.sentences || {}).map((k) => `sentences.${k}`)];
+    for (const f of required) assert.ok(fields.has(f), `the page shows ${f}`);
+    assert.ok(cli.fixed_epochs > 0, 'the telit log has fixed epochs');
+
+    // Every number (and string) the page labels with a summary path equals the CLI's.
+    for (const [field, value] of fields) assertSameValue(field, value, getPath(cli, field));
+    // And reasons that the CLI does not report are not invented by the page.
+    for (const group of ['rejected', 'not_used']) {
+      const onPage = [...fields.keys()].filter((f) => f.startsWith(`${group}.`)).map((f) => f.slice(group.length + 1)).sort();
+      assert.deepEqual(onPage, Object.keys(cli[group] || {}).sort(), `${group} reasons`);
+    }
+    // The diagnostics list is complete, with examples.
+    assert.equal(await page.locator('.diagnostics > li').count(), (cli.diagnostics || []).length, 'one entry per diagnostic');
+
+    // No error region for a good log.
+    assert.equal(await page.locator('#alerts .alert-error').count(), 0, 'no error shown');
+
+    // Charts: position, scatter, distribution, velocity; drawn with series colours.
+    await page.waitForTimeout(300);
+    const canvases = await canvasStats(page);
+    assert.ok(canvases.length >= 3, `at least 3 uPlot charts (got ${canvases.length})`);
+    for (const [i, c] of canvases.entries()) {
+      assert.ok(c.width > 100 && c.height > 100, `chart ${i} has a size (${c.width}x${c.height})`);
+      assert.ok(c.coloured > 200, `chart ${i} has drawn series (${c.coloured} coloured pixels)`);
+    }
+
+    // Interactions: drag-zoom the first time chart, then reset with a double click.
+    const over = page.locator('.uplot .u-over').first();
+    await over.scrollIntoViewIfNeeded();
+    const box = await over.boundingBox();
+    await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2);
+    const legend = await page.locator('.uplot .u-legend').first().innerText();
+    assert.match(legend, /North[\s\S]*m/, 'the legend reads out values at the cursor');
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width * 0.5, box.y + box.height / 2, { steps: 4 });
+    await page.mouse.up();
+    const reset = page.getByRole('button', { name: 'Reset zoom' }).first();
+    assert.equal(await reset.isEnabled(), true, 'zoomed in');
+    await page.mouse.dblclick(box.x + box.width * 0.4, box.y + box.height / 2);
+    assert.equal(await reset.isDisabled(), true, 'zoom reset');
+
+    assert.ok([...ctx.requests].some((u) => u.endsWith('/pkg/gpsnoise_bg.wasm')), 'the wasm was loaded (requests are being observed)');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+test('the sample button analyses a synthetic 24 h 1 Hz log: 86 400 fixed epochs', { timeout: 240000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('button', { name: 'Try the sample' }).click();
+    await waitForResults(page, 200000);
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'done', await page.locator('#alerts').innerText());
+    assert.equal(await page.getAttribute('[data-field="fixed_epochs"]', 'data-value'), '86400');
+    assert.equal(await page.getAttribute('[data-field="epochs"]', 'data-value'), '86400');
+    const canvases = await canvasStats(page);
+    assert.ok(canvases.length >= 3 && canvases.every((c) => c.coloured > 200), 'charts drawn');
+    assert.match(await page.locator('.chart-note').first().innerText(), /minimum and maximum per pixel column/, 'says that the series is decimated');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+test('dropping a file of garbage bytes shows the error region, and the page keeps working', { timeout: 120000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    // Deterministic pseudo-random bytes (no NMEA in there).
+    let x = 0x2545f491;
+    const bytes = Array.from({ length: 48 * 1024 }, () => { x ^= x << 13; x ^= x >>> 17; x ^= x << 5; return x & 0xff; });
+    const dataTransfer = await page.evaluateHandle((b) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([new Uint8Array(b)], 'garbage.bin', { type: 'application/octet-stream' }));
+      return dt;
+    }, bytes);
+    await page.dispatchEvent('main', 'dragenter', { dataTransfer });
+    assert.equal(await page.locator('#drop-overlay').isVisible(), true, 'the drop overlay shows while dragging');
+    await page.dispatchEvent('main', 'dragover', { dataTransfer });
+    await page.dispatchEvent('main', 'drop', { dataTransfer });
+    await waitForResults(page);
+
+    const alert = page.locator('#alerts .alert-error');
+    await alert.first().waitFor({ state: 'visible', timeout: 10000 });
+    assert.match(await alert.first().innerText(), /garbage\.bin/);
+    assert.equal(await page.locator('#drop-overlay').isVisible(), false, 'overlay gone');
+    assert.equal(await page.getAttribute('[data-field="fixed_epochs"]', 'data-value'), '0');
+
+    // Still alive: a real log afterwards gives results and clears the error.
+    await page.setInputFiles('#file-input', LOG);
+    await page.waitForFunction(() => document.querySelector('[data-field="fixed_epochs"]')?.dataset.value !== '0', null, { timeout: 60000 });
+    assert.equal(await page.locator('#alerts .alert-error').count(), 0, 'error cleared by the next run');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
