@@ -79,8 +79,11 @@ function onOptionsChange() {
   const r = readOptions();
   els.refError.textContent = r.ok ? '' : r.error;
   if (!r.ok) { r.field.setAttribute('aria-invalid', 'true'); return; }
-  if (source) analyse(source);
+  // Re-run when the options really changed (a blur and a submit may both report one edit).
+  if (source && runKey(source, r.options) !== lastRunKey) analyse(source);
 }
+
+const runKey = (src, options) => `${src.id}|${JSON.stringify(options)}`;
 
 els.form.addEventListener('submit', (e) => { e.preventDefault(); onOptionsChange(); });
 els.form.addEventListener('change', onOptionsChange);
@@ -122,6 +125,8 @@ function progressText(name, p) {
 
 let source = null;
 let runSeq = 0;
+let lastRunKey = null;
+let sourceSeq = 0;
 
 async function analyse(src) {
   const opts = readOptions();
@@ -132,6 +137,7 @@ async function analyse(src) {
     return;
   }
   source = src;
+  lastRunKey = runKey(src, opts.options);
   const seq = ++runSeq;
   alerts.clear('error'); alerts.clear('warning'); alerts.clear('info');
   if (engine.fatal) {
@@ -188,7 +194,7 @@ function reportProblems({ summary }, name) {
 
 function selectFile(file) {
   if (!file) return;
-  analyse({ kind: 'file', file });
+  analyse({ kind: 'file', file, id: ++sourceSeq });
 }
 
 els.fileInput.addEventListener('change', () => {
@@ -197,7 +203,7 @@ els.fileInput.addEventListener('change', () => {
   els.fileInput.value = ''; // choosing the same file again still triggers a run
 });
 
-els.sampleBtn.addEventListener('click', () => analyse({ kind: 'sample' }));
+els.sampleBtn.addEventListener('click', () => analyse({ kind: 'sample', id: ++sourceSeq }));
 
 // Drag and drop anywhere on the page.
 const hasFiles = (e) => !!e.dataTransfer && Array.from(e.dataTransfer.types || []).includes('Files');

@@ -26,6 +26,12 @@ export function formatElapsed(t, incr = 1, span = Infinity) {
   if (span < 60) return `${t.toFixed(dec)} s`;
   const neg = t < 0;
   let s = Math.abs(t);
+  if (span >= 2 * 86400 && incr >= 3600) { // several days: "3 d 12:00"
+    const d = Math.floor(s / 86400 + 1e-9);
+    const rest = s - d * 86400;
+    const hh = Math.floor(rest / 3600 + 1e-9), mm = Math.round((rest - hh * 3600) / 60);
+    return `${neg ? '\u2212' : ''}${d} d${rest > 1 ? ` ${hh}:${String(mm).padStart(2, '0')}` : ''}`;
+  }
   const hh = Math.floor(s / 3600); s -= hh * 3600;
   const mm = Math.floor(s / 60); s -= mm * 60;
   let ss = s.toFixed(dec);
@@ -48,6 +54,16 @@ function clockOf(t, startTod) {
 export function timeOfDay(iso) {
   const m = /(\d{2}):(\d{2}):(\d{2}(?:\.\d+)?)Z?$/.exec(iso || '');
   return m ? (+m[1]) * 3600 + (+m[2]) * 60 + parseFloat(m[3]) : null;
+}
+
+const tickFormats = new Map();
+/** Tick labels with as many decimals as the tick step needs (2.5 -> 1, 0.02 -> 2, 100 -> 0). */
+function formatTicks(splits, incr) {
+  let dec = 0; // the fewest decimals that write the step exactly (2.5 -> 1, 0.25 -> 2, 5 -> 0)
+  while (dec < 9 && Math.abs(Math.round(incr * 10 ** dec) - incr * 10 ** dec) > 1e-6 * incr * 10 ** dec) dec++;
+  let f = tickFormats.get(dec);
+  if (!f) tickFormats.set(dec, (f = new Intl.NumberFormat(undefined, { minimumFractionDigits: dec, maximumFractionDigits: dec })));
+  return splits.map((v) => (v == null ? '' : f.format(Math.abs(v) < incr * 1e-9 ? 0 : v).replace('-', '\u2212')));
 }
 
 /** Width of a value axis from its longest tick label. */
@@ -84,6 +100,17 @@ function watchWidth(el, fn) {
   });
   ro.observe(el);
   return () => { cancelAnimationFrame(frame); ro.disconnect(); };
+}
+
+/** Canvas text with a halo in the background colour, readable over dense points. */
+function haloText(ctx, text, x, y, color, halo, k) {
+  ctx.textBaseline = 'bottom';
+  ctx.lineJoin = 'round';
+  ctx.lineWidth = 3 * k;
+  ctx.strokeStyle = halo;
+  ctx.strokeText(text, x, y);
+  ctx.fillStyle = color;
+  ctx.fillText(text, x, y);
 }
 
 /** Links the x (time) zoom of several TimeCharts. */
@@ -174,7 +201,7 @@ export class TimeChart {
           label: `${this.opts.yLabel} (${unit})`,
           labelSize: 18,
           size: axisSize,
-          values: (u, splits) => splits.map((v) => formatFixed(v, Math.max(0, decimals - 1)).replace(/\s/g, '')),
+          values: (u, splits, ai, space, incr) => formatTicks(splits, incr),
         },
       ],
       series: [
@@ -220,12 +247,15 @@ export class TimeChart {
   }
 
   updateNote(dec) {
-    const { points, sorted, breaks } = this.prepared;
+    const { points, sorted, breaks, breakX } = this.prepared;
+    const [x0, x1] = this.window ?? this.fullRange;
+    // Epochs in view: the window's points minus the inserted gap breaks.
+    const epochs = dec.inWindow - (lowerBound(breakX, x1 + 1e-9) - lowerBound(breakX, x0));
     const parts = [];
     if (dec.decimated) {
-      parts.push(`Showing ${formatInt(dec.shown)} points for ${formatInt(dec.inWindow)} epochs in view (minimum and maximum per pixel column, so no spike is hidden); zoom in to see every epoch.`);
+      parts.push(`Showing ${formatInt(dec.shown)} points for ${formatInt(epochs)} epochs in view (minimum and maximum per pixel column, so no spike is hidden); zoom in to see every epoch.`);
     } else {
-      parts.push(`All ${formatInt(dec.inWindow)} epochs in view are drawn (${formatInt(points)} in total).`);
+      parts.push(`All ${formatInt(epochs)} epochs in view are drawn (${formatInt(points)} in total).`);
     }
     if (breaks) parts.push(`Lines are broken at ${formatInt(breaks)} gap${breaks === 1 ? '' : 's'}.`);
     if (sorted) parts.push('Time went backwards in the log; epochs are drawn in time order.');
@@ -276,12 +306,12 @@ export class ScatterChart {
 
   sizeFor(w) {
     const width = Math.max(260, Math.min(w, 620));
-    // Axis sizes are fixed (below) so the plotting area is exactly (width - 64) x (height - 46).
-    return { width, height: Math.round(width - 64 + 46) };
+    // Axis sizes are fixed (below) so the plotting area is exactly (width - 72) x (height - 46).
+    return { width, height: Math.round(width - 72 + 46) };
   }
 
   plotDims() {
-    const W = this.u ? this.u.bbox.width / dpr() : this.size.width - 64;
+    const W = this.u ? this.u.bbox.width / dpr() : this.size.width - 72;
     const H = this.u ? this.u.bbox.height / dpr() : this.size.height - 46;
     return { W: Math.max(10, W), H: Math.max(10, H) };
   }
@@ -306,7 +336,7 @@ export class ScatterChart {
 
   options() {
     const { theme } = this.opts;
-    const axisVals = (u, splits) => splits.map((v) => formatFixed(v, 2).replace(/\s/g, ''));
+    const axisVals = (u, splits, ai, space, incr) => formatTicks(splits, incr);
     return {
       width: this.size.width,
       height: this.size.height,
@@ -324,7 +354,7 @@ export class ScatterChart {
       },
       axes: [
         { ...baseAxis(theme), label: 'East (m)', labelSize: 18, size: 46, space: 60, values: axisVals },
-        { ...baseAxis(theme), label: 'North (m)', labelSize: 18, size: 64, space: 40, values: axisVals },
+        { ...baseAxis(theme), label: 'North (m)', labelSize: 18, size: 72, space: 40, values: axisVals },
       ],
       series: [
         { label: 'East' },
@@ -435,9 +465,7 @@ export class ScatterChart {
       ctx.stroke();
       ctx.setLineDash([]);
       const a = -Math.PI / 4;
-      ctx.fillStyle = color;
-      ctx.textBaseline = 'bottom';
-      ctx.fillText(`${name} ${formatFixed(r, 2)} m`, ox + rx * Math.cos(a) + 4 * k, oy + ry * Math.sin(a) - 2 * k);
+      haloText(ctx, `${name} ${formatFixed(r, 2)} m`, ox + rx * Math.cos(a) + 4 * k, oy + ry * Math.sin(a) - 2 * k, color, theme.surface, k);
     }
     ctx.restore();
   }
@@ -479,7 +507,7 @@ export class CdfChart {
         y: { auto: false, range: [0, 100] },
       },
       axes: [
-        { ...baseAxis(theme), label: 'Horizontal error (m)', labelSize: 18, values: (u, sp) => sp.map((v) => formatFixed(v, 2).replace(/\s/g, '')) },
+        { ...baseAxis(theme), label: 'Horizontal error (m)', labelSize: 18, values: (u, sp, ai, space, incr) => formatTicks(sp, incr) },
         { ...baseAxis(theme), label: 'Epochs within (%)', labelSize: 18, size: 56, splits: () => [0, 25, 50, 75, 100], values: (u, sp) => sp.map((v) => `${v}`) },
       ],
       series: [
@@ -501,9 +529,8 @@ export class CdfChart {
             ctx.setLineDash([]);
             // Above the level line and left of the vertical one: the curve never goes there.
             const label = `${name} ${formatFixed(r, 2)} m`;
-            ctx.fillStyle = color; ctx.textBaseline = 'bottom';
             const tw = ctx.measureText(label).width;
-            ctx.fillText(label, Math.max(left + 4 * k, x - 6 * k - tw), y - 3 * k);
+            haloText(ctx, label, Math.max(left + 4 * k, x - 6 * k - tw), y - 3 * k, color, theme.surface, k);
           }
           ctx.restore();
         }],

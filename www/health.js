@@ -50,7 +50,11 @@ function derived(name, value, text) {
 }
 
 function pct(n, total) {
-  return total > 0 ? `${((100 * n) / total).toFixed(n === total || n === 0 ? 0 : 1)} %` : '';
+  if (!(total > 0)) return '';
+  const p = (100 * n) / total;
+  if (n > 0 && p < 0.1) return '< 0.1 %';
+  if (n < total && p > 99.9) return '> 99.9 %';
+  return `${p.toFixed(n === total || n === 0 ? 0 : 1)} %`;
 }
 
 function breakdownBar({ lines, used, notUsed, rejected }) {

@@ -7,7 +7,8 @@
  * - sorts by time when the log's time went backwards (uPlot needs an ascending x),
  * - inserts a NaN break at each gap longer than 1.5 nominal intervals, so lines do not bridge gaps.
  * Returns { x: Float64Array, ys: Float64Array[] (NaN = missing), sorted: boolean, breaks: number,
- *           finite: number[] (count of finite values per column) }.
+ *           breakX: Float64Array (x of the inserted breaks), finite: number[] (finite values per
+ *           column), points: number (epochs) }.
  */
 export function prepareTimeSeries(t, columns, nominalInterval) {
   const n = t ? t.length : 0;
@@ -30,11 +31,12 @@ export function prepareTimeSeries(t, columns, nominalInterval) {
   const x = new Float64Array(m);
   const ys = columns.map(() => new Float64Array(m));
   const finite = columns.map(() => 0);
-  let j = 0;
+  const breakX = new Float64Array(breaks);
+  let j = 0, b = 0;
   for (let k = 0; k < idx.length; k++) {
     const i = idx[k];
     if (k > 0 && t[i] - t[idx[k - 1]] > gapLimit) {
-      x[j] = (t[i] + t[idx[k - 1]]) / 2;
+      x[j] = breakX[b++] = (t[i] + t[idx[k - 1]]) / 2;
       for (const y of ys) y[j] = NaN;
       j++;
     }
@@ -46,7 +48,7 @@ export function prepareTimeSeries(t, columns, nominalInterval) {
     });
     j++;
   }
-  return { x, ys, sorted, breaks, finite, points: idx.length };
+  return { x, ys, sorted, breaks, breakX, finite, points: idx.length };
 }
 
 function medianPositiveDt(t, idx) {

@@ -11,6 +11,12 @@ export const REFERENCE_KIND = {
   user: 'given',
 };
 
+/** "2019-03-12T10:51:53.710Z" -> "2019-03-12 10:51:53.710 UTC" (breakable at the space). */
+function utcText(iso) {
+  if (typeof iso !== 'string') return undefined;
+  return iso.replace('T', ' ').replace(/Z$/, ' UTC');
+}
+
 function axisTable(summary, group, unit, kind, caption, unitLabel) {
   const cols = [['mean', 'Mean'], ['std', 'Std. dev.'], ['rms', 'RMS']];
   // Newer cores also report how many epochs each axis has (n).
@@ -69,8 +75,8 @@ export function renderStats(summary) {
         ['Time going backwards', 'time_backwards', 'count', { hint: 'intervals with a negative step' }],
       ]),
       kvTable(summary, 'Time span', [
-        ['Start', 'start_utc', 'text', { className: 'mono' }],
-        ['End', 'end_utc', 'text', { className: 'mono' }],
+        ['Start', 'start_utc', 'text', { className: 'mono', display: utcText(summary.start_utc) }],
+        ['End', 'end_utc', 'text', { className: 'mono', display: utcText(summary.end_utc) }],
         ['Duration', 'duration_s', 'seconds'],
         ['Date known', 'date_known', 'bool', { hint: 'from RMC or ZDA' }],
       ]),
