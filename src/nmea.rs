@@ -102,7 +102,6 @@ impl fmt::Display for Reason {
 /// Lines keep the number an editor would show (blank lines count, CRLF is one break).
 /// Empty lines are not emitted. A line longer than [`MAX_LINE`] is emitted truncated to
 /// `MAX_LINE + 1` bytes so that the caller can tell it was overlong without holding it all.
-#[derive(Default)]
 pub struct LineSplitter {
     carry: Vec<u8>,
     carry_len: usize,
@@ -695,7 +694,7 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
 /// One international knot in m/s.
 pub const KNOT_MPS: f64 = 1852.0 / 3600.0;
 
-/// Appends `*hh` and CRLF to a sentence body written after `$`.
+/// The NMEA checksum (XOR of the bytes between `$` and `*`).
 pub fn checksum_of(body: &[u8]) -> u8 {
     body.iter().fold(0u8, |x, b| x ^ b)
 }
