@@ -17,8 +17,8 @@ fn main() {
         for c in bytes.chunks(1 << 20) {
             r.feed(c);
         }
-        let mut log = r.finish();
-        let (s, series) = gpsnoise::series::summarize(&mut log, None);
+        let log = r.finish();
+        let (s, series) = gpsnoise::series::summarize(&log, None);
         times.push(t.elapsed().as_secs_f64());
         fixed = s.fixed_epochs;
         std::hint::black_box(series);

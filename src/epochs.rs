@@ -83,9 +83,14 @@ pub struct Tally {
 
 impl Tally {
     fn add(&mut self, line: u64, text: &[u8]) {
+        self.add_with(line, || example_text(text));
+    }
+
+    /// Counts one more; `text` makes the example's text, only while examples are still kept.
+    fn add_with(&mut self, line: u64, text: impl FnOnce() -> String) {
         self.count += 1;
         if self.examples.len() < EXAMPLES {
-            self.examples.push(Example { line, text: example_text(text) });
+            self.examples.push(Example { line, text: text() });
         }
     }
 }
@@ -153,6 +158,10 @@ pub struct Log {
     pub reasons: Vec<(Reason, Tally)>,
     pub notes: Vec<(Note, Tally)>,
     pub epochs: Vec<Epoch>,
+    /// Nominal sample interval: the median positive step between consecutive epochs, s.
+    pub interval_s: Option<f64>,
+    /// The longest step counted as a gap (> 1.5 intervals), s.
+    pub longest_gap_s: Option<f64>,
     /// True when epoch times are on a calendar (a date came from RMC or ZDA); then `t_ms` is
     /// milliseconds since 1970-01-01 UTC. Otherwise `t_ms` counts from midnight of the first day.
     pub date_known: bool,
@@ -259,13 +268,11 @@ impl Reader {
             st.epochs.push(e);
         }
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
+        let (interval_s, longest_gap_s) = timing(&st.epochs, &mut st.notes);
         for e in &st.epochs {
             if e.pos.is_some() && e.height_m.is_nan() {
-                st.notes[Note::NoHeight as usize].add(e.line, b"");
+                st.notes[Note::NoHeight as usize].add_with(e.line, || format!("epoch opened at line {}", e.line));
             }
-        }
-        for t in st.notes[Note::NoHeight as usize].examples.iter_mut() {
-            t.text = format!("epoch opened at line {}", t.line);
         }
         let reasons = Reason::ALL.iter().zip(st.reasons).filter(|(_, t)| t.count > 0).map(|(r, t)| (*r, t)).collect();
         let notes = Note::ALL.iter().zip(st.notes).filter(|(_, t)| t.count > 0).map(|(r, t)| (*r, t)).collect();
@@ -278,6 +285,8 @@ impl Reader {
             reasons,
             notes,
             epochs: st.epochs,
+            interval_s,
+            longest_gap_s,
             date_known,
         }
     }
@@ -443,17 +452,37 @@ fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
         e.t_ms = base * DAY_MS + e.tod_ms as i64;
         if let (Some(a), Some(date)) = (anchor, e.date) {
             if date as i64 - d != a {
-                let (y, m, dd) = nmea::civil_from_days(date as i64);
-                notes[Note::DateDisagrees as usize].count += 1;
-                if notes[Note::DateDisagrees as usize].examples.len() < EXAMPLES {
-                    notes[Note::DateDisagrees as usize]
-                        .examples
-                        .push(Example { line: e.line, text: format!("epoch dated {y:04}-{m:02}-{dd:02}") });
-                }
+                notes[Note::DateDisagrees as usize].add_with(e.line, || {
+                    let (y, m, dd) = nmea::civil_from_days(date as i64);
+                    format!("epoch dated {y:04}-{m:02}-{dd:02}")
+                });
             }
         }
     }
     anchor.is_some()
+}
+
+/// Backward steps and gaps between consecutive epochs, counted in `notes`; returns the nominal
+/// interval (median positive step) and the longest gap, in seconds.
+fn timing(epochs: &[Epoch], notes: &mut [Tally; 6]) -> (Option<f64>, Option<f64>) {
+    let dt_s = |w: &[Epoch]| (w[1].t_ms - w[0].t_ms) as f64 / 1000.0;
+    let mut dts: Vec<f64> = epochs.windows(2).map(dt_s).filter(|d| *d > 0.0).collect();
+    dts.sort_unstable_by(f64::total_cmp);
+    let interval = (!dts.is_empty()).then(|| {
+        let m = dts.len() / 2;
+        if dts.len() % 2 == 1 { dts[m] } else { 0.5 * (dts[m - 1] + dts[m]) }
+    });
+    let mut longest: Option<f64> = None;
+    for w in epochs.windows(2) {
+        let d = dt_s(w);
+        if d < 0.0 {
+            notes[Note::TimeBackwards as usize].add_with(w[1].line, || format!("{:.3} s back", -d));
+        } else if interval.is_some_and(|iv| d > 1.5 * iv) {
+            longest = Some(longest.map_or(d, |l| l.max(d)));
+            notes[Note::Gap as usize].add_with(w[1].line, || format!("{d:.3} s since the previous epoch"));
+        }
+    }
+    (interval, longest)
 }
 
 #[cfg(test)]

@@ -40,6 +40,6 @@ impl LogOptions {
 
 /// Reads a whole log and summarises it.
 pub fn summarize_bytes(bytes: &[u8], opts: &LogOptions) -> (series::Summary, series::Series) {
-    let mut log = epochs::read(bytes, opts.read_options());
-    series::summarize(&mut log, opts.reference)
+    let log = epochs::read(bytes, opts.read_options());
+    series::summarize(&log, opts.reference)
 }

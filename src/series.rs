@@ -247,9 +247,8 @@ pub struct Summary {
     pub velocity: VelocityStats,
 }
 
-/// Formats seconds on the log's time line as ISO 8601 UTC.
-pub fn format_utc(t_s: f64, date_known: bool) -> String {
-    let ms_total = (t_s * 1000.0).round() as i64;
+/// Formats milliseconds on the log's time line as ISO 8601 UTC.
+pub fn format_utc(ms_total: i64, date_known: bool) -> String {
     let days = ms_total.div_euclid(86_400_000);
     let ms = ms_total.rem_euclid(86_400_000);
     let (h, m, s, frac) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
@@ -262,45 +261,8 @@ pub fn format_utc(t_s: f64, date_known: bool) -> String {
 }
 
 /// Builds the summary and the series of a log.
-pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
+pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
     let (reference, series) = neu_series(log, user);
-    // Timing: backwards steps, nominal interval, gaps.
-    let t_ms: Vec<i64> = log.epochs.iter().map(|e| e.t_ms).collect();
-    let dt_s = |w: &[i64]| (w[1] - w[0]) as f64 / 1000.0;
-    let mut dts: Vec<f64> = t_ms.windows(2).map(dt_s).filter(|d| *d > 0.0).collect();
-    dts.sort_unstable_by(f64::total_cmp);
-    let interval = (!dts.is_empty()).then(|| {
-        let m = dts.len() / 2;
-        if dts.len() % 2 == 1 { dts[m] } else { 0.5 * (dts[m - 1] + dts[m]) }
-    });
-    let mut backwards = crate::epochs::Tally::default();
-    let mut gaps = crate::epochs::Tally::default();
-    let mut longest: Option<f64> = None;
-    for (i, w) in t_ms.windows(2).enumerate() {
-        let d = dt_s(w);
-        let e = &log.epochs[i + 1];
-        if d < 0.0 {
-            backwards.count += 1;
-            if backwards.examples.len() < crate::epochs::EXAMPLES {
-                backwards.examples.push(Example { line: e.line, text: format!("{:.3} s back", -d) });
-            }
-        } else if let Some(iv) = interval {
-            if d > 1.5 * iv {
-                gaps.count += 1;
-                longest = Some(longest.map_or(d, |l: f64| l.max(d)));
-                if gaps.examples.len() < crate::epochs::EXAMPLES {
-                    gaps.examples.push(Example { line: e.line, text: format!("{d:.3} s since the previous epoch") });
-                }
-            }
-        }
-    }
-    for (note, tally) in [(Note::TimeBackwards, backwards), (Note::Gap, gaps)] {
-        if tally.count > 0 {
-            log.notes.push((note, tally));
-        }
-    }
-    log.notes.sort_by_key(|(n, _)| *n);
-
     let mut rejected = BTreeMap::new();
     let mut not_used = BTreeMap::new();
     let mut diagnostics = Vec::new();
@@ -332,13 +294,13 @@ pub fn summarize(log: &mut Log, user: Option<Geodetic>) -> (Summary, Series) {
         epochs: log.epochs.len() as u64,
         fixed_epochs: series.t_s.len() as u64,
         date_known: log.date_known,
-        start_utc: first.map(|e| format_utc(e.t_s(), log.date_known)),
-        end_utc: last.map(|e| format_utc(e.t_s(), log.date_known)),
+        start_utc: first.map(|e| format_utc(e.t_ms, log.date_known)),
+        end_utc: last.map(|e| format_utc(e.t_ms, log.date_known)),
         duration_s: first.zip(last).map(|(a, b)| (b.t_ms - a.t_ms) as f64 / 1000.0),
-        rate_hz: interval.map(|i| 1.0 / i),
-        interval_s: interval,
+        rate_hz: log.interval_s.map(|i| 1.0 / i),
+        interval_s: log.interval_s,
         time_backwards: log.note(Note::TimeBackwards),
-        gaps: Gaps { count: log.note(Note::Gap), longest_s: longest },
+        gaps: Gaps { count: log.note(Note::Gap), longest_s: log.longest_gap_s },
         reference,
         position: position_stats(&series),
         velocity: velocity_stats(&series),
@@ -377,9 +339,9 @@ mod tests {
 
     #[test]
     fn utc_formatting() {
-        let t = nmea::days_from_civil(2017, 5, 25) as f64 * 86400.0 + 6.0 * 3600.0 + 22.0 * 60.0 + 15.09;
+        let t = nmea::days_from_civil(2017, 5, 25) as i64 * 86_400_000 + (6 * 3600 + 22 * 60 + 15) * 1000 + 90;
         assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
-        assert_eq!(format_utc(86400.0 + 5.0, false), "00:00:05.000Z");
+        assert_eq!(format_utc(86_405_000, false), "00:00:05.000Z");
     }
 
     #[test]

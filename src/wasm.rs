@@ -123,8 +123,8 @@ impl LogReader {
     #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series }")]
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
-        let mut log = reader.finish();
-        let (summary, s) = series::summarize(&mut log, self.opts.reference);
+        let log = reader.finish();
+        let (summary, s) = series::summarize(&log, self.opts.reference);
         let o = Object::new();
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());

@@ -5,10 +5,7 @@ mod common;
 
 #[test]
 fn real_logs_match_the_independent_reference() {
-    let mut diffs = Vec::new();
-    for (name, bytes, expected) in common::GOLDEN {
-        diffs.extend(common::check(name, bytes, expected));
-    }
+    let diffs = common::check_all();
     assert!(diffs.is_empty(), "{} differences:\n{}", diffs.len(), diffs.join("\n"));
 }
 
@@ -22,8 +19,8 @@ fn chunked_reading_gives_the_same_summary() {
         for c in bytes.chunks(chunk) {
             r.feed(c);
         }
-        let mut log = r.finish();
-        let (s, _) = gpsnoise::series::summarize(&mut log, None);
+        let log = r.finish();
+        let (s, _) = gpsnoise::series::summarize(&log, None);
         assert_eq!(s, whole, "{name} in chunks of {chunk}");
     }
 }

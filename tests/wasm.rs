@@ -10,10 +10,7 @@ use wasm_bindgen_test::wasm_bindgen_test;
 
 #[wasm_bindgen_test]
 fn core_in_wasm_matches_the_independent_reference() {
-    let mut diffs = Vec::new();
-    for (name, bytes, expected) in common::GOLDEN {
-        diffs.extend(common::check(name, bytes, expected));
-    }
+    let diffs = common::check_all();
     assert!(diffs.is_empty(), "{} differences:\n{}", diffs.len(), diffs.join("\n"));
 }
 

@@ -111,8 +111,8 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     let file = file.ok_or("summary: FILE missing (use - for stdin)")?;
     let mut reader = epochs::Reader::new(opts.read_options());
     read_input(&file, &mut reader)?;
-    let mut log = reader.finish();
-    let (s, _) = series::summarize(&mut log, opts.reference);
+    let log = reader.finish();
+    let (s, _) = series::summarize(&log, opts.reference);
     let mut out = std::io::stdout().lock();
     let written = if json {
         serde_json::to_writer_pretty(&mut out, &s).map_err(|e| e.to_string()).and_then(|_| writeln!(out).map_err(|e| e.to_string()))

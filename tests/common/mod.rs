@@ -73,6 +73,11 @@ pub fn compare(path: &str, want: &Value, got: &Value, out: &mut Vec<String>) {
     }
 }
 
+/// Checks every golden log; returns all differences.
+pub fn check_all() -> Vec<String> {
+    GOLDEN.iter().flat_map(|(name, bytes, expected)| check(name, bytes, expected)).collect()
+}
+
 /// Summarises one golden log with the library and returns the differences.
 pub fn check(name: &str, bytes: &[u8], expected: &str) -> Vec<String> {
     let want: Value = serde_json::from_str(expected).expect("expected JSON parses");
