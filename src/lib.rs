@@ -1,7 +1,7 @@
 //! GPS Noise Lab: the core.
 //!
 //! Plain Rust with no WebAssembly dependency; `wasm` (compiled for wasm32 only) is the one
-//! module that knows JavaScript, and `src/bin/gpsnoise.rs` is the command line over the same
+//! module that knows JavaScript, and `src/bin/gpsnoise/main.rs` is the command line over the same
 //! functions. See ARCHITECTURE.md for the code map and invariants, and docs/reading-nmea.md for
 //! the reading rules.
 //!
@@ -11,6 +11,7 @@
 
 pub mod epochs;
 pub mod geodesy;
+pub mod kalman;
 pub mod nmea;
 pub mod series;
 pub mod sim;

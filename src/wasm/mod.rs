@@ -9,11 +9,17 @@ use wasm_bindgen::prelude::*;
 
 use crate::{epochs, series, sim, LogOptions};
 
-fn to_js<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
+mod kalman;
+mod spectra;
+
+pub use kalman::*;
+pub use spectra::*;
+
+pub(crate) fn to_js<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }
 
-fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> Result<T, JsError> {
+pub(crate) fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> Result<T, JsError> {
     if v.is_undefined() || v.is_null() {
         return Ok(T::default());
     }
@@ -79,7 +85,7 @@ pub fn summarize(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "LogOptions
     to_js(&summary)
 }
 
-fn set(obj: &Object, key: &str, v: &JsValue) {
+pub(crate) fn set(obj: &Object, key: &str, v: &JsValue) {
     let _ = Reflect::set(obj, &JsValue::from_str(key), v);
 }
 

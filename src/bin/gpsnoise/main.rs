@@ -10,6 +10,8 @@ use gpsnoise::geodesy::Geodetic;
 use gpsnoise::series::{self, Summary};
 use gpsnoise::{epochs, nmea, sim, LogOptions};
 
+mod kf;
+
 const USAGE: &str = "\
 gpsnoise — GPS receiver error analysis (GPS Noise Lab)
 

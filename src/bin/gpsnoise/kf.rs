@@ -1,0 +1,1 @@
+//! `gpsnoise kf`, `gpsnoise paper-sim` and `gpsnoise filter` (issue 5).

@@ -1,0 +1,1 @@
+//! Kalman filtering with time-correlated plus white measurement noise (see issue 5).
