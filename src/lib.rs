@@ -9,10 +9,13 @@
 //! on WGS-84 with ellipsoidal heights; local frames North/East/Up; randomness only from explicit
 //! seeds.
 
+pub mod allan;
 pub mod epochs;
 pub mod geodesy;
 pub mod kalman;
 pub mod nmea;
+pub mod plan;
+pub mod psd;
 pub mod series;
 pub mod sim;
 
@@ -43,4 +46,18 @@ impl LogOptions {
 pub fn summarize_bytes(bytes: &[u8], opts: &LogOptions) -> (series::Summary, series::Series) {
     let log = epochs::read(bytes, opts.read_options());
     series::summarize(&log, opts.reference)
+}
+
+/// One axis of a read log on its regular time grid (NaN at missing epochs), with the grid's
+/// interval and the number of epochs that fell off the grid (more than a quarter interval from
+/// a grid time, or a second epoch at one): the input of the spectra, Allan deviation and
+/// autocorrelation.
+pub fn axis_on_grid(summary: &series::Summary, s: &series::Series, axis: series::Axis) -> Result<(Vec<f64>, f64, usize), String> {
+    let dt = summary.interval_s.ok_or("the log has no regular sampling interval (fewer than two epochs on its time line)")?;
+    let col = s.column(axis);
+    if !col.iter().any(|v| v.is_finite()) {
+        return Err(format!("the log has no {} {} values", axis.name(), if axis.unit() == "m" { "position" } else { "velocity" }));
+    }
+    let (g, off) = psd::on_grid(&s.t_s, col, dt).map_err(|e| e.to_string())?;
+    Ok((g, dt, off))
 }

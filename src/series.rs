@@ -351,3 +351,57 @@ mod tests {
         assert!(keys.windows(2).all(|w| w[0] != w[1]));
     }
 }
+
+/// One error series of a log: position error per axis or velocity error per axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Axis {
+    #[serde(rename = "north")]
+    North,
+    #[serde(rename = "east")]
+    East,
+    #[serde(rename = "up")]
+    Up,
+    #[serde(rename = "vel-north")]
+    VelNorth,
+    #[serde(rename = "vel-east")]
+    VelEast,
+    #[serde(rename = "vel-up")]
+    VelUp,
+}
+
+impl Axis {
+    pub const ALL: [Axis; 6] = [Axis::North, Axis::East, Axis::Up, Axis::VelNorth, Axis::VelEast, Axis::VelUp];
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::North => "north",
+            Axis::East => "east",
+            Axis::Up => "up",
+            Axis::VelNorth => "vel-north",
+            Axis::VelEast => "vel-east",
+            Axis::VelUp => "vel-up",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Axis> {
+        Axis::ALL.into_iter().find(|a| a.name() == s)
+    }
+    /// Unit of the series: "m" or "m/s".
+    pub fn unit(self) -> &'static str {
+        match self {
+            Axis::North | Axis::East | Axis::Up => "m",
+            _ => "m/s",
+        }
+    }
+}
+
+impl Series {
+    pub fn column(&self, a: Axis) -> &[f64] {
+        match a {
+            Axis::North => &self.north_m,
+            Axis::East => &self.east_m,
+            Axis::Up => &self.up_m,
+            Axis::VelNorth => &self.vel_north_mps,
+            Axis::VelEast => &self.vel_east_mps,
+            Axis::VelUp => &self.vel_up_mps,
+        }
+    }
+}

@@ -3,7 +3,9 @@
 //! Position errors per axis are first-order Gauss-Markov processes, discretised exactly:
 //! x(k+1) = Ψ x(k) + σ √(1 − Ψ²) u(k), Ψ = e^{−β Δt}, u ~ N(0, 1), x(0) ~ N(0, σ²), so the
 //! process is stationary with variance σ² at any step Δt (the paper's eq. 12 gain is a
-//! zero-order-hold approximation that is right only at Δt = 1 s; see the paper notes).
+//! zero-order-hold approximation that is right only at Δt = 1 s; see the paper notes); or
+//! second-order processes (eq. 9, [`Gm2`]) discretised exactly (Van Loan); each optionally
+//! with added white noise of standard deviation `white_m`.
 //! Velocity errors are white, N(0, σ_v²) per axis. The log is written as GGA + RMC and read back
 //! by the same reader as any receiver's log. Randomness comes from a seeded ChaCha8 generator:
 //! the same options give the same bytes on every platform.
@@ -25,6 +27,160 @@ pub struct Gm1 {
     pub beta_per_s: f64,
 }
 
+/// Second-order model of eq. 9: G(s) = (a s + b)/(s² + 2ζω_n s + ω_n²) driven by white noise
+/// of unit two-sided PSD, so S(ω) = (a²ω² + b²)/(ω⁴ + 2ω_n²(2ζ² − 1)ω² + ω_n⁴) (eq. 10 with
+/// the factor 2 Table 1 drops) and variance b²/(4ζω_n³) + a²/(4ζω_n). ζ > 1 (the paper's
+/// fits) is two real poles.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gm2 {
+    pub a: f64,
+    pub b: f64,
+    pub zeta: f64,
+    pub omega_n_rad_s: f64,
+}
+
+impl Gm2 {
+    pub fn variance(&self) -> f64 {
+        let (z, w) = (self.zeta, self.omega_n_rad_s);
+        self.b * self.b / (4.0 * z * w.powi(3)) + self.a * self.a / (4.0 * z * w)
+    }
+}
+
+/// The error model of one axis: first- or second-order, plus white noise (`white_m`, default
+/// 0). In JSON the fields decide: `{sigma_m, beta_per_s}` or `{a, b, zeta, omega_n_rad_s}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum AxisModel {
+    Gm1 {
+        sigma_m: f64,
+        beta_per_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    },
+    Gm2 {
+        a: f64,
+        b: f64,
+        zeta: f64,
+        omega_n_rad_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    },
+}
+
+impl AxisModel {
+    pub fn gm1(sigma_m: f64, beta_per_s: f64) -> Self {
+        AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 }
+    }
+    pub fn white_m(&self) -> f64 {
+        match *self {
+            AxisModel::Gm1 { white_m, .. } | AxisModel::Gm2 { white_m, .. } => white_m,
+        }
+    }
+    /// Checks the parameters; the message says which is wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let w = self.white_m();
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(format!("white_m must be ≥ 0, not {w}"));
+        }
+        match *self {
+            AxisModel::Gm1 { sigma_m, beta_per_s, .. } => {
+                if !(sigma_m.is_finite() && sigma_m >= 0.0 && pos(beta_per_s)) {
+                    return Err("sigma_m must be ≥ 0 and beta_per_s > 0".into());
+                }
+            }
+            AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, .. } => {
+                if !(a.is_finite() && b.is_finite() && pos(zeta) && pos(omega_n_rad_s)) {
+                    return Err("gm2 needs finite a, b and positive zeta, omega_n_rad_s".into());
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A second-order process, discretised exactly: the state x = [ξ, ξ'] of
+/// ξ'' + 2ζω_n ξ' + ω_n² ξ = u obeys x(k+1) = Φ x(k) + w(k), Φ = e^{AΔt}, w ~ N(0, Q_d),
+/// Q_d = ∫₀^Δt e^{As}BBᵀe^{Aᵀs} ds (Van Loan); the output is b ξ + a ξ'. The start is drawn
+/// from the stationary covariance diag(1/(4ζω_n³), 1/(4ζω_n)).
+pub struct Gm2Process {
+    phi: nalgebra::Matrix2<f64>,
+    /// Lower Cholesky factor of Q_d.
+    l: nalgebra::Matrix2<f64>,
+    c: nalgebra::RowVector2<f64>,
+    x: nalgebra::Vector2<f64>,
+}
+
+impl Gm2Process {
+    pub fn new(p: Gm2, dt_s: f64, rng: &mut ChaCha8Rng) -> Self {
+        use nalgebra::{Matrix2, Matrix4, RowVector2, Vector2};
+        let (z, w) = (p.zeta, p.omega_n_rad_s);
+        let a = Matrix2::new(0.0, 1.0, -w * w, -2.0 * z * w);
+        let mut m = Matrix4::zeros();
+        m.fixed_view_mut::<2, 2>(0, 0).copy_from(&(-a * dt_s));
+        m.fixed_view_mut::<2, 2>(2, 2).copy_from(&(a.transpose() * dt_s));
+        m[(1, 3)] = dt_s; // the B Bᵀ block, B = [0, 1]ᵀ
+        let e = m.exp();
+        let phi: Matrix2<f64> = e.fixed_view::<2, 2>(2, 2).transpose();
+        let q = phi * e.fixed_view::<2, 2>(0, 2);
+        let q = (q + q.transpose()) * 0.5;
+        let l11 = q[(0, 0)].max(0.0).sqrt();
+        let l21 = if l11 > 0.0 { q[(1, 0)] / l11 } else { 0.0 };
+        let l22 = (q[(1, 1)] - l21 * l21).max(0.0).sqrt();
+        let u0: f64 = StandardNormal.sample(rng);
+        let u1: f64 = StandardNormal.sample(rng);
+        let x = Vector2::new(u0 / (4.0 * z * w.powi(3)).sqrt(), u1 / (4.0 * z * w).sqrt());
+        Gm2Process { phi, l: Matrix2::new(l11, 0.0, l21, l22), c: RowVector2::new(p.b, p.a), x }
+    }
+    /// Returns the current output and steps once.
+    pub fn next(&mut self, rng: &mut ChaCha8Rng) -> f64 {
+        let y = (self.c * self.x)[0];
+        let u = nalgebra::Vector2::new(StandardNormal.sample(rng), StandardNormal.sample(rng));
+        self.x = self.phi * self.x + self.l * u;
+        y
+    }
+}
+
+/// The error process of one axis: the correlated part plus white noise.
+pub struct AxisProcess {
+    inner: Inner,
+    white_m: f64,
+}
+
+enum Inner {
+    Gm1(Gm1Process),
+    Gm2(Gm2Process),
+}
+
+impl AxisProcess {
+    pub fn new(m: AxisModel, dt_s: f64, rng: &mut ChaCha8Rng) -> Self {
+        let inner = match m {
+            AxisModel::Gm1 { sigma_m, beta_per_s, .. } => Inner::Gm1(Gm1Process::new(Gm1 { sigma_m, beta_per_s }, dt_s, rng)),
+            AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, .. } => Inner::Gm2(Gm2Process::new(Gm2 { a, b, zeta, omega_n_rad_s }, dt_s, rng)),
+        };
+        AxisProcess { inner, white_m: m.white_m() }
+    }
+    pub fn next(&mut self, rng: &mut ChaCha8Rng) -> f64 {
+        let v = match &mut self.inner {
+            Inner::Gm1(g) => g.next(rng),
+            Inner::Gm2(g) => g.next(rng),
+        };
+        if self.white_m > 0.0 {
+            let u: f64 = StandardNormal.sample(rng);
+            v + self.white_m * u
+        } else {
+            v
+        }
+    }
+}
+
+/// `n` samples of one axis' error at step `dt_s` from `seed` (for checks and teaching).
+pub fn series(m: AxisModel, dt_s: f64, n: usize, seed: u64) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut p = AxisProcess::new(m, dt_s, &mut rng);
+    (0..n).map(|_| p.next(&mut rng)).collect()
+}
+
 /// Options of the synthetic static log. Defaults: the paper's Table 2 (Kim & Suk 2012).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -32,9 +188,9 @@ pub struct SimOptions {
     pub hours: f64,
     pub rate_hz: f64,
     pub seed: u64,
-    pub north: Gm1,
-    pub east: Gm1,
-    pub up: Gm1,
+    pub north: AxisModel,
+    pub east: AxisModel,
+    pub up: AxisModel,
     /// Standard deviation of the white velocity error per horizontal axis, m/s.
     pub vel_sigma_mps: f64,
     /// Where the antenna truly is.
@@ -49,9 +205,9 @@ impl Default for SimOptions {
             hours: 24.0,
             rate_hz: 1.0,
             seed: 1,
-            north: Gm1 { sigma_m: 4.053, beta_per_s: 0.0023 },
-            east: Gm1 { sigma_m: 3.023, beta_per_s: 0.0020 },
-            up: Gm1 { sigma_m: 10.93, beta_per_s: 0.0016 },
+            north: AxisModel::gm1(4.053, 0.0023),
+            east: AxisModel::gm1(3.023, 0.0020),
+            up: AxisModel::gm1(10.93, 0.0016),
             vel_sigma_mps: 0.03,
             // Busan, Korea (the paper's authors' region); ellipsoidal height.
             truth: Geodetic { lat_deg: 35.2340, lon_deg: 129.0790, height_m: 50.0 },
@@ -127,9 +283,7 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
         return Err(format!("{} h at {} Hz is more than {MAX_EPOCHS:e} epochs", o.hours, o.rate_hz));
     }
     for (name, g) in [("north", o.north), ("east", o.east), ("up", o.up)] {
-        if !(g.sigma_m.is_finite() && g.sigma_m >= 0.0 && pos(g.beta_per_s)) {
-            return Err(format!("{name}: sigma_m must be ≥ 0 and beta_per_s > 0"));
-        }
+        g.validate().map_err(|e| format!("{name}: {e}"))?;
     }
     if !(o.vel_sigma_mps.is_finite() && o.vel_sigma_mps >= 0.0) {
         return Err("vel_sigma_mps must be ≥ 0".into());
@@ -142,9 +296,9 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
     let dt = 1.0 / o.rate_hz;
     let n = (o.hours * 3600.0 * o.rate_hz).round().max(0.0) as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
-    let mut gn = Gm1Process::new(o.north, dt, &mut rng);
-    let mut ge = Gm1Process::new(o.east, dt, &mut rng);
-    let mut gu = Gm1Process::new(o.up, dt, &mut rng);
+    let mut gn = AxisProcess::new(o.north, dt, &mut rng);
+    let mut ge = AxisProcess::new(o.east, dt, &mut rng);
+    let mut gu = AxisProcess::new(o.up, dt, &mut rng);
     let frame = LocalFrame::new(o.truth);
     let mut out = Vec::with_capacity(n * 150);
     let mut truth = Truth::default();

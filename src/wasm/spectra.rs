@@ -1,4 +1,141 @@
-//! Binding of spectra, Allan deviation and the planner (issue 3): `psd`, `allan`, `plan`.
+//! Binding of spectra, Allan deviation, autocorrelation and the planner: `onGrid`, `psd`,
+//! `allan`, `acf`, `plan`, `planMonteCarlo`, `planFigure`. Columns come back as
+//! `Float64Array`s; everything else is the object `gpsnoise … --json` prints.
 
-#[allow(unused_imports)]
+use js_sys::{Float64Array, Object};
+use wasm_bindgen::prelude::*;
+
 use super::{options, set, to_js};
+use crate::{allan, plan, psd};
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+/** Options of `psd`: give nperseg or n_segments (default: a power of two giving ≥ 8 segments). */
+export interface PsdOptions {
+  nperseg?: number; n_segments?: number;
+  /** Fraction of nperseg, default 0.5 (noverlap = floor(overlap·nperseg)). */
+  overlap?: number; noverlap?: number;
+  window?: "hann" | "rect"; detrend?: "mean" | "linear" | "none";
+  confidence?: number; bins_per_decade?: number;
+}
+/** A PSD: `psd` is S(ω), two-sided, per rad/s (x²·s); `psd_one_sided_per_hz` is scipy's P(f). */
+export interface Psd {
+  convention: string; dt_s: number; nperseg: number; noverlap: number; window: string; detrend: string;
+  confidence: number; n_segments: number; n_runs: number; n_runs_used: number; n_samples: number;
+  n_samples_used: number; n_samples_unused: number; n_gap_samples: number; dof: number;
+  eps_r: number; eps_r_dof: number; resolution_rad_s: number; variance: number; integral: number;
+  omega_rad_s: Float64Array; freq_hz: Float64Array; psd: Float64Array; psd_one_sided_per_hz: Float64Array;
+  ci_low: Float64Array; ci_high: Float64Array;
+  bins: { omega_rad_s: Float64Array; psd: Float64Array; ci_low: Float64Array; ci_high: Float64Array;
+          dof: Float64Array; count: Float64Array; log_bias: Float64Array };
+}
+export interface AllanOptions { taus?: "octave" | "decade" | "all"; confidence?: number }
+export interface Allan { convention: string; dt_s: number; confidence: number; tau_s: Float64Array; adev: Float64Array;
+  ci_low: Float64Array; ci_high: Float64Array; n: Float64Array; edf: Float64Array; edf_rule: string }
+export interface Acf { convention: string; dt_s: number; lag_s: Float64Array; acf: Float64Array; n: number; band95: number }
+export interface PlanOptions { model?: "gm1" | "gm2"; beta_per_s?: number; time_constant_s?: number; zeta?: number;
+  omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "zero" | "peak";
+  beta_accuracy?: number; dt_s?: number }
+"#;
+
+fn err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// Serialises `v`, then replaces the listed numeric arrays (also inside `bins`) by
+/// `Float64Array`s.
+fn columnar<T: serde::Serialize>(v: &T, cols: &[(&str, &[f64])], nested: Option<(&str, &[(&str, &[f64])])>) -> Result<JsValue, JsError> {
+    let o: Object = to_js(v)?.unchecked_into();
+    for (k, c) in cols {
+        set(&o, k, &Float64Array::from(*c).into());
+    }
+    if let Some((name, cols)) = nested {
+        let inner: Object = js_sys::Reflect::get(&o, &JsValue::from_str(name)).map_err(|_| JsError::new("missing field"))?.unchecked_into();
+        for (k, c) in cols {
+            set(&inner, k, &Float64Array::from(*c).into());
+        }
+    }
+    Ok(o.into())
+}
+
+/// Places samples taken at `t_s` on the grid t₀ + kΔt, NaN where none falls (gaps).
+#[wasm_bindgen(js_name = onGrid)]
+pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<Float64Array, JsError> {
+    let (g, _) = psd::on_grid(t_s, x, dt_s).map_err(err)?;
+    Ok(Float64Array::from(g.as_slice()))
+}
+
+/// Welch/Bartlett PSD of a series sampled every `dt_s` (NaN = gap): the object of
+/// `gpsnoise psd --json`.
+#[wasm_bindgen(unchecked_return_type = "Psd")]
+pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "PsdOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: psd::PsdOptions = options(options_js)?;
+    let p = psd::welch(series, dt_s, &o).map_err(err)?;
+    let count: Vec<f64> = p.bins.count.iter().map(|&c| c as f64).collect();
+    columnar(
+        &p,
+        &[
+            ("omega_rad_s", &p.omega_rad_s),
+            ("freq_hz", &p.freq_hz),
+            ("psd", &p.psd),
+            ("psd_one_sided_per_hz", &p.psd_one_sided_per_hz),
+            ("ci_low", &p.ci_low),
+            ("ci_high", &p.ci_high),
+        ],
+        Some((
+            "bins",
+            &[
+                ("omega_rad_s", &p.bins.omega_rad_s),
+                ("psd", &p.bins.psd),
+                ("ci_low", &p.bins.ci_low),
+                ("ci_high", &p.bins.ci_high),
+                ("dof", &p.bins.dof),
+                ("count", &count),
+                ("log_bias", &p.bins.log_bias),
+            ],
+        )),
+    )
+}
+
+/// Overlapping Allan deviation (series as rate data; NaN = gap).
+#[wasm_bindgen(unchecked_return_type = "Allan")]
+pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "AllanOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: allan::AllanOptions = options(options_js)?;
+    let a = allan::allan(series, dt_s, &o).map_err(err)?;
+    let n: Vec<f64> = a.n.iter().map(|&c| c as f64).collect();
+    columnar(
+        &a,
+        &[("tau_s", &a.tau_s), ("adev", &a.adev), ("ci_low", &a.ci_low), ("ci_high", &a.ci_high), ("n", &n), ("edf", &a.edf)],
+        None,
+    )
+}
+
+/// Biased autocorrelation (NaN = gap).
+#[wasm_bindgen(unchecked_return_type = "Acf")]
+pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ max_lag_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: allan::AcfOptions = options(options_js)?;
+    let a = allan::acf(series, dt_s, &o).map_err(err)?;
+    columnar(&a, &[("lag_s", &a.lag_s), ("acf", &a.acf)], None)
+}
+
+/// The PSD planner (eq. 4–6) or, with `beta_accuracy`, the β planner: the object of
+/// `gpsnoise plan --json`.
+#[wasm_bindgen]
+pub fn plan(#[wasm_bindgen(unchecked_param_type = "PlanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: plan::PlanOptions = options(options_js)?;
+    to_js(&plan::plan(&o).map_err(|e| JsError::new(&e))?)
+}
+
+/// Monte Carlo check of the β planner: `{beta_per_s, sigma_m, dt_s, record_s, runs, seed}`.
+#[wasm_bindgen(js_name = planMonteCarlo)]
+pub fn plan_monte_carlo(#[wasm_bindgen(unchecked_param_type = "{ beta_per_s?: number; sigma_m?: number; dt_s?: number; record_s?: number; runs?: number; seed?: number }")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: plan::MonteCarloOptions = options(options_js)?;
+    to_js(&plan::monte_carlo_beta(&o).map_err(|e| JsError::new(&e))?)
+}
+
+/// The curves of the paper's Fig. 1 (a)–(d) from the formulas.
+#[wasm_bindgen(js_name = planFigure)]
+pub fn plan_figure(#[wasm_bindgen(unchecked_param_type = "{ eps_r?: number; at?: \"zero\" | \"peak\"; a?: number; b?: number; omega_n_rad_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: plan::FigureOptions = options(options_js)?;
+    to_js(&plan::figure(&o))
+}

@@ -11,6 +11,7 @@ use gpsnoise::series::{self, Summary};
 use gpsnoise::{epochs, nmea, sim, LogOptions};
 
 mod kf;
+mod spectra;
 
 const USAGE: &str = "\
 gpsnoise — GPS receiver error analysis (GPS Noise Lab)
@@ -23,6 +24,25 @@ USAGE:
   gpsnoise simulate [--hours H] [--rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1).
+  gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
+  gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
+      Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
+      or a one-column CSV; NaN or an empty row is a gap). psd is S(ω), two-sided, per rad/s
+      (units²·s); psd_one_sided_per_hz is P(f) = 2·S(2πf), scipy.signal.welch's density.
+      PSD options: --nperseg N | --segments N_D, --overlap F (0.5), --window hann|rect (hann),
+      --detrend mean|linear|none (mean), --confidence C (0.95).
+  gpsnoise allan FILE.nmea [--axis …] | --series FILE.csv --dt SECONDS [--taus octave|decade|all]
+                 [--acf [--max-lag SECONDS]] [--json]
+      Overlapping Allan deviation (the series as rate data) with χ² intervals; --acf adds the
+      autocorrelation.
+  gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at zero|peak] [--json]
+  gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at zero|peak] [--json]
+      The paper's PSD planner (eq. 4–6): W_rad_s, segment_s, n_segments, record_s.
+  gpsnoise plan --model gm1 --beta B --beta-accuracy F [--dt S] [--monte-carlo RUNS [--seed S]] [--json]
+      Record length for a relative standard deviation F of the fitted β (Cramér–Rao bound),
+      optionally checked by Monte Carlo.
+  gpsnoise plan --figure [--eps-r R] [--at zero|peak]
+      The curves of the paper's Fig. 1 (a)–(d) as JSON.
   gpsnoise --version | --help
 ";
 
@@ -41,6 +61,9 @@ fn main() -> ExitCode {
     let r = match cmd.to_str() {
         Some("summary") => summary(rest),
         Some("simulate") => simulate(rest),
+        Some("psd") => spectra::psd(rest),
+        Some("allan") => spectra::allan(rest),
+        Some("plan") => spectra::plan(rest),
         Some("--help" | "-h" | "help") => {
             print!("{USAGE}");
             Ok(ExitCode::SUCCESS)
@@ -54,15 +77,15 @@ fn main() -> ExitCode {
     r.unwrap_or_else(fail)
 }
 
-fn parse_f64(what: &str, v: &str) -> Result<f64, String> {
+pub(crate) fn parse_f64(what: &str, v: &str) -> Result<f64, String> {
     v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("{what}: not a number: {v:?}"))
 }
 
-fn value(p: &mut lexopt::Parser) -> Result<String, String> {
+pub(crate) fn value(p: &mut lexopt::Parser) -> Result<String, String> {
     p.value().map_err(|e| e.to_string())?.into_string().map_err(|v| format!("not UTF-8: {v:?}"))
 }
 
-fn parse_reference(v: &str) -> Result<Geodetic, String> {
+pub(crate) fn parse_reference(v: &str) -> Result<Geodetic, String> {
     let parts: Vec<&str> = v.split(',').collect();
     if parts.len() != 3 {
         return Err(format!("--reference wants LAT,LON,H, got {v:?}"));
@@ -78,7 +101,7 @@ fn parse_reference(v: &str) -> Result<Geodetic, String> {
     Ok(g)
 }
 
-fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) -> Result<(), String> {
+pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) -> Result<(), String> {
     let mut f: Box<dyn Read> = if path == "-" {
         Box::new(std::io::stdin().lock())
     } else {

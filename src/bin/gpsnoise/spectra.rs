@@ -1,0 +1,370 @@
+//! `gpsnoise psd`, `gpsnoise allan` and `gpsnoise plan`.
+
+use std::ffi::OsString;
+use std::io::Write;
+use std::process::ExitCode;
+
+use gpsnoise::series::{self, Axis};
+use gpsnoise::{allan, epochs, plan, psd, LogOptions};
+
+use super::{parse_f64, read_input, value};
+
+/// Where the series comes from: an NMEA log's axis, or a one-column CSV.
+enum Source {
+    Log { file: OsString, axis: Axis, opts: LogOptions },
+    Csv { file: OsString, dt_s: Option<f64> },
+}
+
+/// The series and its interval, plus a description for the output.
+struct Input {
+    x: Vec<f64>,
+    dt_s: f64,
+    what: String,
+    unit: &'static str,
+}
+
+/// Reads a one-column CSV: an optional header line, `#` comments and blank lines skipped;
+/// `nan` or an empty field marks a gap. A bad row is an error naming its line.
+pub fn read_series_csv(text: &str) -> Result<Vec<f64>, String> {
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('#') || (t.is_empty() && out.is_empty()) {
+            continue;
+        }
+        let field = t.split(',').next().unwrap_or("").trim();
+        if field.is_empty() || field.eq_ignore_ascii_case("nan") {
+            out.push(f64::NAN);
+            continue;
+        }
+        match field.parse::<f64>() {
+            Ok(v) if v.is_finite() => out.push(v),
+            _ if out.is_empty() && i == 0 => {} // header
+            _ => return Err(format!("line {}: not a number: {field:?}", i + 1)),
+        }
+    }
+    Ok(out)
+}
+
+fn load(src: Source) -> Result<Input, String> {
+    match src {
+        Source::Csv { file, dt_s } => {
+            let dt_s = dt_s.ok_or("--series needs --dt SECONDS")?;
+            let text = if file == "-" {
+                let mut s = String::new();
+                std::io::Read::read_to_string(&mut std::io::stdin().lock(), &mut s).map_err(|e| e.to_string())?;
+                s
+            } else {
+                std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?
+            };
+            let x = read_series_csv(&text).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
+            Ok(Input { x, dt_s, what: file.to_string_lossy().into_owned(), unit: "x" })
+        }
+        Source::Log { file, axis, opts } => {
+            let mut reader = epochs::Reader::new(opts.read_options());
+            read_input(&file, &mut reader)?;
+            let log = reader.finish();
+            let (s, ser) = series::summarize(&log, opts.reference);
+            if !series::usable(&s) {
+                return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
+            }
+            let (x, dt_s, off) = gpsnoise::axis_on_grid(&s, &ser, axis).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
+            let mut what = format!("{} {} error", file.to_string_lossy(), axis.name());
+            if off > 0 {
+                what.push_str(&format!(" ({off} epochs off the {dt_s} s grid left out)"));
+            }
+            Ok(Input { x, dt_s, what, unit: axis.unit() })
+        }
+    }
+}
+
+/// An argument owned, so that the parser can be asked for its value.
+enum Arg {
+    Long(String),
+    Value(OsString),
+    Other(String),
+}
+
+fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
+    Ok(p.next().map_err(|e| e.to_string())?.map(|a| match a {
+        lexopt::Arg::Long(s) => Arg::Long(s.to_owned()),
+        lexopt::Arg::Value(v) => Arg::Value(v),
+        a => Arg::Other(a.unexpected().to_string()),
+    }))
+}
+
+fn unexpected(a: Arg) -> String {
+    match a {
+        Arg::Long(s) => format!("invalid option '--{s}'"),
+        Arg::Value(v) => format!("unexpected argument {:?}", v),
+        Arg::Other(m) => m,
+    }
+}
+
+/// Parses the options common to psd/allan: FILE, --axis, --series, --dt, reading options.
+fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogOptions) -> Result<bool, String> {
+    match arg {
+        Arg::Long(s) if s == "axis" => {
+            let v = value(p)?;
+            *axis = Axis::parse(&v).ok_or_else(|| format!("--axis wants north|east|up|vel-north|vel-east|vel-up, got {v:?}"))?;
+        }
+        Arg::Long(s) if s == "series" => {
+            *csv = true;
+            *file = Some(p.value().map_err(|e| e.to_string())?);
+        }
+        Arg::Long(s) if s == "dt" => *dt = Some(parse_f64("--dt", &value(p)?)?),
+        Arg::Long(s) if s == "ignore-checksums" => opts.ignore_checksums = true,
+        Arg::Long(s) if s == "reference" => opts.reference = Some(super::parse_reference(&value(p)?)?),
+        Arg::Value(v) if file.is_none() => *file = Some(v.clone()),
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    match f(&mut out).and_then(|_| out.flush()) {
+        // A reader that stops early (`| head`) is not an error.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r.map_err(|e| format!("writing the output: {e}")),
+    }
+}
+
+pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
+    let mut p = lexopt::Parser::from_args(args);
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let mut o = psd::PsdOptions::default();
+    let (mut json, mut csv_out) = (false, false);
+    while let Some(arg) = next(&mut p)? {
+        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+            continue;
+        }
+        let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
+        match name.as_str() {
+            "nperseg" => o.nperseg = Some(value(&mut p)?.parse().map_err(|_| "--nperseg wants a whole number of samples")?),
+            "segments" => o.n_segments = Some(value(&mut p)?.parse().map_err(|_| "--segments wants a whole number")?),
+            "overlap" => o.overlap = parse_f64("--overlap", &value(&mut p)?)?,
+            "window" => {
+                o.window = match value(&mut p)?.as_str() {
+                    "hann" => psd::Window::Hann,
+                    "rect" | "rectangular" | "boxcar" => psd::Window::Rect,
+                    v => return Err(format!("--window wants hann or rect, got {v:?}")),
+                }
+            }
+            "detrend" => {
+                o.detrend = match value(&mut p)?.as_str() {
+                    "mean" | "constant" => psd::Detrend::Mean,
+                    "linear" => psd::Detrend::Linear,
+                    "none" => psd::Detrend::None,
+                    v => return Err(format!("--detrend wants mean, linear or none, got {v:?}")),
+                }
+            }
+            "confidence" => o.confidence = parse_f64("--confidence", &value(&mut p)?)?,
+            "json" => json = true,
+            "csv" => csv_out = true,
+            _ => return Err(unexpected(arg)),
+        }
+    }
+    let file = file.ok_or("psd: FILE.nmea or --series FILE.csv missing")?;
+    let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
+    let input = load(src)?;
+    let r = psd::welch(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
+    write_out(|out| {
+        if json {
+            serde_json::to_writer(&mut *out, &r)?;
+            writeln!(out)
+        } else {
+            if !csv_out {
+                writeln!(out, "# PSD of {} ({}), dt {} s", input.what, input.unit, r.dt_s)?;
+                writeln!(out, "# psd: S(omega) two-sided per rad/s ({}^2*s); psd_one_sided_per_hz: P(f) ({}^2/Hz), scipy's", input.unit, input.unit)?;
+                writeln!(
+                    out,
+                    "# {} window, nperseg {}, noverlap {}, detrend {}, {} segments from {} of {} runs, {} of {} samples used, dof {:.2}, eps_r {:.4}, {:.0} % band",
+                    r.window.name(),
+                    r.nperseg,
+                    r.noverlap,
+                    r.detrend.name(),
+                    r.n_segments,
+                    r.n_runs_used,
+                    r.n_runs,
+                    r.n_samples_used,
+                    r.n_samples,
+                    r.dof,
+                    r.eps_r,
+                    r.confidence * 100.0
+                )?;
+                writeln!(out, "# variance {:.6e}, integral of the PSD {:.6e}", r.variance, r.integral)?;
+            }
+            writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
+            for k in 0..r.psd.len() {
+                writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
+            }
+            Ok(())
+        }
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
+    let mut p = lexopt::Parser::from_args(args);
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let mut o = allan::AllanOptions::default();
+    let (mut json, mut with_acf, mut max_lag) = (false, false, None);
+    while let Some(arg) = next(&mut p)? {
+        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+            continue;
+        }
+        let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
+        match name.as_str() {
+            "taus" => {
+                o.taus = match value(&mut p)?.as_str() {
+                    "octave" => allan::Taus::Octave,
+                    "decade" => allan::Taus::Decade,
+                    "all" => allan::Taus::All,
+                    v => return Err(format!("--taus wants octave, decade or all, got {v:?}")),
+                }
+            }
+            "confidence" => o.confidence = parse_f64("--confidence", &value(&mut p)?)?,
+            "acf" => with_acf = true,
+            "max-lag" => max_lag = Some(parse_f64("--max-lag", &value(&mut p)?)?),
+            "json" => json = true,
+            "csv" => {}
+            _ => return Err(unexpected(arg)),
+        }
+    }
+    let file = file.ok_or("allan: FILE.nmea or --series FILE.csv missing")?;
+    let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
+    let input = load(src)?;
+    let a = allan::allan(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
+    let c = if with_acf { Some(allan::acf(&input.x, input.dt_s, &allan::AcfOptions { max_lag_s: max_lag }).map_err(|e| format!("{}: {e}", input.what))?) } else { None };
+    write_out(|out| {
+        if json {
+            match &c {
+                Some(c) => serde_json::to_writer(&mut *out, &serde_json::json!({"allan": a, "acf": c}))?,
+                None => serde_json::to_writer(&mut *out, &a)?,
+            }
+            writeln!(out)
+        } else {
+            writeln!(out, "# overlapping Allan deviation of {} ({}) as rate data, dt {} s, {:.1} % interval ({})", input.what, input.unit, a.dt_s, a.confidence * 100.0, a.edf_rule)?;
+            writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
+            for k in 0..a.tau_s.len() {
+                writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
+            }
+            if let Some(c) = &c {
+                writeln!(out, "# autocorrelation (biased), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
+                writeln!(out, "lag_s,acf")?;
+                for k in 0..c.lag_s.len() {
+                    writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
+                }
+            }
+            Ok(())
+        }
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn hms(s: f64) -> String {
+    if !s.is_finite() {
+        return "–".into();
+    }
+    if s < 120.0 {
+        format!("{s:.1} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 3.0 * 86400.0 {
+        format!("{:.2} h", s / 3600.0)
+    } else {
+        format!("{:.2} days", s / 86400.0)
+    }
+}
+
+pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
+    use lexopt::prelude::*;
+    let mut p = lexopt::Parser::from_args(args);
+    let mut o = plan::PlanOptions::default();
+    let (mut json, mut figure, mut mc_runs, mut seed, mut sigma) = (false, false, None, 1u64, 1.0);
+    let num = |p: &mut lexopt::Parser, name: &str| -> Result<Option<f64>, String> { Ok(Some(parse_f64(name, &value(p)?)?)) };
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Long("model") => o.model = value(&mut p)?,
+            Long("beta") => o.beta_per_s = num(&mut p, "--beta")?,
+            Long("time-constant") => o.time_constant_s = num(&mut p, "--time-constant")?,
+            Long("zeta") => o.zeta = num(&mut p, "--zeta")?,
+            Long("omega-n") => o.omega_n_rad_s = num(&mut p, "--omega-n")?,
+            Long("a") => o.a = num(&mut p, "--a")?,
+            Long("b") => o.b = num(&mut p, "--b")?,
+            Long("eps-b") => o.eps_b = num(&mut p, "--eps-b")?,
+            Long("eps-r") => o.eps_r = num(&mut p, "--eps-r")?,
+            Long("at") => {
+                o.at = match value(&mut p)?.as_str() {
+                    "zero" => plan::At::Zero,
+                    "peak" => plan::At::Peak,
+                    v => return Err(format!("--at wants zero or peak, got {v:?}")),
+                }
+            }
+            Long("beta-accuracy") => o.beta_accuracy = num(&mut p, "--beta-accuracy")?,
+            Long("dt") => o.dt_s = num(&mut p, "--dt")?,
+            Long("monte-carlo") => mc_runs = Some(value(&mut p)?.parse::<usize>().map_err(|_| "--monte-carlo wants a number of runs")?),
+            Long("seed") => seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
+            Long("sigma") => sigma = parse_f64("--sigma", &value(&mut p)?)?,
+            Long("figure") => figure = true,
+            Long("json") => json = true,
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    if figure {
+        let f = plan::figure(&plan::FigureOptions { eps_r: o.eps_r.unwrap_or(0.2), at: o.at, ..Default::default() });
+        write_out(|out| {
+            serde_json::to_writer(&mut *out, &f)?;
+            writeln!(out)
+        })?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let r = plan::plan(&o)?;
+    let mc = match (&r, mc_runs) {
+        (plan::Plan::Beta(b), Some(runs)) => Some(plan::monte_carlo_beta(&plan::MonteCarloOptions {
+            beta_per_s: b.beta_per_s,
+            sigma_m: sigma,
+            dt_s: b.dt_s,
+            record_s: b.record_s,
+            runs,
+            seed,
+        })?),
+        (_, Some(_)) => return Err("--monte-carlo checks the β planner: give --beta-accuracy".into()),
+        _ => None,
+    };
+    write_out(|out| {
+        if json {
+            let mut v = serde_json::to_value(&r)?;
+            if let (Some(m), Some(obj)) = (&mc, v.as_object_mut()) {
+                obj.insert("monte_carlo".into(), serde_json::to_value(m)?);
+            }
+            serde_json::to_writer_pretty(&mut *out, &v)?;
+            return writeln!(out);
+        }
+        match &r {
+            plan::Plan::Psd(p) => {
+                writeln!(out, "model            {} (SR taken at {})", p.model, if p.at == plan::At::Zero { "ω = 0, conservative" } else { "its peak" })?;
+                writeln!(out, "SR               {:.6e} s² at ω = {:.6e} rad/s", p.sr_s2, p.omega_at_rad_s)?;
+                writeln!(out, "W                {:.6e} rad/s for ε_b = {}", p.w_rad_s, p.eps_b)?;
+                writeln!(out, "segment          {:.1} s ({})", p.segment_s, hms(p.segment_s))?;
+                writeln!(out, "segments n_d     {} for ε_r = {}", p.n_segments, p.eps_r)?;
+                writeln!(out, "record T_r       {:.1} s ({})", p.record_s, hms(p.record_s))?;
+            }
+            plan::Plan::Beta(b) => {
+                writeln!(out, "β                {} /s (time constant {:.1} s), Δt {} s", b.beta_per_s, 1.0 / b.beta_per_s, b.dt_s)?;
+                writeln!(out, "wanted sd(β̂)/β   {}", b.beta_accuracy)?;
+                writeln!(out, "record           {:.1} s ({}), {:.0} samples, {:.0} time constants (Cramér–Rao bound)", b.record_s, hms(b.record_s), b.n_samples, b.record_time_constants)?;
+                if let Some(m) = &mc {
+                    writeln!(
+                        out,
+                        "Monte Carlo      sd(β̂)/β = {:.4} (95 % {:.4}…{:.4}) over {} runs ({} failed), mean β̂ {:.6} /s; bound {:.4}",
+                        m.rel_sd, m.rel_sd_ci_low, m.rel_sd_ci_high, m.runs, m.failed, m.beta_mean_per_s, m.bound_rel_sd
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    })?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,520 @@
+//! How long to record: the PSD-error planner of the paper (section 2.2–2.3) and, beyond it, the
+//! record length for a wanted accuracy of the fitted β itself.
+//!
+//! # The PSD planner (eq. 4–6, with the corrections of the paper notes)
+//! - SR(ω) = S''(ω)/S(ω), the second derivative in ω over the spectrum, units s². For the
+//!   first-order model S = 2σ²β/(ω² + β²): SR = (6ω² − 2β²)/(ω² + β²)², so |SR(0)| = 2T²
+//!   (T = 1/β) and the positive maximum is 9T²/8 at ω_s = √15/(3T). |SR| is largest at ω = 0,
+//!   the conservative choice; the peak is the paper's. For the second-order model
+//!   S = (a²ω² + b²)/(ω⁴ + 2ω_n²(2ζ² − 1)ω² + ω_n⁴) SR is evaluated analytically (quotient
+//!   rule) and its peak found numerically.
+//! - Bias error ε_b = (W²/24)|SR| (eq. 4) gives the resolution bandwidth W = √(24ε_b/|SR|)
+//!   (rad/s) and the segment length 2π/W.
+//! - Random error ε_r = 1/√n_d (eq. 5) gives n_d = ⌈1/ε_r²⌉ segments, and the record
+//!   T_r = n_d · 2π/W (eq. 6, non-overlapping segments).
+//!
+//! # The β planner
+//! For a first-order Gauss–Markov series sampled every Δt, Ψ = e^{−βΔt} is the coefficient of
+//! an AR(1) process. The Cramér–Rao bound for Ψ from N samples (asymptotically attained by the
+//! maximum-likelihood estimate, and unchanged by an unknown σ or mean) is var Ψ̂ ≥ (1 − Ψ²)/N;
+//! through β = −ln Ψ/Δt, sd(β̂)/β ≥ √((1 − Ψ²)/N)/(Ψ β Δt) → √(2/(βT)) for βΔt ≪ 1 and
+//! T = NΔt. [`monte_carlo_beta`] checks it by simulating records with the core's generator and
+//! estimating β from the lag-one regression (the maximum-likelihood estimate to first order).
+//! A white-noise floor or a PSD fit (less efficient than the likelihood) need more data.
+
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+use crate::sim::{Gm1, Gm1Process};
+
+/// A spectrum model for SR.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Spectrum {
+    /// First-order Gauss–Markov; SR does not depend on σ.
+    Gm1 { beta_per_s: f64 },
+    /// Second-order model of eq. 9–10; SR depends on a/b, ζ and ω_n.
+    Gm2 { a: f64, b: f64, zeta: f64, omega_n_rad_s: f64 },
+}
+
+impl Spectrum {
+    /// S''(ω)/S(ω), s².
+    pub fn sr(&self, w: f64) -> f64 {
+        match *self {
+            Spectrum::Gm1 { beta_per_s: b } => {
+                let d = w * w + b * b;
+                (6.0 * w * w - 2.0 * b * b) / (d * d)
+            }
+            Spectrum::Gm2 { a, b, zeta, omega_n_rad_s: wn } => {
+                // S = N/D: S''/S = N''/N − 2N'D'/(ND) − D''/D + 2D'²/D².
+                let c = 2.0 * wn * wn * (2.0 * zeta * zeta - 1.0);
+                let n = a * a * w * w + b * b;
+                let n1 = 2.0 * a * a * w;
+                let n2 = 2.0 * a * a;
+                let d = w.powi(4) + c * w * w + wn.powi(4);
+                let d1 = 4.0 * w.powi(3) + 2.0 * c * w;
+                let d2 = 12.0 * w * w + 2.0 * c;
+                n2 / n - 2.0 * n1 * d1 / (n * d) - d2 / d + 2.0 * d1 * d1 / (d * d)
+            }
+        }
+    }
+
+    /// Where SR has its largest positive value for ω > 0, and that value.
+    pub fn sr_peak(&self) -> (f64, f64) {
+        match *self {
+            Spectrum::Gm1 { beta_per_s: b } => {
+                let w = 15f64.sqrt() / 3.0 * b;
+                (w, self.sr(w))
+            }
+            Spectrum::Gm2 { a, b, zeta, omega_n_rad_s: wn } => {
+                // Scan a log grid spanning the poles and the zero, then refine by golden section.
+                let r = (zeta * zeta - 1.0).max(0.0).sqrt();
+                let mut lo = wn * (zeta - r).max(1e-3).min(1.0);
+                let mut hi = wn * (zeta + r).max(1.0);
+                if a != 0.0 && b != 0.0 {
+                    lo = lo.min((b / a).abs());
+                    hi = hi.max((b / a).abs());
+                }
+                let (lo, hi) = (lo * 1e-3, hi * 1e3);
+                let n = 4000;
+                let grid = |i: usize| lo * (hi / lo).powf(i as f64 / n as f64);
+                let mut best = (0, f64::NEG_INFINITY);
+                for i in 0..=n {
+                    let v = self.sr(grid(i));
+                    if v > best.1 {
+                        best = (i, v);
+                    }
+                }
+                let (mut x0, mut x1) = (grid(best.0.saturating_sub(1)).ln(), grid((best.0 + 1).min(n)).ln());
+                let g = (5f64.sqrt() - 1.0) / 2.0;
+                for _ in 0..100 {
+                    let (u, v) = (x1 - g * (x1 - x0), x0 + g * (x1 - x0));
+                    if self.sr(u.exp()) > self.sr(v.exp()) {
+                        x1 = v;
+                    } else {
+                        x0 = u;
+                    }
+                }
+                let w = ((x0 + x1) / 2.0).exp();
+                (w, self.sr(w))
+            }
+        }
+    }
+}
+
+/// Where SR is taken.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum At {
+    /// ω = 0: |SR| is largest there for the first-order model (conservative).
+    #[default]
+    Zero,
+    /// The positive maximum of SR (the paper's choice).
+    Peak,
+}
+
+/// Options of [`plan`]; the model is "gm1" (β or time constant) or "gm2" (ζ, ω_n, a, b). With
+/// `beta_accuracy` the β planner answers instead of the PSD planner.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanOptions {
+    pub model: String,
+    pub beta_per_s: Option<f64>,
+    pub time_constant_s: Option<f64>,
+    pub zeta: Option<f64>,
+    pub omega_n_rad_s: Option<f64>,
+    pub a: Option<f64>,
+    pub b: Option<f64>,
+    pub eps_b: Option<f64>,
+    pub eps_r: Option<f64>,
+    pub at: At,
+    /// Wanted relative standard deviation of the fitted β (0.1 = 10 %).
+    pub beta_accuracy: Option<f64>,
+    /// Sampling interval for the β planner (default 1 s).
+    pub dt_s: Option<f64>,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            model: "gm1".into(),
+            beta_per_s: None,
+            time_constant_s: None,
+            zeta: None,
+            omega_n_rad_s: None,
+            a: None,
+            b: None,
+            eps_b: None,
+            eps_r: None,
+            at: At::Zero,
+            beta_accuracy: None,
+            dt_s: None,
+        }
+    }
+}
+
+/// The PSD planner's answer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PsdPlan {
+    pub model: String,
+    pub at: At,
+    /// The ω at which SR was taken, rad/s.
+    pub omega_at_rad_s: f64,
+    /// SR there, s² (signed; |SR| enters W).
+    pub sr_s2: f64,
+    pub eps_b: f64,
+    pub eps_r: f64,
+    #[serde(rename = "W_rad_s")]
+    pub w_rad_s: f64,
+    pub segment_s: f64,
+    pub n_segments: usize,
+    pub record_s: f64,
+}
+
+/// The β planner's answer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BetaPlan {
+    pub model: String,
+    pub beta_per_s: f64,
+    pub beta_accuracy: f64,
+    pub dt_s: f64,
+    pub bound: &'static str,
+    /// Samples and seconds for sd(β̂)/β = beta_accuracy at the bound.
+    pub n_samples: f64,
+    pub record_s: f64,
+    /// 2/(β F²): the same for Δt → 0.
+    pub record_s_continuous: f64,
+    /// The record in time constants.
+    pub record_time_constants: f64,
+}
+
+/// Either answer, as `gpsnoise plan --json` prints it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Plan {
+    Psd(PsdPlan),
+    Beta(BetaPlan),
+}
+
+fn positive(name: &str, v: Option<f64>) -> Result<f64, String> {
+    match v {
+        Some(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Some(x) => Err(format!("{name} must be a positive number, not {x}")),
+        None => Err(format!("{name} is missing")),
+    }
+}
+
+fn gm1_beta(o: &PlanOptions) -> Result<f64, String> {
+    match (o.beta_per_s, o.time_constant_s) {
+        (Some(_), Some(_)) => Err("give beta_per_s or time_constant_s, not both".into()),
+        (None, Some(t)) => positive("time_constant_s", Some(t)).map(|t| 1.0 / t),
+        (b, None) => positive("beta_per_s", b),
+    }
+}
+
+/// The spectrum the options describe.
+pub fn spectrum(o: &PlanOptions) -> Result<Spectrum, String> {
+    match o.model.as_str() {
+        "gm1" => Ok(Spectrum::Gm1 { beta_per_s: gm1_beta(o)? }),
+        "gm2" => {
+            let zeta = positive("zeta", o.zeta)?;
+            let wn = positive("omega_n_rad_s", o.omega_n_rad_s)?;
+            let a = o.a.unwrap_or(0.0);
+            let b = o.b.unwrap_or(1.0);
+            if !(a.is_finite() && b.is_finite()) || b == 0.0 {
+                return Err("gm2 needs finite a and a nonzero b (S(0) = b²/ω_n⁴ must not vanish)".into());
+            }
+            Ok(Spectrum::Gm2 { a, b, zeta, omega_n_rad_s: wn })
+        }
+        m => Err(format!("model must be gm1 or gm2, not {m:?}")),
+    }
+}
+
+/// The PSD planner of eq. 4–6 for one spectrum.
+pub fn psd_plan(s: &Spectrum, eps_b: f64, eps_r: f64, at: At) -> PsdPlan {
+    let (w_at, sr) = match at {
+        At::Zero => (0.0, s.sr(0.0)),
+        At::Peak => s.sr_peak(),
+    };
+    let w = (24.0 * eps_b / sr.abs()).sqrt();
+    let segment_s = 2.0 * std::f64::consts::PI / w;
+    let n_d = (1.0 / (eps_r * eps_r) - 1e-9).ceil().max(1.0) as usize;
+    PsdPlan {
+        model: match s {
+            Spectrum::Gm1 { .. } => "gm1".into(),
+            Spectrum::Gm2 { .. } => "gm2".into(),
+        },
+        at,
+        omega_at_rad_s: w_at,
+        sr_s2: sr,
+        eps_b,
+        eps_r,
+        w_rad_s: w,
+        segment_s,
+        n_segments: n_d,
+        record_s: n_d as f64 * segment_s,
+    }
+}
+
+/// The β planner: record length for sd(β̂)/β = `accuracy` at the Cramér–Rao bound.
+pub fn beta_plan(beta_per_s: f64, accuracy: f64, dt_s: f64) -> BetaPlan {
+    let psi = (-beta_per_s * dt_s).exp();
+    let n = (1.0 - psi * psi) / (accuracy * psi * beta_per_s * dt_s).powi(2);
+    BetaPlan {
+        model: "gm1".into(),
+        beta_per_s,
+        beta_accuracy: accuracy,
+        dt_s,
+        bound: "cramer_rao",
+        n_samples: n,
+        record_s: n * dt_s,
+        record_s_continuous: 2.0 / (beta_per_s * accuracy * accuracy),
+        record_time_constants: n * dt_s * beta_per_s,
+    }
+}
+
+/// The relative sd of β̂ at the bound for a record of `record_s`.
+pub fn beta_bound(beta_per_s: f64, record_s: f64, dt_s: f64) -> f64 {
+    let psi = (-beta_per_s * dt_s).exp();
+    let n = (record_s / dt_s).floor();
+    ((1.0 - psi * psi) / n).sqrt() / (psi * beta_per_s * dt_s)
+}
+
+/// Either planner, from options (the CLI's and the wasm API's entry point).
+pub fn plan(o: &PlanOptions) -> Result<Plan, String> {
+    if let Some(f) = o.beta_accuracy {
+        if o.model != "gm1" {
+            return Err("the β planner is for the first-order model (model gm1)".into());
+        }
+        let f = positive("beta_accuracy", Some(f))?;
+        let dt = positive("dt_s", Some(o.dt_s.unwrap_or(1.0)))?;
+        return Ok(Plan::Beta(beta_plan(gm1_beta(o)?, f, dt)));
+    }
+    let s = spectrum(o)?;
+    let eps_b = positive("eps_b", o.eps_b)?;
+    let eps_r = positive("eps_r", o.eps_r)?;
+    if eps_r > 1.0 {
+        return Err(format!("eps_r must be at most 1 (one segment), not {eps_r}"));
+    }
+    Ok(Plan::Psd(psd_plan(&s, eps_b, eps_r, o.at)))
+}
+
+/// Options of the Monte Carlo check of the β planner.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MonteCarloOptions {
+    pub beta_per_s: f64,
+    pub sigma_m: f64,
+    pub dt_s: f64,
+    pub record_s: f64,
+    pub runs: usize,
+    pub seed: u64,
+}
+
+impl Default for MonteCarloOptions {
+    fn default() -> Self {
+        MonteCarloOptions { beta_per_s: 0.002, sigma_m: 1.0, dt_s: 1.0, record_s: 100_000.0, runs: 200, seed: 1 }
+    }
+}
+
+/// What the Monte Carlo found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MonteCarlo {
+    pub runs: usize,
+    /// Runs whose lag-one estimate was not in (0, 1) (no β).
+    pub failed: usize,
+    pub beta_mean_per_s: f64,
+    /// sd(β̂)/β over the runs, with its 95 % interval (χ² with runs − 1 dof).
+    pub rel_sd: f64,
+    pub rel_sd_ci_low: f64,
+    pub rel_sd_ci_high: f64,
+    pub bound_rel_sd: f64,
+    pub estimator: &'static str,
+}
+
+/// Simulates `runs` records and estimates β by the lag-one regression of the demeaned series.
+pub fn monte_carlo_beta(o: &MonteCarloOptions) -> Result<MonteCarlo, String> {
+    positive("beta_per_s", Some(o.beta_per_s))?;
+    positive("sigma_m", Some(o.sigma_m))?;
+    positive("dt_s", Some(o.dt_s))?;
+    positive("record_s", Some(o.record_s))?;
+    let n = (o.record_s / o.dt_s).floor() as usize;
+    if n < 3 || o.runs < 2 {
+        return Err("need at least 3 samples per record and 2 runs".into());
+    }
+    if (n as f64) * (o.runs as f64) > 2e9 {
+        return Err(format!("{} runs of {n} samples is too much work", o.runs));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
+    let p = Gm1 { sigma_m: o.sigma_m, beta_per_s: o.beta_per_s };
+    let mut x = vec![0.0; n];
+    let mut est = Vec::with_capacity(o.runs);
+    let mut failed = 0;
+    for _ in 0..o.runs {
+        let mut g = Gm1Process::new(p, o.dt_s, &mut rng);
+        for v in x.iter_mut() {
+            *v = g.next(&mut rng);
+        }
+        let m = x.iter().sum::<f64>() / n as f64;
+        let (mut num, mut den) = (0.0, 0.0);
+        for w in x.windows(2) {
+            num += (w[0] - m) * (w[1] - m);
+            den += (w[0] - m) * (w[0] - m);
+        }
+        let phi = num / den;
+        if phi > 0.0 && phi < 1.0 {
+            est.push(-phi.ln() / o.dt_s);
+        } else {
+            failed += 1;
+        }
+    }
+    let k = est.len() as f64;
+    if k < 2.0 {
+        return Err("fewer than 2 runs gave an estimate".into());
+    }
+    let mean = est.iter().sum::<f64>() / k;
+    let var = est.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (k - 1.0);
+    let rel = var.sqrt() / o.beta_per_s;
+    let chi = ChiSquared::new(k - 1.0).map_err(|e| e.to_string())?;
+    Ok(MonteCarlo {
+        runs: o.runs,
+        failed,
+        beta_mean_per_s: mean,
+        rel_sd: rel,
+        rel_sd_ci_low: rel * ((k - 1.0) / chi.inverse_cdf(0.975)).sqrt(),
+        rel_sd_ci_high: rel * ((k - 1.0) / chi.inverse_cdf(0.025)).sqrt(),
+        bound_rel_sd: beta_bound(o.beta_per_s, o.record_s, o.dt_s),
+        estimator: "lag-one regression of the demeaned series, beta = -ln(phi)/dt",
+    })
+}
+
+/// The curves of the paper's Fig. 1 (a)–(d), recomputed from the formulas.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Figure {
+    pub a: FigA,
+    pub b: FigB,
+    pub c: FigC,
+    pub d: FigD,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FigA {
+    pub time_constant_s: Vec<f64>,
+    /// |SR(0)| = 2T².
+    pub sr_zero_s2: Vec<f64>,
+    /// SR at its peak = 9T²/8.
+    pub sr_peak_s2: Vec<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Curve<K: Serialize> {
+    #[serde(flatten)]
+    pub key: K,
+    pub record_s: Vec<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimeConstant {
+    pub time_constant_s: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Damping {
+    pub zeta: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FigB {
+    pub eps_b: Vec<f64>,
+    pub eps_r: f64,
+    pub at: At,
+    pub curves: Vec<Curve<TimeConstant>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FigC {
+    pub zeta: Vec<f64>,
+    pub omega_n_rad_s: f64,
+    pub a: f64,
+    pub b: f64,
+    pub sr_zero_s2: Vec<f64>,
+    pub sr_peak_s2: Vec<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FigD {
+    pub eps_b: Vec<f64>,
+    pub eps_r: f64,
+    pub at: At,
+    pub omega_n_rad_s: f64,
+    pub curves: Vec<Curve<Damping>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FigureOptions {
+    pub eps_r: f64,
+    pub at: At,
+    /// The second-order example: by default Table 1's Easting row
+    /// (0.6641 s + 0.2481)/(s² + 1.299 s + 0.002596).
+    pub a: f64,
+    pub b: f64,
+    pub omega_n_rad_s: f64,
+}
+
+impl Default for FigureOptions {
+    fn default() -> Self {
+        FigureOptions { eps_r: 0.2, at: At::Zero, a: 0.6641, b: 0.2481, omega_n_rad_s: 0.002596f64.sqrt() }
+    }
+}
+
+fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|i| a * (b / a).powf(i as f64 / (n - 1) as f64)).collect()
+}
+
+/// Fig. 1 (a)–(d) from the formulas: (a) first-order SR against T; (b) first-order record
+/// length against ε_b for Table 2's time constants and 100 s; (c) second-order SR against ζ;
+/// (d) second-order record length against ε_b for several ζ.
+pub fn figure(o: &FigureOptions) -> Figure {
+    let ts = logspace(10.0, 1e4, 61);
+    let a = FigA {
+        sr_zero_s2: ts.iter().map(|t| Spectrum::Gm1 { beta_per_s: 1.0 / t }.sr(0.0).abs()).collect(),
+        sr_peak_s2: ts.iter().map(|t| Spectrum::Gm1 { beta_per_s: 1.0 / t }.sr_peak().1).collect(),
+        time_constant_s: ts,
+    };
+    let eb = logspace(1e-3, 1e-1, 41);
+    let b = FigB {
+        curves: [100.0, 1.0 / 0.0023, 1.0 / 0.0020, 1.0 / 0.0016]
+            .iter()
+            .map(|&t| Curve {
+                key: TimeConstant { time_constant_s: t },
+                record_s: eb.iter().map(|&e| psd_plan(&Spectrum::Gm1 { beta_per_s: 1.0 / t }, e, o.eps_r, o.at).record_s).collect(),
+            })
+            .collect(),
+        eps_b: eb.clone(),
+        eps_r: o.eps_r,
+        at: o.at,
+    };
+    let zs = logspace(0.05, 30.0, 61);
+    let gm2 = |z: f64| Spectrum::Gm2 { a: o.a, b: o.b, zeta: z, omega_n_rad_s: o.omega_n_rad_s };
+    let c = FigC {
+        sr_zero_s2: zs.iter().map(|&z| gm2(z).sr(0.0)).collect(),
+        sr_peak_s2: zs.iter().map(|&z| gm2(z).sr_peak().1).collect(),
+        zeta: zs,
+        omega_n_rad_s: o.omega_n_rad_s,
+        a: o.a,
+        b: o.b,
+    };
+    let d = FigD {
+        curves: [0.2, 0.5, 0.707, 2.0, 12.7]
+            .iter()
+            .map(|&z| Curve { key: Damping { zeta: z }, record_s: eb.iter().map(|&e| psd_plan(&gm2(z), e, o.eps_r, o.at).record_s).collect() })
+            .collect(),
+        eps_b: eb,
+        eps_r: o.eps_r,
+        at: o.at,
+        omega_n_rad_s: o.omega_n_rad_s,
+    };
+    Figure { a, b, c, d }
+}

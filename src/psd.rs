@@ -1,0 +1,639 @@
+//! Power spectral density by segment averaging (Bartlett, Welch), with χ² confidence bands and
+//! log-spaced bins.
+//!
+//! # Conventions (the ones people trip on)
+//! - **Density**: the core's `psd` is the paper's S(ω): **two-sided, per rad/s**, units x²·s,
+//!   normalised so that the variance is (1/2π)∫_{−∞}^{∞} S(ω) dω. Numerically it equals the
+//!   two-sided density per Hz. `psd_one_sided_per_hz` is scipy.signal.welch's
+//!   `scaling='density'`: P(f) = 2·S(2πf) at interior bins; the DC bin and (even segment
+//!   length) the Nyquist bin are not doubled. Both arrays come in every result.
+//! - **Frequencies**: ω_k = 2πk/(L·Δt), k = 0..⌊L/2⌋ for segment length L (the same bins as
+//!   scipy, DC included).
+//! - **Per segment**: detrend (mean, least-squares line, or none), multiply by the window (the
+//!   periodic "DFT-even" Hann w_n = ½ − ½cos(2πn/L) as scipy's `get_window('hann', L)`, or
+//!   rectangular), real FFT X_k = Σ w_n x_n e^{−2πikn/L} (unnormalised, RustFFT's convention),
+//!   then S_k = Δt |X_k|² / Σw_n². The estimate is the plain mean over all segments.
+//! - **Gaps**: NaN samples mark missing epochs (see [`on_grid`]). The series is split into
+//!   contiguous runs; segments lie inside one run and never straddle a gap; nothing is
+//!   interpolated. Runs shorter than one segment and the tail of each run past its last segment
+//!   are counted in `n_samples_unused`.
+//! - **Confidence**: the mean of K segment periodograms is taken as S·χ²_ν/ν with the
+//!   equivalent degrees of freedom ν of the window and overlap (Percival & Walden 1993,
+//!   eq. 292b, summed over runs): ν = 2K² / (K + 2 Σ_runs Σ_{m=1}^{K_r−1} (K_r − m) ρ(m)²),
+//!   ρ(m) = Σ_n w_n w_{n+mS} / Σ w_n² for segment step S. The two-sided interval at level c is
+//!   [ν Ŝ/χ²_ν((1+c)/2), ν Ŝ/χ²_ν((1−c)/2)]; DC and Nyquist bins (real-valued) have ν/2.
+//!   `eps_r` is the paper's 1/√n_d; `eps_r_dof` = √(2/ν) is the normalised random error the
+//!   window and overlap actually give.
+//! - **Log bins** ([`Bins`]): frequencies (DC excluded) grouped into `bins_per_decade` bins per
+//!   decade; each bin holds the linear mean of its members at their mean ω, with its degrees of
+//!   freedom (ν per member, less the correlation of adjacent bins the window causes) and
+//!   `log_bias` = E[ln(χ²_ν/ν)] = ψ(ν/2) − ln(ν/2), the bias of ln Ŝ that a fit of log S must
+//!   subtract.
+
+use realfft::{RealFftPlanner, RealToComplex};
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+use std::fmt;
+use std::sync::Arc;
+
+/// Segment window.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    /// Periodic (DFT-even) Hann, scipy's `get_window('hann', L)`.
+    #[default]
+    Hann,
+    /// Rectangular (boxcar): the paper's Bartlett averaging.
+    #[serde(alias = "rectangular", alias = "boxcar")]
+    Rect,
+}
+
+/// What is removed from each segment before windowing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Detrend {
+    #[default]
+    #[serde(alias = "constant")]
+    Mean,
+    Linear,
+    None,
+}
+
+impl Detrend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Detrend::Mean => "mean",
+            Detrend::Linear => "linear",
+            Detrend::None => "none",
+        }
+    }
+}
+
+impl Window {
+    pub fn name(self) -> &'static str {
+        match self {
+            Window::Hann => "hann",
+            Window::Rect => "rect",
+        }
+    }
+    /// The L window weights.
+    pub fn weights(self, l: usize) -> Vec<f64> {
+        match self {
+            Window::Rect => vec![1.0; l],
+            Window::Hann => (0..l).map(|n| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * n as f64 / l as f64).cos()).collect(),
+        }
+    }
+}
+
+/// Options of [`welch`]. Give at most one of `nperseg` and `n_segments`; with neither, the
+/// segment length is the largest power of two that gives at least 8 segments (at least 16
+/// samples).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PsdOptions {
+    /// Segment length L in samples.
+    pub nperseg: Option<usize>,
+    /// Wanted number of segments n_d: the longest L that gives at least this many.
+    pub n_segments: Option<usize>,
+    /// Overlap as a fraction of L in [0, 1): noverlap = ⌊overlap·L⌋ (0.5 gives scipy's L//2).
+    pub overlap: f64,
+    /// Overlap in samples; overrides `overlap`.
+    pub noverlap: Option<usize>,
+    pub window: Window,
+    pub detrend: Detrend,
+    /// Two-sided confidence level of `ci_low`/`ci_high`.
+    pub confidence: f64,
+    /// Log bins per decade (0: no bins).
+    pub bins_per_decade: usize,
+}
+
+impl Default for PsdOptions {
+    fn default() -> Self {
+        PsdOptions {
+            nperseg: None,
+            n_segments: None,
+            overlap: 0.5,
+            noverlap: None,
+            window: Window::Hann,
+            detrend: Detrend::Mean,
+            confidence: 0.95,
+            bins_per_decade: 10,
+        }
+    }
+}
+
+/// Why a PSD could not be computed; each variant carries what was wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PsdError {
+    /// The sampling interval is not a positive finite number.
+    BadInterval(f64),
+    /// An option is out of range (the message names it).
+    BadOption(String),
+    /// No run of consecutive samples is as long as one segment.
+    TooShort { longest_run: usize, nperseg: usize },
+}
+
+impl fmt::Display for PsdError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PsdError::BadInterval(dt) => write!(f, "the sampling interval must be a positive number of seconds, not {dt}"),
+            PsdError::BadOption(m) => f.write_str(m),
+            PsdError::TooShort { longest_run, nperseg } => write!(
+                f,
+                "the longest run without gaps has {longest_run} samples, fewer than one segment of {nperseg}; use shorter segments"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PsdError {}
+
+/// Log-spaced bins of a PSD (DC excluded), columnar.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Bins {
+    /// Mean angular frequency of the members, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Linear mean of the members' S (two-sided, per rad/s).
+    pub psd: Vec<f64>,
+    pub ci_low: Vec<f64>,
+    pub ci_high: Vec<f64>,
+    /// Equivalent degrees of freedom of the bin mean.
+    pub dof: Vec<f64>,
+    /// Number of FFT bins averaged.
+    pub count: Vec<usize>,
+    /// E[ln(χ²_ν/ν)] = ψ(ν/2) − ln(ν/2): subtract from ln(psd) for an unbiased log.
+    pub log_bias: Vec<f64>,
+}
+
+/// A PSD estimate, columnar (see the module docs for every convention).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Psd {
+    pub convention: &'static str,
+    pub dt_s: f64,
+    pub nperseg: usize,
+    pub noverlap: usize,
+    pub window: Window,
+    pub detrend: Detrend,
+    pub confidence: f64,
+    /// n_d: segments averaged, over all runs.
+    pub n_segments: usize,
+    /// Contiguous runs between gaps, and how many of them held at least one segment.
+    pub n_runs: usize,
+    pub n_runs_used: usize,
+    /// Finite samples; those inside at least one segment; the rest.
+    pub n_samples: usize,
+    pub n_samples_used: usize,
+    pub n_samples_unused: usize,
+    /// Missing samples (NaN) in the input.
+    pub n_gap_samples: usize,
+    /// Equivalent degrees of freedom of interior bins (DC and Nyquist: half).
+    pub dof: f64,
+    /// The paper's ε_r = 1/√n_d.
+    pub eps_r: f64,
+    /// √(2/ν): the normalised random error with the window and overlap used.
+    pub eps_r_dof: f64,
+    /// Frequency resolution 2π/(L Δt), rad/s.
+    pub resolution_rad_s: f64,
+    /// Mean over segments of the variance of the detrended samples (x² units).
+    pub variance: f64,
+    /// (1/2π)∫S dω over the two-sided band, as the discrete sum: equals `variance` exactly
+    /// for the rectangular window.
+    pub integral: f64,
+    pub omega_rad_s: Vec<f64>,
+    pub freq_hz: Vec<f64>,
+    /// S(ω), two-sided, per rad/s (x²·s).
+    pub psd: Vec<f64>,
+    /// P(f), one-sided, per Hz (x²/Hz), as scipy.signal.welch.
+    pub psd_one_sided_per_hz: Vec<f64>,
+    /// Confidence bounds of `psd`.
+    pub ci_low: Vec<f64>,
+    pub ci_high: Vec<f64>,
+    pub bins: Bins,
+}
+
+pub const CONVENTION: &str = "psd: S(omega), two-sided, per rad/s (x^2*s), variance = (1/2pi) * integral of S over all omega; psd_one_sided_per_hz: P(f) = 2*S(2*pi*f) except at DC and Nyquist (scipy.signal.welch density)";
+
+/// Contiguous runs of finite samples, as (start, length).
+pub fn runs(x: &[f64]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, v) in x.iter().enumerate() {
+        match (v.is_finite(), start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                out.push((s, i - s));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((s, x.len() - s));
+    }
+    out
+}
+
+/// Largest number of grid points [`on_grid`] makes (4·10⁸ samples, 3.2 GB).
+pub const MAX_GRID: f64 = 4e8;
+
+/// Places samples taken at times `t_s` on the regular grid t₀ + kΔt, NaN where no sample
+/// falls. A sample more than Δt/4 from its grid point, or a second one on a point already
+/// taken, is left out and counted in the second value (never silently moved).
+pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<(Vec<f64>, usize), PsdError> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(PsdError::BadInterval(dt_s));
+    }
+    if t_s.len() != x.len() {
+        return Err(PsdError::BadOption(format!("t_s has {} values but x has {}", t_s.len(), x.len())));
+    }
+    let Some(&t0) = t_s.iter().find(|t| t.is_finite()) else { return Ok((Vec::new(), 0)) };
+    let t_max = t_s.iter().copied().filter(|t| t.is_finite()).fold(t0, f64::max);
+    let t_min = t_s.iter().copied().filter(|t| t.is_finite()).fold(t0, f64::min);
+    let n = ((t_max - t0) / dt_s).round() + 1.0;
+    if t_min < t0 - 0.25 * dt_s || n > MAX_GRID {
+        return Err(PsdError::BadOption(format!(
+            "times from {t_min} s to {t_max} s at {dt_s} s make no regular grid from the first epoch"
+        )));
+    }
+    let mut out = vec![f64::NAN; n as usize];
+    let mut left_out = 0;
+    for (&t, &v) in t_s.iter().zip(x) {
+        let k = ((t - t0) / dt_s).round();
+        if !t.is_finite() || !v.is_finite() {
+            continue;
+        }
+        if (t - t0 - k * dt_s).abs() > 0.25 * dt_s || k < 0.0 || !out[k as usize].is_nan() {
+            left_out += 1;
+            continue;
+        }
+        out[k as usize] = v;
+    }
+    Ok((out, left_out))
+}
+
+fn segments_in(len: usize, l: usize, step: usize) -> usize {
+    if len < l {
+        0
+    } else {
+        (len - l) / step + 1
+    }
+}
+
+fn noverlap_for(o: &PsdOptions, l: usize) -> usize {
+    o.noverlap.unwrap_or((o.overlap * l as f64).floor() as usize)
+}
+
+/// The segment length the options ask for, given the runs.
+fn choose_nperseg(o: &PsdOptions, run_lens: &[usize]) -> Result<usize, PsdError> {
+    let longest = run_lens.iter().copied().max().unwrap_or(0);
+    let total = |l: usize| -> usize {
+        let step = (l - noverlap_for(o, l).min(l - 1)).max(1);
+        run_lens.iter().map(|&r| segments_in(r, l, step)).sum()
+    };
+    if let Some(l) = o.nperseg {
+        return Ok(l);
+    }
+    let wanted = o.n_segments.unwrap_or(8).max(1);
+    if let Some(k) = o.n_segments {
+        // Largest L with at least k segments: the count falls as L grows.
+        let (mut lo, mut hi) = (2usize, longest.max(2));
+        if total(lo) < k {
+            return Err(PsdError::BadOption(format!("n_segments = {k} is more than segments of 2 samples give")));
+        }
+        while lo < hi {
+            let mid = lo + (hi - lo).div_ceil(2);
+            if total(mid) >= k {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        return Ok(lo);
+    }
+    let mut l = 16usize;
+    while l * 2 <= longest && total(l * 2) >= wanted {
+        l *= 2;
+    }
+    Ok(l.min(longest.max(2)))
+}
+
+fn validate(o: &PsdOptions) -> Result<(), PsdError> {
+    if o.nperseg.is_some() && o.n_segments.is_some() {
+        return Err(PsdError::BadOption("give nperseg or n_segments, not both".into()));
+    }
+    if matches!(o.nperseg, Some(l) if l < 2) {
+        return Err(PsdError::BadOption("nperseg must be at least 2".into()));
+    }
+    if matches!(o.n_segments, Some(0)) {
+        return Err(PsdError::BadOption("n_segments must be at least 1".into()));
+    }
+    if !(o.overlap.is_finite() && (0.0..1.0).contains(&o.overlap)) {
+        return Err(PsdError::BadOption(format!("overlap must be a fraction in [0, 1), not {}", o.overlap)));
+    }
+    if !(o.confidence > 0.0 && o.confidence < 1.0) {
+        return Err(PsdError::BadOption(format!("confidence must be in (0, 1), not {}", o.confidence)));
+    }
+    Ok(())
+}
+
+/// Reusable FFT plan and buffers for one segment length.
+pub struct Welch {
+    l: usize,
+    fft: Arc<dyn RealToComplex<f64>>,
+    w: Vec<f64>,
+    wss: f64,
+    input: Vec<f64>,
+    spectrum: Vec<realfft::num_complex::Complex<f64>>,
+    scratch: Vec<realfft::num_complex::Complex<f64>>,
+    detrend: Detrend,
+    /// Sum of |X_k|² over segments.
+    acc: Vec<f64>,
+    /// Sum of the segments' detrended variances.
+    var_acc: f64,
+    count: usize,
+}
+
+impl Welch {
+    pub fn new(l: usize, window: Window, detrend: Detrend) -> Self {
+        let mut planner = RealFftPlanner::<f64>::new();
+        let fft = planner.plan_fft_forward(l);
+        let w = window.weights(l);
+        let wss = w.iter().map(|v| v * v).sum();
+        Welch {
+            l,
+            input: fft.make_input_vec(),
+            spectrum: fft.make_output_vec(),
+            scratch: fft.make_scratch_vec(),
+            fft,
+            w,
+            wss,
+            detrend,
+            acc: vec![0.0; l / 2 + 1],
+            var_acc: 0.0,
+            count: 0,
+        }
+    }
+
+    /// Adds the periodogram of one segment (`seg.len()` = L, all finite).
+    pub fn add(&mut self, seg: &[f64]) {
+        let l = self.l;
+        let lf = l as f64;
+        let (a, b) = match self.detrend {
+            Detrend::None => (0.0, 0.0),
+            Detrend::Mean => (seg.iter().sum::<f64>() / lf, 0.0),
+            Detrend::Linear => {
+                // Least squares x ≈ a + b (n − n̄), n̄ = (L−1)/2.
+                let nbar = (lf - 1.0) / 2.0;
+                let mean = seg.iter().sum::<f64>() / lf;
+                let mut sxy = 0.0;
+                for (n, v) in seg.iter().enumerate() {
+                    sxy += (n as f64 - nbar) * v;
+                }
+                let sxx = lf * (lf * lf - 1.0) / 12.0;
+                (mean, if sxx > 0.0 { sxy / sxx } else { 0.0 })
+            }
+        };
+        let nbar = (lf - 1.0) / 2.0;
+        let mut ss = 0.0;
+        for (n, ((dst, &v), &w)) in self.input.iter_mut().zip(seg).zip(&self.w).enumerate() {
+            let d = v - a - b * (n as f64 - nbar);
+            ss += d * d;
+            *dst = d * w;
+        }
+        self.var_acc += ss / lf;
+        // Lengths match by construction: the buffers come from the plan.
+        let _ = self.fft.process_with_scratch(&mut self.input, &mut self.spectrum, &mut self.scratch);
+        for (acc, c) in self.acc.iter_mut().zip(&self.spectrum) {
+            *acc += c.norm_sqr();
+        }
+        self.count += 1;
+    }
+}
+
+/// Periodogram correlation of segments m steps apart, ρ(m) = Σ w_n w_{n+mS} / Σ w².
+fn overlap_rho(w: &[f64], shift: usize) -> f64 {
+    if shift >= w.len() {
+        return 0.0;
+    }
+    let wss: f64 = w.iter().map(|v| v * v).sum();
+    w.iter().zip(&w[shift..]).map(|(a, b)| a * b).sum::<f64>() / wss
+}
+
+/// Correlation of periodogram values j bins apart for a locally flat spectrum:
+/// |Σ w_n² e^{−2πijn/L}|² / (Σ w_n²)².
+fn bin_rho2(w: &[f64], j: usize) -> f64 {
+    let l = w.len() as f64;
+    let (mut re, mut im, mut s) = (0.0, 0.0, 0.0);
+    for (n, v) in w.iter().enumerate() {
+        let p = v * v;
+        let ang = -2.0 * std::f64::consts::PI * (j as f64) * (n as f64) / l;
+        re += p * ang.cos();
+        im += p * ang.sin();
+        s += p;
+    }
+    (re * re + im * im) / (s * s)
+}
+
+fn chi2_interval(nu: f64, confidence: f64) -> (f64, f64) {
+    // Multipliers of Ŝ: [ν/χ²_ν((1+c)/2), ν/χ²_ν((1−c)/2)].
+    match ChiSquared::new(nu) {
+        Ok(d) => {
+            let a = (1.0 - confidence) / 2.0;
+            (nu / d.inverse_cdf(1.0 - a), nu / d.inverse_cdf(a))
+        }
+        Err(_) => (f64::NAN, f64::NAN),
+    }
+}
+
+/// ψ(ν/2) − ln(ν/2): E[ln(χ²_ν/ν)].
+pub fn log_chi2_bias(nu: f64) -> f64 {
+    statrs::function::gamma::digamma(nu / 2.0) - (nu / 2.0).ln()
+}
+
+/// Welch (Hann, overlap) or Bartlett (rectangular, no overlap) PSD of `x` sampled every
+/// `dt_s` seconds; NaN samples are gaps. See the module docs for the conventions.
+pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(PsdError::BadInterval(dt_s));
+    }
+    validate(o)?;
+    let rs = runs(x);
+    let run_lens: Vec<usize> = rs.iter().map(|r| r.1).collect();
+    let longest = run_lens.iter().copied().max().unwrap_or(0);
+    let l = choose_nperseg(o, &run_lens)?;
+    if l < 2 || longest < l {
+        return Err(PsdError::TooShort { longest_run: longest, nperseg: l.max(2) });
+    }
+    let noverlap = noverlap_for(o, l);
+    if noverlap >= l {
+        return Err(PsdError::BadOption(format!("noverlap = {noverlap} must be less than nperseg = {l}")));
+    }
+    let step = l - noverlap;
+    let mut wl = Welch::new(l, o.window, o.detrend);
+    let mut used = 0usize;
+    let mut per_run = Vec::new();
+    for &(s, len) in &rs {
+        let k = segments_in(len, l, step);
+        if k == 0 {
+            continue;
+        }
+        for j in 0..k {
+            wl.add(&x[s + j * step..s + j * step + l]);
+        }
+        used += (k - 1) * step + l;
+        per_run.push(k);
+    }
+    let k_total = wl.count;
+    let kf = k_total as f64;
+    // Equivalent degrees of freedom (Percival & Walden eq. 292b, runs independent).
+    let rho2: Vec<f64> = (1..per_run.iter().copied().max().unwrap_or(1)).map(|m| overlap_rho(&wl.w, m * step).powi(2)).collect();
+    let mut corr = 0.0;
+    for &kr in &per_run {
+        for m in 1..kr {
+            if rho2[m - 1] < 1e-16 {
+                break;
+            }
+            corr += (kr - m) as f64 * rho2[m - 1];
+        }
+    }
+    let nu = 2.0 * kf * kf / (kf + 2.0 * corr);
+    let nb = l / 2 + 1;
+    let scale = dt_s / (wl.wss * kf);
+    let psd: Vec<f64> = wl.acc.iter().map(|a| a * scale).collect();
+    let edge = |k: usize| k == 0 || (l % 2 == 0 && k == l / 2);
+    let d_omega = 2.0 * std::f64::consts::PI / (l as f64 * dt_s);
+    let omega: Vec<f64> = (0..nb).map(|k| k as f64 * d_omega).collect();
+    let freq: Vec<f64> = (0..nb).map(|k| k as f64 / (l as f64 * dt_s)).collect();
+    let one_sided: Vec<f64> = psd.iter().enumerate().map(|(k, s)| if edge(k) { *s } else { 2.0 * s }).collect();
+    let (lo_i, hi_i) = chi2_interval(nu, o.confidence);
+    let (lo_e, hi_e) = chi2_interval(nu / 2.0, o.confidence);
+    let ci_low = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { lo_e } else { lo_i }).collect();
+    let ci_high = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { hi_e } else { hi_i }).collect();
+    let integral = one_sided.iter().sum::<f64>() / (l as f64 * dt_s);
+    let n_samples = run_lens.iter().sum();
+    let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, &wl.w, o.bins_per_decade, o.confidence) } else { Bins::default() };
+    Ok(Psd {
+        convention: CONVENTION,
+        dt_s,
+        nperseg: l,
+        noverlap,
+        window: o.window,
+        detrend: o.detrend,
+        confidence: o.confidence,
+        n_segments: k_total,
+        n_runs: rs.len(),
+        n_runs_used: per_run.len(),
+        n_samples,
+        n_samples_used: used,
+        n_samples_unused: n_samples - used,
+        n_gap_samples: x.len() - n_samples,
+        dof: nu,
+        eps_r: 1.0 / kf.sqrt(),
+        eps_r_dof: (2.0 / nu).sqrt(),
+        resolution_rad_s: d_omega,
+        variance: wl.var_acc / kf,
+        integral,
+        omega_rad_s: omega,
+        freq_hz: freq,
+        psd,
+        psd_one_sided_per_hz: one_sided,
+        ci_low,
+        ci_high,
+        bins,
+    })
+}
+
+/// Groups interior frequencies (and Nyquist) into log-spaced bins.
+fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], per_decade: usize, confidence: f64) -> Bins {
+    let mut b = Bins::default();
+    if omega.len() < 2 {
+        return b;
+    }
+    let l = w.len();
+    let rho2: Vec<f64> = (0..64.min(l)).map(|j| bin_rho2(w, j)).collect();
+    let first = omega[1];
+    let edge_of = |k: usize| ((omega[k] / first).log10() * per_decade as f64 + 1e-9).floor() as i64;
+    let mut k = 1;
+    while k < omega.len() {
+        let e = edge_of(k);
+        let mut j = k;
+        while j < omega.len() && edge_of(j) == e {
+            j += 1;
+        }
+        let m = j - k;
+        let mf = m as f64;
+        let mut c = mf;
+        for (d, r) in rho2.iter().enumerate().skip(1).take(m.saturating_sub(1)) {
+            c += 2.0 * (mf - d as f64) * r;
+        }
+        // Var of the mean of m bins = (S²·2/ν)·c/m²; so ν_bin = ν m²/c.
+        let nyq_only = m == 1 && l % 2 == 0 && k == l / 2;
+        let dof = if nyq_only { nu / 2.0 } else { nu * mf * mf / c };
+        let mean_psd = psd[k..j].iter().sum::<f64>() / mf;
+        let (lo, hi) = chi2_interval(dof, confidence);
+        b.omega_rad_s.push(omega[k..j].iter().sum::<f64>() / mf);
+        b.psd.push(mean_psd);
+        b.ci_low.push(mean_psd * lo);
+        b.ci_high.push(mean_psd * hi);
+        b.dof.push(dof);
+        b.count.push(m);
+        b.log_bias.push(log_chi2_bias(dof));
+        k = j;
+    }
+    b
+}
+
+/// Two-sided PSD per rad/s of a sampled first-order Gauss–Markov process (variance σ²,
+/// Ψ = e^{−βΔt}) at angular frequency ω: the aliased spectrum
+/// S_d(ω) = Δt σ² (1 − Ψ²)/(1 − 2Ψ cos ωΔt + Ψ²), which the continuous 2σ²β/(ω² + β²) only
+/// approaches for ω ≪ π/Δt.
+pub fn gm1_sampled_psd(sigma_m: f64, beta_per_s: f64, dt_s: f64, omega_rad_s: f64) -> f64 {
+    let psi = (-beta_per_s * dt_s).exp();
+    dt_s * sigma_m * sigma_m * (1.0 - psi * psi) / (1.0 - 2.0 * psi * (omega_rad_s * dt_s).cos() + psi * psi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_split_at_nan() {
+        let n = f64::NAN;
+        assert_eq!(runs(&[1.0, 2.0, n, 3.0, n, n, 4.0, 5.0, 6.0]), vec![(0, 2), (3, 1), (6, 3)]);
+        assert_eq!(runs(&[n, n]), vec![]);
+    }
+
+    #[test]
+    fn on_grid_places_and_counts() {
+        let (g, left) = on_grid(&[10.0, 11.0, 13.02, 13.4, 14.0, 14.0], &[1.0, 2.0, 3.0, 9.0, 4.0, 5.0], 1.0).unwrap();
+        assert_eq!(left, 2); // 13.4 is off the grid, the second 14.0 a duplicate
+        assert_eq!(g.len(), 5);
+        assert!(g[2].is_nan());
+        assert_eq!((g[0], g[1], g[3], g[4]), (1.0, 2.0, 3.0, 4.0));
+    }
+
+    #[test]
+    fn hann_overlap_half_dof() {
+        // Periodic Hann at 50 % overlap: over the L/2 overlapping samples w_n w_{n+L/2} =
+        // sin²cos² = sin²(2πn/L)/4 sums to L/16, and w² = sin⁴ sums to 3L/8 over the segment,
+        // so ρ(1) = 1/6 and ρ² = 1/36 ≈ 0.028 (Percival & Walden's figure for Hann).
+        let w = Window::Hann.weights(1024);
+        let r = overlap_rho(&w, 512);
+        assert!((r - 1.0 / 6.0).abs() < 1e-12, "{r}");
+        // Adjacent-bin correlation of a Hann periodogram: (2/3)² (W² transform at lag 1).
+        assert!((bin_rho2(&w, 1) - 4.0 / 9.0).abs() < 1e-9);
+        assert!((bin_rho2(&w, 2) - 1.0 / 36.0).abs() < 1e-9);
+        assert!(bin_rho2(&Window::Rect.weights(64), 1) < 1e-20);
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_panic() {
+        let x = vec![1.0; 100];
+        assert!(matches!(welch(&x, 0.0, &PsdOptions::default()), Err(PsdError::BadInterval(_))));
+        let o = PsdOptions { nperseg: Some(200), ..Default::default() };
+        assert_eq!(welch(&x, 1.0, &o), Err(PsdError::TooShort { longest_run: 100, nperseg: 200 }));
+        assert!(welch(&[f64::NAN; 10], 1.0, &PsdOptions::default()).is_err());
+        let o = PsdOptions { overlap: 1.0, ..Default::default() };
+        assert!(matches!(welch(&x, 1.0, &o), Err(PsdError::BadOption(_))));
+    }
+}
