@@ -26,7 +26,7 @@ use serde::Deserialize;
 
 /// Options shared by the CLI and the wasm API for reading a log.
 #[derive(Clone, Debug, Default, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct LogOptions {
     /// Reference point; the mean of the fixed positions when absent.
     pub reference: Option<geodesy::Geodetic>,

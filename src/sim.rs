@@ -183,7 +183,7 @@ pub fn series(m: AxisModel, dt_s: f64, n: usize, seed: u64) -> Vec<f64> {
 
 /// Options of the synthetic static log. Defaults: the paper's Table 2 (Kim & Suk 2012).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimOptions {
     pub hours: f64,
     pub rate_hz: f64,

@@ -19,11 +19,15 @@ pub(crate) fn to_js<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }
 
+/// Reads an options object. It goes through JSON (options are small) because
+/// serde-wasm-bindgen looks up only the fields it knows, so a misspelt option would be ignored
+/// silently; serde_json honours `deny_unknown_fields` and says which field it did not expect.
 pub(crate) fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> Result<T, JsError> {
     if v.is_undefined() || v.is_null() {
         return Ok(T::default());
     }
-    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("bad options: {e}")))
+    let text: String = js_sys::JSON::stringify(&v).map_err(|_| JsError::new("bad options: not a JSON object"))?.into();
+    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad options: {e}")))
 }
 
 #[wasm_bindgen(typescript_custom_section)]

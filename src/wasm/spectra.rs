@@ -42,8 +42,8 @@ fn err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
-/// Serialises `v`, then replaces the listed numeric arrays (also inside `bins`) by
-/// `Float64Array`s.
+/// Serialises `v` (whose columns the caller has taken out, so that they are not first made
+/// into JS arrays), then sets the columns as `Float64Array`s (also inside `nested`).
 fn columnar<T: serde::Serialize>(v: &T, cols: &[(&str, &[f64])], nested: Option<(&str, &[(&str, &[f64])])>) -> Result<JsValue, JsError> {
     let o: Object = to_js(v)?.unchecked_into();
     for (k, c) in cols {
@@ -70,28 +70,24 @@ pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<Float64Array, JsErro
 #[wasm_bindgen(unchecked_return_type = "Psd")]
 pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "PsdOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: psd::PsdOptions = options(options_js)?;
-    let p = psd::welch(series, dt_s, &o).map_err(err)?;
-    let count: Vec<f64> = p.bins.count.iter().map(|&c| c as f64).collect();
+    let mut p = psd::welch(series, dt_s, &o).map_err(err)?;
+    let t = std::mem::take;
+    let (om, f, s, s1, lo, hi) = (t(&mut p.omega_rad_s), t(&mut p.freq_hz), t(&mut p.psd), t(&mut p.psd_one_sided_per_hz), t(&mut p.ci_low), t(&mut p.ci_high));
+    let b = std::mem::take(&mut p.bins);
+    let count: Vec<f64> = b.count.iter().map(|&c| c as f64).collect();
     columnar(
         &p,
-        &[
-            ("omega_rad_s", &p.omega_rad_s),
-            ("freq_hz", &p.freq_hz),
-            ("psd", &p.psd),
-            ("psd_one_sided_per_hz", &p.psd_one_sided_per_hz),
-            ("ci_low", &p.ci_low),
-            ("ci_high", &p.ci_high),
-        ],
+        &[("omega_rad_s", &om), ("freq_hz", &f), ("psd", &s), ("psd_one_sided_per_hz", &s1), ("ci_low", &lo), ("ci_high", &hi)],
         Some((
             "bins",
             &[
-                ("omega_rad_s", &p.bins.omega_rad_s),
-                ("psd", &p.bins.psd),
-                ("ci_low", &p.bins.ci_low),
-                ("ci_high", &p.bins.ci_high),
-                ("dof", &p.bins.dof),
+                ("omega_rad_s", &b.omega_rad_s),
+                ("psd", &b.psd),
+                ("ci_low", &b.ci_low),
+                ("ci_high", &b.ci_high),
+                ("dof", &b.dof),
                 ("count", &count),
-                ("log_bias", &p.bins.log_bias),
+                ("log_bias", &b.log_bias),
             ],
         )),
     )
@@ -101,21 +97,21 @@ pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "Psd
 #[wasm_bindgen(unchecked_return_type = "Allan")]
 pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "AllanOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AllanOptions = options(options_js)?;
-    let a = allan::allan(series, dt_s, &o).map_err(err)?;
-    let n: Vec<f64> = a.n.iter().map(|&c| c as f64).collect();
-    columnar(
-        &a,
-        &[("tau_s", &a.tau_s), ("adev", &a.adev), ("ci_low", &a.ci_low), ("ci_high", &a.ci_high), ("n", &n), ("edf", &a.edf)],
-        None,
-    )
+    let mut a = allan::allan(series, dt_s, &o).map_err(err)?;
+    let t = std::mem::take;
+    let (tau, ad, lo, hi, edf) = (t(&mut a.tau_s), t(&mut a.adev), t(&mut a.ci_low), t(&mut a.ci_high), t(&mut a.edf));
+    let n = std::mem::take(&mut a.n);
+    let n: Vec<f64> = n.iter().map(|&c| c as f64).collect();
+    columnar(&a, &[("tau_s", &tau), ("adev", &ad), ("ci_low", &lo), ("ci_high", &hi), ("n", &n), ("edf", &edf)], None)
 }
 
 /// Biased autocorrelation (NaN = gap).
 #[wasm_bindgen(unchecked_return_type = "Acf")]
 pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ max_lag_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AcfOptions = options(options_js)?;
-    let a = allan::acf(series, dt_s, &o).map_err(err)?;
-    columnar(&a, &[("lag_s", &a.lag_s), ("acf", &a.acf)], None)
+    let mut a = allan::acf(series, dt_s, &o).map_err(err)?;
+    let (lag, r) = (std::mem::take(&mut a.lag_s), std::mem::take(&mut a.acf));
+    columnar(&a, &[("lag_s", &lag), ("acf", &r)], None)
 }
 
 /// The PSD planner (eq. 4–6) or, with `beta_accuracy`, the β planner: the object of
