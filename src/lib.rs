@@ -10,7 +10,9 @@
 //! seeds.
 
 pub mod allan;
+pub mod analyze;
 pub mod epochs;
+pub mod fit;
 pub mod geodesy;
 pub mod kalman;
 pub mod nmea;

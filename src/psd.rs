@@ -421,7 +421,7 @@ fn overlap_rho(w: &[f64], shift: usize) -> f64 {
 
 /// Correlation of periodogram values j bins apart for a locally flat spectrum:
 /// |Σ w_n² e^{−2πijn/L}|² / (Σ w_n²)².
-fn bin_rho2(w: &[f64], j: usize) -> f64 {
+pub fn bin_rho2(w: &[f64], j: usize) -> f64 {
     let l = w.len() as f64;
     let (mut re, mut im, mut s) = (0.0, 0.0, 0.0);
     for (n, v) in w.iter().enumerate() {
@@ -588,8 +588,12 @@ fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], per_decade: usize, c
 /// S_d(ω) = Δt σ² (1 − Ψ²)/(1 − 2Ψ cos ωΔt + Ψ²), which the continuous 2σ²β/(ω² + β²) only
 /// approaches for ω ≪ π/Δt.
 pub fn gm1_sampled_psd(sigma_m: f64, beta_per_s: f64, dt_s: f64, omega_rad_s: f64) -> f64 {
-    let psi = (-beta_per_s * dt_s).exp();
-    dt_s * sigma_m * sigma_m * (1.0 - psi * psi) / (1.0 - 2.0 * psi * (omega_rad_s * dt_s).cos() + psi * psi)
+    // 1 − 2Ψcos ωΔt + Ψ² = (1 − Ψ)² + 4Ψ sin²(ωΔt/2), with 1 − Ψ by expm1: no cancellation
+    // when βΔt and ωΔt are small.
+    let one_minus_psi = -(-beta_per_s * dt_s).exp_m1();
+    let psi = 1.0 - one_minus_psi;
+    let s = (omega_rad_s * dt_s / 2.0).sin();
+    dt_s * sigma_m * sigma_m * one_minus_psi * (1.0 + psi) / (one_minus_psi * one_minus_psi + 4.0 * psi * s * s)
 }
 
 #[cfg(test)]

@@ -39,9 +39,6 @@ window.addEventListener('unhandledrejection', (e) => {
   alerts.show({ kind: 'error', title: 'Something went wrong in the page', message: e.reason?.message || String(e.reason) });
 });
 
-const views = mountViews(els.tabs, els.views, {});
-onThemeChange(() => views.refresh());
-
 const engine = new Engine(new URL('./worker.js', import.meta.url), (status) => {
   if (status.state === 'loading') {
     els.engineStatus.textContent = 'Loading the WebAssembly core\u2026';
@@ -55,6 +52,10 @@ const engine = new Engine(new URL('./worker.js', import.meta.url), (status) => {
     alerts.show({ kind: 'error', id: 'engine', title: 'The analysis engine could not start', message: status.message, details: 'Reload the page to try again. A recent browser with WebAssembly and module workers is needed.' });
   }
 });
+
+// Views that compute (Spectra, Planner) ask the engine themselves.
+const views = mountViews(els.tabs, els.views, { engine, alerts, loadSample: () => els.sampleBtn.click() });
+onThemeChange(() => views.refresh());
 
 // ---------------------------------------------------------------- options
 

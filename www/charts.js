@@ -10,7 +10,7 @@ import { h } from './dom.js';
 import { formatFixed, formatInt } from './format.js';
 import { decimateMinMax, thinScatter, lowerBound } from './series.js';
 
-const dpr = () => window.devicePixelRatio || 1;
+export const dpr = () => window.devicePixelRatio || 1;
 
 // Nice tick steps for elapsed seconds.
 const TIME_INCRS = [
@@ -58,7 +58,7 @@ export function timeOfDay(iso) {
 
 const tickFormats = new Map();
 /** Tick labels with as many decimals as the tick step needs (2.5 -> 1, 0.02 -> 2, 100 -> 0). */
-function formatTicks(splits, incr) {
+export function formatTicks(splits, incr) {
   let dec = 0; // the fewest decimals that write the step exactly (2.5 -> 1, 0.25 -> 2, 5 -> 0)
   while (dec < 9 && Math.abs(Math.round(incr * 10 ** dec) - incr * 10 ** dec) > 1e-6 * incr * 10 ** dec) dec++;
   let f = tickFormats.get(dec);
@@ -67,7 +67,7 @@ function formatTicks(splits, incr) {
 }
 
 /** Width of a value axis from its longest tick label. */
-function axisSize(u, values, axisIdx, cycleNum) {
+export function axisSize(u, values, axisIdx, cycleNum) {
   const axis = u.axes[axisIdx];
   if (cycleNum > 1) return axis._size;
   let size = axis.ticks.size + axis.gap;
@@ -79,7 +79,7 @@ function axisSize(u, values, axisIdx, cycleNum) {
   return Math.ceil(size) + (axis.label != null ? axis.labelSize : 0);
 }
 
-function baseAxis(theme) {
+export function baseAxis(theme) {
   return {
     stroke: theme.axis,
     font: theme.font,
@@ -89,7 +89,7 @@ function baseAxis(theme) {
   };
 }
 
-function watchWidth(el, fn) {
+export function watchWidth(el, fn) {
   let last = el.clientWidth, frame = 0;
   const ro = new ResizeObserver(() => {
     cancelAnimationFrame(frame);

@@ -1,5 +1,7 @@
-// Main-thread client of worker.js. One job at a time: starting a new run supersedes the previous
-// one (its promise resolves with { cancelled: true }).
+// Main-thread client of worker.js. Jobs are grouped in channels ('run' for reading a log, one per
+// kind of computation otherwise): a new job supersedes the pending one of its channel, whose promise
+// resolves with { cancelled: true }. The worker works through its queue in order and skips jobs that
+// a newer one of the same channel has superseded.
 
 export class EngineError extends Error {
   constructor(message, { fatal = false } = {}) {
@@ -63,10 +65,12 @@ export class Engine {
       job.onProgress?.(msg);
     } else if (msg.type === 'result') {
       this.jobs.delete(msg.id);
-      job.resolve({ summary: msg.summary, series: msg.series, meta: msg.meta });
+      job.resolve(job.channel === 'run' ? { summary: msg.summary, series: msg.series, meta: msg.meta } : msg.value);
     } else if (msg.type === 'error') {
       this.jobs.delete(msg.id);
-      job.reject(new EngineError(msg.message));
+      const err = new EngineError(msg.message);
+      err.stale = !!msg.stale;
+      job.reject(err);
     }
   }
 
@@ -75,17 +79,35 @@ export class Engine {
    * options: { reference?: { lat_deg, lon_deg, height_m }, ignore_checksums?: boolean }
    */
   run(source, options, onProgress) {
+    return this.post('run', { source, options }, { onProgress, what: 'the log' });
+  }
+
+  /**
+   * A computation on the worker's current log or on given numbers:
+   *   'psd' | 'allan' | 'acf'  { log_id, axes: ['north_m', …], options }  → { log_id, dt_s, results: { axis: object | { error } } }
+   *   'plan' { options } (an options object, or an array of them) → the plan (or an array of plans)
+   *   'planFigure' { options } | 'planMonteCarlo' { options } → their objects
+   * Resolves with the worker's value, or { cancelled: true } when a newer job of `channel` came first.
+   */
+  request(type, payload = {}, { channel = type } = {}) {
+    return this.post(type, payload, { channel, what: 'the request' });
+  }
+
+  post(type, payload, { channel = type, onProgress, what }) {
     if (this.fatal) return Promise.reject(this.fatal);
-    for (const job of this.jobs.values()) job.resolve({ cancelled: true });
-    this.jobs.clear();
+    for (const [jid, job] of this.jobs) {
+      if (job.channel !== channel) continue;
+      job.resolve({ cancelled: true });
+      this.jobs.delete(jid);
+    }
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
-      this.jobs.set(id, { resolve, reject, onProgress });
+      this.jobs.set(id, { resolve, reject, onProgress, channel });
       try {
-        this.worker.postMessage({ type: 'run', id, source, options });
+        this.worker.postMessage({ ...payload, type, id, channel });
       } catch (e) {
         this.jobs.delete(id);
-        reject(new EngineError(`Could not hand the log to the worker (${e.message}).`));
+        reject(new EngineError(`Could not hand ${what} to the worker (${e.message}).`));
       }
     });
   }

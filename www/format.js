@@ -103,3 +103,49 @@ export function fieldCell(summary, path, kind, { tag = 'td', display, className 
   if (value == null) cell.title = 'not available in this log';
   return cell;
 }
+
+const SUP = { '-': '\u207b', 0: '\u2070', 1: '\u00b9', 2: '\u00b2', 3: '\u00b3', 4: '\u2074', 5: '\u2075', 6: '\u2076', 7: '\u2077', 8: '\u2078', 9: '\u2079' };
+/** An integer as superscript digits: -4 -> "⁻⁴". */
+export const superscript = (n) => String(n).split('').map((c) => SUP[c] ?? c).join('');
+
+/**
+ * A number with `digits` significant digits, in scientific notation ("1.23 × 10⁻⁴") when it is
+ * very small or large and plainly ("0.0123", "4 512") otherwise.
+ */
+export function formatSci(x, digits = 3) {
+  if (x == null || !Number.isFinite(x)) return DASH;
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a >= 1e-3 && a < 1e6) {
+    const e = Math.floor(Math.log10(a));
+    const d = Math.max(0, digits - 1 - e);
+    return formatFixed(x, Math.min(d, 9)).replace(/(\.\d*?)0+$/, '$1').replace(/\.$/, '');
+  }
+  const [m, e] = x.toExponential(digits - 1).split('e');
+  return `${m.replace('-', '\u2212')} \u00d7 10${superscript(Number(e))}`;
+}
+
+/** A span of time in the unit that reads best: "45.0 s", "12.3 min", "54.8 h", "3.21 days". */
+export function formatSpan(s) {
+  if (s == null || !Number.isFinite(s)) return DASH;
+  const a = Math.abs(s);
+  const three = (v) => formatSci(v, 3);
+  if (a < 120) return `${three(s)} s`;
+  if (a < 7200) return `${three(s / 60)} min`;
+  if (a < 172800) return `${three(s / 3600)} h`;
+  return `${three(s / 86400)} days`;
+}
+
+/**
+ * An output cell for computed (non-Summary) values: data-out="dotted.path" and data-value with the
+ * full-precision value. Summary values use data-field (fieldCell); these use data-out, so that the
+ * two kinds of hook never mix.
+ */
+export function outCell(path, value, text, { tag = 'td', className } = {}) {
+  const missing = value == null || (typeof value === 'number' && !Number.isFinite(value));
+  return h(tag, {
+    class: ['num', className, missing ? 'missing' : null],
+    dataset: { out: path, value: rawValue(missing ? null : value) },
+    text: missing ? DASH : text,
+  });
+}

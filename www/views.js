@@ -1,13 +1,18 @@
 // The view (tab) bar. Each view is a module with `create(panel, ctx)` returning a controller
-// { update(result), clear(), refresh() }. Only "Log" is live in this version; the others are
-// placeholders for later versions (spectra, model fitting, Kalman filtering).
+// { update(result), clear(), refresh(), visible?(on) }; `visible(true)` is called when its tab is
+// selected and `visible(false)` when another is (views that compute in the worker compute only
+// while visible). Log, Spectra and Planner are live; the others are placeholders for later
+// versions (model fitting, Kalman filtering).
 
 import { h } from './dom.js';
 import { createLogView } from './log-view.js';
+import { createSpectraView } from './spectra-view.js';
+import { createPlannerView } from './planner-view.js';
 
 export const VIEWS = [
   { id: 'log', label: 'Log', create: createLogView },
-  { id: 'spectra', label: 'Spectra', soon: 'Power spectra and Allan deviation of the errors' },
+  { id: 'spectra', label: 'Spectra', create: createSpectraView },
+  { id: 'planner', label: 'Planner', create: createPlannerView },
   { id: 'model', label: 'Model fit', soon: 'Fitting Gauss\u2013Markov error models' },
   { id: 'kalman', label: 'Kalman filter', soon: 'Kalman filtering of the positions' },
 ];
@@ -52,6 +57,7 @@ export function mountViews(tablist, panels, ctx) {
 
   let current = null;
   function select(id) {
+    const previous = current;
     current = id;
     for (const [vid, { tab, panel }] of controllers) {
       const on = vid === id;
@@ -59,7 +65,9 @@ export function mountViews(tablist, panels, ctx) {
       panel.hidden = !on;
     }
     tabs.forEach((t) => t.setAttribute('tabindex', t.getAttribute('aria-selected') === 'true' ? '0' : '-1'));
+    if (previous && previous !== id) controllers.get(previous)?.ctl.visible?.(false);
     controllers.get(id)?.ctl.refresh?.();
+    controllers.get(id)?.ctl.visible?.(true);
   }
   select(VIEWS[0].id);
 

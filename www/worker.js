@@ -1,11 +1,20 @@
 // GPS Noise Lab worker (module worker). Loads the WebAssembly core once and does all the work off
 // the main thread: reads a File in ~1 MiB slices into LogReader.feed, posts progress, and returns the
-// Summary and the per-epoch Series (Float64Arrays, transferred, not copied).
+// Summary and the per-epoch Series (Float64Arrays, transferred, not copied). It keeps the last log's
+// series (placed on the regular time grid once, NaN in gaps) so that spectra of it are computed here
+// without the page sending them back.
 //
 // Messages in:  { type: 'run', id, source: { kind: 'file', file } | { kind: 'sample', params }, options }
+//               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
+//               { type: 'plan', id, channel, options (object or array of objects) }
+//               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
 // Messages out: { type: 'ready', version } | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'reading'|'finishing', loaded, total }
-//               { type: 'result', id, summary, series, meta } | { type: 'error', id, message }
+//               { type: 'result', id, summary, series, meta } (run; meta.log_id = the run's id)
+//               { type: 'result', id, value } (the others; big arrays as transferred Float64Arrays)
+//               { type: 'error', id, message }
+// A job superseded by a newer one of its channel before it starts is dropped without a reply (the
+// page has already let go of it).
 
 const CHUNK = 1 << 20; // 1 MiB
 const PROGRESS_EVERY_MS = 50;
@@ -13,6 +22,8 @@ const PROGRESS_EVERY_MS = 50;
 let wasm = null;
 let latestJob = 0;
 let sampleCache = null; // { key, bytes }
+let current = null; // the last log: { logId, dt_s, t, cols: { key: Float64Array }, grids: Map }
+const latestByChannel = new Map();
 
 class Cancelled extends Error {}
 
@@ -43,18 +54,38 @@ function safeVersion(mod) {
   try { return String(mod.version()); } catch { return 'unknown'; }
 }
 
+const HANDLERS = {
+  run: (msg) => run(msg),
+  psd: (msg) => perAxis(msg, 'psd'),
+  allan: (msg) => perAxis(msg, 'allan'),
+  acf: (msg) => perAxis(msg, 'acf'),
+  plan: (msg) => reply(msg, Array.isArray(msg.options)
+    ? msg.options.map((o) => { try { return callCore('plan', clean(o)); } catch (e) { return { error: errorText(e) }; } })
+    : callCore('plan', clean(msg.options))),
+  planFigure: (msg) => reply(msg, callCore('planFigure', clean(msg.options))),
+  planMonteCarlo: (msg) => reply(msg, callCore('planMonteCarlo', clean(msg.options))),
+};
+
 self.addEventListener('message', async (ev) => {
   const msg = ev.data || {};
-  if (msg.type !== 'run') return;
-  latestJob = msg.id;
+  const handler = HANDLERS[msg.type];
+  if (!handler) return;
+  const channel = msg.channel || msg.type;
+  latestByChannel.set(channel, msg.id);
+  if (msg.type === 'run') latestJob = msg.id;
   try {
     await ready;
   } catch {
     post({ type: 'error', id: msg.id, message: 'The WebAssembly core is not available.' });
     return;
   }
+  if (msg.type !== 'run') {
+    // Let queued messages in first: a newer job of this channel makes this one moot.
+    await yieldToEvents();
+    if (latestByChannel.get(channel) !== msg.id) return;
+  }
   try {
-    await run(msg);
+    await handler(msg);
   } catch (e) {
     if (e instanceof Cancelled) return;
     post({ type: 'error', id: msg.id, message: describeFailure(e) });
@@ -106,6 +137,7 @@ async function run({ id, source, options }) {
     throw new Error('Nothing to read.');
   }
 
+  current = null; // the series are about to change
   const reader = new wasm.LogReader(options || undefined);
   try {
     let offset = 0;
@@ -126,10 +158,11 @@ async function run({ id, source, options }) {
     post({ type: 'progress', id, phase: 'finishing', loaded: total, total });
     const out = reader.finish();
     const summary = plain(out.summary);
+    keepSeries(id, summary, out.series);
     const { series, transfer } = packSeries(out.series);
     post({
       type: 'result', id, summary, series,
-      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm) },
+      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id },
     }, transfer);
   } finally {
     // finish() leaves the reader alive (it takes &mut self): always release its wasm memory.
@@ -188,4 +221,149 @@ function plain(v) {
 
 function plainValue(v) {
   return typeof v === 'string' ? v : plain(v);
+}
+
+// ---------------------------------------------------------------- spectra and the planner
+
+const AXIS_KEYS = SERIES_KEYS.filter((k) => k !== 't_s');
+
+/** Keep our own copy of the log's series (the posted ones are transferred away). */
+function keepSeries(logId, summary, raw) {
+  const src = plainShallow(raw) || {};
+  const cols = {};
+  for (const key of SERIES_KEYS) {
+    const a = src[key];
+    cols[key] = a == null ? null : Float64Array.from(a, (v) => (v == null ? NaN : Number(v)));
+  }
+  const dt = Number(summary?.interval_s);
+  current = { logId, dt_s: dt > 0 ? dt : null, t: cols.t_s, cols, grids: new Map() };
+}
+
+/** The series of `key` on the grid k·dt from the first epoch (NaN where an epoch is missing). */
+function gridded(key) {
+  if (current.grids.has(key)) return current.grids.get(key);
+  const x = current.cols[key];
+  let g = { x: null, finite: 0 };
+  if (x && current.t && current.dt_s) {
+    let finite = 0;
+    for (let i = 0; i < x.length; i++) if (Number.isFinite(x[i])) finite++;
+    if (finite > 0) {
+      const [t, xs] = inTimeOrder(current.t, x);
+      const on = toF64(callCore('onGrid', t, xs, current.dt_s));
+      finite = 0;
+      for (let i = 0; i < on.length; i++) if (Number.isFinite(on[i])) finite++;
+      g = { x: on, finite };
+    }
+  }
+  current.grids.set(key, g);
+  return g;
+}
+
+/**
+ * The samples in time order. When the log's time went backwards somewhere, the grid starts at the
+ * earliest epoch (onGrid places samples from the first one on): reordered, never moved or dropped.
+ */
+function inTimeOrder(t, x) {
+  let ordered = true;
+  for (let i = 1; i < t.length && ordered; i++) if (t[i] < t[i - 1]) ordered = false;
+  if (ordered) return [t, x];
+  current.reordered = true;
+  const idx = [];
+  for (let i = 0; i < t.length; i++) if (Number.isFinite(t[i])) idx.push(i);
+  idx.sort((a, b) => t[a] - t[b] || a - b);
+  return [Float64Array.from(idx, (i) => t[i]), Float64Array.from(idx, (i) => x[i])];
+}
+
+const MIN_SAMPLES = 16;
+
+async function perAxis(msg, fn) {
+  const { id, log_id: logId, axes, options } = msg;
+  if (!current || current.logId !== logId) {
+    post({ type: 'error', id, message: 'The log has changed; its spectra are no longer current.', stale: true });
+    return;
+  }
+  if (!current.dt_s) {
+    post({ type: 'error', id, message: 'This log has no regular sampling interval (fewer than two epochs), so it has no spectrum.' });
+    return;
+  }
+  const results = {};
+  const transfer = [];
+  const opts = clean(options);
+  for (const key of axes || []) {
+    if (!AXIS_KEYS.includes(key)) continue;
+    await yieldToEvents(); // a newer request or log may be waiting
+    if (latestByChannel.get(msg.channel || msg.type) !== id) return;
+    if (current?.logId !== logId) {
+      post({ type: 'error', id, message: 'The log has changed; its spectra are no longer current.', stale: true });
+      return;
+    }
+    const g = gridded(key);
+    if (g.finite < MIN_SAMPLES) { results[key] = { empty: true, samples: g.finite }; continue; }
+    try {
+      results[key] = pack(callCore(fn, g.x, current.dt_s, opts), transfer);
+    } catch (e) {
+      results[key] = { error: errorText(e) };
+    }
+  }
+  post({ type: 'result', id, value: { log_id: logId, dt_s: current.dt_s, reordered: !!current.reordered, results } }, transfer);
+}
+
+function reply(msg, value) {
+  const transfer = [];
+  post({ type: 'result', id: msg.id, value: pack(value, transfer) }, transfer);
+}
+
+function callCore(name, ...args) {
+  const f = wasm[name];
+  if (typeof f !== 'function') throw new Error(`This build of the core has no ${name}() (rebuild the wasm package).`);
+  return f(...args);
+}
+
+/** Options without undefined, null or empty-string members (so the core's defaults apply). */
+function clean(o) {
+  if (o == null || typeof o !== 'object') return undefined;
+  const out = {};
+  for (const [k, v] of Object.entries(o)) if (v !== undefined && v !== null && v !== '') out[k] = v;
+  return out;
+}
+
+function toF64(a) {
+  if (a instanceof Float64Array) return a;
+  return Float64Array.from(a, (v) => (v == null ? NaN : Number(v)));
+}
+
+/**
+ * Plain data for postMessage: Maps and wasm-bindgen objects → objects, BigInt → Number, numeric
+ * arrays (typed, or plain ones of 8 or more numbers) → own Float64Arrays whose buffers go into
+ * `transfer`.
+ */
+function pack(v, transfer) {
+  if (v == null) return v ?? null;
+  if (typeof v === 'bigint') return Number(v);
+  if (typeof v !== 'object') return v;
+  if (ArrayBuffer.isView(v)) {
+    let a = v instanceof Float64Array ? v : Float64Array.from(v);
+    const owns = a.byteOffset === 0 && a.byteLength === a.buffer.byteLength && a.buffer instanceof ArrayBuffer && !transfer.includes(a.buffer);
+    if (!owns) a = a.slice();
+    transfer.push(a.buffer);
+    return a;
+  }
+  if (Array.isArray(v)) {
+    if (v.length >= 8 && v.every((x) => x == null || typeof x === 'number')) {
+      const a = Float64Array.from(v, (x) => (x == null ? NaN : x));
+      transfer.push(a.buffer);
+      return a;
+    }
+    return v.map((x) => pack(x, transfer));
+  }
+  const out = {};
+  const entries = v instanceof Map ? [...v.entries()] : Object.entries(v);
+  for (const [k, val] of entries) out[k] = pack(val, transfer);
+  if (!(v instanceof Map) && entries.length === 0 && Object.getPrototypeOf(v) !== Object.prototype) {
+    for (const k of Object.getOwnPropertyNames(Object.getPrototypeOf(v))) {
+      if (k === 'constructor' || k === 'free' || typeof v[k] === 'function') continue;
+      out[k] = pack(v[k], transfer);
+    }
+  }
+  return out;
 }

@@ -43,6 +43,23 @@ USAGE:
       optionally checked by Monte Carlo.
   gpsnoise plan --figure [--eps-r R] [--at zero|peak]
       The curves of the paper's Fig. 1 (a)–(d) as JSON.
+  gpsnoise fit --series FILE.csv --dt SECONDS | FILE.nmea --axis A [--model gm1|gm2|auto]
+               [--white yes|no|auto] [--dt-model S] [--omega-max W] [PSD options] [--json]
+      First- and second-order Gauss–Markov fits to the series' PSD (sampled spectra, log bins,
+      Levenberg–Marquardt) with standard errors, model choice and warnings.
+  gpsnoise analyze FILE.nmea [--seed S] [--reference LAT,LON,H] [PSD and fit options] [--json]
+      Summary, spectra and fits of every position axis (Table 1/2 forms, Bode diagram, a seeded
+      simulation of the model against the data) and the velocity noise's flatness.
+  gpsnoise kf --method hybrid|bryson-henrikson|augmented|naive --dt S --q Q --d D --v V --psi PSI
+              [--x0 p,v,a] [--p0 pp,vv,aa] [--eps E] [--input FILE.csv]
+      Filter one axis: reads z_pos,z_vel per step (CSV, header optional; stdin without --input)
+      and writes p,v,a,var_p,var_v,var_a per step. The paper's section 4 model: q jerk PSD
+      (m²/s⁵), D velocity noise variance, V Gauss-Markov driving noise variance, PSI = e^(−βΔt);
+      defaults x0 = 0, p0 = 1,0.01,0.0001, eps = 1e-9 m² (augmented filter only).
+  gpsnoise paper-sim [--seed S] [--steps N] [--method M[,M…]] [--no-smoother] [--csv|--json]
+                     [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
+      The paper's section 4 simulation (seed 1, 20 000 steps, its parameters by default) with
+      each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
   gpsnoise --version | --help
 ";
 
@@ -64,6 +81,10 @@ fn main() -> ExitCode {
         Some("psd") => spectra::psd(rest),
         Some("allan") => spectra::allan(rest),
         Some("plan") => spectra::plan(rest),
+        Some("fit") => spectra::fit(rest),
+        Some("analyze") => spectra::analyze(rest),
+        Some("kf") => kf::kf(rest),
+        Some("paper-sim") => kf::paper_sim(rest),
         Some("--help" | "-h" | "help") => {
             print!("{USAGE}");
             Ok(ExitCode::SUCCESS)

@@ -130,6 +130,33 @@ fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()
     }
 }
 
+/// The PSD options shared by psd, fit and analyze; false when `name` is not one.
+fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Result<bool, String> {
+    match name {
+            "nperseg" => o.nperseg = Some(value(p)?.parse().map_err(|_| "--nperseg wants a whole number of samples")?),
+            "segments" => o.n_segments = Some(value(p)?.parse().map_err(|_| "--segments wants a whole number")?),
+            "overlap" => o.overlap = parse_f64("--overlap", &value(p)?)?,
+            "window" => {
+                o.window = match value(p)?.as_str() {
+                    "hann" => psd::Window::Hann,
+                    "rect" | "rectangular" | "boxcar" => psd::Window::Rect,
+                    v => return Err(format!("--window wants hann or rect, got {v:?}")),
+                }
+            }
+            "detrend" => {
+                o.detrend = match value(p)?.as_str() {
+                    "mean" | "constant" => psd::Detrend::Mean,
+                    "linear" => psd::Detrend::Linear,
+                    "none" => psd::Detrend::None,
+                    v => return Err(format!("--detrend wants mean, linear or none, got {v:?}")),
+                }
+            }
+            "confidence" => o.confidence = parse_f64("--confidence", &value(p)?)?,
+            _ => return Ok(false),
+    }
+    Ok(true)
+}
+
 pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
@@ -141,25 +168,7 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
         match name.as_str() {
-            "nperseg" => o.nperseg = Some(value(&mut p)?.parse().map_err(|_| "--nperseg wants a whole number of samples")?),
-            "segments" => o.n_segments = Some(value(&mut p)?.parse().map_err(|_| "--segments wants a whole number")?),
-            "overlap" => o.overlap = parse_f64("--overlap", &value(&mut p)?)?,
-            "window" => {
-                o.window = match value(&mut p)?.as_str() {
-                    "hann" => psd::Window::Hann,
-                    "rect" | "rectangular" | "boxcar" => psd::Window::Rect,
-                    v => return Err(format!("--window wants hann or rect, got {v:?}")),
-                }
-            }
-            "detrend" => {
-                o.detrend = match value(&mut p)?.as_str() {
-                    "mean" | "constant" => psd::Detrend::Mean,
-                    "linear" => psd::Detrend::Linear,
-                    "none" => psd::Detrend::None,
-                    v => return Err(format!("--detrend wants mean, linear or none, got {v:?}")),
-                }
-            }
-            "confidence" => o.confidence = parse_f64("--confidence", &value(&mut p)?)?,
+            n if psd_option(n, &mut p, &mut o)? => {}
             "json" => json = true,
             "csv" => csv_out = true,
             _ => return Err(unexpected(arg)),
@@ -366,5 +375,179 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
         Ok(())
     })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
+    use gpsnoise::fit::ModelChoice;
+    match name {
+        "model" => {
+            o.model = match value(p)?.as_str() {
+                "gm1" => ModelChoice::Gm1,
+                "gm2" => ModelChoice::Gm2,
+                "auto" => ModelChoice::Auto,
+                v => return Err(format!("--model wants gm1, gm2 or auto, got {v:?}")),
+            }
+        }
+        "white" => {
+            o.white = match value(p)?.as_str() {
+                "yes" => Some(true),
+                "no" => Some(false),
+                "auto" => None,
+                v => return Err(format!("--white wants yes, no or auto, got {v:?}")),
+            }
+        }
+        "dt-model" => o.dt_model_s = Some(parse_f64("--dt-model", &value(p)?)?),
+        "omega-max" => o.bins.omega_max_rad_s = Some(parse_f64("--omega-max", &value(p)?)?),
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+fn se(v: f64, s: f64) -> String {
+    format!("{} ± {}", sig(v), sig(s))
+}
+
+fn sig(v: f64) -> String {
+    if !v.is_finite() {
+        "–".into()
+    } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.5}")
+    }
+}
+
+fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
+    writeln!(out, "{name}: selected {}", f.selected.unwrap_or("none"))?;
+    if let Some(g) = &f.gm1 {
+        writeln!(
+            out,
+            "  gm1  σ = {} m, β = {} /s (T = {:.0} s){}",
+            se(g.sigma_m, g.sigma_m_se),
+            se(g.beta_per_s, g.beta_per_s_se),
+            g.time_constant_s,
+            if g.with_white { format!(", white {} m", se(g.white_m, g.white_m_se)) } else { String::new() }
+        )?;
+        writeln!(out, "       S(ω) = {}/(ω² + {}), G(s) = {}/(s + {})", sig(g.psd_numerator), sig(g.psd_beta_sq), sig(g.tf_gain), sig(g.beta_per_s))?;
+        writeln!(out, "       Δt = {} s: Ψ = {:.8}, gain {} m (eq. 12 would give {})", g.discrete.dt_s, g.discrete.psi, sig(g.discrete.gain_m), sig(g.discrete.paper_eq12_gain))?;
+        writeln!(out, "       χ² {:.1} on {} bins, AICc {:.1}", g.stats.chi2, g.stats.n_bins, g.stats.aicc)?;
+    }
+    if let Some(g) = &f.gm2 {
+        writeln!(
+            out,
+            "  gm2  a = {}, b = {}, ζ = {}, ω_n = {} rad/s{}",
+            se(g.a, g.a_se),
+            se(g.b, g.b_se),
+            se(g.zeta, g.zeta_se),
+            se(g.omega_n_rad_s, g.omega_n_rad_s_se),
+            if g.with_white { format!(", white {} m", se(g.white_m, g.white_m_se)) } else { String::new() }
+        )?;
+        let c = g.tf_coefficients;
+        writeln!(out, "       G(s) = ({} s + {})/(s² + {} s + {}), σ = {} m", sig(c[0]), sig(c[1]), sig(c[2]), sig(c[3]), sig(g.sigma_m))?;
+        writeln!(out, "       χ² {:.1} on {} bins, AICc {:.1}", g.stats.chi2, g.stats.n_bins, g.stats.aicc)?;
+    }
+    if let Some(b) = f.beta_rel_sd_bound {
+        writeln!(out, "  this record ({:.0} s) bounds sd(β̂)/β below by {:.1} % (Cramér–Rao)", f.record_s, 100.0 * b)?;
+    }
+    for w in &f.warnings {
+        writeln!(out, "  warning: {w}")?;
+    }
+    Ok(())
+}
+
+pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
+    let mut p = lexopt::Parser::from_args(args);
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let mut po = psd::PsdOptions::default();
+    let mut fo = gpsnoise::fit::FitOptions::default();
+    let mut json = false;
+    while let Some(arg) = next(&mut p)? {
+        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+            continue;
+        }
+        let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
+        match name.as_str() {
+            n if psd_option(n, &mut p, &mut po)? => {}
+            n if fit_option(n, &mut p, &mut fo)? => {}
+            "json" => json = true,
+            _ => return Err(unexpected(arg)),
+        }
+    }
+    let file = file.ok_or("fit: --series FILE.csv (or FILE.nmea --axis A) missing")?;
+    let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
+    let input = load(src)?;
+    let pr = psd::welch(&input.x, input.dt_s, &po).map_err(|e| format!("{}: {e}", input.what))?;
+    let record_s = input.x.len() as f64 * input.dt_s;
+    let f = gpsnoise::fit::fit_psd(&pr, record_s, &fo);
+    write_out(|out| {
+        if json {
+            let v = serde_json::json!({
+                "dt_s": input.dt_s,
+                "n_samples": pr.n_samples,
+                "record_s": record_s,
+                "psd": {"nperseg": pr.nperseg, "noverlap": pr.noverlap, "window": pr.window, "detrend": pr.detrend,
+                        "n_segments": pr.n_segments, "dof": pr.dof, "variance": pr.variance, "resolution_rad_s": pr.resolution_rad_s},
+                "fit": f,
+            });
+            serde_json::to_writer(&mut *out, &v)?;
+            writeln!(out)
+        } else {
+            fit_text(out, &input.what, &f)
+        }
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
+    let mut p = lexopt::Parser::from_args(args);
+    let mut o = gpsnoise::analyze::AnalyzeOptions::default();
+    let (mut file, mut json) = (None, false);
+    while let Some(arg) = next(&mut p)? {
+        match &arg {
+            Arg::Value(v) if file.is_none() => file = Some(v.clone()),
+            Arg::Long(n) if n == "json" => json = true,
+            Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
+            Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
+            Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
+            Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
+            Arg::Long(n) if fit_option(n, &mut p, &mut o.fit)? => {}
+            _ => return Err(unexpected(arg)),
+        }
+    }
+    let file = file.ok_or("analyze: FILE missing (use - for stdin)")?;
+    let mut reader = epochs::Reader::new(o.log_options().read_options());
+    read_input(&file, &mut reader)?;
+    let log = reader.finish();
+    let (s, ser) = series::summarize(&log, o.reference);
+    let usable = series::usable(&s);
+    let a = gpsnoise::analyze::analyze_series(s, &ser, &o);
+    write_out(|out| {
+        if json {
+            serde_json::to_writer(&mut *out, &a)?;
+            return writeln!(out);
+        }
+        writeln!(out, "{}: {} fixed epochs, interval {} s", file.to_string_lossy(), a.summary.fixed_epochs, a.dt_s.map_or("–".into(), |d| d.to_string()))?;
+        for (name, ax) in &a.fits {
+            fit_text(out, name, &ax.fit)?;
+        }
+        for (name, v) in &a.velocity_noise {
+            writeln!(
+                out,
+                "velocity {name}: σ = {} m/s, PSD slope {:.2} ± {:.2} dB/decade ({})",
+                sig(v.flatness.sigma),
+                v.flatness.slope_db_per_decade,
+                v.flatness.slope_db_per_decade_se,
+                if v.flatness.flat { "flat: band-limited white" } else { "not flat" }
+            )?;
+        }
+        for (name, e) in &a.errors {
+            writeln!(out, "{name}: {e}")?;
+        }
+        Ok(())
+    })?;
+    if !usable {
+        return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,235 @@
+//! The whole identification of a log (`gpsnoise analyze`, wasm `analyze`): summary, spectra of
+//! every axis, first- and second-order fits of the position errors with their Table 1/2 forms,
+//! Bode diagrams, the velocity noise's flatness, and a simulation of each identified model
+//! compared with the data through their autocorrelations.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::fit::{self, Bode, FitOptions, Flatness, SeriesFit};
+use crate::psd::{self, PsdOptions};
+use crate::series::{Axis, Series, Summary};
+use crate::sim::{self, AxisModel};
+use crate::{allan, LogOptions};
+
+/// Options of [`analyze`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnalyzeOptions {
+    pub reference: Option<crate::geodesy::Geodetic>,
+    pub ignore_checksums: bool,
+    pub psd: PsdOptions,
+    pub fit: FitOptions,
+    /// Seed of the simulations of the identified models.
+    pub seed: u64,
+}
+
+impl AnalyzeOptions {
+    pub fn log_options(&self) -> LogOptions {
+        LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums }
+    }
+}
+
+/// The spectrum facts of one axis (the arrays are in `psd()`; here the bins the fit used).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpectrumFacts {
+    pub convention: &'static str,
+    pub nperseg: usize,
+    pub noverlap: usize,
+    pub window: psd::Window,
+    pub n_segments: usize,
+    pub n_runs: usize,
+    pub n_samples_used: usize,
+    pub dof: f64,
+    pub eps_r: f64,
+    pub resolution_rad_s: f64,
+    pub variance: f64,
+    /// Epochs off the regular grid, left out.
+    pub off_grid: usize,
+}
+
+/// Fitted spectra on a log grid, with ±1.96 se bands (S two-sided per rad/s).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Curves {
+    pub omega_rad_s: Vec<f64>,
+    pub gm1: Vec<f64>,
+    pub gm1_low: Vec<f64>,
+    pub gm1_high: Vec<f64>,
+    pub gm2: Vec<f64>,
+    pub gm2_low: Vec<f64>,
+    pub gm2_high: Vec<f64>,
+}
+
+/// The identified model simulated (seeded) beside the data, compared by autocorrelation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Simulation {
+    pub model: &'static str,
+    pub seed: u64,
+    pub lag_s: Vec<f64>,
+    pub acf_data: Vec<f64>,
+    pub acf_simulated: Vec<f64>,
+    pub sd_data: f64,
+    pub sd_simulated: f64,
+}
+
+/// Everything about one position axis.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AxisAnalysis {
+    pub spectrum: SpectrumFacts,
+    #[serde(flatten)]
+    pub fit: SeriesFit,
+    pub curves: Curves,
+    pub bode: Bode,
+    pub simulation: Option<Simulation>,
+}
+
+/// Velocity noise of one axis.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VelocityNoise {
+    pub spectrum: SpectrumFacts,
+    #[serde(flatten)]
+    pub flatness: Flatness,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Analysis {
+    pub summary: Summary,
+    pub dt_s: Option<f64>,
+    /// Per position axis present; an axis that could not be analysed is in `errors`.
+    pub fits: BTreeMap<&'static str, AxisAnalysis>,
+    pub velocity_noise: BTreeMap<&'static str, VelocityNoise>,
+    pub errors: BTreeMap<&'static str, String>,
+}
+
+fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
+    SpectrumFacts {
+        convention: psd::CONVENTION,
+        nperseg: p.nperseg,
+        noverlap: p.noverlap,
+        window: p.window,
+        n_segments: p.n_segments,
+        n_runs: p.n_runs,
+        n_samples_used: p.n_samples_used,
+        dof: p.dof,
+        eps_r: p.eps_r,
+        resolution_rad_s: p.resolution_rad_s,
+        variance: p.variance,
+        off_grid,
+    }
+}
+
+/// The model of the selected fit, for simulation.
+pub fn selected_model(f: &SeriesFit) -> Option<AxisModel> {
+    match f.selected {
+        Some("gm1") => f.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
+        Some("gm2") => f.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
+        _ => None,
+    }
+}
+
+fn sd(x: &[f64]) -> f64 {
+    let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+/// Analyses one position series on its grid (NaN = gap).
+pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
+    let p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
+    let record_s = x.len() as f64 * dt;
+    let f = fit::fit_psd(&p, record_s, &o.fit);
+    let mut curves = Curves::default();
+    let nyq = std::f64::consts::PI / dt;
+    let w0 = p.resolution_rad_s;
+    curves.omega_rad_s = (0..80).map(|i| w0 * (nyq / w0).powf(i as f64 / 79.0)).collect();
+    for r in &f.raw {
+        let (c, lo, hi) = fit::curve(r, dt, &curves.omega_rad_s);
+        if r.kind.second_order() {
+            (curves.gm2, curves.gm2_low, curves.gm2_high) = (c, lo, hi);
+        } else {
+            (curves.gm1, curves.gm1_low, curves.gm1_high) = (c, lo, hi);
+        }
+    }
+    let bode = match f.selected {
+        Some("gm2") => fit::bode(None, f.gm2.as_ref(), w0 / 10.0, nyq, 100),
+        _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
+    };
+    let simulation = selected_model(&f).map(|m| {
+        // The same gaps as the data, so both ACFs see the same pairs.
+        let mut s = sim::series(m, dt, x.len(), seed);
+        for (v, d) in s.iter_mut().zip(x) {
+            if !d.is_finite() {
+                *v = f64::NAN;
+            }
+        }
+        let tc = f.gm1.as_ref().map_or(100.0 * dt, |g| g.time_constant_s);
+        let max_lag_s = (5.0 * tc).min(record_s / 4.0);
+        let ao = allan::AcfOptions { max_lag_s: Some(max_lag_s) };
+        let (a, b) = (allan::acf(x, dt, &ao), allan::acf(&s, dt, &ao));
+        let (lag, ad, asim) = match (a, b) {
+            (Ok(a), Ok(b)) => (a.lag_s, a.acf, b.acf),
+            _ => (vec![], vec![], vec![]),
+        };
+        // Thin to at most 400 lags for the output.
+        let step = (lag.len() / 400).max(1);
+        let thin = |v: &Vec<f64>| v.iter().step_by(step).copied().collect::<Vec<f64>>();
+        Simulation {
+            model: f.selected.unwrap_or("gm1"),
+            seed,
+            lag_s: thin(&lag),
+            acf_data: thin(&ad),
+            acf_simulated: thin(&asim),
+            sd_data: sd(x),
+            sd_simulated: sd(&s),
+        }
+    });
+    Ok(AxisAnalysis { spectrum: facts(&p, off_grid), fit: f, curves, bode, simulation })
+}
+
+/// Analyses a read log.
+pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analysis {
+    let mut a = Analysis { dt_s: summary.interval_s, fits: BTreeMap::new(), velocity_noise: BTreeMap::new(), errors: BTreeMap::new(), summary };
+    for (i, axis) in [Axis::North, Axis::East, Axis::Up].into_iter().enumerate() {
+        if !s.column(axis).iter().any(|v| v.is_finite()) {
+            continue;
+        }
+        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| analyze_axis(&x, dt, off, o, o.seed.wrapping_add(i as u64)));
+        match r {
+            Ok(v) => {
+                a.fits.insert(axis.name(), v);
+            }
+            Err(e) => {
+                a.errors.insert(axis.name(), e);
+            }
+        }
+    }
+    for axis in [Axis::VelNorth, Axis::VelEast, Axis::VelUp] {
+        let name = &axis.name()[4..];
+        if !s.column(axis).iter().any(|v| v.is_finite()) {
+            continue;
+        }
+        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| {
+            let p = psd::welch(&x, dt, &o.psd).map_err(|e| e.to_string())?;
+            let bins = fit::bins_from_psd(&p, &o.fit.bins);
+            let fl = fit::flatness(&bins, dt, sd(&x)).ok_or("too few frequency bins for the flatness test")?;
+            Ok(VelocityNoise { spectrum: facts(&p, off), flatness: fl })
+        });
+        match r {
+            Ok(v) => {
+                a.velocity_noise.insert(name, v);
+            }
+            Err(e) => {
+                a.errors.insert(axis.name(), e);
+            }
+        }
+    }
+    a
+}
+
+/// Reads and analyses a whole log.
+pub fn analyze(bytes: &[u8], o: &AnalyzeOptions) -> Analysis {
+    let (summary, s) = crate::summarize_bytes(bytes, &o.log_options());
+    analyze_series(summary, &s, o)
+}

@@ -1,1 +1,0 @@
-//! Kalman filtering with time-correlated plus white measurement noise (see issue 5).

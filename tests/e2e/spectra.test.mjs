@@ -1,0 +1,421 @@
+// Browser tests of the Spectra and Planner views: node --test tests/e2e/
+//
+// Same needs as page.test.mjs: site/ assembled by scripts/build-site.sh (run here first unless
+// SKIP_BUILD=1), playwright-core from node_modules and a system Chromium (`command -v chromium`,
+// or CHROMIUM=/path). Never downloads a browser.
+//
+// What is checked against what (never against the page's own arithmetic):
+// - segment counts, samples used, ε_r and the equivalent degrees of freedom against the
+//   formulas, computed here: K = ⌊(n − L)/S⌋ + 1 per run, S = L − ⌊overlap·L⌋, ε_r = 1/√K,
+//   ν = 2K²/(K + 2Σ_{m=1}^{K−1}(K − m)ρ(m)²) with ρ(m) the window's overlap correlation
+//   (Percival & Walden eq. 292b, the periodic Hann window of scipy);
+// - Parseval: one rectangular segment over the whole day, mean removed, integrates to
+//   (n − 1)/n times the variance of the Log view's standard deviation (itself equal to the CLI's,
+//   page.test.mjs);
+// - the one-sided per-Hz density is twice the two-sided per-rad/s one at interior bins, at
+//   f = ω/2π, and the labels say which is shown;
+// - the planner against eq. 4–6 written out here, and the β planner against the Cramér–Rao bound.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, readdirSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const N_SAMPLE = 86400; // the sample: 24 h at 1 Hz, no gaps
+const POSITION = ['north_m', 'east_m', 'up_m'];
+const VELOCITY = ['vel_north_mps', 'vel_east_mps']; // the sample has no vertical velocity
+
+let server;
+let baseUrl;
+let browser;
+
+function findChromium() {
+  if (process.env.CHROMIUM) return process.env.CHROMIUM;
+  const r = spawnSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' });
+  const found = r.stdout.trim().split('\n')[0];
+  if (!found) throw new Error('No Chromium found (command -v chromium). Install the distribution\'s chromium package or set CHROMIUM=/path/to/chromium.');
+  return found;
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '', err = '';
+    const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /^Serving GPS Noise Lab at (http:\/\/127\.0\.0\.1:\d+\/)$/m.exec(out);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1] }); }
+    });
+    child.stderr.on('data', (d) => { err += d; });
+    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited with ${code}.\n${err}`)); });
+  });
+}
+
+before(async () => {
+  if (!process.env.SKIP_BUILD) {
+    const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
+  }
+  if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
+  const s = await startServer();
+  server = s.child;
+  baseUrl = s.url;
+  browser = await chromium.launch({
+    executablePath: findChromium(),
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+async function openPage() {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await context.newPage();
+  const problems = [];
+  const requests = new Set();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('crash', () => problems.push('page crashed'));
+  page.on('request', (r) => requests.add(r.url()));
+  context.on('request', (r) => requests.add(r.url()));
+  const response = await page.goto(baseUrl);
+  assert.equal(response.status(), 200);
+  await page.waitForFunction(() => ['ready', 'failed'].includes(document.body.dataset.engine), null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.engine), 'ready', `the WebAssembly core did not load: ${await page.locator('#alerts').innerText()}`);
+  // Record every value body[data-state] takes, to see "running" come and go.
+  await page.evaluate(() => {
+    window.__states = [];
+    new MutationObserver(() => window.__states.push(document.body.dataset.state ?? ''))
+      .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
+  });
+  return { context, page, problems, requests };
+}
+
+function assertClean({ problems, requests }) {
+  assert.deepEqual(problems, [], 'no console error, page error or crash');
+  const origin = new URL(baseUrl).origin;
+  const foreign = [...requests].filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('blob:') && !u.startsWith('data:'));
+  assert.deepEqual(foreign, [], 'every request stays on the page\'s origin');
+}
+
+/** Wait until a view's panel (and the page) has finished computing; return the view's state. */
+async function waitForView(page, view, timeout = 120000) {
+  await page.waitForFunction((v) => {
+    const s = document.querySelector(`#view-${v}`)?.dataset.state;
+    return (s === 'done' || s === 'error') && document.body.dataset.state !== 'running';
+  }, view, { timeout });
+  return page.evaluate((v) => document.querySelector(`#view-${v}`).dataset.state, view);
+}
+
+/** Do something that makes a view recompute; check body[data-state] went running → done. */
+async function recompute(page, view, action) {
+  await page.evaluate(() => { window.__states = []; delete document.body.dataset.state; });
+  await action();
+  await page.waitForFunction(() => document.body.dataset.state === 'done' || document.body.dataset.state === 'error', null, { timeout: 120000 });
+  const state = await waitForView(page, view);
+  const states = await page.evaluate(() => window.__states);
+  const run = states.indexOf('running');
+  assert.ok(run >= 0 && states.indexOf('done', run) > run, `data-state went running → done (saw ${JSON.stringify(states)})`);
+  if (state !== 'done') assert.fail(`#view-${view} ended in ${state}: ${await page.locator(`#view-${view}`).innerText()}`);
+}
+
+/** Every [data-out] of a view: path → number (or string when not numeric). */
+async function outputs(page, view) {
+  const pairs = await page.$$eval(`#view-${view} [data-out]`, (els) => els.map((e) => [e.dataset.out, e.dataset.value]));
+  const m = new Map();
+  for (const [k, v] of pairs) {
+    assert.ok(!m.has(k), `${k} appears once`);
+    m.set(k, v !== '' && Number.isFinite(Number(v)) ? Number(v) : v);
+  }
+  return m;
+}
+
+/** uPlot canvases inside a root: size and clearly coloured (series) pixels. */
+async function canvasStats(page, root) {
+  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} .uplot canvas`)].map((c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let coloured = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const mx = Math.max(data[i], data[i + 1], data[i + 2]), mn = Math.min(data[i], data[i + 1], data[i + 2]);
+      if (data[i + 3] > 100 && mx - mn > 60) coloured++;
+    }
+    return { width: c.width, height: c.height, coloured };
+  }), root);
+}
+
+function close(got, want, rel, what) {
+  assert.ok(Number.isFinite(got), `${what}: shown ${got}`);
+  assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${what}: shown ${got}, expected ${want} (relative difference ${Math.abs(got - want) / Math.abs(want)})`);
+}
+
+/** The periodic ("DFT-even") Hann window of length L, or a rectangular one. */
+const windowOf = (name, L) => Float64Array.from({ length: L }, (_, n) => (name === 'hann' ? 0.5 - 0.5 * Math.cos((2 * Math.PI * n) / L) : 1));
+
+/** Segments and equivalent degrees of freedom of Welch's average over one run of n samples. */
+function welchExpect(n, L, overlap, win) {
+  const noverlap = Math.floor(overlap * L);
+  const step = L - noverlap;
+  const K = Math.floor((n - L) / step) + 1;
+  const w = windowOf(win, L);
+  let ww = 0;
+  for (const v of w) ww += v * v;
+  let corr = 0;
+  for (let m = 1; m < K; m++) {
+    const shift = m * step;
+    if (shift >= L) break;
+    let s = 0;
+    for (let i = 0; i + shift < L; i++) s += w[i] * w[i + shift];
+    corr += (K - m) * (s / ww) ** 2;
+  }
+  return { noverlap, step, K, used: (K - 1) * step + L, dof: (2 * K * K) / (K + 2 * corr), eps_r: 1 / Math.sqrt(K) };
+}
+
+function checkSegments(out, key, { n = N_SAMPLE, overlap, win }) {
+  const base = `psd.${key}`;
+  const L = out.get(`${base}.nperseg`);
+  assert.ok(Number.isInteger(L) && L >= 16 && L <= n, `${base}.nperseg = ${L}`);
+  const e = welchExpect(n, L, overlap, win);
+  assert.equal(out.get(`${base}.noverlap`), e.noverlap, `${base}.noverlap = ⌊${overlap}·${L}⌋`);
+  assert.equal(out.get(`${base}.n_runs`), 1, `${base}: the sample has no gaps, one run`);
+  assert.equal(out.get(`${base}.n_segments`), e.K, `${base}.n_segments = ⌊(n − L)/S⌋ + 1`);
+  assert.equal(out.get(`${base}.n_samples_used`), e.used, `${base}.n_samples_used`);
+  close(out.get(`${base}.eps_r`), e.eps_r, 1e-12, `${base}.eps_r = 1/√n_d`);
+  close(out.get(`${base}.dof`), e.dof, 1e-9, `${base}.dof (Percival & Walden 292b)`);
+  return { L, ...e };
+}
+
+const selectIn = (page, id, value) => page.locator(`#${id}`).selectOption(String(value));
+
+// ------------------------------------------------------------------ Spectra
+
+test('the Spectra view of the sample: PSD, Allan and autocorrelation charts; segments, dof, ε_r and Parseval as the formulas say; units; recomputation in the worker', { timeout: 400000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.evaluate(() => { delete document.body.dataset.state; });
+    await page.getByRole('button', { name: 'Try the sample' }).click();
+    await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state), null, { timeout: 200000 });
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'done', await page.locator('#alerts').innerText());
+    // The Log view's standard deviations (equal to the CLI's, page.test.mjs) for Parseval below.
+    const std = {};
+    for (const [key, field] of [['north_m', 'position.north.std_m'], ['east_m', 'position.east.std_m'], ['up_m', 'position.up.std_m'],
+      ['vel_north_mps', 'velocity.north.std_mps'], ['vel_east_mps', 'velocity.east.std_mps']]) {
+      std[key] = Number(await page.getAttribute(`[data-field="${field}"]`, 'data-value'));
+      assert.ok(std[key] > 0, field);
+    }
+
+    // Spectra computes when its tab is opened, in the worker.
+    await page.getByRole('tab', { name: 'Spectra' }).click();
+    if (await waitForView(page, 'spectra') !== 'done') assert.fail(await page.locator('#view-spectra .spectra-status').innerText());
+
+    // Charts: PSD (position, velocity), Allan (2), autocorrelation (2), all drawn with data.
+    await page.waitForTimeout(300);
+    const canvases = await canvasStats(page, '#view-spectra');
+    assert.ok(canvases.length >= 6, `six charts (got ${canvases.length})`);
+    for (const [i, c] of canvases.entries()) {
+      assert.ok(c.width > 200 && c.height > 150, `chart ${i} has a size (${c.width}x${c.height})`);
+      assert.ok(c.coloured > 200, `chart ${i} has drawn curves (${c.coloured} coloured pixels)`);
+    }
+    const psdCanvases = await canvasStats(page, '#view-spectra .psd-charts');
+    assert.ok(psdCanvases.length >= 2 && psdCanvases.every((c) => c.coloured > 1000), 'both PSD charts are drawn');
+
+    // Default options: auto segment length (a power of two), Hann, 50 % overlap.
+    let out = await outputs(page, 'spectra');
+    for (const key of [...POSITION, ...VELOCITY]) {
+      const { L } = checkSegments(out, key, { overlap: 0.5, win: 'hann' });
+      assert.equal(L & (L - 1), 0, `${key}: auto nperseg ${L} is a power of two`);
+      assert.ok(out.get(`psd.${key}.n_segments`) >= 8, `${key}: auto gives at least 8 segments`);
+    }
+    assert.equal(out.has('psd.vel_up_mps.n_segments'), false, 'no row for the vertical velocity the sample does not have');
+
+    // Two-sided per rad/s, then one-sided per Hz: the labels say which; the density doubles.
+    const label = (kind) => page.locator(`#view-spectra [data-out="psd.${kind}.density"]`).innerText();
+    assert.equal(await label('position'), 'S(ω), two-sided, m²·s per rad/s');
+    assert.equal(await label('velocity'), 'S(ω), two-sided, (m/s)²·s per rad/s');
+    const two = out;
+    await selectIn(page, 'sp-density', 'one');
+    assert.equal(await label('position'), 'P(f), one-sided, m²/Hz');
+    assert.equal(await label('velocity'), 'P(f), one-sided, (m/s)²/Hz');
+    out = await outputs(page, 'spectra');
+    for (const key of [...POSITION, ...VELOCITY]) {
+      close(out.get(`psd.${key}.first_x`), two.get(`psd.${key}.first_x`) / (2 * Math.PI), 1e-12, `${key}: f₁ = ω₁/2π`);
+      close(out.get(`psd.${key}.first_density`), 2 * two.get(`psd.${key}.first_density`), 1e-12, `${key}: P(f₁) = 2·S(ω₁)`);
+      assert.equal(out.get(`psd.${key}.n_segments`), two.get(`psd.${key}.n_segments`), 'the units do not change the estimate');
+    }
+    assert.ok((await canvasStats(page, '#view-spectra .psd-charts')).every((c) => c.coloured > 1000), 'the PSD charts are redrawn');
+    await selectIn(page, 'sp-density', 'two');
+
+    // Rectangular window: recomputed in the worker (running → done); ρ(1) = ½ at 50 % overlap.
+    await recompute(page, 'spectra', () => selectIn(page, 'sp-window', 'rect'));
+    out = await outputs(page, 'spectra');
+    for (const key of POSITION) checkSegments(out, key, { overlap: 0.5, win: 'rect' });
+
+    // A fixed segment length and 25 % overlap.
+    await recompute(page, 'spectra', () => selectIn(page, 'sp-nperseg', 4096));
+    await recompute(page, 'spectra', () => selectIn(page, 'sp-overlap', 0.25));
+    out = await outputs(page, 'spectra');
+    for (const key of [...POSITION, ...VELOCITY]) {
+      const { L, K } = checkSegments(out, key, { overlap: 0.25, win: 'rect' });
+      assert.equal(L, 4096);
+      assert.equal(K, Math.floor((N_SAMPLE - 4096) / 3072) + 1);
+    }
+
+    // Bartlett: rectangular, no overlap: independent segments, dof = 2K exactly.
+    await recompute(page, 'spectra', () => selectIn(page, 'sp-overlap', 0));
+    out = await outputs(page, 'spectra');
+    for (const key of POSITION) {
+      const { K } = checkSegments(out, key, { overlap: 0, win: 'rect' });
+      assert.equal(out.get(`psd.${key}.dof`), 2 * K, `${key}: Bartlett dof = 2·n_d`);
+    }
+
+    // By number of segments: one segment over the whole day. Parseval: the integral of the
+    // density is the mean square about the mean, (n − 1)/n · std².
+    await recompute(page, 'spectra', () => selectIn(page, 'sp-segmode', 'count'));
+    await recompute(page, 'spectra', () => page.locator('#sp-count').fill('1'));
+    out = await outputs(page, 'spectra');
+    for (const key of [...POSITION, ...VELOCITY]) {
+      assert.equal(out.get(`psd.${key}.nperseg`), N_SAMPLE, `${key}: one segment of the whole day`);
+      checkSegments(out, key, { overlap: 0, win: 'rect' });
+      close(out.get(`psd.${key}.integral`), (std[key] ** 2 * (N_SAMPLE - 1)) / N_SAMPLE, 1e-9, `${key}: Parseval, ∫PSD = (n−1)/n·std²`);
+    }
+
+    // Welch (Hann, 50 %, 8 segments at least): the integral is the mean windowed segment
+    // variance: below the day's variance (the lowest frequencies are cut), but most of it.
+    await selectIn(page, 'sp-window', 'hann');
+    await selectIn(page, 'sp-overlap', 0.5);
+    await recompute(page, 'spectra', () => page.locator('#sp-count').fill('8'));
+    out = await outputs(page, 'spectra');
+    for (const key of [...POSITION, ...VELOCITY]) {
+      const { K } = checkSegments(out, key, { overlap: 0.5, win: 'hann' });
+      assert.ok(K >= 8, `${key}: at least the 8 segments asked for (${K})`);
+      const ratio = out.get(`psd.${key}.integral`) / std[key] ** 2;
+      assert.ok(ratio > 0.7 && ratio < 1.1, `${key}: ∫PSD / variance = ${ratio}`);
+    }
+    const final = await canvasStats(page, '#view-spectra');
+    assert.ok(final.length >= 6 && final.every((c) => c.coloured > 200), 'charts drawn after recomputing');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+test('the Spectra view before any log invites to load one and computes nothing', { timeout: 60000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('tab', { name: 'Spectra' }).click();
+    assert.match(await page.locator('#view-spectra').innerText(), /No log yet/);
+    assert.equal(await page.locator('#view-spectra .uplot').count(), 0);
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+test('every committed log opens in the Spectra view without error; gaps split the series into runs (gaps + 1)', { timeout: 300000 }, async () => {
+  const dir = path.join(ROOT, 'tests', 'data', 'logs');
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('tab', { name: 'Spectra' }).click();
+    let withGaps = 0;
+    for (const name of readdirSync(dir).sort()) {
+      await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-spectra').dataset.state; });
+      await page.setInputFiles('#file-input', path.join(dir, name));
+      const state = await waitForView(page, 'spectra');
+      const text = await page.locator('#view-spectra').innerText();
+      assert.equal(state, 'done', `${name}: ${text.slice(0, 400)}`);
+      if (/Nothing to analyse/.test(text)) continue; // a few epochs only: said so, nothing drawn
+      const gaps = Number(await page.getAttribute('[data-field="gaps.count"]', 'data-value'));
+      const out = await outputs(page, 'spectra');
+      for (const key of ['north_m', 'east_m']) assert.equal(out.get(`psd.${key}.n_runs`), gaps + 1, `${name}: ${key} runs = gaps + 1`);
+      if (gaps > 0) withGaps++;
+      assert.ok((await canvasStats(page, '#view-spectra .psd-charts')).length >= 1, `${name}: a PSD chart`);
+    }
+    assert.ok(withGaps >= 3, `logs with gaps were among them (${withGaps})`);
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+// ------------------------------------------------------------------ Planner
+
+test('the Planner: eq. 4–6 for β = 0.0023, ε_b = 0.01, ε_r = 0.2; Table 2 against the paper\'s 45 min; Fig. 1; the β planner and its Monte Carlo check', { timeout: 300000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('tab', { name: 'Planner' }).click();
+    assert.equal(await waitForView(page, 'planner'), 'done');
+
+    const beta = 0.0023, epsB = 0.01, epsR = 0.2;
+    await recompute(page, 'planner', () => page.locator('#pl-beta').fill(String(beta)));
+    let out = await outputs(page, 'planner');
+    // At ω = 0: SR(0) = −2/β², W = √(24 ε_b/|SR|), segment 2π/W, n_d = 1/ε_r², T_r = n_d·2π/W.
+    const sr0 = 2 / beta ** 2;
+    const W0 = Math.sqrt((24 * epsB) / sr0);
+    close(out.get('plan.sr_s2'), -sr0, 1e-12, 'SR(0) = −2/β²');
+    close(out.get('plan.W_rad_s'), W0, 1e-12, 'W = √(24ε_b/|SR(0)|)');
+    close(out.get('plan.segment_s'), (2 * Math.PI) / W0, 1e-12, 'segment = 2π/W');
+    assert.equal(out.get('plan.n_segments'), Math.round(1 / epsR ** 2), 'n_d = 1/ε_r² = 25');
+    assert.equal(out.get('plan.n_segments'), 25);
+    close(out.get('plan.record_s'), (25 * 2 * Math.PI) / W0, 1e-12, 'T_r = n_d·2π/W');
+    assert.match(await page.locator('#view-planner [data-out="plan.record_s"]').innerText(), /days/, 'T_r is written in days');
+
+    // At the peak: ω_s = √15·β/3, SR = 9/(8β²).
+    await recompute(page, 'planner', () => selectIn(page, 'pl-at', 'peak'));
+    out = await outputs(page, 'planner');
+    const srPeak = 9 / (8 * beta ** 2);
+    close(out.get('plan.omega_at_rad_s'), (Math.sqrt(15) * beta) / 3, 1e-9, 'ω_s = √15/(3T)');
+    close(out.get('plan.sr_s2'), srPeak, 1e-9, 'SR(ω_s) = 9T²/8');
+    close(out.get('plan.record_s'), (25 * 2 * Math.PI) / Math.sqrt((24 * epsB) / srPeak), 1e-9, 'T_r at the peak');
+
+    // The time constant instead of β gives the same plan.
+    await selectIn(page, 'pl-given', 'tc');
+    await recompute(page, 'planner', () => page.locator('#pl-tc').fill(String(1 / beta)));
+    close((await outputs(page, 'planner')).get('plan.record_s'), (25 * 2 * Math.PI) / Math.sqrt((24 * epsB) / srPeak), 1e-9, 'T_r from T = 1/β');
+
+    // The paper's "45 minutes" against Table 2's β: tens of hours.
+    for (const [axis, b] of [['north', 0.0023], ['east', 0.0020], ['up', 0.0016]]) {
+      const tr = (25 * 2 * Math.PI) / Math.sqrt((24 * 0.01 * b * b) / 2);
+      close(out.get(`paper.zero.${axis}.record_s`), tr, 1e-12, `Table 2 ${axis}: T_r at ω = 0`);
+      assert.ok(tr > 40 * 3600, `${axis}: more than 40 h, not 45 min`);
+    }
+    assert.match(await page.locator('#view-planner').innerText(), /45 minutes does not follow/);
+
+    // Fig. 1 (a)–(d).
+    await page.waitForTimeout(300);
+    const fig = await canvasStats(page, '#view-planner');
+    assert.equal(fig.length, 4, 'Fig. 1 has four panels');
+    for (const [i, c] of fig.entries()) assert.ok(c.coloured > 300, `Fig. 1 panel ${i} has curves (${c.coloured})`);
+
+    // The β planner: Cramér–Rao sd(β̂)/β = √(2/(βT)) → T = 2/(β·acc²) (Δt → 0; at 1 s within 1 %).
+    await page.locator('#pa-beta').fill('0.002');
+    await recompute(page, 'planner', () => page.locator('#pa-acc').fill('10'));
+    out = await outputs(page, 'planner');
+    close(out.get('accuracy.record_s'), 2 / (0.002 * 0.01), 0.01, 'record length for 10 % on β');
+    assert.equal(out.get('accuracy.bound'), 'cramer_rao');
+
+    // Monte Carlo in the worker: its sd beside the bound (0.1 at that record length).
+    await selectIn(page, 'pa-runs', 50);
+    await recompute(page, 'planner', () => page.getByRole('button', { name: 'Run the Monte Carlo check' }).click());
+    out = await outputs(page, 'planner');
+    close(out.get('mc.bound_rel_sd'), 0.1, 1e-4, 'the bound at the planned record length (whole samples)');
+    assert.equal(out.get('mc.runs'), 50);
+    const sd = out.get('mc.rel_sd');
+    assert.ok(sd > 0.05 && sd < 0.2, `Monte Carlo sd(β̂)/β = ${sd}, near the bound 0.1`);
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});

@@ -1,0 +1,31 @@
+//! Model fits, natively: known parameters recovered within honest standard errors across
+//! seeds, simulated NMEA logs identified, untrustworthy fits flagged, sampled spectra against
+//! analytic sums (the checks live in fit_checks, shared with the wasm tests).
+
+mod fit_checks;
+use fit_checks as c;
+
+#[test]
+fn sampled_spectra_are_right() {
+    c::sampled_spectra_are_right();
+}
+
+#[test]
+fn gm1_recovered_with_honest_errors() {
+    c::gm1_recovered_with_honest_errors(60);
+}
+
+#[test]
+fn gm2_recovered_with_honest_errors() {
+    c::gm2_recovered_with_honest_errors(40);
+}
+
+#[test]
+fn simulated_logs_are_identified() {
+    c::simulated_logs_are_identified();
+}
+
+#[test]
+fn untrustworthy_fits_are_flagged() {
+    c::untrustworthy_fits_are_flagged();
+}

@@ -1,0 +1,299 @@
+//! Independent references for the Kalman tests, shared by tests/kalman.rs (native) and
+//! tests/wasm_kalman.rs (wasm): the model written out from the paper's section 4 (not taken
+//! from the core), the exact conditional mean and covariance from the joint Gaussian of the
+//! whole trajectory (one big covariance matrix), the discrete Riccati equation solved by
+//! doubling, and the FilterPy reference vectors.
+#![allow(dead_code)]
+
+use nalgebra::{DMatrix, DVector};
+
+/// The paper's section 4 model, written out here.
+#[derive(Clone, Copy, Debug)]
+pub struct Model {
+    pub t: f64,
+    pub q: f64,
+    pub d: f64,
+    pub v: f64,
+    pub psi: f64,
+}
+
+pub const PAPER: Model = Model { t: 0.05, q: 1e-6, d: 1e-4, v: 9e-4, psi: 0.999925 };
+
+impl Model {
+    pub fn phi(&self) -> DMatrix<f64> {
+        let t = self.t;
+        DMatrix::from_row_slice(3, 3, &[1.0, t, t * t / 2.0, 0.0, 1.0, t, 0.0, 0.0, 1.0])
+    }
+    pub fn qm(&self) -> DMatrix<f64> {
+        let t = self.t;
+        let q = self.q;
+        DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                q * t.powi(5) / 20.0,
+                q * t.powi(4) / 8.0,
+                q * t.powi(3) / 6.0,
+                q * t.powi(4) / 8.0,
+                q * t.powi(3) / 3.0,
+                q * t.powi(2) / 2.0,
+                q * t.powi(3) / 6.0,
+                q * t.powi(2) / 2.0,
+                q * t,
+            ],
+        )
+    }
+    pub fn phi_a(&self) -> DMatrix<f64> {
+        let mut f = DMatrix::zeros(4, 4);
+        f.view_mut((0, 0), (3, 3)).copy_from(&self.phi());
+        f[(3, 3)] = self.psi;
+        f
+    }
+    pub fn q_a(&self) -> DMatrix<f64> {
+        let mut q = DMatrix::zeros(4, 4);
+        q.view_mut((0, 0), (3, 3)).copy_from(&self.qm());
+        q[(3, 3)] = self.v;
+        q
+    }
+    pub fn c_a(&self) -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0])
+    }
+    pub fn e_var(&self) -> f64 {
+        self.v / (1.0 - self.psi * self.psi)
+    }
+    /// The hybrid's H, R, S by the paper's formulas, with Φ_a⁻¹ by explicit inversion.
+    /// `printed` adds the paper's extra diag(V, 0) to R (67) and V at (4,1) of S (68).
+    pub fn hybrid_hrs(&self, printed: bool) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let n = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
+        let a = &n * self.c_a() * self.phi_a().try_inverse().unwrap() * self.psi;
+        let h = self.c_a() - &a;
+        let mut r = &a * self.q_a() * a.transpose();
+        r[(1, 1)] += self.d;
+        let mut s = self.q_a() * a.transpose();
+        if printed {
+            r[(0, 0)] += self.v;
+            s[(3, 0)] += self.v;
+        }
+        (h, r, s)
+    }
+}
+
+/// A linear Gaussian model with independent measurement noise:
+/// x(k+1) = F x(k) + w, w ~ N(0, Q); z(k) = C x(k) + n(k), n ~ N(0, Rz) (Rz may be singular);
+/// x(0) ~ N(m0, P0).
+pub struct Lgm {
+    pub f: DMatrix<f64>,
+    pub q: DMatrix<f64>,
+    pub c: DMatrix<f64>,
+    pub rz: DMatrix<f64>,
+    pub m0: DVector<f64>,
+    pub p0: DMatrix<f64>,
+}
+
+/// The augmented model of the paper's section 4 with the prior of the core's docs.
+pub fn paper_lgm(m: &Model, x0: [f64; 3], p0: [f64; 3]) -> Lgm {
+    let mut pa = DMatrix::zeros(4, 4);
+    for i in 0..3 {
+        pa[(i, i)] = p0[i];
+    }
+    pa[(3, 3)] = m.e_var();
+    Lgm {
+        f: m.phi_a(),
+        q: m.q_a(),
+        c: m.c_a(),
+        rz: DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, m.d]),
+        m0: DVector::from_column_slice(&[x0[0], x0[1], x0[2], 0.0]),
+        p0: pa,
+    }
+}
+
+/// Conditional means and covariances from the joint Gaussian of the whole trajectory.
+pub struct Batch {
+    /// E[x(k) | z(0..k)] and its covariance, per k.
+    pub filtered: Vec<(DVector<f64>, DMatrix<f64>)>,
+    /// E[x(k) | z(0..N−1)] and its covariance, per k (when asked for).
+    pub smoothed: Vec<(DVector<f64>, DMatrix<f64>)>,
+}
+
+fn forward_solve(l: &DMatrix<f64>, len: usize, b: &DMatrix<f64>) -> DMatrix<f64> {
+    // Solves L[..len, ..len] X = b[..len, :] for lower-triangular L (forward substitution).
+    let mut x = b.rows(0, len).into_owned();
+    for c in 0..x.ncols() {
+        for i in 0..len {
+            let mut s = x[(i, c)];
+            for j in 0..i {
+                s -= l[(i, j)] * x[(j, c)];
+            }
+            x[(i, c)] = s / l[(i, i)];
+        }
+    }
+    x
+}
+
+/// Builds the joint covariance of all states and measurements and conditions on z(0..k) for
+/// every k (leading blocks of one Cholesky factor of the measurements' covariance).
+pub fn batch(model: &Lgm, z: &[DVector<f64>], smoothed: bool) -> Batch {
+    let n = z.len();
+    let nx = model.f.nrows();
+    let m = model.c.nrows();
+    // Prior means and covariances per step; cross-covariances Cov(x_i, x_j) = F^{i−j} P_j.
+    let mut means = vec![model.m0.clone()];
+    let mut covs = vec![model.p0.clone()];
+    for k in 1..n {
+        means.push(&model.f * &means[k - 1]);
+        covs.push(&model.f * &covs[k - 1] * model.f.transpose() + &model.q);
+    }
+    let mut cross = vec![DMatrix::zeros(nx, nx); n * n]; // [i * n + j] = Cov(x_i, x_j)
+    for j in 0..n {
+        let mut c = covs[j].clone();
+        for i in j..n {
+            if i > j {
+                c = &model.f * &c;
+            }
+            cross[i * n + j] = c.clone();
+            cross[j * n + i] = c.transpose();
+        }
+    }
+    let mut szz = DMatrix::zeros(m * n, m * n);
+    for i in 0..n {
+        for j in 0..n {
+            let mut b = &model.c * &cross[i * n + j] * model.c.transpose();
+            if i == j {
+                b += &model.rz;
+            }
+            szz.view_mut((i * m, j * m), (m, m)).copy_from(&b);
+        }
+    }
+    let l = szz.cholesky().expect("joint covariance of the measurements is positive definite").unpack();
+    let mut resid = DMatrix::zeros(m * n, 1);
+    for k in 0..n {
+        let r = &z[k] - &model.c * &means[k];
+        resid.view_mut((k * m, 0), (m, 1)).copy_from(&r);
+    }
+    let w = forward_solve(&l, m * n, &resid);
+    // Σ_{z, x(k)}: rows of measurements j, columns of state k.
+    let szx = |k: usize, upto: usize| {
+        let mut b = DMatrix::zeros(m * upto, nx);
+        for j in 0..upto {
+            b.view_mut((j * m, 0), (m, nx)).copy_from(&(&model.c * &cross[j * n + k]));
+        }
+        b
+    };
+    let cond = |k: usize, upto: usize| {
+        let x = forward_solve(&l, m * upto, &szx(k, upto));
+        let mean = &means[k] + x.transpose() * w.rows(0, m * upto);
+        let cov = &covs[k] - x.transpose() * &x;
+        (DVector::from_column_slice(mean.as_slice()), cov)
+    };
+    let filtered = (0..n).map(|k| cond(k, k + 1)).collect();
+    let smoothed = if smoothed { (0..n).map(|k| cond(k, n)).collect() } else { Vec::new() };
+    Batch { filtered, smoothed }
+}
+
+/// Steady state of the Riccati recursion of the filter with correlated noise (x(k) = F x(k−1)
+/// + w(k−1), y(k) = H x(k) + s(k), E[w(k−1) s(k)ᵀ] = S), solved by the structure-preserving
+/// doubling algorithm on the equivalent predictor on x(k−1): y(k) = HF x(k−1) + (Hw + s),
+/// with R' = HQHᵀ + HS + SᵀHᵀ + R and cross-covariance M' = QHᵀ + S. Returns the steady P⁺
+/// and the filter gain K = (P⁻Hᵀ + S)(HP⁻Hᵀ + HS + SᵀHᵀ + R)⁻¹, P⁻ = F P⁺ Fᵀ + Q.
+pub fn riccati(f: &DMatrix<f64>, q: &DMatrix<f64>, h: &DMatrix<f64>, r: &DMatrix<f64>, s: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    let nx = f.nrows();
+    let h1 = h * f;
+    let r1 = h * q * h.transpose() + h * s + s.transpose() * h.transpose() + r;
+    let m1 = q * h.transpose() + s;
+    let r1i = r1.clone().try_inverse().unwrap();
+    // Filter DARE X = F X Fᵀ + Q − (F X H1ᵀ + M1) (H1 X H1ᵀ + R1)⁻¹ (·)ᵀ; remove the cross term:
+    // Fb = F − M1 R1⁻¹ H1, Qb = Q − M1 R1⁻¹ M1ᵀ; then SDA with A = Fbᵀ, G = H1ᵀ R1⁻¹ H1, H = Qb.
+    let fb = f - &m1 * &r1i * &h1;
+    let qb = q - &m1 * &r1i * m1.transpose();
+    let mut a = fb.transpose();
+    let mut g = h1.transpose() * &r1i * &h1;
+    let mut hh = qb;
+    let id = DMatrix::<f64>::identity(nx, nx);
+    for _ in 0..200 {
+        let wi = (&id + &g * &hh).try_inverse().unwrap();
+        let a1 = &a * &wi * &a;
+        let g1 = &g + &a * &wi * &g * a.transpose();
+        let h1n = &hh + a.transpose() * &hh * &wi * &a;
+        let done = (&h1n - &hh).abs().max() <= 1e-17 * hh.abs().max();
+        a = a1;
+        g = (&g1 + g1.transpose()) * 0.5;
+        hh = (&h1n + h1n.transpose()) * 0.5;
+        if done {
+            break;
+        }
+    }
+    let x = hh;
+    let pm = f * &x * f.transpose() + q;
+    let sigma = h * &pm * h.transpose() + h * s + s.transpose() * h.transpose() + r;
+    let k = (&pm * h.transpose() + s) * sigma.try_inverse().unwrap();
+    (x, k)
+}
+
+/// The FilterPy reference file (scripts/reference/kalman_ref.py).
+pub const FILTERPY_JSON: &str = include_str!("../data/expected/kalman/filterpy.json");
+
+/// Compares the core's filters on the reference file's data with the FilterPy and numpy-batch
+/// vectors in it; returns the differences beyond tolerance, each saying what against what.
+pub fn check_filterpy() -> Vec<String> {
+    use gpsnoise::kalman::{self, AxisModel, Method, Prior, Setup};
+    let j: serde_json::Value = serde_json::from_str(FILTERPY_JSON).expect("reference JSON");
+    let vec = |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    let mp = &j["model"];
+    let model = AxisModel {
+        dt_s: mp["dt_s"].as_f64().unwrap(),
+        q: mp["q"].as_f64().unwrap(),
+        d: mp["d"].as_f64().unwrap(),
+        v: mp["v"].as_f64().unwrap(),
+        psi: mp["psi"].as_f64().unwrap(),
+    };
+    let x0 = vec(&j["prior"]["x0"]);
+    let p0 = vec(&j["prior"]["p0"]);
+    let setup = Setup { model, prior: Prior { x0: [x0[0], x0[1], x0[2]], p0: [p0[0], p0[1], p0[2]] }, eps: j["eps"].as_f64().unwrap() };
+    let z_pos = vec(&j["z_pos"]);
+    let z_vel = vec(&j["z_vel"]);
+    let mut diffs = Vec::new();
+    let mut cmp = |what: &str, got: &[f64], want: &[f64], tol_abs: f64, tol_rel: f64| {
+        assert_eq!(got.len(), want.len(), "{what}: lengths");
+        let mut worst = (0.0, 0usize);
+        for (k, (g, w)) in got.iter().zip(want).enumerate() {
+            let e = (g - w).abs() / (tol_abs + tol_rel * w.abs());
+            if e > worst.0 {
+                worst = (e, k);
+            }
+        }
+        if worst.0 > 1.0 {
+            let k = worst.1;
+            diffs.push(format!("{what}: step {k}: core {} vs reference {} (beyond {tol_abs} + {tol_rel}·|ref|)", got[k], want[k]));
+        }
+    };
+    for (name, method) in [
+        ("filterpy_update_correlated", Method::Hybrid),
+        ("filterpy_augmented", Method::Augmented),
+        ("filterpy_naive", Method::Naive),
+        ("numpy_batch", Method::Hybrid),
+        ("numpy_batch", Method::BrysonHenrikson),
+    ] {
+        let r = &j[name];
+        let e = kalman::run(method, &setup, &z_pos, &z_vel).expect("filter");
+        for (field, got) in [("p", &e.p), ("v", &e.v), ("a", &e.a), ("var_p", &e.var_p), ("var_v", &e.var_v), ("var_a", &e.var_a)] {
+            let want = vec(&r[field]);
+            let what = format!("{} {field} vs {name}", method.name());
+            // Estimates in units of their standard deviation; variances relative.
+            if field.starts_with("var") {
+                cmp(&what, got, &want, 1e-12, 1e-8);
+            } else {
+                let sd = vec(&r[&format!("var_{field}")]).iter().map(|v| v.sqrt()).fold(f64::INFINITY, f64::min);
+                cmp(&what, got, &want, 1e-8 * sd, 1e-12);
+            }
+        }
+    }
+    diffs
+}
+
+/// The steady-state gain and P⁺ of the hybrid filter that the reference script computed with
+/// scipy.linalg.solve_discrete_are (row-major 4×2 and 4×4).
+pub fn scipy_riccati() -> (Vec<f64>, Vec<f64>) {
+    let j: serde_json::Value = serde_json::from_str(FILTERPY_JSON).expect("reference JSON");
+    let vec = |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    (vec(&j["scipy_riccati"]["gain"]), vec(&j["scipy_riccati"]["p_post"]))
+}

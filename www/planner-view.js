@@ -1,0 +1,389 @@
+// The "Planner" view: how long to record (Kim & Suk 2012, section 2.2–2.3), computed by the core in
+// the worker. The PSD planner: SR(ω) = S''(ω)/S(ω) of the model at ω = 0 (conservative) or at its
+// peak, W = √(24 ε_b/|SR|), segment length 2π/W, n_d = 1/ε_r², T_r = n_d·2π/W. Beyond the paper: the
+// record length for a wanted accuracy of the fitted β itself (Cramér–Rao), with a Monte Carlo check.
+// And Fig. 1 (a)–(d) redrawn from the formulas.
+
+import { h, clear, uniqueId } from './dom.js';
+import { formatInt, formatSci, formatSpan, outCell } from './format.js';
+import { XYChart } from './xy-chart.js';
+import { chartTheme } from './theme.js';
+import { WorkState } from './busy.js';
+
+const DEBOUNCE_MS = 250;
+const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];
+
+function card(title, sub, ...content) {
+  const id = uniqueId('card');
+  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
+    h('h2', { id, text: title }),
+    sub ? h('p', { class: 'card-sub', text: sub }) : null,
+    ...content);
+}
+
+function numberField(id, label, value, { help, step = 'any', min } = {}) {
+  return h('div', { class: 'field' },
+    h('label', { attrs: { for: id }, text: label }),
+    h('input', { id, name: id, type: 'number', step, min, value: value == null ? '' : String(value), attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
+    help ? h('p', { class: 'field-help', text: help }) : null);
+}
+
+function selectField(id, label, options, value) {
+  return h('div', { class: 'field' },
+    h('label', { attrs: { for: id }, text: label }),
+    h('select', { id, name: id }, options.map(([v, t]) => h('option', { value: String(v), text: t, selected: String(v) === String(value) }))));
+}
+
+const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
+
+export function createPlannerView(panel, ctx) {
+  const { engine } = ctx;
+  const work = new WorkState(panel);
+  let visible = false;
+  let started = false;
+  let timer = 0;
+  let pending = 0;
+  let failed = false;
+  let figure = null;
+  let figCharts = [];
+
+  const $ = (id) => panel.querySelector(`#${id}`);
+  const num = (id) => { const v = $(id)?.value.trim(); return v === '' || v == null ? null : Number(v); };
+
+  // ------------------------------------------------------------------ layout
+
+  const planForm = h('form', { class: 'planner-form', attrs: { 'aria-label': 'PSD planner', novalidate: true } },
+    selectField('pl-model', 'Model', [['gm1', 'First-order Gauss\u2013Markov'], ['gm2', 'Second-order (eq. 9)']], 'gm1'),
+    h('div', { class: 'pl-gm1 field-group' },
+      selectField('pl-given', 'Given as', [['beta', '\u03b2 (1/s)'], ['tc', 'time constant T (s)']], 'beta'),
+      numberField('pl-beta', '\u03b2 (1/s)', 0.002, { min: '0' }),
+      numberField('pl-tc', 'Time constant T (s)', 500, { min: '0' })),
+    h('div', { class: 'pl-gm2 field-group', hidden: true },
+      numberField('pl-zeta', 'Damping ratio \u03b6', 0.5, { min: '0' }),
+      numberField('pl-wn', '\u03c9_n (rad/s)', 0.01, { min: '0' }),
+      numberField('pl-a', 'a', null, { help: 'optional' }),
+      numberField('pl-b', 'b', null, { help: 'optional' })),
+    h('div', { class: 'field-group' },
+      numberField('pl-epsb', 'Bias error \u03b5_b', 0.01, { min: '0' }),
+      numberField('pl-epsr', 'Random error \u03b5_r', 0.2, { min: '0' }),
+      selectField('pl-at', 'SR taken at', [['zero', '\u03c9 = 0 (conservative)'], ['peak', 'the peak of SR']], 'zero')),
+    h('p', { class: 'field-error', id: 'pl-error', attrs: { 'aria-live': 'polite' } }));
+  const planOut = h('div', { class: 'planner-out' });
+
+  const accForm = h('form', { class: 'planner-form', attrs: { 'aria-label': '\u03b2 accuracy planner', novalidate: true } },
+    h('div', { class: 'field-group' },
+      numberField('pa-beta', '\u03b2 (1/s)', 0.002, { min: '0' }),
+      numberField('pa-acc', 'Wanted sd(\u03b2\u0302)/\u03b2 (%)', 10, { min: '0' }),
+      numberField('pa-dt', 'Sampling interval (s)', 1, { min: '0' })),
+    h('div', { class: 'field-group' },
+      selectField('pa-runs', 'Monte Carlo runs', [[50, '50'], [100, '100'], [200, '200'], [400, '400']], 100),
+      numberField('pa-seed', 'Seed', 1, { step: '1', min: '0' })),
+    h('div', { class: 'field-row' },
+      h('button', { type: 'button', class: 'btn btn-small', id: 'pa-mc', text: 'Run the Monte Carlo check', on: { click: () => runMonteCarlo() } })),
+    h('p', { class: 'field-error', id: 'pa-error', attrs: { 'aria-live': 'polite' } }));
+  const accOut = h('div', { class: 'planner-out' });
+  const mcOut = h('div', { class: 'planner-out', attrs: { 'aria-live': 'polite' } });
+
+  const paperOut = h('div', { class: 'planner-out' });
+  const figHosts = { a: h('div', { class: 'chart-host' }), b: h('div', { class: 'chart-host' }), c: h('div', { class: 'chart-host' }), d: h('div', { class: 'chart-host' }) };
+  const figTitles = {
+    a: h('h3', { class: 'chart-title', text: '(a) First order: SR against time constant' }),
+    b: h('h3', { class: 'chart-title', text: '(b) First order: record length against \u03b5_b' }),
+    c: h('h3', { class: 'chart-title', text: '(c) Second order: SR against damping ratio' }),
+    d: h('h3', { class: 'chart-title', text: '(d) Second order: record length against \u03b5_b' }),
+  };
+
+  panel.append(
+    h('div', { class: 'result-head' },
+      h('h2', { class: 'result-title', text: 'How long to record' }),
+      h('p', { class: 'result-meta', text: 'The planner of Kim & Suk (2012), section 2.2\u20132.3, computed by the gpsnoise core in the background worker; and the record length a fitted \u03b2 needs, which the paper does not give.' })),
+    h('div', { class: 'cards-2 even' },
+      card('PSD planner', 'Record length for a PSD estimate with relative bias \u03b5_b (resolution, eq. 4) and relative random error \u03b5_r (averaging, eq. 5). SR(\u03c9) = S\u2033(\u03c9)/S(\u03c9) of the model; |SR| is largest at \u03c9 = 0 for a first-order model, so \u03c9 = 0 is the conservative choice.', planForm, planOut),
+      card('Accuracy of the fitted \u03b2', 'What a model fit needs: the record length T for a wanted relative standard deviation of \u03b2\u0302, from the Cram\u00e9r\u2013Rao bound sd(\u03b2\u0302)/\u03b2 \u2265 \u221a(2/(\u03b2T)); the Monte Carlo check simulates first-order series of that length and fits \u03b2 to each.', accForm, accOut, mcOut)),
+    card('The paper\u2019s \u201cn_d = 25, T_r = 45 min\u201d', null,
+      h('p', { class: 'prose', text: 'For \u03b5_b = 0.01 and \u03b5_r = 0.2 the paper states n_d = 25 and a record of 45 minutes. n_d = 1/\u03b5_r\u00b2 = 25 is right, but 45 minutes does not follow from its own formulas with the \u03b2 of its Table 2: a segment must resolve the spectrum near \u03c9 = 0, which for \u03b2 \u2248 0.002 /s takes hours, and 25 of them take well over a day. Here is what the formulas give:' }),
+      paperOut,
+      h('p', { class: 'prose', text: 'And a planner for the PSD is not a planner for the model. \u03b5_b and \u03b5_r bound the error of the spectrum at one frequency; the spread of a fitted \u03b2 depends on how many correlation times the record holds, roughly sd(\u03b2\u0302)/\u03b2 \u2248 \u221a(2/(\u03b2T)). With \u03b2 \u2248 0.002 /s a 10 % sd needs more than a day of static data \u2014 use the \u03b2-accuracy planner above for that question.' })),
+    card('Fig. 1, redrawn from the formulas', 'Kim & Suk (2012), Fig. 1 (a)\u2013(d), computed by the core\u2019s planFigure(). Log axes; SR of the first-order model is negative at \u03c9 = 0 (\u22122T\u00b2), so |SR| is drawn.',
+      h('div', { class: 'cards-2 even inner' },
+        h('div', { class: 'chart-block' }, figTitles.a, figHosts.a),
+        h('div', { class: 'chart-block' }, figTitles.b, figHosts.b),
+        h('div', { class: 'chart-block' }, figTitles.c, figHosts.c),
+        h('div', { class: 'chart-block' }, figTitles.d, figHosts.d))),
+  );
+
+  // ------------------------------------------------------------------ inputs
+
+  function syncFields() {
+    const gm2 = $('pl-model').value === 'gm2';
+    panel.querySelector('.pl-gm1').hidden = gm2;
+    panel.querySelector('.pl-gm2').hidden = !gm2;
+    const tc = $('pl-given').value === 'tc';
+    $('pl-beta').closest('.field').hidden = tc;
+    $('pl-tc').closest('.field').hidden = !tc;
+  }
+  syncFields();
+
+  /** { ok, options } or { ok: false, error, field } */
+  function readPlan() {
+    const bad = (id, what) => ({ ok: false, field: $(id), error: what });
+    const pos = (id) => { const v = num(id); return Number.isFinite(v) && v > 0 ? v : null; };
+    const o = { model: $('pl-model').value, at: $('pl-at').value };
+    if (o.model === 'gm1') {
+      if ($('pl-given').value === 'tc') { o.time_constant_s = pos('pl-tc'); if (o.time_constant_s == null) return bad('pl-tc', 'The time constant must be a positive number of seconds.'); }
+      else { o.beta_per_s = pos('pl-beta'); if (o.beta_per_s == null) return bad('pl-beta', '\u03b2 must be a positive number (per second).'); }
+    } else {
+      o.zeta = pos('pl-zeta'); if (o.zeta == null) return bad('pl-zeta', '\u03b6 must be a positive number.');
+      o.omega_n_rad_s = pos('pl-wn'); if (o.omega_n_rad_s == null) return bad('pl-wn', '\u03c9_n must be a positive number (rad/s).');
+      for (const [id, key] of [['pl-a', 'a'], ['pl-b', 'b']]) {
+        const v = num(id);
+        if (v == null) continue;
+        if (!Number.isFinite(v)) return bad(id, `${key} must be a number or empty.`);
+        o[key] = v;
+      }
+    }
+    o.eps_b = pos('pl-epsb'); if (o.eps_b == null || o.eps_b >= 1) return bad('pl-epsb', '\u03b5_b must be between 0 and 1.');
+    o.eps_r = pos('pl-epsr'); if (o.eps_r == null || o.eps_r >= 1) return bad('pl-epsr', '\u03b5_r must be between 0 and 1.');
+    return { ok: true, options: o };
+  }
+
+  function readAccuracy() {
+    const bad = (id, what) => ({ ok: false, field: $(id), error: what });
+    const beta = num('pa-beta'), acc = num('pa-acc'), dt = num('pa-dt');
+    if (!(beta > 0)) return bad('pa-beta', '\u03b2 must be a positive number (per second).');
+    if (!(acc > 0 && acc < 100)) return bad('pa-acc', 'The wanted accuracy must be a percentage between 0 and 100.');
+    if (!(dt > 0)) return bad('pa-dt', 'The sampling interval must be a positive number of seconds.');
+    return { ok: true, options: { model: 'gm1', beta_per_s: beta, beta_accuracy: acc / 100, dt_s: dt } };
+  }
+
+  function showError(id, r) {
+    for (const el of (id === 'pl-error' ? planForm : accForm).querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+    $(id).textContent = r.ok ? '' : r.error;
+    if (!r.ok) r.field?.setAttribute('aria-invalid', 'true');
+  }
+
+  function onInput(e) {
+    if (e.target.name === 'pl-model' || e.target.name === 'pl-given') syncFields();
+    if (!visible) return;
+    work.start();
+    clearTimeout(timer);
+    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
+  }
+  for (const f of [planForm, accForm]) {
+    f.addEventListener('input', onInput);
+    f.addEventListener('change', onInput);
+    f.addEventListener('submit', (e) => { e.preventDefault(); onInput(e); });
+  }
+
+  // ------------------------------------------------------------------ computing
+
+  function track(promise, onValue, onError) {
+    pending++;
+    work.start();
+    return promise
+      .then((v) => { if (!v?.cancelled) onValue(v); })
+      .catch((e) => { failed = true; onError(e?.message || String(e)); })
+      .finally(() => { pending--; if (!pending && !timer) work.finish(failed ? 'error' : 'done'); });
+  }
+
+  function compute() {
+    failed = false;
+    const p = readPlan();
+    showError('pl-error', p);
+    if (p.ok) {
+      track(engine.request('plan', { options: p.options }, { channel: 'planner-plan' }), renderPlan,
+        (m) => { clear(planOut); planOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
+    } else clear(planOut);
+    const a = readAccuracy();
+    showError('pa-error', a);
+    if (a.ok) {
+      track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
+        (m) => { clear(accOut); accOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
+    } else clear(accOut);
+    if (!pending) work.finish(p.ok && a.ok ? 'done' : 'error');
+  }
+
+  function computeOnce() {
+    const opts = [];
+    for (const at of ['zero', 'peak']) for (const [, beta] of TABLE2) opts.push({ model: 'gm1', beta_per_s: beta, eps_b: 0.01, eps_r: 0.2, at });
+    track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
+      (m) => { clear(paperOut); paperOut.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); });
+    track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
+      (m) => { for (const host of Object.values(figHosts)) { clear(host); host.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); } });
+  }
+
+  function runMonteCarlo() {
+    const a = readAccuracy();
+    showError('pa-error', a);
+    if (!a.ok) return;
+    const btn = $('pa-mc');
+    btn.disabled = true;
+    clear(mcOut);
+    mcOut.append(h('p', { class: 'chart-note', text: 'Simulating and fitting in the background worker\u2026' }));
+    // The record length comes from the bound for the wanted accuracy.
+    const go = async () => {
+      const plan = await engine.request('plan', { options: a.options }, { channel: 'planner-mc-plan' });
+      if (plan?.cancelled) return { cancelled: true };
+      const options = { beta_per_s: a.options.beta_per_s, dt_s: a.options.dt_s, record_s: plan.record_s, runs: Number($('pa-runs').value), seed: Math.max(0, Math.floor(num('pa-seed') ?? 1)) };
+      const mc = await engine.request('planMonteCarlo', { options }, { channel: 'planner-mc' });
+      return mc?.cancelled ? mc : { mc, plan, options };
+    };
+    track(go(), renderMonteCarlo, (m) => { clear(mcOut); mcOut.append(h('p', { class: 'field-error', text: `The Monte Carlo check failed: ${m}` })); })
+      .finally(() => { btn.disabled = false; });
+  }
+
+  // ------------------------------------------------------------------ output
+
+  function renderPlan(r) {
+    clear(planOut);
+    const seg = r.segment_s;
+    planOut.append(h('table', { class: 'data kv planner-table' },
+      h('caption', { text: `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}` }),
+      h('tbody', {},
+        kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
+        kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
+        kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
+        kv('Segment length', outCell('plan.segment_s', seg, `${formatSpan(seg)} (${formatSci(seg, 5)} s)`), '2\u03c0/W'),
+        kv('Segments n_d', outCell('plan.n_segments', r.n_segments, formatSci(r.n_segments, 4)), '1/\u03b5_r\u00b2'),
+        kv('Record length T_r', outCell('plan.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'n_d \u00b7 2\u03c0/W'))));
+  }
+
+  function renderAccuracy(r) {
+    clear(accOut);
+    accOut.append(h('table', { class: 'data kv planner-table' },
+      h('caption', { text: 'Record length for the wanted accuracy of \u03b2\u0302' }),
+      h('tbody', {},
+        kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
+        kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
+        kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
+        kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? '')), null))));
+  }
+
+  function renderMonteCarlo(v) {
+    clear(mcOut);
+    const { mc, plan } = v;
+    mcOut.append(h('table', { class: 'data kv planner-table' },
+      h('caption', { text: `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}` }),
+      h('tbody', {},
+        kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
+        kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),
+        kv('Cram\u00e9r\u2013Rao bound', outCell('mc.bound_rel_sd', mc.bound_rel_sd, formatSci(mc.bound_rel_sd, 3))),
+        kv('Runs', outCell('mc.runs', mc.runs, formatInt(mc.runs))))),
+    h('p', { class: 'chart-note', text: mc.rel_sd_ci_low <= mc.bound_rel_sd && mc.bound_rel_sd <= mc.rel_sd_ci_high
+      ? 'The bound lies inside the Monte Carlo interval: the fit reaches it at this record length.'
+      : mc.bound_rel_sd < mc.rel_sd_ci_low
+        ? 'The Monte Carlo spread is above the bound: the fit does worse than the bound at this record length (the bound is asymptotic; short records need more).'
+        : 'The Monte Carlo spread is below the bound, beyond its interval: check the runs and the seed (the bound is asymptotic).' }));
+  }
+
+  function renderPaper(list) {
+    clear(paperOut);
+    const rows = [];
+    list.forEach((r, i) => {
+      const at = i < TABLE2.length ? 'zero' : 'peak';
+      const [axis, beta] = TABLE2[i % TABLE2.length];
+      const base = `paper.${at}.${axis.toLowerCase()}`;
+      if (!r || r.error) { rows.push(h('tr', {}, h('th', { scope: 'row', text: axis }), h('td', { class: 'missing', attrs: { colspan: '5' }, text: r?.error || 'not computed' }))); return; }
+      rows.push(h('tr', {},
+        h('th', { scope: 'row', text: `${axis}, \u03b2 = ${beta} /s` }),
+        h('td', { text: at === 'zero' ? '\u03c9 = 0' : 'peak' }),
+        outCell(`${base}.segment_s`, r.segment_s, formatSpan(r.segment_s)),
+        outCell(`${base}.n_segments`, r.n_segments, formatSci(r.n_segments, 3)),
+        outCell(`${base}.record_s`, r.record_s, formatSpan(r.record_s), { className: 'emph' }),
+        outCell(`${base}.ratio`, r.record_s / 2700, `${formatSci(r.record_s / 2700, 3)}\u00d7`)));
+    });
+    paperOut.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data' },
+      h('caption', { text: 'First-order model with Table 2\u2019s \u03b2, \u03b5_b = 0.01, \u03b5_r = 0.2' }),
+      h('thead', {}, h('tr', {},
+        h('th', { scope: 'col', text: 'Axis' }), h('th', { scope: 'col', text: 'SR at' }),
+        h('th', { scope: 'col', class: 'num', text: 'Segment 2\u03c0/W' }), h('th', { scope: 'col', class: 'num', text: 'n_d' }),
+        h('th', { scope: 'col', class: 'num', text: 'T_r' }), h('th', { scope: 'col', class: 'num', text: 'T_r / 45 min' }))),
+      h('tbody', {}, rows))));
+  }
+
+  // ------------------------------------------------------------------ Fig. 1
+
+  const arr = (a) => (a == null ? [] : Array.from(a, (v) => (v == null ? NaN : Number(v))));
+  const abs = (a) => arr(a).map(Math.abs);
+  const hours = (a) => arr(a).map((v) => v / 3600);
+  const logWorthy = (a) => { const p = arr(a).filter((v) => v > 0); return p.length > 1 && Math.max(...p) / Math.min(...p) > 20; };
+
+  function palette(theme, n) {
+    const base = [theme.north, theme.east, theme.up, theme.cep50, theme.cep95, theme.muted, theme.text];
+    return Array.from({ length: n }, (_, i) => base[i % base.length]);
+  }
+
+  function drawFigure() {
+    figCharts.forEach((c) => c.destroy());
+    figCharts = [];
+    for (const host of Object.values(figHosts)) clear(host);
+    if (!figure) return;
+    const theme = chartTheme();
+    const mk = (key, opts) => {
+      if (!opts.traces.some((t) => t.y.some((v) => Number.isFinite(v) && (opts.yLog === false || v > 0)))) {
+        figHosts[key].append(h('p', { class: 'missing', text: 'Nothing to draw.' }));
+        return;
+      }
+      figCharts.push(new XYChart(figHosts[key], { theme, height: 280, formatY: (v) => formatSci(v, 3), ...opts }));
+    };
+    const { a, b, c, d } = figure;
+    if (a) {
+      const x = arr(a.time_constant_s);
+      mk('a', {
+        xLabel: 'Time constant T (s)', xName: 'T', formatX: (v) => `${formatSci(v, 3)} s`, yLabel: '|SR| (s\u00b2)',
+        traces: [
+          { label: '|SR(0)| = 2T\u00b2', group: 'zero', color: theme.north, x, y: abs(a.sr_zero_s2) },
+          { label: 'SR at its peak = 9T\u00b2/8', group: 'peak', color: theme.east, x, y: abs(a.sr_peak_s2), style: 'dash' },
+        ],
+        describe: 'Log-log chart of the first-order model\u2019s SR against its time constant, at zero frequency and at the peak.',
+      });
+    }
+    if (b) {
+      const x = arr(b.eps_b);
+      const cols = palette(theme, b.curves?.length || 0);
+      figTitles.b.textContent = `(b) First order: record length against \u03b5_b (\u03b5_r = ${b.eps_r})`;
+      mk('b', {
+        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
+        traces: (b.curves || []).map((cv, i) => ({ label: `T = ${formatSci(cv.time_constant_s, 3)} s`, group: `b${i}`, color: cols[i], x, y: hours(cv.record_s) })),
+        describe: 'Log-log chart of the record length a first-order error needs against the bias error, one curve per time constant.',
+      });
+    }
+    if (c) {
+      const x = arr(c.zeta);
+      figTitles.c.textContent = `(c) Second order: SR against damping ratio (\u03c9_n = ${formatSci(c.omega_n_rad_s, 3)} rad/s)`;
+      mk('c', {
+        xLabel: 'Damping ratio \u03b6', xName: '\u03b6', xLog: logWorthy(x), formatX: (v) => formatSci(v, 3), yLabel: '|SR| (s\u00b2)',
+        traces: [
+          { label: '|SR(0)|', group: 'zero', color: theme.north, x, y: abs(c.sr_zero_s2) },
+          { label: '|SR| at its peak', group: 'peak', color: theme.east, x, y: abs(c.sr_peak_s2), style: 'dash' },
+        ],
+        describe: 'Chart of the second-order model\u2019s SR against its damping ratio, at zero frequency and at the peak.',
+      });
+    }
+    if (d) {
+      const x = arr(d.eps_b);
+      const cols = palette(theme, d.curves?.length || 0);
+      figTitles.d.textContent = `(d) Second order: record length against \u03b5_b (\u03b5_r = ${d.eps_r})`;
+      mk('d', {
+        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
+        traces: (d.curves || []).map((cv, i) => ({ label: `\u03b6 = ${formatSci(cv.zeta, 3)}`, group: `d${i}`, color: cols[i], x, y: hours(cv.record_s) })),
+        describe: 'Log-log chart of the record length a second-order error needs against the bias error, one curve per damping ratio.',
+      });
+    }
+  }
+
+  return {
+    update() {},
+    clear() {},
+    refresh() { if (visible && figure) drawFigure(); },
+    visible(on) {
+      visible = on;
+      if (on && !started) {
+        started = true;
+        work.start();
+        computeOnce();
+        compute();
+      }
+    },
+  };
+}
