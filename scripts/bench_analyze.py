@@ -12,7 +12,7 @@ pipeline doing the same steps, in the same run:
      every series on its regular time grid (NaN where an epoch is missing);
   3. per axis (north, east, up and the velocity axes): scipy.signal.welch, periodic Hann, nperseg
      the largest power of two (>= 16) giving >= 8 segments at 50 % overlap, mean removal; the
-     core's two-sided S(w) per rad/s; log bins, 10 per decade from FFT bin 3, with degrees of
+     core's two-sided S(w) per rad/s; log bins, 10 per decade from FFT bin K_MIN, with degrees of
      freedom, the log-chi^2 bias and s = sqrt(trigamma(nu/2)) (scripts/reference/fit_ref.py);
   4. position axes: scipy.optimize.curve_fit (method 'lm', sigma = s, absolute_sigma) of the sampled
      gm1, gm1+white, gm2 and gm2+white spectra (fit_ref.py's model functions), from the same
@@ -57,6 +57,8 @@ KNOT_MPS = 1852.0 / 3600.0
 # curve_fit as a Python user would call it: its defaults for 'lm' (ftol = xtol = 1.49e-8,
 # maxfev = 200 (p + 1)), not the reference's tight tolerances.
 CF_KW = {"method": "lm"}
+# First FFT bin of the log bins: the core's BinOptions default (src/fit.rs; it was 3, now 2).
+K_MIN = 2
 TO_ECEF = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
 
 
@@ -151,7 +153,7 @@ def aicc(chi2, n, p):
 def fit_axis(x, dt):
     if np.isnan(x).any():
         raise ValueError("gaps: the benchmark logs have none")
-    opts, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=3)
+    opts, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=K_MIN)
     omega, y, s = (np.asarray(b[k]) for k in ("omega_rad_s", "y", "s"))
     n = len(y)
     var = segment_variance(x, opts["nperseg"])
@@ -188,7 +190,7 @@ def fit_axis(x, dt):
 
 def flatness(x, dt):
     x = x[np.isfinite(x)]
-    _, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=3)
+    _, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=K_MIN)
     lw, y, s = np.log(b["omega_rad_s"]), np.asarray(b["y"]), np.asarray(b["s"])
     w = 1 / s ** 2
     X = np.column_stack([np.ones_like(lw), lw])

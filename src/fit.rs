@@ -23,7 +23,8 @@
 //! Jacobian by central differences in θ. Cov θ = (JᵀJ)⁻¹·max(1, χ²/(n − p)) (the weights are
 //! known from χ² theory; a misfit inflates them); the standard error of σ is σ·se(ln σ) (delta
 //! method). Models are compared by AICc = χ² + 2p + 2p(p + 1)/(n − p − 1); the second order is
-//! chosen only when it lowers AICc by at least 2.
+//! chosen only when it lowers AICc by at least 2 and all its parameters are determined
+//! (standard error below the value).
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn, Matrix2};
@@ -601,13 +602,15 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
     } else {
         warnings.push("gm1: no fit (the least-squares search found no finite solution)".into());
     }
+    let mut gm2_determined = false;
     if let Some(r) = &g2 {
         let f = gm2_from(r);
         if !r.converged {
             warnings.push("gm2: the least-squares search did not converge".into());
         }
         let rel = [f.a_se / f.a, f.b_se / f.b, f.zeta_se / f.zeta, f.omega_n_rad_s_se / f.omega_n_rad_s];
-        if rel.iter().any(|v| !(*v < 1.0)) {
+        gm2_determined = rel.iter().all(|v| *v < 1.0);
+        if !gm2_determined {
             warnings.push("gm2: some parameters are not determined (standard error above their value): the data do not support a second-order model".into());
         }
         if let Some([_, p2]) = f.poles_rad_s {
@@ -621,8 +624,11 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         (Some(_), _, ModelChoice::Gm1) => Some("gm1"),
         (_, Some(_), ModelChoice::Gm2) => Some("gm2"),
         (Some(a), Some(b), ModelChoice::Auto) => {
-            if b.aicc < a.aicc - 2.0 {
+            if b.aicc < a.aicc - 2.0 && gm2_determined {
                 Some("gm2")
+            } else if b.aicc < a.aicc - 2.0 {
+                warnings.push(format!("the second-order fit lowers AICc ({:.1} vs {:.1}) but its parameters are not determined: the first order is kept", b.aicc, a.aicc));
+                Some("gm1")
             } else {
                 warnings.push(format!("the second-order fit adds nothing over the first (AICc {:.1} vs {:.1})", b.aicc, a.aicc));
                 Some("gm1")

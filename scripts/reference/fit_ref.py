@@ -30,7 +30,9 @@ Conventions
      scipy.special.polygamma(1, dof/2) (must agree to 1e-8; the difference is recorded as
      s_vs_scipy_trigamma_max_rel_diff); with psd/log_bias too, y as well (1e-12). When
      tests/data/series/<name>.csv exists, the bins are also recomputed from it with scipy.signal.welch
-     and this script's binning ("bins_vs_scipy", see welch_bins: the core's default options assumed).
+     and this script's binning ("bins_vs_scipy", see welch_bins: the core's default PSD options
+     assumed; the first FFT bin k_min, 3 in the issue and 2 in the core as of writing, is read off
+     the file's first bin).
  F2. gm1 (first-order Gauss-Markov, sampled at dt, plus white noise of sd w):
        S(w) = dt sigma^2 (1 - Psi^2) / (1 - 2 Psi cos(w dt) + Psi^2) + w^2 dt,  Psi = exp(-beta dt)
      evaluated as dt sigma^2 (1-Psi)(1+Psi) / ((1-Psi)^2 + 4 Psi sin^2(w dt/2)), 1-Psi = -expm1(-beta dt).
@@ -534,12 +536,19 @@ def bins_files(d):
 def bins_vs_scipy(name, doc):
     """The bins file against this script's own bins of the same series (scipy.signal.welch with
     the core's defaults: Hann, nperseg the largest power of two giving >= 8 segments at 50 %
-    overlap, mean removal; 10 bins per decade from FFT bin 3). None if the series is not there."""
+    overlap, mean removal; 10 bins per decade from FFT bin k_min, read off the file). None if the series is not there."""
     path = os.path.join(SERIES_DIR, name + ".csv")
     if not os.path.exists(path):
         return None
-    opts, mine = welch_bins(read_series(path), float(doc["dt_s"]))
+    x = read_series(path)
     b = bins_of(doc)
+    # The first FFT bin used (the core's k_min) is read off the file: the k whose bins start at
+    # the file's first frequency and give as many bins.
+    for k_min in (1, 2, 3, 4, 5, 6):
+        opts, mine = welch_bins(x, float(doc["dt_s"]), k_min=k_min)
+        if len(mine["y"]) == len(b["y"]) and abs(mine["omega_rad_s"][0] / b["omega_rad_s"][0] - 1) < 1e-12:
+            break
+    opts["k_min"] = k_min
     out = {"psd_options": opts, "n_bins": len(mine["y"]), "same_count": len(mine["y"]) == len(b["y"])}
     if out["same_count"]:
         rel = lambda k: float(np.max(np.abs(np.asarray(b[k]) / np.asarray(mine[k]) - 1)))
