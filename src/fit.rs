@@ -5,8 +5,9 @@
 //! Weighted least squares of the log-spectrum on log-spaced bins ([`FitBins`]):
 //! r_i = (y_i − ln S_model(ω_i; θ))/s_i, with y_i = ln Ŝ_i − E[ln(χ²_ν/ν)] (the bin mean's log
 //! with the log-χ² bias removed) and s_i = √ψ'(ν_i/2), the standard deviation of ln(χ²_ν/ν).
-//! FFT bins k < 3 are left out: removing each segment's mean takes power from them (a sixth
-//! of bin 1 with Hann), which no model of the process describes.
+//! FFT bins k < 2 are left out: removing each segment's mean takes power from bin 1 (a sixth
+//! with the periodic Hann window, whose DFT is nonzero only at 0 and ±1; none with the
+//! rectangular one), which no model of the process describes.
 //!
 //! # Models (two-sided, per rad/s, sampled)
 //! The models are the spectra of the *sampled* processes, so that aliasing does not bias β (a
@@ -60,7 +61,7 @@ pub struct FitBins {
 #[serde(default, deny_unknown_fields)]
 pub struct BinOptions {
     pub bins_per_decade: usize,
-    /// First FFT bin used (default 3, see the module docs).
+    /// First FFT bin used (default 2, see the module docs).
     pub k_min: usize,
     /// Highest angular frequency used, rad/s (default: Nyquist).
     pub omega_max_rad_s: Option<f64>,
