@@ -233,3 +233,38 @@ pub fn analyze(bytes: &[u8], o: &AnalyzeOptions) -> Analysis {
     let (summary, s) = crate::summarize_bytes(bytes, &o.log_options());
     analyze_series(summary, &s, o)
 }
+
+/// Options of [`fit_series`]: the PSD and the fit.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FitSeriesOptions {
+    pub psd: PsdOptions,
+    pub fit: FitOptions,
+}
+
+/// What `gpsnoise fit --json` prints and the wasm `fit` returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FitReport {
+    pub dt_s: f64,
+    pub n_samples: usize,
+    pub record_s: f64,
+    pub spectrum: SpectrumFacts,
+    pub fit: SeriesFit,
+    pub curves: Curves,
+    pub bode: Bode,
+}
+
+/// PSD and fits of one series (NaN = gap).
+pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
+    let ao = AnalyzeOptions { psd: o.psd.clone(), fit: o.fit.clone(), ..Default::default() };
+    let a = analyze_axis(x, dt, 0, &ao, 0)?;
+    Ok(FitReport {
+        dt_s: dt,
+        n_samples: x.iter().filter(|v| v.is_finite()).count(),
+        record_s: x.len() as f64 * dt,
+        spectrum: a.spectrum,
+        fit: a.fit,
+        curves: a.curves,
+        bode: a.bode,
+    })
+}

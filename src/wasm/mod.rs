@@ -9,9 +9,11 @@ use wasm_bindgen::prelude::*;
 
 use crate::{epochs, series, sim, LogOptions};
 
+mod identify;
 mod kalman;
 mod spectra;
 
+pub use identify::*;
 pub use kalman::*;
 pub use spectra::*;
 

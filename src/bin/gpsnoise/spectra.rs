@@ -477,23 +477,13 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     let file = file.ok_or("fit: --series FILE.csv (or FILE.nmea --axis A) missing")?;
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
-    let pr = psd::welch(&input.x, input.dt_s, &po).map_err(|e| format!("{}: {e}", input.what))?;
-    let record_s = input.x.len() as f64 * input.dt_s;
-    let f = gpsnoise::fit::fit_psd(&pr, record_s, &fo);
+    let r = gpsnoise::analyze::fit_series(&input.x, input.dt_s, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo }).map_err(|e| format!("{}: {e}", input.what))?;
     write_out(|out| {
         if json {
-            let v = serde_json::json!({
-                "dt_s": input.dt_s,
-                "n_samples": pr.n_samples,
-                "record_s": record_s,
-                "psd": {"nperseg": pr.nperseg, "noverlap": pr.noverlap, "window": pr.window, "detrend": pr.detrend,
-                        "n_segments": pr.n_segments, "dof": pr.dof, "variance": pr.variance, "resolution_rad_s": pr.resolution_rad_s},
-                "fit": f,
-            });
-            serde_json::to_writer(&mut *out, &v)?;
+            serde_json::to_writer(&mut *out, &r)?;
             writeln!(out)
         } else {
-            fit_text(out, &input.what, &f)
+            fit_text(out, &input.what, &r.fit)
         }
     })?;
     Ok(ExitCode::SUCCESS)

@@ -1,0 +1,52 @@
+//! Binding of identification: `analyze`, `fit`, `simulateModel`. The results are the objects
+//! `gpsnoise analyze --json` and `gpsnoise fit --json` print (their columns are short: bins,
+//! curves, Bode, thinned autocorrelations); the simulated series is a `Float64Array`.
+
+use js_sys::Float64Array;
+use wasm_bindgen::prelude::*;
+
+use super::{options, to_js};
+use crate::analyze::{self, AnalyzeOptions, FitSeriesOptions};
+use crate::sim::{self, AxisModel};
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+/** Options of `analyze`: reading, PSD (see PsdOptions) and fit options, and the simulations' seed. */
+export interface AnalyzeOptions {
+  reference?: { lat_deg: number; lon_deg: number; height_m: number }; ignore_checksums?: boolean;
+  psd?: PsdOptions; fit?: FitOptions; seed?: number;
+}
+export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | null;
+  bins?: { bins_per_decade?: number; k_min?: number; omega_max_rad_s?: number | null }; dt_model_s?: number | null }
+/** An axis error model: first order {sigma_m, beta_per_s} or second order {a, b, zeta, omega_n_rad_s}, each with white_m. */
+export type AxisModel = { sigma_m: number; beta_per_s: number; white_m?: number }
+  | { a: number; b: number; zeta: number; omega_n_rad_s: number; white_m?: number };
+"#;
+
+/// Summary, spectra and fits of every axis of a log: the object of `gpsnoise analyze --json`.
+#[wasm_bindgen]
+pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "AnalyzeOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: AnalyzeOptions = options(options_js)?;
+    to_js(&analyze::analyze(bytes, &o))
+}
+
+/// PSD and model fits of one series sampled every `dt_s` (NaN = gap): the object of
+/// `gpsnoise fit --json`. Options: `{psd: PsdOptions, fit: FitOptions}`.
+#[wasm_bindgen]
+pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ psd?: PsdOptions; fit?: FitOptions } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: FitSeriesOptions = options(options_js)?;
+    to_js(&analyze::fit_series(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
+}
+
+/// `n` samples of an error model at step `dt_s` from `seed` (the identified model's
+/// simulation beside the data).
+#[wasm_bindgen(js_name = simulateModel)]
+pub fn simulate_model(#[wasm_bindgen(unchecked_param_type = "AxisModel")] model_js: JsValue, dt_s: f64, n: usize, seed: u64) -> Result<Float64Array, JsError> {
+    let text: String = js_sys::JSON::stringify(&model_js).map_err(|_| JsError::new("bad model"))?.into();
+    let m: AxisModel = serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad model: {e}")))?;
+    m.validate().map_err(|e| JsError::new(&e))?;
+    if !(dt_s.is_finite() && dt_s > 0.0) || n as f64 > sim::MAX_EPOCHS {
+        return Err(JsError::new("dt_s must be positive and n at most 1e7"));
+    }
+    Ok(Float64Array::from(sim::series(m, dt_s, n, seed).as_slice()))
+}
