@@ -30,10 +30,14 @@ benchmark cannot time different work.
 
 Prints a Markdown table for BENCHMARKS.md and writes bench-out/bench_analyze.json.
 """
+import os
+
+# One BLAS thread: the fits solve tiny (2x2) systems, and OpenBLAS's thread pool on a busy
+# 2-core machine made them 6-15x slower (must be set before numpy is imported).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import datetime
 import json
 import math
-import os
 import platform
 import statistics
 import subprocess

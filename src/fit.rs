@@ -33,10 +33,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::psd::{log_chi2_bias, Psd};
 
-/// ψ'(x), the trigamma function (recurrence to x ≥ 6, then the asymptotic series).
+/// ψ'(x), the trigamma function (recurrence to x ≥ 10, then the asymptotic series: relative
+/// error below 1e-11).
 pub fn trigamma(mut x: f64) -> f64 {
     let mut acc = 0.0;
-    while x < 6.0 {
+    while x < 10.0 {
         acc += 1.0 / (x * x);
         x += 1.0;
     }
@@ -82,8 +83,7 @@ pub fn bins_from_psd(p: &Psd, o: &BinOptions) -> FitBins {
     if p.psd.len() <= k0 {
         return b;
     }
-    let w = p.window.weights(p.nperseg);
-    let rho2: Vec<f64> = (0..64.min(p.nperseg)).map(|j| crate::psd::bin_rho2(&w, j)).collect();
+    let rho2: Vec<f64> = (0..3.min(p.nperseg)).map(|j| p.window.bin_rho2(j)).collect();
     let first = p.omega_rad_s[k0];
     let per = o.bins_per_decade.max(1) as f64;
     let edge_of = |k: usize| ((p.omega_rad_s[k] / first).log10() * per + 1e-9).floor() as i64;
@@ -212,12 +212,22 @@ struct Problem<'a> {
     kind: Kind,
     bins: &'a FitBins,
     dt: f64,
+    /// The free parameters.
     theta: DVector<f64>,
+    /// A parameter held at a bound: (index in the full θ, value).
+    fixed: Option<(usize, f64)>,
 }
 
 impl Problem<'_> {
+    fn full(&self, free: &[f64]) -> Vec<f64> {
+        let mut t = free.to_vec();
+        if let Some((i, v)) = self.fixed {
+            t.insert(i, v);
+        }
+        t
+    }
     fn res(&self, theta: &[f64]) -> DVector<f64> {
-        let m = log_model(self.kind, theta, self.dt, &self.bins.omega_rad_s);
+        let m = log_model(self.kind, &self.full(theta), self.dt, &self.bins.omega_rad_s);
         DVector::from_iterator(m.len(), m.iter().enumerate().map(|(i, v)| (self.bins.y[i] - v) / self.bins.s[i]))
     }
     fn jac(&self, theta: &[f64]) -> DMatrix<f64> {
@@ -272,11 +282,23 @@ pub struct RawFit {
     pub aicc: f64,
     pub converged: bool,
     pub evaluations: usize,
+    /// Index in θ of a parameter held at a bound.
+    pub at_bound: Option<usize>,
 }
 
 /// Fits `kind` from the start `theta0`; None when no finite residuals.
 pub fn fit_from(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64]) -> Option<RawFit> {
-    let prob = Problem { kind, bins, dt, theta: DVector::from_column_slice(theta0) };
+    fit_with(kind, bins, dt, theta0, None)
+}
+
+/// As [`fit_from`], with one parameter of θ (full indexing) held at a value; its row and
+/// column of the covariance are zero.
+pub fn fit_with(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64], fixed: Option<(usize, f64)>) -> Option<RawFit> {
+    let mut free0 = theta0.to_vec();
+    if let Some((i, _)) = fixed {
+        free0.remove(i);
+    }
+    let prob = Problem { kind, bins, dt, theta: DVector::from_column_slice(&free0), fixed };
     prob.residuals()?;
     let (prob, report) = LevenbergMarquardt::new().with_patience(200).minimize(prob);
     let theta: Vec<f64> = prob.theta.iter().copied().collect();
@@ -296,20 +318,45 @@ pub fn fit_from(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64]) -> Option<R
     };
     let pf = p as f64;
     let aicc = chi2 + 2.0 * pf + if n > p + 1 { 2.0 * pf * (pf + 1.0) / (n - p - 1) as f64 } else { f64::INFINITY };
+    // Back to the full θ: the held parameter has no variance.
+    let full = prob.full(&theta);
+    let pn = full.len();
+    let idx = |i: usize| -> Option<usize> {
+        match fixed {
+            Some((f, _)) if i == f => None,
+            Some((f, _)) if i > f => Some(i - 1),
+            _ => Some(i),
+        }
+    };
+    let mut cov_full = vec![0.0; pn * pn];
+    for a in 0..pn {
+        for b in 0..pn {
+            if let (Some(x), Some(y)) = (idx(a), idx(b)) {
+                cov_full[a * pn + b] = cov[(x, y)];
+            }
+        }
+    }
+    let theta = full;
     Some(RawFit {
         kind,
         theta,
-        cov: cov.transpose().iter().copied().collect(),
+        cov: cov_full,
         chi2,
         n_bins: n,
         aicc,
         converged: report.termination.was_successful(),
         evaluations: report.number_of_evaluations,
+        at_bound: fixed.map(|f| f.0),
     })
 }
 
 fn best(fits: impl IntoIterator<Item = Option<RawFit>>) -> Option<RawFit> {
     fits.into_iter().flatten().min_by(|a, b| a.chi2.total_cmp(&b.chi2))
+}
+
+/// The range in which a first-order β is identified by these bins: [ω_lo/10, 10·π/Δt].
+pub fn gm1_beta_bounds(bins: &FitBins, dt: f64) -> (f64, f64) {
+    (bins.omega_rad_s.first().copied().unwrap_or(0.0) / 10.0, 10.0 * std::f64::consts::PI / dt)
 }
 
 /// Automatic starting values and multi-start fit of one model.
@@ -338,7 +385,23 @@ pub fn fit_kind(kind: Kind, bins: &FitBins, dt: f64, variance: f64) -> Option<Ra
         })
         .collect();
     match kind {
-        Kind::Gm1 | Kind::Gm1White => best(gm1_starts.iter().map(|t| fit_from(kind, bins, dt, t))),
+        Kind::Gm1 | Kind::Gm1White => {
+            let r = best(gm1_starts.iter().map(|t| fit_from(kind, bins, dt, t)))?;
+            // β is identified only inside the band the bins cover: below a tenth of the lowest
+            // frequency (no flattening seen) or above ten times Nyquist (flat spectrum) it is
+            // held at that bound and flagged.
+            let (lo, hi) = gm1_beta_bounds(bins, dt);
+            let b = r.theta[1].exp();
+            let bound = if b < lo { Some(lo) } else if b > hi { Some(hi) } else { None };
+            match bound {
+                Some(v) => {
+                    let mut t = r.theta.clone();
+                    t[1] = v.ln();
+                    fit_with(kind, bins, dt, &t, Some((1, v.ln()))).or(Some(r))
+                }
+                None => Some(r),
+            }
+        }
         Kind::Gm2 | Kind::Gm2White => {
             // From the first-order fit: the slow pole at β, a fast pole p2 = r·β; S(0) =
             // b²/ω_n⁴ matches 2σ²/β, and the zero b/a sits at the fast pole.
@@ -573,6 +636,19 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         let f = gm1_from(r, dt_model);
         if !r.converged {
             warnings.push("gm1: the least-squares search did not converge".into());
+        }
+        if r.at_bound == Some(1) {
+            let (lo, _) = gm1_beta_bounds(&out.bins, dt);
+            if (f.beta_per_s - lo).abs() <= 1e-9 * lo {
+                warnings.push(format!(
+                    "gm1: β is held at its lower bound {:.3e} /s (a tenth of the lowest frequency fitted): the spectrum does not flatten in the band, so the time constant is longer than {:.0} s and only 2σ²β = {:.4e} m²/s (the in-band level, as for a random walk) is determined",
+                    lo,
+                    1.0 / lo,
+                    f.psd_numerator
+                ));
+            } else {
+                warnings.push(format!("gm1: β is held at its upper bound {:.3e} /s (ten times Nyquist): the spectrum is flat, white noise", f.beta_per_s));
+            }
         }
         if f.beta_per_s > 0.5 * nyq {
             warnings.push(format!("gm1: β = {:.3e} /s is near or above the Nyquist frequency {:.3e} rad/s: the spectrum is flat, no correlated component is resolved", f.beta_per_s, nyq));

@@ -70,6 +70,19 @@ impl Detrend {
 }
 
 impl Window {
+    /// Correlation of periodogram values j bins apart for a locally flat spectrum, in closed
+    /// form: the DFT of the periodic Hann's w² is nonzero only at 0, ±1, ±2 (3/8, −1/4, 1/16 of
+    /// L), so ρ²(1) = 4/9, ρ²(2) = 1/36 and 0 beyond; the rectangular window's is 0 for j ≥ 1.
+    /// (`bin_rho2` computes the same from the weights; a test holds them equal.)
+    pub fn bin_rho2(self, j: usize) -> f64 {
+        match (self, j) {
+            (_, 0) => 1.0,
+            (Window::Hann, 1) => 4.0 / 9.0,
+            (Window::Hann, 2) => 1.0 / 36.0,
+            _ => 0.0,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Window::Hann => "hann",
@@ -236,9 +249,10 @@ pub fn runs(x: &[f64]) -> Vec<(usize, usize)> {
 /// Largest number of grid points [`on_grid`] makes (4·10⁸ samples, 3.2 GB).
 pub const MAX_GRID: f64 = 4e8;
 
-/// Places samples taken at times `t_s` on the regular grid t₀ + kΔt, NaN where no sample
-/// falls. A sample more than Δt/4 from its grid point, or a second one on a point already
-/// taken, is left out and counted in the second value (never silently moved).
+/// Places samples taken at times `t_s` on the regular grid t₀ + kΔt (t₀ the earliest time, so
+/// a log whose clock stepped back still has one grid), NaN where no sample falls. A sample
+/// more than Δt/4 from its grid point, or a second one on a point already taken, is left out
+/// and counted in the second value (never silently moved).
 pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<(Vec<f64>, usize), PsdError> {
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(PsdError::BadInterval(dt_s));
@@ -246,23 +260,21 @@ pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<(Vec<f64>, usize), P
     if t_s.len() != x.len() {
         return Err(PsdError::BadOption(format!("t_s has {} values but x has {}", t_s.len(), x.len())));
     }
-    let Some(&t0) = t_s.iter().find(|t| t.is_finite()) else { return Ok((Vec::new(), 0)) };
-    let t_max = t_s.iter().copied().filter(|t| t.is_finite()).fold(t0, f64::max);
-    let t_min = t_s.iter().copied().filter(|t| t.is_finite()).fold(t0, f64::min);
+    let finite = || t_s.iter().copied().filter(|t| t.is_finite());
+    let Some(t0) = finite().reduce(f64::min) else { return Ok((Vec::new(), 0)) };
+    let t_max = finite().fold(t0, f64::max);
     let n = ((t_max - t0) / dt_s).round() + 1.0;
-    if t_min < t0 - 0.25 * dt_s || n > MAX_GRID {
-        return Err(PsdError::BadOption(format!(
-            "times from {t_min} s to {t_max} s at {dt_s} s make no regular grid from the first epoch"
-        )));
+    if n > MAX_GRID {
+        return Err(PsdError::BadOption(format!("times from {t0} s to {t_max} s at {dt_s} s make more than {MAX_GRID:e} grid points")));
     }
     let mut out = vec![f64::NAN; n as usize];
     let mut left_out = 0;
     for (&t, &v) in t_s.iter().zip(x) {
-        let k = ((t - t0) / dt_s).round();
         if !t.is_finite() || !v.is_finite() {
             continue;
         }
-        if (t - t0 - k * dt_s).abs() > 0.25 * dt_s || k < 0.0 || !out[k as usize].is_nan() {
+        let k = ((t - t0) / dt_s).round();
+        if (t - t0 - k * dt_s).abs() > 0.25 * dt_s || !out[k as usize].is_nan() {
             left_out += 1;
             continue;
         }
@@ -511,7 +523,7 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     let ci_high = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { hi_e } else { hi_i }).collect();
     let integral = one_sided.iter().sum::<f64>() / (l as f64 * dt_s);
     let n_samples = run_lens.iter().sum();
-    let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, &wl.w, o.bins_per_decade, o.confidence) } else { Bins::default() };
+    let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, &wl.w, o.window, o.bins_per_decade, o.confidence) } else { Bins::default() };
     Ok(Psd {
         convention: CONVENTION,
         dt_s,
@@ -544,13 +556,13 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
 }
 
 /// Groups interior frequencies (and Nyquist) into log-spaced bins.
-fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], per_decade: usize, confidence: f64) -> Bins {
+fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], window: Window, per_decade: usize, confidence: f64) -> Bins {
     let mut b = Bins::default();
     if omega.len() < 2 {
         return b;
     }
     let l = w.len();
-    let rho2: Vec<f64> = (0..64.min(l)).map(|j| bin_rho2(w, j)).collect();
+    let rho2: Vec<f64> = (0..3.min(l)).map(|j| window.bin_rho2(j)).collect();
     let first = omega[1];
     let edge_of = |k: usize| ((omega[k] / first).log10() * per_decade as f64 + 1e-9).floor() as i64;
     let mut k = 1;
@@ -614,6 +626,9 @@ mod tests {
         assert_eq!(g.len(), 5);
         assert!(g[2].is_nan());
         assert_eq!((g[0], g[1], g[3], g[4]), (1.0, 2.0, 3.0, 4.0));
+        // A clock step back: the grid starts at the earliest time.
+        let (g, left) = on_grid(&[5.0, 6.0, 4.0, 7.0], &[1.0, 2.0, 0.5, 3.0], 1.0).unwrap();
+        assert_eq!((g, left), (vec![0.5, 1.0, 2.0, 3.0], 0));
     }
 
     #[test]
@@ -628,6 +643,13 @@ mod tests {
         assert!((bin_rho2(&w, 1) - 4.0 / 9.0).abs() < 1e-9);
         assert!((bin_rho2(&w, 2) - 1.0 / 36.0).abs() < 1e-9);
         assert!(bin_rho2(&Window::Rect.weights(64), 1) < 1e-20);
+        for l in [16, 999, 1024] {
+            for win in [Window::Hann, Window::Rect] {
+                for j in 0..6 {
+                    assert!((bin_rho2(&win.weights(l), j) - win.bin_rho2(j)).abs() < 1e-12, "{win:?} L={l} j={j}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -29,3 +29,8 @@ fn simulated_logs_are_identified() {
 fn untrustworthy_fits_are_flagged() {
     c::untrustworthy_fits_are_flagged();
 }
+
+#[test]
+fn fit_matches_curve_fit() {
+    c::fit_matches_curve_fit();
+}

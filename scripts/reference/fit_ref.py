@@ -65,10 +65,14 @@ Conventions
      standard errors to 1e-6 relative (floor 1e-12 of the largest magnitude); versions are ignored.
 """
 
+import os
+
+# One BLAS thread: the fits solve tiny (2x2) systems, and OpenBLAS's thread pool on a busy
+# 2-core machine made them 6-15x slower (must be set before numpy is imported).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse
 import json
 import math
-import os
 import sys
 import warnings
 

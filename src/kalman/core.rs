@@ -266,6 +266,134 @@ impl Gauss<4> {
     }
 }
 
+/// The constants of [`Gauss::step_hybrid_cwnj`]: the one-axis hybrid filter's model in the
+/// structure it has (module docs of [`super`]): Φ_a = diag([[1, t, t²/2], [0, 1, t], [0, 0, 1]], Ψ),
+/// Q_a = diag(Q, V) with Q symmetric, H = [[h₀, h₁, h₂, 0], [0, 1, 0, 0]], S = [s, 0], R.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HybridConsts {
+    pub t: f64,
+    pub psi: f64,
+    /// Upper triangle of Q_a: q00, q01, q02, q11, q12, q22, and q33 = V (Q_a's e row is 0 elsewhere).
+    pub q: [f64; 7],
+    pub h: [f64; 3],
+    pub s: [f64; 4],
+    /// R00, R01, R11.
+    pub r: [f64; 3],
+}
+
+impl HybridConsts {
+    pub fn new(t: f64, psi: f64, q_a: &nalgebra::Matrix4<f64>, h: &[f64; 3], s: &nalgebra::Vector4<f64>, r: &Matrix2<f64>) -> Self {
+        HybridConsts {
+            t,
+            psi,
+            q: [q_a[(0, 0)], q_a[(0, 1)], q_a[(0, 2)], q_a[(1, 1)], q_a[(1, 2)], q_a[(2, 2)], q_a[(3, 3)]],
+            h: *h,
+            s: [s[0], s[1], s[2], s[3]],
+            r: [r[(0, 0)], 0.5 * (r[(0, 1)] + r[(1, 0)]), r[(1, 1)]],
+        }
+    }
+}
+
+impl Gauss<4> {
+    /// One whole step of the hybrid filter from k ≥ 1 on: the time update
+    /// [`Gauss::predict_cwnj`] followed by [`Gauss::update_correlated_hybrid`], fused on the ten
+    /// numbers of P's upper triangle held in locals (no intermediate matrices, no separate
+    /// symmetrisation: P is formed on its upper triangle and mirrored, so it is exactly
+    /// symmetric). The same equations as the two, in a different order of the roundings
+    /// (the dense update of [`Gauss::update_correlated`] is the reference, tests in
+    /// `super::tests`); about 170 floating-point operations and one division per step: the
+    /// inner loop of the wasm benchmark.
+    #[inline(always)]
+    pub fn step_hybrid_cwnj(&mut self, c: &HybridConsts, y: [f64; 2]) -> Option<Update<4, 2>> {
+        let (t, psi) = (c.t, c.psi);
+        let hh = 0.5 * t * t;
+        let p = &self.p;
+        // Upper triangle of P⁺(k−1).
+        let (p00, p01, p02, p03) = (p[(0, 0)], p[(0, 1)], p[(0, 2)], p[(0, 3)]);
+        let (p11, p12, p13) = (p[(1, 1)], p[(1, 2)], p[(1, 3)]);
+        let (p22, p23, p33) = (p[(2, 2)], p[(2, 3)], p[(3, 3)]);
+        // M = Φ_a P: row 0 (all columns), row 1 (columns 1..3); rows 2 and 3 are P's and Ψ P's.
+        let m00 = p00 + t * p01 + hh * p02;
+        let m01 = p01 + t * p11 + hh * p12;
+        let m02 = p02 + t * p12 + hh * p22;
+        let m03 = p03 + t * p13 + hh * p23;
+        let m11 = p11 + t * p12;
+        let m12 = p12 + t * p22;
+        let m13 = p13 + t * p23;
+        // P⁻ = M Φ_aᵀ + Q_a, upper triangle.
+        let q = &c.q;
+        let n00 = m00 + t * m01 + hh * m02 + q[0];
+        let n01 = m01 + t * m02 + q[1];
+        let n02 = m02 + q[2];
+        let n03 = psi * m03;
+        let n11 = m11 + t * m12 + q[3];
+        let n12 = m12 + q[4];
+        let n13 = psi * m13;
+        let n22 = p22 + q[5];
+        let n23 = psi * p23;
+        let n33 = psi * (psi * p33) + q[6];
+        // U = P⁻Hᵀ + S: column 0 is P⁻h + s, column 1 is P⁻'s column 1.
+        let (h0, h1, h2) = (c.h[0], c.h[1], c.h[2]);
+        let s = &c.s;
+        let u0 = n00 * h0 + n01 * h1 + n02 * h2 + s[0];
+        let u1 = n01 * h0 + n11 * h1 + n12 * h2 + s[1];
+        let u2 = n02 * h0 + n12 * h1 + n22 * h2 + s[2];
+        let u3 = n03 * h0 + n13 * h1 + n23 * h2 + s[3];
+        let (w0, w1, w2, w3) = (n01, n11, n12, n13);
+        // Σ = HU + (HS)ᵀ + R (symmetric: Σ01 = h·P⁻[:,1] + s₁ + R01 = u1 + R01).
+        let hs = h0 * s[0] + h1 * s[1] + h2 * s[2];
+        let a = h0 * u0 + h1 * u1 + h2 * u2 + hs + c.r[0];
+        let b = u1 + c.r[1];
+        let d = n11 + c.r[2];
+        let det = a * d - b * b;
+        if !(a > 0.0 && det > 0.0) {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let (i00, i01, i11) = (d * inv, -b * inv, a * inv);
+        // K = U Σ⁻¹.
+        let (k00, k01) = (u0 * i00 + w0 * i01, u0 * i01 + w0 * i11);
+        let (k10, k11) = (u1 * i00 + w1 * i01, u1 * i01 + w1 * i11);
+        let (k20, k21) = (u2 * i00 + w2 * i01, u2 * i01 + w2 * i11);
+        let (k30, k31) = (u3 * i00 + w3 * i01, u3 * i01 + w3 * i11);
+        // State: x⁻ = Φ_a x⁺, ν = y − Hx⁻, x⁺ = x⁻ + Kν.
+        let x = &mut self.x;
+        let x0 = x[0] + t * x[1] + hh * x[2];
+        let x1 = x[1] + t * x[2];
+        let x2 = x[2];
+        let x3 = psi * x[3];
+        let nu0 = y[0] - (h0 * x0 + h1 * x1 + h2 * x2);
+        let nu1 = y[1] - x1;
+        x[0] = x0 + (k00 * nu0 + k01 * nu1);
+        x[1] = x1 + (k10 * nu0 + k11 * nu1);
+        x[2] = x2 + (k20 * nu0 + k21 * nu1);
+        x[3] = x3 + (k30 * nu0 + k31 * nu1);
+        let nis = nu0 * (i00 * nu0 + i01 * nu1) + nu1 * (i01 * nu0 + i11 * nu1);
+        // P⁺ = P⁻ − K Uᵀ on the upper triangle, mirrored.
+        let ku = |ki0: f64, ki1: f64, uj: f64, wj: f64| ki0 * uj + ki1 * wj;
+        let v = [
+            n00 - ku(k00, k01, u0, w0),
+            n01 - ku(k00, k01, u1, w1),
+            n02 - ku(k00, k01, u2, w2),
+            n03 - ku(k00, k01, u3, w3),
+            n11 - ku(k10, k11, u1, w1),
+            n12 - ku(k10, k11, u2, w2),
+            n13 - ku(k10, k11, u3, w3),
+            n22 - ku(k20, k21, u2, w2),
+            n23 - ku(k20, k21, u3, w3),
+            n33 - ku(k30, k31, u3, w3),
+        ];
+        self.p = nalgebra::Matrix4::new(
+            v[0], v[1], v[2], v[3], //
+            v[1], v[4], v[5], v[6], //
+            v[2], v[5], v[7], v[8], //
+            v[3], v[6], v[8], v[9],
+        );
+        let k = SMatrix::<f64, 4, 2>::new(k00, k01, k10, k11, k20, k21, k30, k31);
+        Some(Update { k, sigma: Matrix2::new(a, b, b, d), nis })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

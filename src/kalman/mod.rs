@@ -70,17 +70,19 @@
 //!
 //! Submodules: [`core`] (the fixed-size update and time update, nalgebra `SMatrix`),
 //! [`general`] (the hybrid for the general partition of eq. 19, dynamic sizes), [`smoother`]
-//! (Rauch–Tung–Striebel on the hybrid's forward pass), [`paper`] (the section 4 simulation).
+//! (Rauch–Tung–Striebel on the hybrid's forward pass), [`paper`] (the section 4 simulation),
+//! [`log`] (filtering a real log, per axis, with gaps).
 
 pub mod core;
 pub mod general;
+pub mod log;
 pub mod paper;
 pub mod smoother;
 
 use nalgebra::{Matrix2, Matrix3, Matrix4, SMatrix, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use self::core::{cond2, Gauss, Update};
+use self::core::{cond2, Gauss, HybridConsts, Update};
 
 type Mat4x2 = SMatrix<f64, 4, 2>;
 type Mat3x2 = SMatrix<f64, 3, 2>;
@@ -391,9 +393,11 @@ pub struct Hybrid {
     r0: Matrix2<f64>,
     psi: f64,
     dt_s: f64,
+    /// The structure's constants for the fused step ([`core::Gauss::step_hybrid_cwnj`]).
+    consts: HybridConsts,
     z_prev: f64,
     k: usize,
-    /// Use the structured update (see [`core::Gauss::update_correlated_hybrid`]).
+    /// Use the fused structured step (see [`core::Gauss::step_hybrid_cwnj`]).
     sparse: bool,
 }
 
@@ -405,7 +409,9 @@ impl Hybrid {
         p.fixed_view_mut::<3, 3>(0, 0).copy_from(&setup.prior.cov());
         p[(3, 3)] = m.e_var();
         let x = setup.prior.mean().push(0.0);
+        let consts = HybridConsts::new(m.dt_s, m.psi, &m.q_a(), &[h[(0, 0)], h[(0, 1)], h[(0, 2)]], &s.column(0).into_owned(), &r);
         Hybrid {
+            consts,
             g: Gauss { x, p },
             q_a: m.q_a(),
             h,
@@ -436,15 +442,12 @@ impl Hybrid {
     fn advance(&mut self, z: [f64; 2]) -> Result<Update<4, 2>, String> {
         let u = if self.k == 0 {
             self.g.update(&Vector2::from(z), &AxisModel::c_a(), &self.r0)
+        } else if self.sparse {
+            self.g.step_hybrid_cwnj(&self.consts, [z[0] - self.psi * self.z_prev, z[1]])
         } else {
             self.g.predict_cwnj(self.dt_s, self.psi, &self.q_a);
             let y = Vector2::new(z[0] - self.psi * self.z_prev, z[1]);
-            if self.sparse {
-                let h = [self.h[(0, 0)], self.h[(0, 1)], self.h[(0, 2)]];
-                self.g.update_correlated_hybrid(&y, &h, &self.r, &self.s.column(0).into_owned())
-            } else {
-                self.g.update_correlated(&y, &self.h, &self.r, &self.s)
-            }
+            self.g.update_correlated(&y, &self.h, &self.r, &self.s)
         };
         let u = u.ok_or_else(|| singular(self.k))?;
         self.z_prev = z[0];

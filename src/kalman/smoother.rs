@@ -45,8 +45,22 @@ pub fn smooth(forward: Method, setup: &Setup, z_pos: &[f64], z_vel: &[f64]) -> R
         }
         m => return Err(format!("the smoother runs on the four-state filters (hybrid, augmented), not {}", m.name())),
     }
-    let phi: Matrix4<f64> = setup.model.phi_a();
-    let q: Matrix4<f64> = setup.model.q_a();
+    let (xs, ps) = rts(&fw, &setup.model.phi_a(), &setup.model.q_a())?;
+    let mut out = Smoothed { estimates: Estimates::with_capacity(n), p3: Vec::with_capacity(n) };
+    for (x, p) in xs.iter().zip(&ps) {
+        let p3 = p.fixed_view::<3, 3>(0, 0).into_owned();
+        out.estimates.push(&[x[0], x[1], x[2]], &var3(&p3));
+        out.p3.push(p3);
+    }
+    Ok(out)
+}
+
+/// The backward pass alone: from the forward posteriors x⁺(k), P⁺(k) of the augmented model
+/// (one per step, a step without a measurement holding its prediction), the smoothed means
+/// and covariances. Used by [`smooth`] and by the log filter (`super::log`, whose forward pass
+/// has gaps and restarts: RTS needs only that each forward posterior be E[x_a(k) | z(0..k)]).
+pub fn rts(fw: &[Gauss<4>], phi: &Matrix4<f64>, q: &Matrix4<f64>) -> Result<(Vec<nalgebra::Vector4<f64>>, Vec<Matrix4<f64>>), String> {
+    let n = fw.len();
     let mut xs = Vec::with_capacity(n);
     let mut ps = Vec::with_capacity(n);
     if let Some(last) = fw.last() {
@@ -69,11 +83,5 @@ pub fn smooth(forward: Method, setup: &Setup, z_pos: &[f64], z_vel: &[f64]) -> R
     }
     xs.reverse();
     ps.reverse();
-    let mut out = Smoothed { estimates: Estimates::with_capacity(n), p3: Vec::with_capacity(n) };
-    for (x, p) in xs.iter().zip(&ps) {
-        let p3 = p.fixed_view::<3, 3>(0, 0).into_owned();
-        out.estimates.push(&[x[0], x[1], x[2]], &var3(&p3));
-        out.p3.push(p3);
-    }
-    Ok(out)
+    Ok((xs, ps))
 }

@@ -185,3 +185,35 @@ pub fn sampled_spectra_are_right() {
         assert!((got[i] / want - 1.0).abs() < 1e-6, "gm2 at {w}: {} vs sum {want}", got[i]);
     }
 }
+
+/// The same bins and objective through scipy.optimize.curve_fit (absolute sigma, method lm,
+/// many starts; tests/data/expected/fit/*.curve_fit.json from scripts/reference/fit_ref.py):
+/// the same optimum and standard errors.
+pub fn fit_matches_curve_fit() {
+    use serde_json::Value;
+    let bins: Value = serde_json::from_str(include_str!("../data/expected/fit/gm1_white.bins.json")).unwrap();
+    let refs: Value = serde_json::from_str(include_str!("../data/expected/fit/gm1_white.curve_fit.json")).unwrap();
+    let col = |k: &str| -> Vec<f64> { bins["bins"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect() };
+    let b = fit::FitBins { omega_rad_s: col("omega_rad_s"), y: col("y"), s: col("s"), dof: col("dof") };
+    let num = |v: &Value, k: &str| v[k].as_f64().unwrap();
+    let dt = num(&bins, "dt_s");
+    let f = fit::fit_bins(b, dt, num(&bins, "variance"), num(&bins, "record_s"), num(&bins, "resolution_rad_s"), &FitOptions { white: Some(true), ..Default::default() });
+    let close = |what: &str, got: f64, want: f64, rel: f64| assert!((got / want - 1.0).abs() < rel, "{what}: {got} vs curve_fit {want}");
+    let (g, r) = (f.gm1.as_ref().unwrap(), &refs["gm1"]);
+    assert!((g.stats.chi2 - num(r, "chi2")).abs() < 1e-8 * num(r, "chi2"), "χ² {} vs {}", g.stats.chi2, num(r, "chi2"));
+    for (what, got, key) in [("σ", g.sigma_m, "sigma_m"), ("β", g.beta_per_s, "beta_per_s"), ("w", g.white_m, "white_m")] {
+        close(what, got, num(r, key), 1e-5);
+    }
+    for (what, got, key) in [("se σ", g.sigma_m_se, "sigma_m_se"), ("se β", g.beta_per_s_se, "beta_per_s_se"), ("se w", g.white_m_se, "white_m_se")] {
+        close(what, got, num(r, key), 1e-3);
+    }
+    let (g, r) = (f.gm2.as_ref().unwrap(), &refs["gm2"]);
+    assert!((g.stats.chi2 - num(r, "chi2")).abs() < 1e-6 * num(r, "chi2"), "gm2 χ² {} vs {}", g.stats.chi2, num(r, "chi2"));
+    for (what, got, key) in [("a", g.a, "a"), ("b", g.b, "b"), ("ζ", g.zeta, "zeta"), ("ω_n", g.omega_n_rad_s, "omega_n_rad_s"), ("w2", g.white_m, "white_m")] {
+        close(what, got, num(r, key), 1e-4);
+    }
+    // The trigamma behind s: ψ'(1) = π²/6, ψ'(1/2) = π²/2.
+    let pi2 = std::f64::consts::PI.powi(2);
+    assert!((fit::trigamma(1.0) / (pi2 / 6.0) - 1.0).abs() < 1e-11);
+    assert!((fit::trigamma(0.5) / (pi2 / 2.0) - 1.0).abs() < 1e-11);
+}

@@ -278,6 +278,190 @@ fn write_sim_text(w: &mut dyn Write, s: &paper::PaperSim) -> std::io::Result<()>
     )
 }
 
+/// `gpsnoise filter FILE.nmea [--json|--csv] [options]`: every axis of a log filtered
+/// (`gpsnoise::kalman::log`): models from identification or by hand, hybrid filter, RTS
+/// smoother and the naive filter.
+pub fn filter(args: Vec<OsString>) -> Result<ExitCode, String> {
+    let stdout = std::io::stdout();
+    filter_io(args, &mut stdout.lock())
+}
+
+fn pair(name: &str, v: &str) -> Result<(f64, f64), String> {
+    let parts: Vec<&str> = v.split(',').collect();
+    if parts.len() != 2 {
+        return Err(format!("{name} wants SIGMA_M,BETA_PER_S, got {v:?}"));
+    }
+    Ok((number(name, parts[0])?, number(name, parts[1])?))
+}
+
+fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, String> {
+    use gpsnoise::kalman::log::{self, FilterLogOptions, Gm1Model};
+    let mut p = lexopt::Parser::from_args(args);
+    let mut o = FilterLogOptions::default();
+    let mut file: Option<OsString> = None;
+    let mut format = Format::Text;
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        let name = match &arg {
+            lexopt::Arg::Value(v) if file.is_none() => {
+                file = Some(v.clone());
+                continue;
+            }
+            lexopt::Arg::Long(n) => (*n).to_owned(),
+            _ => return Err(arg.unexpected().to_string()),
+        };
+        let flag = format!("--{name}");
+        let axis = |suffix: &str| ["north", "east", "up"].iter().position(|a| *a == suffix);
+        match name.as_str() {
+            "json" => format = Format::Json,
+            "csv" => format = Format::Csv,
+            "q" => o.q = number(&flag, &value(&mut p, &flag)?)?,
+            "p0" => o.p0 = triple(&flag, &value(&mut p, &flag)?)?,
+            "seed" => o.seed = value(&mut p, &flag)?.trim().parse().map_err(|_| "--seed wants a non-negative integer")?,
+            "reference" => o.reference = Some(crate::parse_reference(&value(&mut p, &flag)?)?),
+            "ignore-checksums" => o.ignore_checksums = true,
+            "no-smoother" => o.smoother = false,
+            "no-naive" => o.naive = false,
+            n if n.strip_prefix("model-").and_then(axis).is_some() => {
+                let (sigma_m, beta_per_s) = pair(&flag, &value(&mut p, &flag)?)?;
+                let m = Some(Gm1Model { sigma_m, beta_per_s });
+                match axis(&n[6..]).unwrap() {
+                    0 => o.models.north = m,
+                    1 => o.models.east = m,
+                    _ => o.models.up = m,
+                }
+            }
+            n if n.strip_prefix("vel-sigma-").and_then(axis).is_some() => {
+                let v = Some(number(&flag, &value(&mut p, &flag)?)?);
+                match axis(&n[10..]).unwrap() {
+                    0 => o.vel_sigma_mps.north = v,
+                    1 => o.vel_sigma_mps.east = v,
+                    _ => o.vel_sigma_mps.up = v,
+                }
+            }
+            _ => return Err(format!("invalid option '--{name}'")),
+        }
+    }
+    let file = file.ok_or("filter: FILE missing (use - for stdin)")?;
+    o.validate()?;
+    let fname = file.to_string_lossy().into_owned();
+    let bytes = if file == "-" {
+        let mut b = Vec::new();
+        std::io::stdin().read_to_end(&mut b).map(|_| b)
+    } else {
+        std::fs::read(&file)
+    }
+    .map_err(|e| format!("{fname}: {e}"))?;
+    let f = log::filter_log(&bytes, &o);
+    let mut w = BufWriter::new(out);
+    let written = match format {
+        Format::Json => serde_json::to_writer(&mut w, &f).map_err(|e| e.to_string()).and_then(|_| writeln!(w).map_err(|e| e.to_string())),
+        Format::Csv => write_filter_csv(&mut w, &f).map_err(|e| e.to_string()),
+        Format::Text => write_filter_text(&mut w, &f).map_err(|e| e.to_string()),
+    };
+    written.and_then(|_| w.flush().map_err(|e| e.to_string())).map_err(|e| format!("writing the filtered log: {e}"))?;
+    if f.axes.is_empty() {
+        let why: Vec<String> = f.errors.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        return Err(format!("{fname}: nothing filtered ({})", why.join("; ")));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One row per grid epoch: t_s, then per axis filtered its columns prefixed by the axis name.
+fn write_filter_csv(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) -> std::io::Result<()> {
+    use gpsnoise::kalman::log::AxisFilterLog;
+    type Col = fn(&AxisFilterLog) -> &Vec<f64>;
+    let cols: [(&str, Col); 12] = [
+        ("raw_m", |a| &a.raw_m),
+        ("raw_velocity_mps", |a| &a.raw_velocity_mps),
+        ("filtered_m", |a| &a.filtered_m),
+        ("filtered_sd_m", |a| &a.filtered_sd_m),
+        ("velocity_mps", |a| &a.velocity_mps),
+        ("velocity_sd_mps", |a| &a.velocity_sd_mps),
+        ("smoothed_m", |a| &a.smoothed_m),
+        ("smoothed_sd_m", |a| &a.smoothed_sd_m),
+        ("smoothed_velocity_mps", |a| &a.smoothed_velocity_mps),
+        ("smoothed_velocity_sd_mps", |a| &a.smoothed_velocity_sd_mps),
+        ("naive_m", |a| &a.naive_m),
+        ("naive_sd_m", |a| &a.naive_sd_m),
+    ];
+    let axes: Vec<(&str, &AxisFilterLog)> = ["north", "east", "up"].iter().filter_map(|n| f.axes.get(n).map(|a| (*n, a))).collect();
+    let n = axes.iter().map(|(_, a)| a.epochs).max().unwrap_or(0);
+    let mut head = vec!["t_s".to_owned()];
+    for (name, a) in &axes {
+        for (c, get) in &cols {
+            if !get(a).is_empty() {
+                head.push(format!("{name}_{c}"));
+            }
+        }
+    }
+    writeln!(w, "{}", head.join(","))?;
+    let t = axes.first().map(|(_, a)| a.t_s.as_slice()).unwrap_or(&[]);
+    let mut row = String::new();
+    for k in 0..n {
+        use std::fmt::Write as _;
+        row.clear();
+        let _ = write!(row, "{}", t.get(k).copied().unwrap_or(f64::NAN));
+        for (_, a) in &axes {
+            for (_, get) in &cols {
+                let v = get(a);
+                if !v.is_empty() {
+                    let x = v.get(k).copied().unwrap_or(f64::NAN);
+                    if x.is_finite() {
+                        let _ = write!(row, ",{x}");
+                    } else {
+                        row.push(',');
+                    }
+                }
+            }
+        }
+        writeln!(w, "{row}")?;
+    }
+    Ok(())
+}
+
+fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) -> std::io::Result<()> {
+    let s = &f.summary;
+    writeln!(w, "log: {} epochs with a fix, interval {} s, {} gaps", s.fixed_epochs, f.dt_s.map_or("–".into(), |d| d.to_string()), s.gaps.count)?;
+    writeln!(w, "process model: constant white-noise jerk, q = {:e} m²/s⁵; prior variances p, v, a = {:?}", f.options.q, f.options.p0)?;
+    writeln!(
+        w,
+        "{:<6} {:>8} {:>10} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
+        "axis", "σ (m)", "β (1/s)", "source", "σ_v (m/s)", "epochs", "restarts", "raw (m)", "filter (m)", "smooth (m)", "naive (m)"
+    )?;
+    for name in ["north", "east", "up"] {
+        let Some(a) = f.axes.get(name) else { continue };
+        let Some(m) = &a.model else { continue };
+        let opt = |x: Option<f64>, p: usize| x.map_or("–".to_owned(), |v| format!("{v:.p$}"));
+        writeln!(
+            w,
+            "{:<6} {:>8.3} {:>10.5} {:>10} {:>11} {:>9} {:>9}  {:>8.3} {:>10.3} {:>10} {:>9}",
+            name,
+            m.sigma_m,
+            m.beta_per_s,
+            m.source,
+            opt(m.vel_sigma_mps, 4),
+            a.position_epochs,
+            a.restarts,
+            a.rms.raw_m,
+            a.rms.filtered_m,
+            opt(a.rms.smoothed_m, 3),
+            opt(a.rms.naive_m, 3)
+        )?;
+    }
+    writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
+    for name in ["north", "east", "up"] {
+        if let Some(a) = f.axes.get(name) {
+            for m in &a.warnings {
+                writeln!(w, "warning: {name}: {m}")?;
+            }
+        }
+    }
+    for (k, e) in &f.errors {
+        writeln!(w, "error: {k}: {e}")?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -342,5 +526,44 @@ mod tests {
         paper_sim_io(args("--steps 200"), &mut out).unwrap();
         assert!(String::from_utf8(out).unwrap().contains("bryson-henrikson"));
         assert!(paper_sim_io(args("--steps 0"), &mut Vec::new()).unwrap_err().contains("steps"));
+    }
+
+    #[test]
+    fn filter_formats_and_errors() {
+        let o = gpsnoise::sim::SimOptions { hours: 0.25, ..Default::default() };
+        let (bytes, _) = gpsnoise::sim::simulate(&o);
+        let path = std::env::temp_dir().join(format!("gpsnoise-filter-test-{}.nmea", std::process::id()));
+        std::fs::write(&path, &bytes).unwrap();
+        let p = path.to_string_lossy().into_owned();
+        let hand = "--model-north 4.053,0.0023 --model-east 3.023,0.002 --model-up 10.93,0.0016 --vel-sigma-north 0.03 --vel-sigma-east 0.03";
+        let mut out = Vec::new();
+        filter_io(args(&format!("{p} --csv {hand}")), &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let head = text.lines().next().unwrap();
+        assert!(head.starts_with("t_s,north_raw_m,north_raw_velocity_mps,north_filtered_m,north_filtered_sd_m,"), "{head}");
+        assert!(head.contains("up_smoothed_sd_m") && head.contains("east_naive_sd_m"));
+        assert_eq!(text.lines().count(), 901);
+        let cols = head.split(',').count();
+        assert!(text.lines().all(|l| l.split(',').count() == cols));
+        let mut out = Vec::new();
+        filter_io(args(&format!("{p} --json {hand} --q 1e-6")), &mut out).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        assert_eq!(v["axes"]["north"]["model"]["source"], "given");
+        assert_eq!(v["axes"]["up"]["model"]["vel_sigma_mps"], serde_json::Value::Null);
+        assert_eq!(v["options"]["q"], 1e-6);
+        assert_eq!(v["axes"]["east"]["filtered_m"].as_array().unwrap().len(), 900);
+        let mut out = Vec::new();
+        filter_io(args(&format!("{p} {hand}")), &mut out).unwrap();
+        let t = String::from_utf8(out).unwrap();
+        assert!(t.contains("north") && t.contains("given") && t.contains("positions alone"), "{t}");
+        let err = |a: &str| filter_io(args(a), &mut Vec::new()).unwrap_err();
+        assert!(err(&format!("{p} --model-north 4")).contains("SIGMA_M,BETA_PER_S"));
+        assert!(err(&format!("{p} --q -1")).contains("q must be"));
+        assert!(err(&format!("{p} --model-west 1,1")).contains("invalid option"));
+        assert!(err("").contains("FILE missing"));
+        assert!(err("/nonexistent.nmea").starts_with("/nonexistent.nmea:"));
+        std::fs::write(&path, b"garbage\n").unwrap();
+        assert!(err(&p).contains("nothing filtered"));
+        let _ = std::fs::remove_file(&path);
     }
 }

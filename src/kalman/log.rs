@@ -1,0 +1,520 @@
+//! Filtering a real log (issue 5, item 5): per axis of the log (north, east, up), the hybrid
+//! filter of the module docs of [`super`] with the axis' own models, forward and smoothed, beside
+//! the raw positions and the naive filter.
+//!
+//! # The model of one axis
+//!
+//! The log's North/East/Up error series ([`crate::series::Series`], on its regular grid by
+//! [`crate::axis_on_grid`]) are measurements of the receiver's true position p (relative to the
+//! reference) plus a first-order Gauss-Markov error e: z_pos = p + e, with σ, β from
+//! identification ([`crate::analyze::analyze_series`]: `fits[axis].fit.gm1`) or given by hand,
+//! discretised exactly at the log's interval Δt: Ψ = e^{−βΔt}, V = σ²(1−Ψ²) (the driving noise
+//! variance; e's stationary variance is σ²). The velocity, where the log has it (north/east from
+//! RMC/VTG, up from PUBX,00), measures v with white noise of variance D = σ_v² (σ_v from the
+//! identified velocity noise, `velocity_noise[axis].flatness.sigma`, or by hand). Process model:
+//! constant white-noise jerk [p, v, a] with jerk PSD `q` (m²/s⁵).
+//!
+//! **Default q = 1e-4 m²/s⁵** ([`DEFAULT_Q`]), for a static or slowly moving receiver: the
+//! acceleration wanders by √q = 1 cm/s² in a second and about 10 cm/s² in 100 s. A static
+//! receiver truly has q = 0, and a smaller q lets the filter average longer (it trusts the
+//! stillness more); a receiver that walks or drives needs q of order 0.01–1 m²/s⁵, or the filter
+//! lags and its ±σ are too narrow.
+//!
+//! Models that cannot be had fall back to the paper's Table 2 (N 4.053 m / 0.0023 /s, E 3.023 /
+//! 0.0020, U 10.93 / 0.0016; velocity 0.03 m/s) with a warning: when identification fails, or
+//! its first-order fit is flagged (did not converge, β near Nyquist, β's standard error above
+//! half of β).
+//!
+//! # The filter through a real log
+//!
+//! Per grid epoch k (NaN = missing), after the time update from k−1 (none at k = 0, where the
+//! prior holds: p ~ N(0, P0_pp), v ~ N(0, P0_vv), a ~ N(0, P0_aa), e ~ N(0, σ²)):
+//! - position at k and at k−1: the differenced measurement of the hybrid, y = z_pos(k) −
+//!   Ψ z_pos(k−1) with the velocity z_vel(k) when there is one (2 rows, H, R, S of the module
+//!   docs), or alone (the general partition with n_n = 0: H's and R's first row, S's first
+//!   column);
+//! - position at k but not at k−1 (k = 0, or the first epoch after a gap): differencing needs
+//!   z_pos(k−1), so the filter **restarts** with the ordinary update of k = 0: z(k) = C_a x_a(k)
+//!   + [0; d], R0 = diag(0, D) (or the position row alone, R0 = 0). This is exact: the augmented
+//!   state carries e through the gap (its prediction decays by Ψ per epoch towards the
+//!   stationary variance), and z(k) is a perfect measurement of p + e;
+//! - velocity alone (no position): the ordinary update with H = [0, 1, 0, 0], R = D;
+//! - nothing: no update (the prediction is the estimate).
+//!
+//! Each forward posterior is E[x_a(k) | all measurements up to k], so the Rauch–Tung–Striebel
+//! backward pass ([`super::smoother::rts`]) smooths the whole log, gaps included. The naive
+//! filter (e treated as white with variance σ²) runs on the same epochs for comparison.
+//!
+//! # Errors against the mean
+//!
+//! For a static log the true position is (nearly) constant, so the mean of the raw positions
+//! stands for it: `rms` holds, over the epochs with a position, the RMS of raw, filtered,
+//! smoothed and naive positions minus that mean (meaningful for static logs only).
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Matrix1, Matrix2, Matrix4, SMatrix, Vector1, Vector2};
+use serde::{Deserialize, Serialize};
+
+use super::core::Gauss;
+use super::{smoother, AxisModel};
+use crate::analyze::{self, AnalyzeOptions};
+use crate::fit::{FitOptions, Gm1Fit};
+use crate::psd::PsdOptions;
+use crate::series::{Axis, Series, Summary};
+
+/// Default jerk PSD of the log filter (m²/s⁵): see the module docs.
+pub const DEFAULT_Q: f64 = 1e-4;
+/// Default prior variances of p, v, a (m², m²/s², m²/s⁴): position unknown to 100 m, velocity
+/// to 1 m/s, acceleration to 0.1 m/s².
+pub const DEFAULT_P0: [f64; 3] = [1e4, 1.0, 1e-2];
+/// The paper's Table 2 (σ m, β /s) per axis and its velocity noise (m/s): the fallback.
+pub const TABLE2: [(f64, f64); 3] = [(4.053, 0.0023), (3.023, 0.0020), (10.93, 0.0016)];
+pub const TABLE2_VEL_SIGMA_MPS: f64 = 0.03;
+/// Largest grid a log filter takes per axis (20 numbers per epoch kept for the smoother).
+pub const MAX_EPOCHS: usize = 20_000_000;
+
+/// A first-order Gauss-Markov model given by hand.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gm1Model {
+    pub sigma_m: f64,
+    pub beta_per_s: f64,
+}
+
+/// One value per axis, each optional.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields, bound(deserialize = "T: Deserialize<'de>"))]
+pub struct PerAxis<T> {
+    pub north: Option<T>,
+    pub east: Option<T>,
+    pub up: Option<T>,
+}
+
+impl<T> Default for PerAxis<T> {
+    fn default() -> Self {
+        PerAxis { north: None, east: None, up: None }
+    }
+}
+
+impl<T: Copy> PerAxis<T> {
+    pub fn get(&self, i: usize) -> Option<T> {
+        [self.north, self.east, self.up][i]
+    }
+}
+
+/// Options of [`filter_log`] (JSON / wasm object fields). Defaults: models from
+/// identification, q = [`DEFAULT_Q`], P0 = [`DEFAULT_P0`], the smoother and the naive filter on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FilterLogOptions {
+    pub reference: Option<crate::geodesy::Geodetic>,
+    pub ignore_checksums: bool,
+    /// Position error models by hand; an axis without one is identified.
+    pub models: PerAxis<Gm1Model>,
+    /// Velocity noise standard deviations by hand (m/s); an axis without one is identified.
+    pub vel_sigma_mps: PerAxis<f64>,
+    /// Jerk PSD (m²/s⁵).
+    pub q: f64,
+    /// Prior variances of p, v, a.
+    pub p0: [f64; 3],
+    /// Options of the identification (as for `analyze`).
+    pub psd: PsdOptions,
+    pub fit: FitOptions,
+    pub seed: u64,
+    pub smoother: bool,
+    pub naive: bool,
+}
+
+impl Default for FilterLogOptions {
+    fn default() -> Self {
+        FilterLogOptions {
+            reference: None,
+            ignore_checksums: false,
+            models: PerAxis::default(),
+            vel_sigma_mps: PerAxis::default(),
+            q: DEFAULT_Q,
+            p0: DEFAULT_P0,
+            psd: PsdOptions::default(),
+            fit: FitOptions::default(),
+            seed: 0,
+            smoother: true,
+            naive: true,
+        }
+    }
+}
+
+impl FilterLogOptions {
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.q.is_finite() && self.q > 0.0) {
+            return Err(format!("q must be a positive number, got {}", self.q));
+        }
+        if self.p0.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return Err(format!("p0 must be three positive variances, got {:?}", self.p0));
+        }
+        for (i, name) in ["north", "east", "up"].into_iter().enumerate() {
+            if let Some(m) = self.models.get(i) {
+                if !(m.sigma_m.is_finite() && m.sigma_m > 0.0 && m.beta_per_s.is_finite() && m.beta_per_s > 0.0) {
+                    return Err(format!("models.{name}: sigma_m and beta_per_s must be positive numbers"));
+                }
+            }
+            if let Some(s) = self.vel_sigma_mps.get(i) {
+                if !(s.is_finite() && s > 0.0) {
+                    return Err(format!("vel_sigma_mps.{name} must be a positive number, got {s}"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The model an axis was filtered with.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct UsedModel {
+    pub sigma_m: f64,
+    pub beta_per_s: f64,
+    pub dt_s: f64,
+    /// Ψ = e^{−βΔt}.
+    pub psi: f64,
+    /// V = σ²(1−Ψ²), m².
+    pub v_m2: f64,
+    /// "identified", "given" or "table2" (the paper's fallback).
+    pub source: &'static str,
+    /// Velocity noise σ_v (m/s) and D = σ_v² (m²/s²); null when the axis has no velocity.
+    pub vel_sigma_mps: Option<f64>,
+    pub d_m2_s2: Option<f64>,
+    /// "identified", "given", "table2" or null.
+    pub vel_source: Option<&'static str>,
+    pub q_m2_s5: f64,
+}
+
+/// RMS of each estimate minus the mean of the raw positions (m), over the epochs with one.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct AgainstMean {
+    pub mean_m: f64,
+    pub raw_m: f64,
+    pub filtered_m: f64,
+    pub smoothed_m: Option<f64>,
+    pub naive_m: Option<f64>,
+}
+
+/// One axis filtered. The per-epoch columns (grid epochs, NaN where a value is missing) are
+/// `t_s` … `naive_sd_m`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct AxisFilterLog {
+    pub model: Option<UsedModel>,
+    pub epochs: usize,
+    pub position_epochs: usize,
+    pub velocity_epochs: usize,
+    /// Ordinary updates after the first (restarts after a gap in the positions).
+    pub restarts: usize,
+    pub rms: AgainstMean,
+    pub warnings: Vec<String>,
+    pub t_s: Vec<f64>,
+    pub raw_m: Vec<f64>,
+    pub raw_velocity_mps: Vec<f64>,
+    pub filtered_m: Vec<f64>,
+    pub filtered_sd_m: Vec<f64>,
+    pub velocity_mps: Vec<f64>,
+    pub velocity_sd_mps: Vec<f64>,
+    pub smoothed_m: Vec<f64>,
+    pub smoothed_sd_m: Vec<f64>,
+    pub smoothed_velocity_mps: Vec<f64>,
+    pub smoothed_velocity_sd_mps: Vec<f64>,
+    pub naive_m: Vec<f64>,
+    pub naive_sd_m: Vec<f64>,
+}
+
+/// What [`filter_log`] gives: the log's summary, per axis present the filtered axis, and
+/// per axis that could not be filtered the reason.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FilterLog {
+    pub summary: Summary,
+    pub dt_s: Option<f64>,
+    pub options: FilterLogOptions,
+    pub axes: BTreeMap<&'static str, AxisFilterLog>,
+    pub errors: BTreeMap<&'static str, String>,
+}
+
+const AXES: [Axis; 3] = [Axis::North, Axis::East, Axis::Up];
+const VEL: [Axis; 3] = [Axis::VelNorth, Axis::VelEast, Axis::VelUp];
+
+/// Why an identified first-order fit is not used (None: usable).
+fn flagged(g: &Gm1Fit, dt: f64) -> Option<String> {
+    if !g.stats.converged {
+        return Some("the first-order fit did not converge".into());
+    }
+    if !(g.sigma_m.is_finite() && g.sigma_m > 0.0 && g.beta_per_s.is_finite() && g.beta_per_s > 0.0) {
+        return Some(format!("the first-order fit is degenerate (σ = {}, β = {})", g.sigma_m, g.beta_per_s));
+    }
+    if g.beta_per_s > 0.5 * std::f64::consts::PI / dt {
+        return Some(format!("β = {:.3e} /s is near the Nyquist frequency: no correlated error resolved", g.beta_per_s));
+    }
+    if !(g.beta_per_s_se / g.beta_per_s < 0.5) {
+        return Some(format!("β's standard error is {:.0} % of β: not determined", 100.0 * g.beta_per_s_se / g.beta_per_s));
+    }
+    None
+}
+
+/// Reads, identifies (where the options give no model) and filters every axis of a log.
+pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
+    let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums };
+    let (summary, series) = crate::summarize_bytes(bytes, &lo);
+    filter_series(summary, &series, o)
+}
+
+/// [`filter_log`] on a read log.
+pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> FilterLog {
+    let mut out = FilterLog { dt_s: summary.interval_s, options: o.clone(), axes: BTreeMap::new(), errors: BTreeMap::new(), summary };
+    if let Err(e) = o.validate() {
+        out.errors.insert("options", e);
+        return out;
+    }
+    let present: Vec<usize> = (0..3).filter(|&i| s.column(AXES[i]).iter().any(|v| v.is_finite())).collect();
+    if present.is_empty() {
+        out.errors.insert("log", "the log has no position fix".into());
+        return out;
+    }
+    let Some(dt) = out.summary.interval_s else {
+        out.errors.insert("log", "the log has no regular sampling interval (fewer than two epochs on its time line)".into());
+        return out;
+    };
+    // Identification only where the options leave something open.
+    let has_vel = |i: usize| s.column(VEL[i]).iter().any(|v| v.is_finite());
+    let need = present.iter().any(|&i| o.models.get(i).is_none() || (has_vel(i) && o.vel_sigma_mps.get(i).is_none()));
+    let analysis = need.then(|| {
+        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed };
+        analyze::analyze_series(out.summary.clone(), s, &ao)
+    });
+    for &i in &present {
+        let name = AXES[i].name();
+        let mut warnings = Vec::new();
+        let (sigma_m, beta_per_s, source) = match o.models.get(i) {
+            Some(m) => (m.sigma_m, m.beta_per_s, "given"),
+            None => {
+                let a = analysis.as_ref().expect("identified");
+                let why = match (a.fits.get(name), a.errors.get(name)) {
+                    (Some(f), _) => match &f.fit.gm1 {
+                        Some(g) => match flagged(g, dt) {
+                            None => {
+                                if f.fit.selected == Some("gm2") {
+                                    warnings.push("identification prefers the second-order model; the filter uses the first-order fit".into());
+                                }
+                                if g.with_white && g.white_m > 0.0 {
+                                    warnings.push(format!(
+                                        "the fit has a white-noise floor of {:.3} m, which the filter's model leaves out (it takes p + e as measured exactly)",
+                                        g.white_m
+                                    ));
+                                }
+                                warnings.extend(f.fit.warnings.iter().filter(|w| w.starts_with("gm1:")).map(|w| format!("identification: {w}")));
+                                Ok((g.sigma_m, g.beta_per_s))
+                            }
+                            Some(why) => Err(why),
+                        },
+                        None => Err("no first-order fit".into()),
+                    },
+                    (None, Some(e)) => Err(e.clone()),
+                    (None, None) => Err("not identified".into()),
+                };
+                match why {
+                    Ok((s, b)) => (s, b, "identified"),
+                    Err(why) => {
+                        let (s, b) = TABLE2[i];
+                        warnings.push(format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {s} m, β = {b} /s) is used instead"));
+                        (s, b, "table2")
+                    }
+                }
+            }
+        };
+        let vel = if has_vel(i) {
+            Some(match o.vel_sigma_mps.get(i) {
+                Some(v) => (v, "given"),
+                None => {
+                    let a = analysis.as_ref().expect("identified");
+                    let vname = &VEL[i].name()[4..];
+                    match a.velocity_noise.get(vname) {
+                        Some(vn) if vn.flatness.sigma.is_finite() && vn.flatness.sigma > 1e-4 => {
+                            if !vn.flatness.flat {
+                                warnings.push(format!(
+                                    "the {vname} velocity noise is not white (PSD slope {:.1} ± {:.1} dB/decade); the filter takes it as white",
+                                    vn.flatness.slope_db_per_decade, vn.flatness.slope_db_per_decade_se
+                                ));
+                            }
+                            (vn.flatness.sigma, "identified")
+                        }
+                        other => {
+                            let why = match other {
+                                Some(vn) => format!("its standard deviation is {:.2e} m/s, too small to be noise (a receiver that reports 0 when still?)", vn.flatness.sigma),
+                                None => a.errors.get(VEL[i].name()).cloned().unwrap_or_else(|| "not identified".into()),
+                            };
+                            warnings.push(format!("the {vname} velocity noise could not be identified ({why}): σ_v = {TABLE2_VEL_SIGMA_MPS} m/s (the paper's) is used"));
+                            (TABLE2_VEL_SIGMA_MPS, "table2")
+                        }
+                    }
+                }
+            })
+        } else {
+            None
+        };
+        let psi = (-beta_per_s * dt).exp();
+        let model = UsedModel {
+            sigma_m,
+            beta_per_s,
+            dt_s: dt,
+            psi,
+            v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
+            source,
+            vel_sigma_mps: vel.map(|v| v.0),
+            d_m2_s2: vel.map(|v| v.0 * v.0),
+            vel_source: vel.map(|v| v.1),
+            q_m2_s5: o.q,
+        };
+        if vel.is_none() {
+            warnings.push(format!("the log has no {} velocity: {name} is filtered from its positions alone", if i == 2 { "vertical (PUBX,00)" } else { "horizontal (RMC/VTG)" }));
+        }
+        let grid = |axis: Axis| crate::axis_on_grid(&out.summary, s, axis);
+        let r = grid(AXES[i]).and_then(|(z, _, off)| {
+            if off > 0 {
+                warnings.push(format!("{off} epochs off the regular grid were left out"));
+            }
+            let zv = if vel.is_some() { grid(VEL[i]).map(|g| g.0).unwrap_or_else(|_| vec![f64::NAN; z.len()]) } else { vec![f64::NAN; z.len()] };
+            filter_axis(&z, &zv, &model, o)
+        });
+        match r {
+            Ok(mut a) => {
+                warnings.append(&mut a.warnings);
+                a.warnings = warnings;
+                out.axes.insert(name, a);
+            }
+            Err(e) => {
+                out.errors.insert(name, e);
+            }
+        }
+    }
+    out
+}
+
+/// Filters one axis on its grid: `z` positions and `zv` velocities (NaN = missing), both of
+/// the same length.
+pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -> Result<AxisFilterLog, String> {
+    let n = z.len();
+    if zv.len() != n {
+        return Err(format!("{} positions but {} velocities", n, zv.len()));
+    }
+    if n > MAX_EPOCHS {
+        return Err(format!("{n} epochs on the grid: more than the {MAX_EPOCHS} the filter takes"));
+    }
+    let d = m.d_m2_s2.unwrap_or(TABLE2_VEL_SIGMA_MPS * TABLE2_VEL_SIGMA_MPS);
+    let am = AxisModel { dt_s: m.dt_s, q: m.q_m2_s5, d, v: m.v_m2, psi: m.psi };
+    am.validate()?;
+    let (h, r, s) = am.hybrid_matrices(false);
+    let q_a = am.q_a();
+    let q3 = am.q_matrix();
+    let e_var = m.sigma_m * m.sigma_m;
+    let mut g = Gauss::<4> { x: nalgebra::Vector4::zeros(), p: Matrix4::zeros() };
+    for i in 0..3 {
+        g.p[(i, i)] = o.p0[i];
+    }
+    g.p[(3, 3)] = e_var;
+    let mut naive = Gauss::<3> { x: nalgebra::Vector3::zeros(), p: nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(o.p0)) };
+    // The measurement matrices of each case.
+    let c_a = AxisModel::c_a();
+    let r0 = Matrix2::new(0.0, 0.0, 0.0, d);
+    let h_pos = SMatrix::<f64, 1, 4>::new(1.0, 0.0, 0.0, 1.0);
+    let h_vel = SMatrix::<f64, 1, 4>::new(0.0, 1.0, 0.0, 0.0);
+    let h1 = h.fixed_view::<1, 4>(0, 0).into_owned();
+    let r1 = Matrix1::new(r[(0, 0)]);
+    let s1 = s.fixed_view::<4, 1>(0, 0).into_owned();
+    let nh = SMatrix::<f64, 2, 3>::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+    let nr = Matrix2::new(e_var, 0.0, 0.0, d);
+    let nh_pos = SMatrix::<f64, 1, 3>::new(1.0, 0.0, 0.0);
+    let nh_vel = SMatrix::<f64, 1, 3>::new(0.0, 1.0, 0.0);
+
+    let mut a = AxisFilterLog { model: Some(m.clone()), epochs: n, ..Default::default() };
+    let col = || Vec::with_capacity(n);
+    (a.filtered_m, a.filtered_sd_m, a.velocity_mps, a.velocity_sd_mps) = (col(), col(), col(), col());
+    let mut fw: Vec<Gauss<4>> = if o.smoother { Vec::with_capacity(n) } else { Vec::new() };
+    let mut prev_pos = false;
+    let mut started = false;
+    let singular = |k: usize| format!("epoch {k}: innovation covariance not positive definite (check the model)");
+    for k in 0..n {
+        let (zp, zvk) = (z[k], zv[k]);
+        let (has_p, has_v) = (zp.is_finite(), zvk.is_finite() && m.d_m2_s2.is_some());
+        if k > 0 {
+            g.predict_cwnj(am.dt_s, am.psi, &q_a);
+            naive.predict_cwnj(am.dt_s, am.psi, &q3);
+        }
+        let ok = match (has_p, has_v) {
+            (true, _) if prev_pos => {
+                let y0 = zp - am.psi * z[k - 1];
+                if has_v {
+                    g.update_correlated(&Vector2::new(y0, zvk), &h, &r, &s).is_some()
+                } else {
+                    g.update_correlated(&Vector1::new(y0), &h1, &r1, &s1).is_some()
+                }
+            }
+            (true, _) => {
+                if started {
+                    a.restarts += 1;
+                }
+                started = true;
+                if has_v {
+                    g.update(&Vector2::new(zp, zvk), &c_a, &r0).is_some()
+                } else {
+                    g.update(&Vector1::new(zp), &h_pos, &Matrix1::new(0.0)).is_some()
+                }
+            }
+            (false, true) => g.update(&Vector1::new(zvk), &h_vel, &Matrix1::new(d)).is_some(),
+            (false, false) => true,
+        };
+        if !ok {
+            return Err(singular(k));
+        }
+        if o.naive {
+            let ok = match (has_p, has_v) {
+                (true, true) => naive.update(&Vector2::new(zp, zvk), &nh, &nr).is_some(),
+                (true, false) => naive.update(&Vector1::new(zp), &nh_pos, &Matrix1::new(e_var)).is_some(),
+                (false, true) => naive.update(&Vector1::new(zvk), &nh_vel, &Matrix1::new(d)).is_some(),
+                (false, false) => true,
+            };
+            if !ok {
+                return Err(format!("naive filter: {}", singular(k)));
+            }
+            a.naive_m.push(naive.x[0]);
+            a.naive_sd_m.push(naive.p[(0, 0)].max(0.0).sqrt());
+        }
+        prev_pos = has_p;
+        a.position_epochs += has_p as usize;
+        a.velocity_epochs += has_v as usize;
+        a.filtered_m.push(g.x[0]);
+        a.filtered_sd_m.push(g.p[(0, 0)].max(0.0).sqrt());
+        a.velocity_mps.push(g.x[1]);
+        a.velocity_sd_mps.push(g.p[(1, 1)].max(0.0).sqrt());
+        if o.smoother {
+            fw.push(g);
+        }
+    }
+    if o.smoother {
+        let (xs, ps) = smoother::rts(&fw, &am.phi_a(), &q_a)?;
+        drop(fw);
+        a.smoothed_m = xs.iter().map(|x| x[0]).collect();
+        a.smoothed_velocity_mps = xs.iter().map(|x| x[1]).collect();
+        a.smoothed_sd_m = ps.iter().map(|p| p[(0, 0)].max(0.0).sqrt()).collect();
+        a.smoothed_velocity_sd_mps = ps.iter().map(|p| p[(1, 1)].max(0.0).sqrt()).collect();
+    }
+    a.t_s = (0..n).map(|k| k as f64 * m.dt_s).collect();
+    a.raw_m = z.to_vec();
+    a.raw_velocity_mps = zv.to_vec();
+    // Errors against the mean of the raw positions, over the epochs with a position.
+    let idx: Vec<usize> = (0..n).filter(|&k| z[k].is_finite()).collect();
+    let mean = idx.iter().map(|&k| z[k]).sum::<f64>() / idx.len().max(1) as f64;
+    let rms = |c: &[f64]| (idx.iter().map(|&k| (c[k] - mean).powi(2)).sum::<f64>() / idx.len().max(1) as f64).sqrt();
+    a.rms = AgainstMean {
+        mean_m: mean,
+        raw_m: rms(z),
+        filtered_m: rms(&a.filtered_m),
+        smoothed_m: o.smoother.then(|| rms(&a.smoothed_m)),
+        naive_m: o.naive.then(|| rms(&a.naive_m)),
+    };
+    Ok(a)
+}

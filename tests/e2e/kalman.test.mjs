@@ -1,0 +1,347 @@
+// Browser tests of the Teaching and Filter views (issue 5): node --test tests/e2e/
+//
+// Same needs as page.test.mjs: site/ assembled by scripts/build-site.sh (run here first unless
+// SKIP_BUILD=1), playwright-core from node_modules and a system Chromium (`command -v chromium`,
+// or CHROMIUM=/path). Never downloads a browser.
+//
+// What is checked against what: the page's numbers (data-out / data-value) against the core's
+// paperSim() and filterLog() called here, in Node, on pkg/ (the same wasm the page loads), with
+// the options the page reports it used; the χ² verdicts against the band the core gives; the
+// agreement of the hybrid, Bryson–Henrikson and augmented filters as the table shows it.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const METHODS = ['hybrid', 'bryson-henrikson', 'augmented', 'naive', 'hybrid-printed', 'rts'];
+const CORRECT = ['hybrid', 'bryson-henrikson', 'augmented', 'rts'];
+const SAMPLE = { hours: 24, rate_hz: 1, seed: 1 }; // app.js's SAMPLE_PARAMS
+
+let server;
+let baseUrl;
+let browser;
+let core; // pkg/gpsnoise.js, initialised
+
+function findChromium() {
+  if (process.env.CHROMIUM) return process.env.CHROMIUM;
+  const r = spawnSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' });
+  const found = r.stdout.trim().split('\n')[0];
+  if (!found) throw new Error('No Chromium found (command -v chromium). Install the distribution\'s chromium package or set CHROMIUM=/path/to/chromium.');
+  return found;
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '', err = '';
+    const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /^Serving GPS Noise Lab at (http:\/\/127\.0\.0\.1:\d+\/)$/m.exec(out);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1] }); }
+    });
+    child.stderr.on('data', (d) => { err += d; });
+    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited with ${code}.\n${err}`)); });
+  });
+}
+
+before(async () => {
+  if (!process.env.SKIP_BUILD) {
+    const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
+  }
+  if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
+  // The core in Node, from the site's own copy of the package (what the page runs).
+  core = await import(pathToFileURL(path.join(ROOT, 'site', 'pkg', 'gpsnoise.js')).href);
+  await core.default({ module_or_path: readFileSync(path.join(ROOT, 'site', 'pkg', 'gpsnoise_bg.wasm')) });
+  const s = await startServer();
+  server = s.child;
+  baseUrl = s.url;
+  browser = await chromium.launch({
+    executablePath: findChromium(),
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+async function openPage() {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await context.newPage();
+  const problems = [];
+  const requests = new Set();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('crash', () => problems.push('page crashed'));
+  page.on('request', (r) => requests.add(r.url()));
+  context.on('request', (r) => requests.add(r.url()));
+  const response = await page.goto(baseUrl);
+  assert.equal(response.status(), 200);
+  await page.waitForFunction(() => ['ready', 'failed'].includes(document.body.dataset.engine), null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.engine), 'ready', `the WebAssembly core did not load: ${await page.locator('#alerts').innerText()}`);
+  await page.evaluate(() => {
+    window.__states = [];
+    new MutationObserver(() => window.__states.push(document.body.dataset.state ?? ''))
+      .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
+  });
+  return { context, page, problems, requests };
+}
+
+function assertClean({ problems, requests }) {
+  assert.deepEqual(problems, [], 'no console error, page error or crash');
+  const origin = new URL(baseUrl).origin;
+  const foreign = [...requests].filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('blob:') && !u.startsWith('data:'));
+  assert.deepEqual(foreign, [], 'every request stays on the page\'s origin');
+}
+
+async function waitForView(page, view, timeout = 120000) {
+  await page.waitForFunction((v) => {
+    const s = document.querySelector(`#view-${v}`)?.dataset.state;
+    return (s === 'done' || s === 'error') && document.body.dataset.state !== 'running';
+  }, view, { timeout });
+  return page.evaluate((v) => document.querySelector(`#view-${v}`).dataset.state, view);
+}
+
+/** Do something that makes a view recompute; check body[data-state] went running → done. */
+async function recompute(page, view, action) {
+  await page.evaluate(() => { window.__states = []; delete document.body.dataset.state; });
+  await action();
+  await page.waitForFunction(() => document.body.dataset.state === 'done' || document.body.dataset.state === 'error', null, { timeout: 120000 });
+  const state = await waitForView(page, view);
+  const states = await page.evaluate(() => window.__states);
+  const run = states.indexOf('running');
+  assert.ok(run >= 0 && states.indexOf('done', run) > run, `data-state went running → done (saw ${JSON.stringify(states)})`);
+  if (state !== 'done') assert.fail(`#view-${view} ended in ${state}: ${await page.locator(`#view-${view}`).innerText()}`);
+}
+
+/** Every [data-out] of a view: path → number (or string when not numeric). */
+async function outputs(page, view) {
+  const pairs = await page.$$eval(`#view-${view} [data-out]`, (els) => els.map((e) => [e.dataset.out, e.dataset.value]));
+  const m = new Map();
+  for (const [k, v] of pairs) {
+    assert.ok(!m.has(k), `${k} appears once`);
+    m.set(k, v !== '' && Number.isFinite(Number(v)) ? Number(v) : v);
+  }
+  return m;
+}
+
+const shownText = (page, view, key) => page.locator(`#view-${view} [data-out="${key}"]`).innerText();
+
+async function canvasStats(page, root) {
+  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} .uplot canvas`)].map((c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let coloured = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const mx = Math.max(data[i], data[i + 1], data[i + 2]), mn = Math.min(data[i], data[i + 1], data[i + 2]);
+      if (data[i + 3] > 100 && mx - mn > 60) coloured++;
+    }
+    return { width: c.width, height: c.height, coloured };
+  }), root);
+}
+
+function same(got, want, what, rel = 1e-12) {
+  if (want == null || (typeof want === 'number' && !Number.isFinite(want))) { assert.equal(got, '', `${what}: shown empty for ${want}`); return; }
+  assert.ok(typeof got === 'number' && Number.isFinite(got), `${what}: shown ${JSON.stringify(got)}, core ${want}`);
+  assert.ok(got === want || Math.abs(got - want) <= rel * Math.abs(want), `${what}: shown ${got}, core ${want}`);
+}
+
+/** The Teaching view's numbers against paperSim(options) computed here. */
+function checkAgainstCore(out) {
+  const options = JSON.parse(out.get('kf.options'));
+  const s = core.paperSim(options);
+  same(out.get('kf.nees_band95.low'), s.nees_band95[0], 'NEES band low');
+  same(out.get('kf.nees_band95.high'), s.nees_band95[1], 'NEES band high');
+  const byMethod = Object.fromEntries(s.runs.map((r) => [r.method, r]));
+  assert.deepEqual(Object.keys(byMethod).sort(), [...METHODS].sort(), 'the core ran every filter and the smoother');
+  const [lo, hi] = s.nees_band95;
+  for (const m of METHODS) {
+    const r = byMethod[m];
+    const b = `kf.${m}`;
+    for (const k of ['rms_p_m', 'rms_v_mps', 'rms_a_mps2', 'mean_nees', 'mean_nis', 'max_cond_innov']) same(out.get(`${b}.${k}`), r[k], `${b}.${k}`);
+    same(out.get(`${b}.final_sd_p_m`), Math.sqrt(r.var_p[r.var_p.length - 1]), `${b}.final_sd_p_m`);
+    let inside = 0;
+    for (const v of r.nees) if (v >= lo && v <= hi) inside++;
+    same(out.get(`${b}.nees_inside`), inside / r.nees.length, `${b}.nees_inside`);
+    if (m !== 'hybrid') {
+      const h = byMethod.hybrid;
+      let mx = 0;
+      for (let k = 0; k < h.p.length; k++) mx = Math.max(mx, Math.abs(r.p[k] - h.p[k]) / Math.sqrt(h.var_p[k]));
+      same(out.get(`${b}.dev_p_sigma`), mx, `${b}.dev_p_sigma`, 1e-9);
+    }
+  }
+  return { options, s, byMethod };
+}
+
+// ------------------------------------------------------------------ Teaching
+
+test('the Teaching view: the paper\'s simulation with every filter, numbers equal to paperSim(), χ² verdicts, re-runs on a change, charts and the explanation', { timeout: 400000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.evaluate(() => { delete document.body.dataset.state; });
+    await page.getByRole('tab', { name: 'Teaching' }).click();
+    assert.equal(await waitForView(page, 'teaching'), 'done', await page.locator('#view-teaching .spectra-status').innerText());
+
+    let out = await outputs(page, 'teaching');
+    const { options, byMethod } = checkAgainstCore(out);
+    // The defaults are the paper's section 4.
+    assert.equal(options.seed, 1);
+    assert.equal(options.steps, 20000);
+    assert.equal(options.dt_s, 0.05);
+    same(options.q, 0.001 ** 2, 'q = 0.001²', 1e-12);
+    same(options.d, 0.01 ** 2, 'D = 0.01²', 1e-12);
+    same(options.v, 0.03 ** 2, 'V = 0.03²', 1e-12);
+    assert.equal(options.psi, 0.999925);
+
+    // RMS and NEES/NIS for every method.
+    for (const m of METHODS) {
+      for (const k of ['rms_p_m', 'rms_v_mps', 'rms_a_mps2', 'mean_nees']) assert.ok(out.get(`kf.${m}.${k}`) > 0, `kf.${m}.${k} shown`);
+      if (m !== 'rts') assert.ok(out.get(`kf.${m}.mean_nis`) > 0, `kf.${m}.mean_nis shown`);
+    }
+    // Hybrid = Bryson–Henrikson = augmented, to the precision shown.
+    for (const k of ['rms_p_m', 'rms_v_mps', 'rms_a_mps2', 'mean_nees', 'mean_nis', 'final_sd_p_m']) {
+      const texts = await Promise.all(['hybrid', 'bryson-henrikson', 'augmented'].map((m) => shownText(page, 'teaching', `kf.${m}.${k}`)));
+      assert.ok(texts[0].length > 0 && texts.every((t) => t === texts[0]), `${k}: hybrid, Bryson–Henrikson and augmented show the same ${JSON.stringify(texts)}`);
+    }
+    assert.ok(out.get('kf.bryson-henrikson.dev_p_sigma') < 1e-6, 'Bryson–Henrikson equals the hybrid');
+    assert.ok(out.get('kf.augmented.dev_p_sigma') < 1e-4, 'augmentation (ε small) equals the hybrid');
+    // The χ² band: naive far outside, the correct filters inside, as shown and as the verdict says.
+    const lo = out.get('kf.nees_band95.low'), hi = out.get('kf.nees_band95.high');
+    assert.ok(lo > 0.2 && lo < 0.25 && hi > 9 && hi < 10, `χ²(3) 95 % band ${lo} – ${hi}`);
+    const naive = out.get('kf.naive.mean_nees');
+    assert.ok(naive > 10 * hi, `naive mean NEES ${naive} far above the band's upper end ${hi}`);
+    assert.equal(out.get('kf.naive.nees_ok'), 'false');
+    assert.equal((await shownText(page, 'teaching', 'kf.naive.nees_ok')).toLowerCase(), 'outside', 'the naive row says outside');
+    for (const m of CORRECT) {
+      const v = out.get(`kf.${m}.mean_nees`);
+      assert.ok(v >= lo && v <= hi, `${m}: mean NEES ${v} inside ${lo} – ${hi}`);
+      assert.equal(out.get(`kf.${m}.nees_ok`), 'true', `${m} verdict`);
+      assert.ok(out.get(`kf.${m}.nees_inside`) > 0.85, `${m}: most steps inside the band`);
+    }
+    assert.ok(out.get('kf.naive.nees_inside') < 0.05, 'naive: almost no step inside the band');
+    // The printed R/S: the mean NIS is outside the band of a mean of N white χ²(2) values, the
+    // hybrid's is inside; its estimate is off by a visible fraction of σ.
+    const nlo = out.get('kf.nis_mean_band.low'), nhi = out.get('kf.nis_mean_band.high');
+    assert.ok(nlo < 2 && nhi > 2 && nhi - nlo < 0.1, `mean-NIS band ${nlo} – ${nhi}`);
+    assert.equal(out.get('kf.hybrid.nis_ok'), 'true');
+    assert.equal(out.get('kf.hybrid-printed.nis_ok'), 'false');
+    assert.ok(byMethod['hybrid-printed'].mean_nis < nlo, 'the printed equations\' mean NIS is below the band');
+    assert.ok(out.get('kf.hybrid-printed.dev_p_sigma') > 0.05, 'the printed equations move the estimate');
+
+    // Charts: Fig. 4 (3), errors (3), gains (3), NEES (1), all drawn.
+    await page.waitForTimeout(300);
+    const canvases = await canvasStats(page, '#view-teaching');
+    assert.equal(canvases.length, 10, 'ten charts');
+    for (const [i, c] of canvases.entries()) {
+      assert.ok(c.width > 200 && c.height > 150, `chart ${i} has a size`);
+      assert.ok(c.coloured > 300, `chart ${i} has drawn curves (${c.coloured} coloured pixels)`);
+    }
+    // Showing a hidden filter in the charts does not re-run anything.
+    await page.locator('#view-teaching input[name="tv-method"][value="augmented"]').check();
+    assert.equal(await page.evaluate(() => document.querySelector('#view-teaching').dataset.state), 'done');
+
+    // The explanation, with the errata.
+    const text = await page.locator('#view-teaching').innerText();
+    for (const s of ['y(k) = [z', 'H = C', 'A Q', 'diag(0, D)', '(51) must read', 'HS + S', 'T²/2', 'zero-order-hold', 'counted twice', 'k = 0', 'ordinary update']) {
+      assert.ok(text.includes(s), `the explanation mentions ${JSON.stringify(s)}`);
+    }
+    assert.equal(await page.locator('#view-teaching .mat').count() >= 3, true, 'matrices drawn in HTML');
+
+    // A new seed re-runs in the worker and changes the numbers, still equal to paperSim().
+    const before = out.get('kf.hybrid.rms_p_m');
+    await recompute(page, 'teaching', () => page.locator('#tv-seed').fill('2'));
+    out = await outputs(page, 'teaching');
+    assert.equal(JSON.parse(out.get('kf.options')).seed, 2);
+    assert.notEqual(out.get('kf.hybrid.rms_p_m'), before, 'the numbers changed');
+    checkAgainstCore(out);
+
+    // V by its number field, then Δt by its slider (β kept, Ψ moves).
+    await recompute(page, 'teaching', () => page.locator('#tv-v').fill('0.0004'));
+    out = await outputs(page, 'teaching');
+    assert.equal(JSON.parse(out.get('kf.options')).v, 0.0004);
+    checkAgainstCore(out);
+    await recompute(page, 'teaching', () => page.locator('#tv-steps').fill('4000'));
+    out = await outputs(page, 'teaching');
+    assert.equal(JSON.parse(out.get('kf.options')).steps, 4000);
+    checkAgainstCore(out);
+    await recompute(page, 'teaching', () => page.locator('#tv-dt-range').evaluate((el) => {
+      el.value = '-1';
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }));
+    out = await outputs(page, 'teaching');
+    const o = JSON.parse(out.get('kf.options'));
+    assert.equal(o.dt_s, 0.1);
+    same(-Math.log(o.psi) / o.dt_s, -Math.log(0.999925) / 0.05, 'β kept when Δt moves', 1e-9);
+    checkAgainstCore(out);
+
+    // A bad value: an error shown, nothing run.
+    await page.locator('#tv-psi').fill('1.5');
+    assert.match(await page.locator('#tv-error').innerText(), /Ψ must be/);
+    await page.getByRole('button', { name: 'The paper\u2019s values' }).click();
+    await waitForView(page, 'teaching');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+// ------------------------------------------------------------------ Filter
+
+test('the Filter view on the sample: filtered and smoothed estimates with bands, the model used, RMS about the mean, equal to filterLog()', { timeout: 400000 }, async (t) => {
+  if (typeof core.filterLog !== 'function') { t.skip('this build of the core has no filterLog() yet'); return; }
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.evaluate(() => { delete document.body.dataset.state; });
+    await page.getByRole('button', { name: 'Try the sample' }).click();
+    await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state), null, { timeout: 200000 });
+    await page.getByRole('tab', { name: 'Filter' }).click();
+    assert.equal(await waitForView(page, 'filter', 300000), 'done', await page.locator('#view-filter').innerText());
+    const out = await outputs(page, 'filter');
+
+    const bytes = core.simulateLog(SAMPLE);
+    const r = core.filterLog(bytes, { ignore_checksums: false });
+    const get = (o, k) => (o instanceof Map ? o.get(k) : o?.[k]);
+    let axes = 0;
+    for (const axis of ['north', 'east', 'up']) {
+      const a = get(r.axes, axis);
+      if (!a) { assert.equal(out.has(`filter.${axis}.model.sigma_m`), false, `${axis}: not shown`); continue; }
+      axes++;
+      const model = get(a, 'model');
+      for (const k of ['sigma_m', 'beta_per_s', 'psi']) same(out.get(`filter.${axis}.model.${k}`), get(model, k), `${axis} model ${k}`);
+      assert.equal(out.get(`filter.${axis}.model.source`), get(model, 'source'));
+      const rms = get(a, 'rms');
+      for (const [k, v] of rms instanceof Map ? rms.entries() : Object.entries(rms)) same(out.get(`filter.${axis}.rms.${k}`), v, `${axis} rms ${k}`, 1e-12);
+    }
+    assert.ok(axes >= 2, 'the sample has north and east at least');
+    await page.waitForTimeout(300);
+    const canvases = await canvasStats(page, '#view-filter');
+    assert.ok(canvases.length >= axes, 'a chart per axis');
+    for (const [i, c] of canvases.entries()) assert.ok(c.coloured > 300, `chart ${i} drawn (${c.coloured})`);
+    assert.ok(await page.locator('#view-filter .xy-legend', { hasText: '\u00b1\u03c3' }).count() >= axes, 'the ±σ bands are in the keys');
+
+    // An entered model re-runs and is reported as given.
+    await recompute(page, 'filter', async () => {
+      await page.locator('#fv-north-sigma').fill('4');
+      await page.locator('#fv-north-beta').fill('0.002');
+      await page.getByRole('button', { name: 'Apply' }).click();
+    });
+    const o2 = await outputs(page, 'filter');
+    same(o2.get('filter.north.model.sigma_m'), 4, 'entered σ');
+    same(o2.get('filter.north.model.beta_per_s'), 0.002, 'entered β');
+    assert.notEqual(o2.get('filter.north.model.source'), out.get('filter.north.model.source'));
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});

@@ -1,0 +1,56 @@
+//! The fit checks of tests/fit.rs in WebAssembly (headless Node): known parameters recovered
+//! within honest standard errors, simulated logs identified, untrustworthy fits flagged; and
+//! the binding's `analyze` object equals the core's.
+#![cfg(target_arch = "wasm32")]
+
+mod fit_checks;
+use fit_checks as c;
+
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+#[wasm_bindgen_test]
+fn sampled_spectra_are_right() {
+    c::sampled_spectra_are_right();
+}
+
+#[wasm_bindgen_test]
+fn gm1_recovered_with_honest_errors() {
+    c::gm1_recovered_with_honest_errors(40);
+}
+
+#[wasm_bindgen_test]
+fn gm2_recovered_with_honest_errors() {
+    c::gm2_recovered_with_honest_errors(30);
+}
+
+#[wasm_bindgen_test]
+fn simulated_logs_are_identified_and_flags_raised() {
+    c::simulated_logs_are_identified();
+    c::untrustworthy_fits_are_flagged();
+    c::fit_matches_curve_fit();
+}
+
+#[wasm_bindgen_test]
+fn binding_analyze_equals_the_core() {
+    let o = gpsnoise::sim::SimOptions { hours: 3.0, ..Default::default() };
+    let (bytes, _) = gpsnoise::sim::simulate(&o);
+    let js = gpsnoise::wasm::analyze(&bytes, JsValue::UNDEFINED).unwrap();
+    let got: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&js).unwrap())).unwrap();
+    let want = serde_json::to_value(gpsnoise::analyze::analyze(&bytes, &Default::default())).unwrap();
+    // wasm's libm differs from the native one in the last bits: equal to 1e-9.
+    let mut diffs = Vec::new();
+    for axis in ["north", "east", "up"] {
+        for k in ["sigma_m", "beta_per_s", "sigma_m_se", "beta_per_s_se", "white_m"] {
+            let (g, w) = (got["fits"][axis]["gm1"][k].as_f64().unwrap(), want["fits"][axis]["gm1"][k].as_f64().unwrap());
+            if (g - w).abs() > 1e-9 * w.abs().max(1e-12) {
+                diffs.push(format!("{axis} {k}: {g} vs {w}"));
+            }
+        }
+        assert_eq!(got["fits"][axis]["selected"], want["fits"][axis]["selected"]);
+    }
+    assert!(diffs.is_empty(), "{diffs:?}");
+    assert_eq!(got["velocity_noise"]["east"]["flat"], want["velocity_noise"]["east"]["flat"]);
+    let bad = js_sys::JSON::parse(r#"{"psd": {"nperseg": 1024}, "fitt": {}}"#).unwrap();
+    assert!(gpsnoise::wasm::analyze(&bytes, bad).is_err(), "a misspelt option is refused");
+}
