@@ -139,7 +139,26 @@ fn sd(x: &[f64]) -> f64 {
 pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
     let p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
     let record_s = x.len() as f64 * dt;
-    let f = fit::fit_psd(&p, record_s, &o.fit);
+    let mut f = fit::fit_psd(&p, record_s, &o.fit);
+    // The segments see only what varies within them: a model that explains little of the whole
+    // record's variance describes the fast part only.
+    let var_total = sd(x).powi(2);
+    let model_var = match f.selected {
+        Some("gm1") => f.gm1.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
+        Some("gm2") => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
+        _ => None,
+    };
+    if let Some(mv) = model_var {
+        if mv < 0.5 * var_total {
+            f.warnings.push(format!(
+                "the model's variance ({:.3e} m²) is {:.0} % of the record's ({:.3e} m²): most of the error varies more slowly than a segment ({:.0} s) and is not described; use longer segments or a longer record without gaps",
+                mv,
+                100.0 * mv / var_total,
+                var_total,
+                p.nperseg as f64 * dt
+            ));
+        }
+    }
     let mut curves = Curves::default();
     let nyq = std::f64::consts::PI / dt;
     let w0 = p.resolution_rad_s;
