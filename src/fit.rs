@@ -166,15 +166,38 @@ pub fn gm2_transition(zeta: f64, wn: f64, dt: f64) -> Matrix2<f64> {
 
 /// The sampled second-order spectrum, two-sided per rad/s, at each ω.
 pub fn gm2_sampled(a: f64, b: f64, zeta: f64, wn: f64, dt: f64, omega: &[f64]) -> Vec<f64> {
+    gm2_sampled_trig(a, b, zeta, wn, dt, &trig_of(omega, dt))
+}
+
+/// cos ωΔt, sin ωΔt and sin²(ωΔt/2) of each ω: what the sampled spectra need, computed once
+/// per set of bins rather than at every evaluation of the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trig {
+    pub cos: f64,
+    pub sin: f64,
+    pub sin2_half: f64,
+}
+
+pub fn trig_of(omega: &[f64], dt: f64) -> Vec<Trig> {
+    omega
+        .iter()
+        .map(|&w| {
+            let h = (w * dt / 2.0).sin();
+            Trig { cos: (w * dt).cos(), sin: (w * dt).sin(), sin2_half: h * h }
+        })
+        .collect()
+}
+
+fn gm2_sampled_trig(a: f64, b: f64, zeta: f64, wn: f64, dt: f64, trig: &[Trig]) -> Vec<f64> {
     let phi = gm2_transition(zeta, wn, dt);
     let (p11, p22) = (1.0 / (4.0 * zeta * wn.powi(3)), 1.0 / (4.0 * zeta * wn));
     let r0 = b * b * p11 + a * a * p22;
     // P cᵀ
     let (q1, q2) = (p11 * b, p22 * a);
-    omega
+    trig
         .iter()
-        .map(|&w| {
-            let zi = Complex::new((w * dt).cos(), -(w * dt).sin());
+        .map(|t| {
+            let zi = Complex::new(t.cos, -t.sin);
             // M = I − Φ z⁻¹; solve M v = P cᵀ by the 2×2 inverse.
             let m11 = Complex::new(1.0, 0.0) - zi * phi[(0, 0)];
             let m12 = -zi * phi[(0, 1)];
@@ -192,17 +215,25 @@ pub fn gm2_sampled(a: f64, b: f64, zeta: f64, wn: f64, dt: f64, omega: &[f64]) -
 /// ln S_model at every ω for parameters θ (logs, see the module docs); NaN when a parameter
 /// leaves ±e^60 (the search then backs off).
 pub fn log_model(kind: Kind, theta: &[f64], dt: f64, omega: &[f64]) -> Vec<f64> {
+    log_model_trig(kind, theta, dt, &trig_of(omega, dt))
+}
+
+fn log_model_trig(kind: Kind, theta: &[f64], dt: f64, trig: &[Trig]) -> Vec<f64> {
     if theta.iter().any(|t| !(t.abs() < 60.0)) {
-        return vec![f64::NAN; omega.len()];
+        return vec![f64::NAN; trig.len()];
     }
     let white = if kind.white() { (2.0 * theta[kind.n_params() - 1]).exp() * dt } else { 0.0 };
     match kind {
         Kind::Gm1 | Kind::Gm1White => {
+            // The sampled GM1 spectrum in the cancellation-free form of psd::gm1_sampled_psd.
             let (s, b) = (theta[0].exp(), theta[1].exp());
-            omega.iter().map(|&w| (gm1_sampled(s, b, dt, w) + white).ln()).collect()
+            let one_minus_psi = -(-b * dt).exp_m1();
+            let psi = 1.0 - one_minus_psi;
+            let num = dt * s * s * one_minus_psi * (1.0 + psi);
+            trig.iter().map(|t| (num / (one_minus_psi * one_minus_psi + 4.0 * psi * t.sin2_half) + white).ln()).collect()
         }
         Kind::Gm2 | Kind::Gm2White => {
-            let v = gm2_sampled(theta[0].exp(), theta[1].exp(), theta[3].exp(), theta[2].exp(), dt, omega);
+            let v = gm2_sampled_trig(theta[0].exp(), theta[1].exp(), theta[3].exp(), theta[2].exp(), dt, trig);
             v.into_iter().map(|x| (x.max(1e-300) + white).ln()).collect()
         }
     }
@@ -216,6 +247,7 @@ struct Problem<'a> {
     theta: DVector<f64>,
     /// A parameter held at a bound: (index in the full θ, value).
     fixed: Option<(usize, f64)>,
+    trig: Vec<Trig>,
 }
 
 impl Problem<'_> {
@@ -227,7 +259,7 @@ impl Problem<'_> {
         t
     }
     fn res(&self, theta: &[f64]) -> DVector<f64> {
-        let m = log_model(self.kind, &self.full(theta), self.dt, &self.bins.omega_rad_s);
+        let m = log_model_trig(self.kind, &self.full(theta), self.dt, &self.trig);
         DVector::from_iterator(m.len(), m.iter().enumerate().map(|(i, v)| (self.bins.y[i] - v) / self.bins.s[i]))
     }
     fn jac(&self, theta: &[f64]) -> DMatrix<f64> {
@@ -298,7 +330,7 @@ pub fn fit_with(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64], fixed: Opti
     if let Some((i, _)) = fixed {
         free0.remove(i);
     }
-    let prob = Problem { kind, bins, dt, theta: DVector::from_column_slice(&free0), fixed };
+    let prob = Problem { kind, bins, dt, theta: DVector::from_column_slice(&free0), fixed, trig: trig_of(&bins.omega_rad_s, dt) };
     prob.residuals()?;
     let (prob, report) = LevenbergMarquardt::new().with_patience(200).minimize(prob);
     let theta: Vec<f64> = prob.theta.iter().copied().collect();

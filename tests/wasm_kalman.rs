@@ -127,3 +127,45 @@ fn binding_paper_sim_has_every_filter_with_consistent_nees() {
     let mean = |i: u32| get(&runs.get(i), "mean_nees").as_f64().unwrap();
     assert!(mean(0) < 10.0 && mean(3) > 30.0, "mean NEES hybrid {} naive {}", mean(0), mean(3));
 }
+
+#[wasm_bindgen_test]
+fn wasm_log_filter_with_gaps_equals_the_joint_gaussian() {
+    let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian();
+    assert!(wf < 1e-7 && ws < 1e-6 && wp < 1e-7, "wasm log filter vs joint Gaussian: filtered {wf:e}, smoothed {ws:e}, position only {wp:e}");
+}
+
+#[wasm_bindgen_test]
+fn binding_filter_log_returns_the_core_columns() {
+    use gpsnoise::kalman::log::{self, FilterLogOptions, Gm1Model, PerAxis};
+    let so = gpsnoise::sim::SimOptions { hours: 0.5, seed: 4, ..Default::default() };
+    let (bytes, _) = gpsnoise::sim::simulate(&so);
+    // Ten minutes cut out of the middle (GGA + RMC per epoch): a gap and a restart.
+    let cut: Vec<u8> = bytes.split_inclusive(|&b| b == b'\n').enumerate().filter(|(i, _)| !(1200..2400).contains(i)).flat_map(|(_, l)| l.to_vec()).collect();
+    let json = r#"{"models": {"north": {"sigma_m": 4.053, "beta_per_s": 0.0023}, "east": {"sigma_m": 3.023, "beta_per_s": 0.002},
+                   "up": {"sigma_m": 10.93, "beta_per_s": 0.0016}}, "vel_sigma_mps": {"north": 0.03, "east": 0.03}, "q": 1e-6}"#;
+    let got = gpsnoise::wasm::filter_log(&cut, js_sys::JSON::parse(json).unwrap()).unwrap();
+    let gm = |s, b| Some(Gm1Model { sigma_m: s, beta_per_s: b });
+    let o = FilterLogOptions {
+        models: PerAxis { north: gm(4.053, 0.0023), east: gm(3.023, 0.002), up: gm(10.93, 0.0016) },
+        vel_sigma_mps: PerAxis { north: Some(0.03), east: Some(0.03), up: None },
+        q: 1e-6,
+        ..Default::default()
+    };
+    let want = log::filter_log(&cut, &o);
+    let axes = get(&got, "axes");
+    for name in ["north", "east", "up"] {
+        let a = get(&axes, name);
+        let w = &want.axes[name];
+        assert_eq!(get(&a, "restarts").as_f64(), Some(1.0), "{name}");
+        assert_eq!(get(&get(&a, "model"), "source").as_string().as_deref(), Some("given"));
+        for (k, c) in [("t_s", &w.t_s), ("filtered_m", &w.filtered_m), ("filtered_sd_m", &w.filtered_sd_m), ("smoothed_m", &w.smoothed_m), ("naive_sd_m", &w.naive_sd_m)] {
+            assert_eq!(arr(&a, k), *c, "binding filterLog {name} {k} vs core");
+        }
+        let raw = arr(&a, "raw_m");
+        assert_eq!(raw.len(), 1800);
+        assert!(raw[600..1200].iter().all(|v| v.is_nan()) && raw[..600].iter().all(|v| v.is_finite()));
+    }
+    assert!(arr(&get(&axes, "up"), "raw_velocity_mps").iter().all(|v| v.is_nan()), "no vertical velocity in GGA + RMC");
+    // A misspelt option is an Error.
+    assert!(gpsnoise::wasm::filter_log(&cut, js_sys::JSON::parse(r#"{"qq": 1}"#).unwrap()).is_err());
+}

@@ -108,7 +108,10 @@ export function decimateMinMax(x, ys, x0, x1, buckets) {
   const imn = new Int32Array(C), imx = new Int32Array(C);
   let i = i0;
   while (i < i1) {
-    const bucket = Math.min(buckets - 1, Math.floor((x[i] - x0) / width));
+    let bucket = Math.min(buckets - 1, Math.floor((x[i] - x0) / width));
+    // Rounding can put x[i] at the computed end of its bucket (e.g. on a 0.1 s grid): it belongs to
+    // the next one (else i never advanced below: an endless loop).
+    if (bucket < buckets - 1 && !(x[i] < x0 + (bucket + 1) * width)) bucket++;
     const end = x0 + (bucket + 1) * width;
     const first = i;
     mn.fill(Infinity); mx.fill(-Infinity); imn.fill(-1); imx.fill(-1);

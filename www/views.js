@@ -8,13 +8,18 @@ import { h } from './dom.js';
 import { createLogView } from './log-view.js';
 import { createSpectraView } from './spectra-view.js';
 import { createPlannerView } from './planner-view.js';
+import { createIdentifyView } from './identify-view.js'; // Identification (issue 4)
+import { createFilterView } from './filter-view.js'; // Kalman: Filter and Teaching views
+import { createTeachingView } from './teaching-view.js';
 
 export const VIEWS = [
   { id: 'log', label: 'Log', create: createLogView },
   { id: 'spectra', label: 'Spectra', create: createSpectraView },
   { id: 'planner', label: 'Planner', create: createPlannerView },
-  { id: 'model', label: 'Model fit', soon: 'Fitting Gauss\u2013Markov error models' },
-  { id: 'kalman', label: 'Kalman filter', soon: 'Kalman filtering of the positions' },
+  { id: 'identify', label: 'Identification', create: createIdentifyView },
+  // Kalman (issue 5): the filter on the log, and the paper's simulation for teaching.
+  { id: 'filter', label: 'Filter', create: createFilterView },
+  { id: 'teaching', label: 'Teaching', create: createTeachingView },
 ];
 
 export function mountViews(tablist, panels, ctx) {

@@ -8,6 +8,10 @@
 //               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
+//               { type: 'paperSim', id, channel, options } (Teaching view; kalman-work.js)
+//               { type: 'filterLog', id, channel, log_id, options } (Filter view, on the last log's bytes)
+//               { type: 'identify', id, channel, log_id, options } (Identification view: analyze() on the
+//                 last log's bytes, with the real and simulated series; identify-work.js)
 // Messages out: { type: 'ready', version } | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'reading'|'finishing', loaded, total }
 //               { type: 'result', id, summary, series, meta } (run; meta.log_id = the run's id)
@@ -15,6 +19,9 @@
 //               { type: 'error', id, message }
 // A job superseded by a newer one of its channel before it starts is dropped without a reply (the
 // page has already let go of it).
+
+import { teachingSim, filterLogDisplay } from './kalman-work.js';
+import { identifyDisplay } from './identify-work.js';
 
 const CHUNK = 1 << 20; // 1 MiB
 const PROGRESS_EVERY_MS = 50;
@@ -64,6 +71,11 @@ const HANDLERS = {
     : callCore('plan', clean(msg.options))),
   planFigure: (msg) => reply(msg, callCore('planFigure', clean(msg.options))),
   planMonteCarlo: (msg) => reply(msg, callCore('planMonteCarlo', clean(msg.options))),
+  // Kalman filters (Teaching and Filter views): see the section at the end.
+  paperSim: (msg) => reply(msg, teachingSim(callCore, clean(msg.options))),
+  filterLog: (msg) => filterLogJob(msg),
+  // Identification view: see its section at the end.
+  identify: (msg) => identifyJob(msg),
 };
 
 self.addEventListener('message', async (ev) => {
@@ -159,6 +171,7 @@ async function run({ id, source, options }) {
     const out = reader.finish();
     const summary = plain(out.summary);
     keepSeries(id, summary, out.series);
+    current.source = { kind: source.kind, file: source.file, params: source.params, options }; // for filterLog
     const { series, transfer } = packSeries(out.series);
     post({
       type: 'result', id, summary, series,
@@ -366,4 +379,39 @@ function pack(v, transfer) {
     }
   }
   return out;
+}
+
+// ---------------------------------------------------------------- Kalman filter of the last log
+
+/** filterLog on the bytes of the last log (the File read again, or the cached sample). */
+async function filterLogJob(msg) {
+  const { id, log_id: logId } = msg;
+  const stale = () => post({ type: 'error', id, message: 'The log has changed; its filter is no longer current.', stale: true });
+  if (!current || current.logId !== logId || !current.source) { stale(); return; }
+  const src = current.source;
+  const bytes = src.kind === 'file'
+    ? new Uint8Array(await src.file.arrayBuffer())
+    : sampleBytes(id, src.params);
+  if (current?.logId !== logId) { stale(); return; }
+  if (latestByChannel.get(msg.channel || msg.type) !== id) return;
+  const opts = { ...clean(src.options), ...clean(msg.options) };
+  reply(msg, filterLogDisplay(callCore, bytes, opts));
+}
+
+// ---------------------------------------------------------------- Identification of the last log
+
+/** analyze() on the bytes of the last log (the File read again, or the cached sample). */
+async function identifyJob(msg) {
+  const { id, log_id: logId } = msg;
+  const stale = () => post({ type: 'error', id, message: 'The log has changed; its identification is no longer current.', stale: true });
+  if (!current || current.logId !== logId || !current.source) { stale(); return; }
+  const src = current.source;
+  const bytes = src.kind === 'file'
+    ? new Uint8Array(await src.file.arrayBuffer())
+    : sampleBytes(id, src.params);
+  if (current?.logId !== logId) { stale(); return; }
+  if (latestByChannel.get(msg.channel || msg.type) !== id) return;
+  // The log's reading options (reference, checksums) as in the run, then the view's.
+  const opts = { ...clean(src.options), ...clean(msg.options) };
+  reply(msg, identifyDisplay(callCore, bytes, opts, (axis) => gridded(`${axis}_m`), current.dt_s));
 }

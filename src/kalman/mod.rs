@@ -603,16 +603,14 @@ fn check_lengths(z_pos: &[f64], z_vel: &[f64]) -> Result<(), String> {
 }
 
 fn run_with<F: AxisFilter>(mut f: F, z_pos: &[f64], z_vel: &[f64]) -> Result<Estimates, String> {
-    let n = z_pos.len();
-    let mut out = Estimates { p: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n], var_p: vec![0.0; n], var_v: vec![0.0; n], var_a: vec![0.0; n] };
-    let o = &mut out;
-    let rows = o.p.iter_mut().zip(o.v.iter_mut()).zip(o.a.iter_mut()).zip(o.var_p.iter_mut()).zip(o.var_v.iter_mut()).zip(o.var_a.iter_mut());
-    for (((((((p, v), a), vp), vv), va), &zp), &zv) in rows.zip(z_pos).zip(z_vel) {
+    // Columns filled by push on reserved capacity: no zeroing pass over the output first.
+    let mut o = Estimates::with_capacity(z_pos.len());
+    for (&zp, &zv) in z_pos.iter().zip(z_vel) {
         f.feed([zp, zv])?;
         let (x, var) = f.estimate();
-        (*p, *v, *a, *vp, *vv, *va) = (x[0], x[1], x[2], var[0], var[1], var[2]);
+        o.push(&x, &var);
     }
-    Ok(out)
+    Ok(o)
 }
 
 /// Runs one filter over a whole record: the fast path (no gains kept).

@@ -1,5 +1,5 @@
-//! Binding of the Kalman filters (issue 5): `kalman` and `paperSim`. Thin: all logic is in
-//! `crate::kalman`.
+//! Binding of the Kalman filters (issue 5): `kalman`, `paperSim` and `filterLog`. Thin: all
+//! logic is in `crate::kalman`.
 
 #[allow(unused_imports)]
 use super::{options, set, to_js};
@@ -8,7 +8,7 @@ use js_sys::{Array, Float64Array, Object};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
-use crate::kalman::{self, paper, AxisModel, Method, Prior, Setup, DEFAULT_EPS};
+use crate::kalman::{self, log, paper, AxisModel, Method, Prior, Setup, DEFAULT_EPS};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_KALMAN: &str = r#"
@@ -36,6 +36,29 @@ export interface PaperSim { options: Required<PaperSimOptions>; t_s: Float64Arra
   truth: { p: Float64Array; v: Float64Array; a: Float64Array; e: Float64Array };
   z_pos: Float64Array; z_vel: Float64Array; runs: PaperSimRun[];
   nees_dof: number; nees_band95: [number, number]; nis_dof: number; nis_band95: [number, number] }
+type PerAxis<T> = { north?: T; east?: T; up?: T };
+/** Options of `filterLog` (as `gpsnoise filter`): models by hand per axis (else identified, else
+ *  the paper's Table 2 with a warning), jerk PSD q (m²/s⁵, default 1e-4), prior variances of
+ *  p, v, a (default [1e4, 1, 0.01]), and the identification's psd/fit options. */
+export interface FilterLogOptions extends LogOptions {
+  models?: PerAxis<{ sigma_m: number; beta_per_s: number }>; vel_sigma_mps?: PerAxis<number>;
+  q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: object; seed?: number;
+  smoother?: boolean; naive?: boolean }
+export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number;
+  source: "identified" | "given" | "table2"; vel_sigma_mps: number | null; d_m2_s2: number | null;
+  vel_source: "identified" | "given" | "table2" | null; q_m2_s5: number }
+/** One axis on the log's grid (t_s from the first epoch; NaN where the log has no value). The
+ *  smoothed and naive columns are empty when switched off. `rms`: RMS about the mean of the raw
+ *  positions (the errors of a static receiver). */
+export interface FilterLogAxis { model: FilterLogModel; epochs: number; position_epochs: number;
+  velocity_epochs: number; restarts: number; warnings: string[];
+  rms: { mean_m: number; raw_m: number; filtered_m: number; smoothed_m: number | null; naive_m: number | null };
+  t_s: Float64Array; raw_m: Float64Array; raw_velocity_mps: Float64Array; filtered_m: Float64Array;
+  filtered_sd_m: Float64Array; velocity_mps: Float64Array; velocity_sd_mps: Float64Array;
+  smoothed_m: Float64Array; smoothed_sd_m: Float64Array; smoothed_velocity_mps: Float64Array;
+  smoothed_velocity_sd_mps: Float64Array; naive_m: Float64Array; naive_sd_m: Float64Array }
+export interface FilterLog { summary: Summary; dt_s: number | null; options: FilterLogOptions;
+  axes: PerAxis<FilterLogAxis>; errors: Record<string, string> }
 "#;
 
 #[derive(Deserialize)]
@@ -132,4 +155,44 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_param_type = "PaperSimOptions | undefi
     set(&out, "nis_dof", &JsValue::from_f64(s.nis_dof as f64));
     set(&out, "nis_band95", &to_js(&s.nis_band95)?);
     Ok(out)
+}
+
+/// Filters every axis of a log (`gpsnoise filter --json`), the per-epoch columns as
+/// Float64Arrays.
+#[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]
+pub fn filter_log(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "FilterLogOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: log::FilterLogOptions = options(options_js)?;
+    let mut f = log::filter_log(bytes, &o);
+    // Take the columns out so that serde does not make them into JS arrays first.
+    let mut cols: Vec<(&'static str, Vec<(&'static str, Vec<f64>)>)> = Vec::new();
+    for (name, a) in f.axes.iter_mut() {
+        let t = std::mem::take;
+        cols.push((
+            name,
+            vec![
+                ("t_s", t(&mut a.t_s)),
+                ("raw_m", t(&mut a.raw_m)),
+                ("raw_velocity_mps", t(&mut a.raw_velocity_mps)),
+                ("filtered_m", t(&mut a.filtered_m)),
+                ("filtered_sd_m", t(&mut a.filtered_sd_m)),
+                ("velocity_mps", t(&mut a.velocity_mps)),
+                ("velocity_sd_mps", t(&mut a.velocity_sd_mps)),
+                ("smoothed_m", t(&mut a.smoothed_m)),
+                ("smoothed_sd_m", t(&mut a.smoothed_sd_m)),
+                ("smoothed_velocity_mps", t(&mut a.smoothed_velocity_mps)),
+                ("smoothed_velocity_sd_mps", t(&mut a.smoothed_velocity_sd_mps)),
+                ("naive_m", t(&mut a.naive_m)),
+                ("naive_sd_m", t(&mut a.naive_sd_m)),
+            ],
+        ));
+    }
+    let out: Object = to_js(&f)?.unchecked_into();
+    let axes = js_sys::Reflect::get(&out, &JsValue::from_str("axes")).map_err(|_| JsError::new("missing axes"))?;
+    for (name, cs) in cols {
+        let a: Object = js_sys::Reflect::get(&axes, &JsValue::from_str(name)).map_err(|_| JsError::new("missing axis"))?.unchecked_into();
+        for (k, v) in cs {
+            set(&a, k, &f64s(&v));
+        }
+    }
+    Ok(out.into())
 }

@@ -334,12 +334,30 @@ test('the Filter view on the sample: filtered and smoothed estimates with bands,
     await recompute(page, 'filter', async () => {
       await page.locator('#fv-north-sigma').fill('4');
       await page.locator('#fv-north-beta').fill('0.002');
-      await page.getByRole('button', { name: 'Apply' }).click();
+      await page.getByRole('button', { name: 'Filter with these values' }).click();
     });
     const o2 = await outputs(page, 'filter');
     same(o2.get('filter.north.model.sigma_m'), 4, 'entered σ');
     same(o2.get('filter.north.model.beta_per_s'), 0.002, 'entered β');
     assert.notEqual(o2.get('filter.north.model.source'), out.get('filter.north.model.source'));
+
+    // A real log chosen as a file: the worker reads the File again for filterLog().
+    const LOG = path.join(ROOT, 'tests', 'data', 'logs', 'gpsd_telit-he910.log');
+    await page.evaluate(() => { delete document.body.dataset.state; });
+    await page.setInputFiles('#file-input', LOG);
+    await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state), null, { timeout: 120000 });
+    assert.equal(await waitForView(page, 'filter'), 'done', await page.locator('#view-filter').innerText());
+    const o3 = await outputs(page, 'filter');
+    const rf = core.filterLog(new Uint8Array(readFileSync(LOG)), { ignore_checksums: false });
+    let shown = 0;
+    for (const axis of ['north', 'east', 'up']) {
+      const a = get(rf.axes, axis);
+      if (!a) continue;
+      shown++;
+      same(o3.get(`filter.${axis}.model.sigma_m`), get(get(a, 'model'), 'sigma_m'), `telit ${axis} σ`);
+      same(o3.get(`filter.${axis}.rms.filtered_m`), get(get(a, 'rms'), 'filtered_m'), `telit ${axis} filtered RMS`);
+    }
+    assert.ok(shown >= 1, 'the telit log has a filtered axis');
     assertClean(ctx);
   } finally {
     await ctx.context.close();

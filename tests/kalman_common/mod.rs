@@ -297,3 +297,138 @@ pub fn scipy_riccati() -> (Vec<f64>, Vec<f64>) {
     let vec = |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
     (vec(&j["scipy_riccati"]["gain"]), vec(&j["scipy_riccati"]["p_post"]))
 }
+
+/// The augmented model [p, v, a, e] written out here (constant white-noise jerk, GM1 error).
+pub fn model_mats(dt: f64, q: f64, psi: f64, v: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let t = dt;
+    let mut f = DMatrix::zeros(4, 4);
+    f.view_mut((0, 0), (3, 3)).copy_from(&DMatrix::from_row_slice(3, 3, &[1.0, t, t * t / 2.0, 0.0, 1.0, t, 0.0, 0.0, 1.0]));
+    f[(3, 3)] = psi;
+    let mut qa = DMatrix::zeros(4, 4);
+    let qm = [t.powi(5) / 20.0, t.powi(4) / 8.0, t.powi(3) / 6.0, t.powi(4) / 8.0, t.powi(3) / 3.0, t * t / 2.0, t.powi(3) / 6.0, t * t / 2.0, t];
+    qa.view_mut((0, 0), (3, 3)).copy_from(&(DMatrix::from_row_slice(3, 3, &qm) * q));
+    qa[(3, 3)] = v;
+    (f, qa)
+}
+
+/// E[x(k) | the measurements up to `upto`] and its covariance for every k, from the joint
+/// Gaussian of the whole trajectory, with any measurement missing (NaN): position z = p + e
+/// (exact), velocity z = v + d, d ~ N(0, D).
+pub fn batch_masked(f: &DMatrix<f64>, q: &DMatrix<f64>, p0: &DMatrix<f64>, d: f64, z: &[f64], zv: &[f64], smoothed: bool) -> Vec<(DVector<f64>, DMatrix<f64>)> {
+    let n = z.len();
+    let mut covs = vec![p0.clone()];
+    for k in 1..n {
+        covs.push(f * &covs[k - 1] * f.transpose() + q);
+    }
+    // Cov(x_i, x_j) for i ≥ j is F^{i−j} P_j.
+    let cross = |i: usize, j: usize| -> DMatrix<f64> {
+        let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
+        let mut c = covs[lo].clone();
+        for _ in lo..hi {
+            c = f * c;
+        }
+        if i >= j {
+            c
+        } else {
+            c.transpose()
+        }
+    };
+    // Scalar measurements: (epoch, row of C, value, noise variance).
+    let mut meas = Vec::new();
+    for k in 0..n {
+        if z[k].is_finite() {
+            meas.push((k, [1.0, 0.0, 0.0, 1.0], z[k], 0.0));
+        }
+        if zv[k].is_finite() {
+            meas.push((k, [0.0, 1.0, 0.0, 0.0], zv[k], d));
+        }
+    }
+    let row = |c: &[f64; 4]| DMatrix::from_row_slice(1, 4, c);
+    (0..n)
+        .map(|k| {
+            let used: Vec<_> = meas.iter().filter(|m| smoothed || m.0 <= k).collect();
+            let m = used.len();
+            let mut szz = DMatrix::zeros(m, m);
+            let mut szx = DMatrix::zeros(m, 4);
+            let mut zz = DVector::zeros(m);
+            for (a, ma) in used.iter().enumerate() {
+                zz[a] = ma.2;
+                szx.row_mut(a).copy_from(&(row(&ma.1) * cross(ma.0, k)));
+                for (b, mb) in used.iter().enumerate() {
+                    szz[(a, b)] = (row(&ma.1) * cross(ma.0, mb.0) * row(&mb.1).transpose())[(0, 0)] + if a == b { ma.3 } else { 0.0 };
+                }
+            }
+            let ch = szz.cholesky().expect("measurement covariance positive definite");
+            let g = ch.solve(&szx);
+            let mean = g.transpose() * zz;
+            let cov = &covs[k] - szx.transpose() * &g;
+            (mean, cov)
+        })
+        .collect()
+}
+
+pub fn used_model(sigma_m: f64, beta_per_s: f64, dt: f64, q: f64, vel_sigma: Option<f64>) -> gpsnoise::kalman::log::UsedModel {
+    let psi = (-beta_per_s * dt).exp();
+    gpsnoise::kalman::log::UsedModel {
+        sigma_m,
+        beta_per_s,
+        dt_s: dt,
+        psi,
+        v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
+        source: "given",
+        vel_sigma_mps: vel_sigma,
+        d_m2_s2: vel_sigma.map(|s| s * s),
+        vel_source: vel_sigma.map(|_| "given"),
+        q_m2_s5: q,
+    }
+}
+
+/// The log filter (`gpsnoise::kalman::log::filter_axis`) on a short record with a gap in the
+/// positions (with and without velocity), stretches without velocity and a one-epoch gap,
+/// against [`batch_masked`]: the worst errors of the filtered and smoothed p, v and their sd
+/// (in sd, and relative), and of the filter with no velocity at all.
+pub fn log_filter_vs_joint_gaussian() -> [f64; 3] {
+    use gpsnoise::kalman::log::{self, FilterLogOptions};
+    let n = 120;
+    let (dt, q, sigma, beta, sv) = (1.0, 1e-3, 3.0, 0.01, 0.05);
+    let mut z: Vec<f64> = (0..n).map(|k| 2.0 * (0.05 * k as f64).sin() + 0.3 * (0.7 * k as f64).cos()).collect();
+    let mut zv: Vec<f64> = (0..n).map(|k| 0.04 * (1.3 * k as f64).sin() + 0.01).collect();
+    for k in 40..50 {
+        z[k] = f64::NAN; // a gap in the positions: 40..45 with velocity, 45..50 with nothing
+    }
+    for k in (45..50).chain(70..90).chain(0..5) {
+        zv[k] = f64::NAN;
+    }
+    z[100] = f64::NAN; // a one-epoch gap
+    let m = used_model(sigma, beta, dt, q, Some(sv));
+    let o = FilterLogOptions { q, ..Default::default() };
+    let a = log::filter_axis(&z, &zv, &m, &o).unwrap();
+    assert_eq!(a.restarts, 2, "restarts after the gap at 40..50 and at 100");
+    assert_eq!((a.position_epochs, a.velocity_epochs), (n - 11, n - 30));
+    let (f, qa) = model_mats(dt, q, m.psi, m.v_m2);
+    let mut p0 = DMatrix::zeros(4, 4);
+    for i in 0..3 {
+        p0[(i, i)] = o.p0[i];
+    }
+    p0[(3, 3)] = sigma * sigma;
+    let d = sv * sv;
+    let bf = batch_masked(&f, &qa, &p0, d, &z, &zv, false);
+    let bs = batch_masked(&f, &qa, &p0, d, &z, &zv, true);
+    let (mut wf, mut ws) = (0.0f64, 0.0f64);
+    for k in 0..n {
+        let (mf, cf) = &bf[k];
+        let (ms, cs) = &bs[k];
+        let rel = |x: f64, m: f64, sd: f64| (x - m).abs() / sd;
+        wf = wf.max(rel(a.filtered_m[k], mf[0], cf[(0, 0)].sqrt())).max(rel(a.velocity_mps[k], mf[1], cf[(1, 1)].sqrt()));
+        wf = wf.max((a.filtered_sd_m[k] / cf[(0, 0)].sqrt() - 1.0).abs()).max((a.velocity_sd_mps[k] / cf[(1, 1)].sqrt() - 1.0).abs());
+        ws = ws.max(rel(a.smoothed_m[k], ms[0], cs[(0, 0)].sqrt())).max(rel(a.smoothed_velocity_mps[k], ms[1], cs[(1, 1)].sqrt()));
+        ws = ws.max((a.smoothed_sd_m[k] / cs[(0, 0)].sqrt() - 1.0).abs()).max((a.smoothed_velocity_sd_mps[k] / cs[(1, 1)].sqrt() - 1.0).abs());
+    }
+    // Without any velocity (an up axis without PUBX,00): position alone, also exact.
+    let none = vec![f64::NAN; n];
+    let m = used_model(sigma, beta, dt, q, None);
+    let a = log::filter_axis(&z, &none, &m, &o).unwrap();
+    let bf = batch_masked(&f, &qa, &p0, d, &z, &none, false);
+    let w = (0..n).map(|k| (a.filtered_m[k] - bf[k].0[0]).abs() / bf[k].1[(0, 0)].sqrt()).fold(0.0, f64::max);
+    [wf, ws, w]
+}

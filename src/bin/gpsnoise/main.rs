@@ -60,6 +60,15 @@ USAGE:
                      [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
       The paper's section 4 simulation (seed 1, 20 000 steps, its parameters by default) with
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
+  gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
+                  [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
+                  [--reference LAT,LON,H] [--ignore-checksums]
+      Filter every axis of a log: position with its first-order Gauss-Markov error (identified,
+      or by hand; the paper's Table 2 with a warning when identification fails), velocity with
+      white noise where the log has it (RMC/VTG, PUBX,00), the hybrid filter, the RTS smoother
+      and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
+      them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
+      RMS about the mean of the raw positions (the errors of a static receiver).
   gpsnoise --version | --help
 ";
 
@@ -85,6 +94,7 @@ fn main() -> ExitCode {
         Some("analyze") => spectra::analyze(rest),
         Some("kf") => kf::kf(rest),
         Some("paper-sim") => kf::paper_sim(rest),
+        Some("filter") => kf::filter(rest),
         Some("--help" | "-h" | "help") => {
             print!("{USAGE}");
             Ok(ExitCode::SUCCESS)
