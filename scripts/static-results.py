@@ -71,6 +71,7 @@ def main():
                 "β undetermined" if any("standard error is" in w for w in f["warnings"]) else None,
                 "too few bins" if any("frequency bins" in w for w in f["warnings"]) else None,
                 "poor χ²" if any("fits poorly" in w for w in f["warnings"]) else None,
+                "position held" if any("held its position" in w for w in f["warnings"]) else None,
                 "1/β > record/10" if any("tenth of the record" in w for w in f["warnings"]) else None,
             ) if k})
             print(f"| {name} | {rec} | {runs} | {seg} | {axis} | {sig} | {bet} | {cr} | {needs} | {trs} | {', '.join(kinds) or 'none'} |")
