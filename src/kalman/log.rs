@@ -356,28 +356,36 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         } else {
             None
         };
-        let psi = (-beta_per_s * dt).exp();
-        let model = UsedModel {
-            sigma_m,
-            beta_per_s,
-            dt_s: dt,
-            psi,
-            v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
-            source,
-            vel_sigma_mps: vel.map(|v| v.0),
-            d_m2_s2: vel.map(|v| v.0 * v.0),
-            vel_source: vel.map(|v| v.1),
-            q_m2_s5: o.q,
-        };
         if vel.is_none() {
             warnings.push(format!("the log has no {} velocity: {name} is filtered from its positions alone", if i == 2 { "vertical (PUBX,00)" } else { "horizontal (RMC/VTG)" }));
         }
-        let grid = |axis: Axis| crate::axis_on_grid(&out.summary, s, axis);
-        let r = grid(AXES[i]).and_then(|(z, _, off)| {
+        // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
+        // heights in a 10 Hz log), the velocity on the same grid.
+        let r = crate::axis_on_grid(&out.summary, s, AXES[i]).and_then(|(z, dt_axis, off)| {
             if off > 0 {
                 warnings.push(format!("{off} epochs off the regular grid were left out"));
             }
-            let zv = if vel.is_some() { grid(VEL[i]).map(|g| g.0).unwrap_or_else(|_| vec![f64::NAN; z.len()]) } else { vec![f64::NAN; z.len()] };
+            if dt_axis != dt {
+                warnings.push(format!("{name} is sampled every {dt_axis} s, more slowly than the log ({dt} s): filtered on its own grid"));
+            }
+            let zv = match vel {
+                Some(_) => crate::psd::on_grid(&s.t_s, s.column(VEL[i]), dt_axis).map_err(|e| e.to_string())?.0,
+                None => vec![f64::NAN; z.len()],
+            };
+            let zv = if zv.len() == z.len() { zv } else { vec![f64::NAN; z.len()] };
+            let psi = (-beta_per_s * dt_axis).exp();
+            let model = UsedModel {
+                sigma_m,
+                beta_per_s,
+                dt_s: dt_axis,
+                psi,
+                v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
+                source,
+                vel_sigma_mps: vel.map(|v| v.0),
+                d_m2_s2: vel.map(|v| v.0 * v.0),
+                vel_source: vel.map(|v| v.1),
+                q_m2_s5: o.q,
+            };
             filter_axis(&z, &zv, &model, o)
         });
         match r {
