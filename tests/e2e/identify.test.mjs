@@ -242,7 +242,13 @@ function checkAgainstCli(out, cliA, what, { strict = false } = {}) {
     assert.equal(out.get(`fit.${axis}.n_warnings`), f.warnings.length, `${tag}: the warning count`);
     close(out.get(`fit.${axis}.record_s`), f.record_s, 1e-12, `${tag} record_s`);
     close(out.get(`fit.${axis}.beta_rel_sd_bound`), f.beta_rel_sd_bound, rel, `${tag} Cramér–Rao bound`);
-    if (f.gm1) for (const k of GM1_KEYS) close(out.get(`fit.${axis}.gm1.${k}`), getPath(f.gm1, k), rel, `${tag} gm1.${k}`);
+    if (f.gm1) {
+      for (const k of GM1_KEYS) {
+        // A white floor forced onto data without one sits on its bound: not determined, compared only strictly.
+        if (k === 'white_m' && !strict && undetermined(f.gm1.white_m, f.gm1.white_m_se)) continue;
+        close(out.get(`fit.${axis}.gm1.${k}`), getPath(f.gm1, k), rel, `${tag} gm1.${k}`);
+      }
+    }
     if (f.gm2) {
       close(out.get(`fit.${axis}.gm2.stats.aicc`), f.gm2.stats.aicc, rel, `${tag} gm2 AICc`);
       for (const k of GM2_PARAMS) {

@@ -1,0 +1,285 @@
+// The "Filter" view: the Kalman filter (the hybrid of the Teaching view, derived right) and the
+// RTS smoother run on the analysed log, per axis, by the core's filterLog() in the worker on the
+// log's own bytes: the raw position error, the filtered and smoothed estimates with their ±σ
+// bands, the naive filter for comparison, the model used (σ, β, Ψ, V, D; identified, entered or
+// default) with inputs to override it, and the RMS about the mean for static logs.
+//
+// filterLog(bytes, options) (src/kalman/log.rs): options { models?: { north?: { sigma_m, beta_per_s },
+// east?, up? }, vel_sigma_mps?: { north?, … }, q?, reference?, ignore_checksums? } → { dt_s, errors,
+// axes: { north|east|up: { model: { sigma_m, beta_per_s, psi, v_m2, source, vel_sigma_mps, d_m2_s2,
+// vel_source, q_m2_s5 }, epochs, position_epochs, velocity_epochs, restarts, rms: { mean_m, raw_m,
+// filtered_m, smoothed_m, naive_m }, warnings, t_s, raw_m, filtered_m, filtered_sd_m, smoothed_m,
+// smoothed_sd_m, naive_m, naive_sd_m, raw_velocity_mps, velocity_mps, … } } }. The worker
+// (kalman-work.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
+
+import { h, clear } from './dom.js';
+import { formatSci, formatInt, outCell, DASH } from './format.js';
+import { XYChart, withAlpha } from './xy-chart.js';
+import { chartTheme } from './theme.js';
+import { WorkState } from './busy.js';
+import { card, math, kalmanColors } from './kalman-ui.js';
+
+const DEBOUNCE_MS = 300;
+const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
+const SOURCES = {
+  identified: 'identified from this log', given: 'entered here', entered: 'entered here',
+  table2: 'default (the paper\u2019s Table 2)', default: 'default',
+};
+const RMS_LABELS = {
+  mean_m: 'mean of the raw positions', raw_m: 'raw \u2212 mean', filtered_m: 'filtered \u2212 mean', smoothed_m: 'smoothed \u2212 mean', naive_m: 'naive \u2212 mean',
+};
+// The core's names, with the planned ones as fallbacks.
+const modelV = (m) => m.v_m2 ?? m.V;
+const modelD = (m) => m.d_m2_s2 ?? m.D;
+
+const num = (v) => (v == null || v === '' || !Number.isFinite(Number(v)) ? null : Number(v));
+
+export function createFilterView(panel, ctx) {
+  const { engine } = ctx;
+  const work = new WorkState(panel);
+  let result = null;
+  let visible = false;
+  let dirty = false;
+  let timer = 0;
+  let seq = 0;
+  let data = null;
+  let error = null;
+  let charts = [];
+  let els = null;
+
+  const $ = (id) => panel.querySelector(`#${id}`);
+
+  function destroyCharts() { charts.forEach((c) => c.destroy()); charts = []; }
+
+  function render() {
+    destroyCharts();
+    clear(panel);
+    clearTimeout(timer);
+    timer = 0;
+    data = null; error = null; els = null;
+    if (!result) {
+      panel.append(h('div', { class: 'empty' },
+        h('h2', { text: 'No log yet' }),
+        h('p', { text: 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.' }),
+        h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: () => ctx.loadSample?.() } }))));
+      return;
+    }
+    if (!(result.summary?.fixed_epochs > 1)) {
+      panel.append(h('div', { class: 'empty' }, h('h2', { text: 'Nothing to filter' }), h('p', { text: 'This log has fewer than two fixed epochs.' })));
+      panel.dataset.state = 'done';
+      return;
+    }
+    els = {
+      status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
+      warnings: h('ul', { class: 'tv-notes' }),
+      model: h('div', { class: 'fv-model' }),
+      axes: h('div', { class: 'chart-stack' }),
+      form: h('form', { class: 'fv-form', attrs: { 'aria-label': 'Model overrides', novalidate: true } }),
+    };
+    const field = (id, label, help) => h('div', { class: 'field' },
+      h('label', { attrs: { for: id } }, math(label)),
+      h('input', { id, name: id, type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
+      help ? h('p', { class: 'field-help', text: help }) : null);
+    els.form.append(
+      h('div', { class: 'fv-grid' },
+        AXES.map(([a, label]) => h('fieldset', { class: 'fv-axis' },
+          h('legend', { text: label }),
+          field(`fv-${a}-sigma`, 'σ (m)', 'Gauss\u2013Markov σ'),
+          field(`fv-${a}-beta`, 'β (1/s)', null),
+          field(`fv-${a}-vel`, 'σ_{vel} (m/s)', 'velocity noise'))),
+        h('div', { class: 'field' },
+          h('label', { attrs: { for: 'fv-q' } }, 'q (m\u00b2/s\u2075)'),
+          h('input', { id: 'fv-q', name: 'fv-q', type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
+          h('p', { class: 'field-help', text: 'jerk noise PSD of the motion' }))),
+      h('div', { class: 'field-row' },
+        h('button', { type: 'submit', class: 'btn btn-small', text: 'Filter with these values' }),
+        h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'fv-clear', text: 'Use the log\u2019s models' }),
+        h('p', { class: 'field-error', id: 'fv-error', attrs: { 'aria-live': 'polite' } })));
+    els.form.addEventListener('submit', (e) => { e.preventDefault(); onControls(); });
+    els.form.addEventListener('change', () => onControls());
+    els.form.querySelector('#fv-clear').addEventListener('click', () => {
+      for (const input of els.form.querySelectorAll('input')) input.value = '';
+      onControls();
+    });
+
+    panel.append(
+      h('div', { class: 'result-head' },
+        h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
+        h('p', { class: 'result-meta', text: 'Per axis: the position error is a first-order Gauss\u2013Markov process, the velocity error white; the hybrid filter (augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
+      card('The model', 'What each axis is filtered with. Leave a field empty to keep the identified (or default) value; fill it to override.', els.model, els.form, els.warnings),
+      els.status,
+      els.axes,
+    );
+    dirty = true;
+    if (visible) queueMicrotask(compute);
+  }
+
+  function readOptions() {
+    const o = {};
+    for (const el of els.form.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+    const bad = (id, error) => ({ ok: false, field: $(id), error });
+    const read = (id) => { const s = $(id).value.trim(); if (s === '') return undefined; const v = Number(s); return v > 0 && Number.isFinite(v) ? v : NaN; };
+    for (const [a, label] of AXES) {
+      const sigma = read(`fv-${a}-sigma`), beta = read(`fv-${a}-beta`), vel = read(`fv-${a}-vel`);
+      if (Number.isNaN(sigma)) return bad(`fv-${a}-sigma`, `${label}: σ must be a positive number of metres.`);
+      if (Number.isNaN(beta)) return bad(`fv-${a}-beta`, `${label}: β must be a positive number per second.`);
+      if (Number.isNaN(vel)) return bad(`fv-${a}-vel`, `${label}: the velocity σ must be a positive number (m/s).`);
+      if (sigma !== undefined || beta !== undefined) {
+        const m = data?.axes?.[a]?.model || {};
+        const s = sigma ?? num(m.sigma_m), b = beta ?? num(m.beta_per_s);
+        if (s == null) return bad(`fv-${a}-sigma`, `${label}: give σ as well as β.`);
+        if (b == null) return bad(`fv-${a}-beta`, `${label}: give β as well as σ.`);
+        (o.models ??= {})[a] = { sigma_m: s, beta_per_s: b };
+      }
+      if (vel !== undefined) (o.vel_sigma_mps ??= {})[a] = vel;
+    }
+    const q = read('fv-q');
+    if (Number.isNaN(q)) return bad('fv-q', 'q must be a positive number (m²/s⁵).');
+    if (q !== undefined) o.q = q;
+    return { ok: true, options: o };
+  }
+
+  function onControls() {
+    dirty = true;
+    if (!visible) return;
+    work.start();
+    clearTimeout(timer);
+    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
+  }
+
+  function compute() {
+    clearTimeout(timer);
+    timer = 0;
+    if (!result || !els || !dirty) { if (work.running) work.finish(error ? 'error' : 'done'); return; }
+    const r = readOptions();
+    $('fv-error').textContent = r.ok ? '' : r.error;
+    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); work.finish('error'); return; }
+    dirty = false;
+    const logId = result.meta.log_id;
+    const mine = ++seq;
+    work.start();
+    els.status.textContent = 'Filtering and smoothing in the background worker\u2026';
+    els.status.classList.remove('field-error');
+    engine.request('filterLog', { log_id: logId, options: r.options }, { channel: 'filter-log' })
+      .then((v) => {
+        if (v?.cancelled || mine !== seq || result?.meta.log_id !== logId) return;
+        data = v; error = null;
+        els.status.textContent = '';
+        draw();
+        if (!timer) work.finish('done');
+      })
+      .catch((e) => {
+        if (mine !== seq || e?.stale || result?.meta.log_id !== logId) return;
+        error = e?.message || String(e);
+        data = null;
+        els.status.textContent = `Could not filter this log: ${error}`;
+        els.status.classList.add('field-error');
+        destroyCharts(); clear(els.axes); clear(els.model);
+        if (!timer) work.finish('error');
+      });
+  }
+
+  // ------------------------------------------------------------------ drawing
+
+  function draw() {
+    if (!els || !data) return;
+    destroyCharts();
+    clear(els.axes); clear(els.model); clear(els.warnings);
+    for (const w of data.warnings || []) els.warnings.append(h('li', { class: 'field-help', text: String(w) }));
+    const present = AXES.filter(([a]) => data.axes?.[a]);
+    // The model table.
+    const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
+    els.model.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data fv-model-table' },
+      h('caption', {}, 'Models used', h('span', { class: 'visually-hidden', dataset: { out: 'filter.dt_s', value: String(data.dt_s ?? '') } })),
+      h('thead', {}, h('tr', {},
+        h('th', { scope: 'col', text: 'Axis' }),
+        ...['σ (m)', 'β (1/s)', 'Ψ = e^{−βΔt}', 'V (m²)', 'D (m²/s²)'].map((t) => h('th', { scope: 'col', class: 'num' }, math(t))),
+        h('th', { scope: 'col', text: 'Source' }))),
+      h('tbody', {}, present.map(([a, label]) => {
+        const m = data.axes[a].model || {};
+        const vs = m.vel_source ? ` \u00b7 velocity noise ${SOURCES[m.vel_source] || m.vel_source}` : '';
+        return h('tr', {},
+          h('th', { scope: 'row', text: label }),
+          mcell(a, 'sigma_m', m.sigma_m, formatSci(num(m.sigma_m), 4)),
+          mcell(a, 'beta_per_s', m.beta_per_s, formatSci(num(m.beta_per_s), 4)),
+          mcell(a, 'psi', m.psi, num(m.psi) == null ? DASH : String(Number(num(m.psi).toPrecision(8)))),
+          mcell(a, 'V', modelV(m), formatSci(num(modelV(m)), 4)),
+          modelD(m) == null ? h('td', { class: 'missing', dataset: { out: `filter.${a}.model.D`, value: '' }, text: 'no velocity' }) : mcell(a, 'D', modelD(m), formatSci(num(modelD(m)), 4)),
+          h('td', { dataset: { out: `filter.${a}.model.source`, value: String(m.source ?? '') }, text: `${SOURCES[m.source] || String(m.source ?? DASH)}${vs}` }));
+      })))));
+    for (const [a] of AXES) {
+      const m = data.axes?.[a]?.model;
+      if (!m) continue;
+      const set = (id, v) => { const el = $(id); if (el) el.placeholder = v == null ? '' : String(Number(Number(v).toPrecision(4))); };
+      set(`fv-${a}-sigma`, num(m.sigma_m)); set(`fv-${a}-beta`, num(m.beta_per_s));
+      set(`fv-${a}-vel`, m.vel_sigma_mps != null ? num(m.vel_sigma_mps) : modelD(m) != null ? Math.sqrt(num(modelD(m))) : null);
+      if (m.q_m2_s5 != null) set('fv-q', num(m.q_m2_s5));
+      // No velocity on this axis: nothing to override.
+      const vel = $(`fv-${a}-vel`);
+      if (vel) { const none = modelD(m) == null && m.vel_sigma_mps == null; vel.disabled = none; if (none) vel.placeholder = 'no velocity'; }
+    }
+    for (const [k, v] of Object.entries(data.errors || {})) els.warnings.append(h('li', { class: 'field-error', text: `${k}: ${v}` }));
+    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(h('li', { class: 'field-help', text: `${label}: ${w}` }));
+    if (!present.length) { els.axes.append(h('p', { class: 'missing', text: 'No axis could be filtered.' })); return; }
+    const theme = chartTheme();
+    const colors = kalmanColors();
+    for (const [a, label] of present) {
+      const ax = data.axes[a];
+      const s = ax.series;
+      const host = h('div', { class: 'chart-host' });
+      const velHost = h('div', { class: 'chart-host' });
+      const counts = [
+        ax.position_epochs != null ? `${formatInt(ax.position_epochs)} with a position` : null,
+        ax.velocity_epochs != null ? `${formatInt(ax.velocity_epochs)} with a velocity` : null,
+        ax.restarts != null ? `${formatInt(ax.restarts)} restart${ax.restarts === 1 ? '' : 's'} after gaps` : null,
+      ].filter(Boolean).join(', ');
+      const rms = ax.rms && typeof ax.rms === 'object' ? Object.entries(ax.rms) : [];
+      els.axes.append(card(`${label} position`, `${formatInt(ax.epochs ?? ax.n)} grid epochs${counts ? ` (${counts})` : ''}. Raw error about the reference, the filtered and smoothed estimates with \u00b1\u03c3 bands, and the naive filter (error treated as white).`,
+        host,
+        h('div', { dataset: { out: `filter.${a}.epochs`, value: String(ax.epochs ?? ax.n) }, hidden: true }),
+        rms.length ? h('table', { class: 'data kv fv-rms' },
+          h('caption', { text: 'RMS (m)' }),
+          h('tbody', {}, rms.map(([k, v]) => h('tr', {},
+            h('th', { scope: 'row', text: RMS_LABELS[k] || k.replace(/_/g, ' ') }),
+            outCell(`filter.${a}.rms.${k}`, num(v), formatSci(num(v), 4)))))) : null,
+        velHost));
+      if (!s || !s.x?.length) { host.append(h('p', { class: 'missing', text: 'No epochs on this axis.' })); continue; }
+      const c = s.cols;
+      const band = (mid, sd) => (c[mid] && c[sd] ? { lo: c[mid].map((v, i) => v - c[sd][i]), hi: c[mid].map((v, i) => v + c[sd][i]) } : {});
+      const traces = [];
+      if (c.raw_m) traces.push({ label: 'raw', group: 'raw', color: colors.meas, x: s.x, y: c.raw_m, style: 'thin' });
+      if (c.naive_m) traces.push({ label: 'naive filter', group: 'naive', color: colors.naive, x: s.x, y: c.naive_m, style: 'dash', ...band('naive_m', 'naive_sd_m'), bandColor: withAlpha(colors.naive, 0.14) });
+      if (c.filtered_m) traces.push({ label: 'filtered (hybrid)', group: 'filtered', color: colors.hybrid, x: s.x, y: c.filtered_m, style: 'line', ...band('filtered_m', 'filtered_sd_m'), bandColor: withAlpha(colors.hybrid, 0.16) });
+      if (c.smoothed_m) traces.push({ label: 'smoothed (RTS)', group: 'smoothed', color: colors.rts, x: s.x, y: c.smoothed_m, style: 'line', ...band('smoothed_m', 'smoothed_sd_m'), bandColor: withAlpha(colors.rts, 0.2) });
+      charts.push(new XYChart(host, {
+        theme, traces, xLog: false, yLog: false, xLabel: 'Time since first epoch (s)', xName: 't', yLabel: `${label} (m)`, height: 300,
+        formatX: (v) => `${formatSci(v, 5)} s`, formatY: (v) => formatSci(v, 4), bandLabel: 'shaded: \u00b1\u03c3',
+        note: s.decimated ? `${formatInt(s.points)} epochs drawn as ${formatInt(s.shown)} points (smallest and largest of each bucket).` : `All ${formatInt(s.points)} epochs are drawn.`,
+        describe: `Chart of the ${label.toLowerCase()} position error: raw, filtered, smoothed and naive, with plus and minus one sigma bands.`,
+      }));
+      if (c.velocity_mps && c.raw_velocity_mps && c.raw_velocity_mps.some(Number.isFinite)) {
+        const vt = [{ label: 'measured', group: 'raw', color: colors.meas, x: s.x, y: c.raw_velocity_mps, style: 'thin' }];
+        vt.push({ label: 'filtered (hybrid)', group: 'filtered', color: colors.hybrid, x: s.x, y: c.velocity_mps, style: 'line', ...band('velocity_mps', 'velocity_sd_mps'), bandColor: withAlpha(colors.hybrid, 0.16) });
+        if (c.smoothed_velocity_mps) vt.push({ label: 'smoothed (RTS)', group: 'smoothed', color: colors.rts, x: s.x, y: c.smoothed_velocity_mps, style: 'line', ...band('smoothed_velocity_mps', 'smoothed_velocity_sd_mps'), bandColor: withAlpha(colors.rts, 0.2) });
+        velHost.append(h('h3', { class: 'chart-title', text: `${label} velocity (m/s)` }));
+        charts.push(new XYChart(velHost, {
+          theme, traces: vt, xLog: false, yLog: false, xLabel: 'Time since first epoch (s)', xName: 't', yLabel: `${label} velocity (m/s)`, height: 240,
+          formatX: (v) => `${formatSci(v, 5)} s`, formatY: (v) => formatSci(v, 4), bandLabel: 'shaded: \u00b1\u03c3',
+          describe: `Chart of the ${label.toLowerCase()} velocity: measured, filtered and smoothed, with plus and minus one sigma bands.`,
+        }));
+      }
+    }
+  }
+
+  render();
+
+  return {
+    update(r) { result = r; render(); },
+    clear() { result = null; render(); },
+    refresh() { if (visible && data) draw(); },
+    visible(on) {
+      visible = on;
+      if (on && dirty && result && els) { work.start(); compute(); }
+    },
+  };
+}
