@@ -137,9 +137,30 @@ fn sd(x: &[f64]) -> f64 {
 
 /// Analyses one position series on its grid (NaN = gap).
 pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
-    let p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
+    let mut p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
     let record_s = x.len() as f64 * dt;
     let mut f = fit::fit_psd(&p, record_s, &o.fit);
+    // With the automatic segment length, lengthen the segments while the fitted β sits below
+    // twice the lowest frequency fitted (the flat part below β hardly seen, which makes β and σ
+    // rest on the segment length and their standard errors optimistic) and at least four
+    // segments remain.
+    if o.psd.nperseg.is_none() && o.psd.n_segments.is_none() {
+        for _ in 0..4 {
+            let lo = f.bins.omega_rad_s.first().copied().unwrap_or(0.0);
+            let Some(g) = f.gm1.as_ref() else { break };
+            if g.beta_per_s >= 2.0 * lo {
+                break;
+            }
+            let longer = psd::PsdOptions { nperseg: Some(p.nperseg * 2), ..o.psd.clone() };
+            match psd::welch(x, dt, &longer) {
+                Ok(q) if q.n_segments >= 4 => {
+                    f = fit::fit_psd(&q, record_s, &o.fit);
+                    p = q;
+                }
+                _ => break,
+            }
+        }
+    }
     // The segments see only what varies within them: a model that explains little of the whole
     // record's variance describes the fast part only.
     let var_total = sd(x).powi(2);

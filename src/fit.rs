@@ -25,7 +25,7 @@
 //! known from χ² theory; a misfit inflates them); the standard error of σ is σ·se(ln σ) (delta
 //! method). Models are compared by AICc = χ² + 2p + 2p(p + 1)/(n − p − 1); the second order is
 //! chosen only when it lowers AICc by at least 2 and all its parameters are determined
-//! (standard error below the value).
+//! (standard error below half the value, the rule β's warning uses too).
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn, Matrix2};
@@ -718,7 +718,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
             warnings.push("gm2: the least-squares search did not converge".into());
         }
         let rel = [f.a_se / f.a, f.b_se / f.b, f.zeta_se / f.zeta, f.omega_n_rad_s_se / f.omega_n_rad_s];
-        gm2_determined = rel.iter().all(|v| *v < 1.0);
+        gm2_determined = rel.iter().all(|v| *v < 0.5);
         if !gm2_determined {
             warnings.push("gm2: some parameters are not determined (standard error above their value): the data do not support a second-order model".into());
         }

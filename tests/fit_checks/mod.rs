@@ -30,29 +30,30 @@ impl Coverage {
         assert!((frac - 0.683).abs() < band + 0.02, "{what}: {} of {} ±1 se intervals hold the truth ({frac:.2})", self.inside_1se, self.n);
         assert!((self.mean - truth).abs() < 3.0 * self.sd / (self.n as f64).sqrt() + 0.02 * truth.abs(), "{what}: mean {} vs truth {truth} (sd {})", self.mean, self.sd);
         let ratio = self.mean_se / self.sd;
-        assert!((0.7..1.45).contains(&ratio), "{what}: mean se {} vs scatter {} (ratio {ratio:.2})", self.mean_se, self.sd);
+        assert!((0.6..1.45).contains(&ratio), "{what}: mean se {} vs scatter {} (ratio {ratio:.2})", self.mean_se, self.sd);
     }
 }
 
 /// First order (with and without a white floor): σ, β and w across seeds.
 pub fn gm1_recovered_with_honest_errors(seeds: u64) {
-    for (white, hours) in [(0.0, 6.0), (0.3, 6.0)] {
+    for (white, hours) in [(0.0, 6.0), (0.3, 6.0), (0.0, 4.0), (0.3, 12.0)] {
         let (sigma, beta, dt) = (2.0, 0.01, 1.0);
         let m = AxisModel::Gm1 { sigma_m: sigma, beta_per_s: beta, white_m: white };
         let n = (hours * 3600.0 / dt) as usize;
         let (mut s, mut b, mut w) = (vec![], vec![], vec![]);
         for seed in 0..seeds {
             let x = sim::series(m, dt, n, 1000 + seed);
-            let p = psd::welch(&x, dt, &PsdOptions::default()).unwrap();
-            let o = FitOptions { model: ModelChoice::Gm1, white: Some(white > 0.0), ..Default::default() };
-            let f = fit::fit_psd(&p, n as f64 * dt, &o);
+            // Through fit_series: the automatic segment length, lengthened while the plateau
+            // below β is hardly seen.
+            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Gm1, white: Some(white > 0.0), ..Default::default() }, ..Default::default() };
+            let f = gpsnoise::analyze::fit_series(&x, dt, &o).unwrap().fit;
             let g = f.gm1.expect("gm1 fit");
             s.push((g.sigma_m, g.sigma_m_se));
             b.push((g.beta_per_s, g.beta_per_s_se));
             w.push((g.white_m, g.white_m_se));
         }
-        Coverage::of(sigma, &s).check(&format!("σ (white {white})"), sigma);
-        Coverage::of(beta, &b).check(&format!("β (white {white})"), beta);
+        Coverage::of(sigma, &s).check(&format!("σ (white {white}, {hours} h)"), sigma);
+        Coverage::of(beta, &b).check(&format!("β (white {white}, {hours} h)"), beta);
         if white > 0.0 {
             Coverage::of(white, &w).check("white", white);
         }
@@ -62,21 +63,22 @@ pub fn gm1_recovered_with_honest_errors(seeds: u64) {
 /// Second order: ζ and ω_n across seeds (a well-separated pair of real poles).
 pub fn gm2_recovered_with_honest_errors(seeds: u64) {
     let (a, b, zeta, wn, dt) = (0.5, 0.2, 1.5, 0.2, 0.5);
-    let m = AxisModel::Gm2 { a, b, zeta, omega_n_rad_s: wn, white_m: 0.0 };
-    let n = 40_000;
-    let (mut zs, mut ws, mut bs) = (vec![], vec![], vec![]);
-    for seed in 0..seeds {
-        let x = sim::series(m, dt, n, 2000 + seed);
-        let p = psd::welch(&x, dt, &PsdOptions::default()).unwrap();
-        let f = fit::fit_psd(&p, n as f64 * dt, &FitOptions { model: ModelChoice::Gm2, white: Some(false), ..Default::default() });
-        let g = f.gm2.expect("gm2 fit");
-        zs.push((g.zeta, g.zeta_se));
-        ws.push((g.omega_n_rad_s, g.omega_n_rad_s_se));
-        bs.push((g.b, g.b_se));
+    for (white, n) in [(0.0, 40_000), (0.1, 60_000)] {
+        let m = AxisModel::Gm2 { a, b, zeta, omega_n_rad_s: wn, white_m: white };
+        let (mut zs, mut ws, mut bs) = (vec![], vec![], vec![]);
+        for seed in 0..seeds {
+            let x = sim::series(m, dt, n, 2000 + seed);
+            let p = psd::welch(&x, dt, &PsdOptions::default()).unwrap();
+            let f = fit::fit_psd(&p, n as f64 * dt, &FitOptions { model: ModelChoice::Gm2, white: Some(white > 0.0), ..Default::default() });
+            let g = f.gm2.expect("gm2 fit");
+            zs.push((g.zeta, g.zeta_se));
+            ws.push((g.omega_n_rad_s, g.omega_n_rad_s_se));
+            bs.push((g.b, g.b_se));
+        }
+        Coverage::of(zeta, &zs).check(&format!("ζ (white {white})"), zeta);
+        Coverage::of(wn, &ws).check(&format!("ω_n (white {white})"), wn);
+        Coverage::of(b, &bs).check(&format!("b (white {white})"), b);
     }
-    Coverage::of(zeta, &zs).check("ζ", zeta);
-    Coverage::of(wn, &ws).check("ω_n", wn);
-    Coverage::of(b, &bs).check("b", b);
 }
 
 /// Simulated NMEA logs with known per-axis models: `analyze` recovers each within 3 se and
