@@ -109,6 +109,9 @@ pub fn allan(y: &[f64], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> 
     }
     let rs = runs(y);
     let longest = rs.iter().map(|r| r.1).max().unwrap_or(0);
+    if o.taus == Taus::All && longest > 100_000 {
+        return Err(PsdError::BadOption(format!("taus = all costs O(n²) for {longest} samples; use octave or decade")));
+    }
     if longest < 3 {
         return Err(PsdError::TooShort { longest_run: longest, nperseg: 3 });
     }
@@ -124,7 +127,6 @@ pub fn allan(y: &[f64], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> 
         }
         cum.push(c);
     }
-    let n_total: usize = rs.iter().map(|r| r.1).sum();
     let mut out = Allan {
         convention: ALLAN_CONVENTION,
         dt_s,
@@ -157,8 +159,16 @@ pub fn allan(y: &[f64], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> 
             continue;
         }
         let avar = ss / (2.0 * count as f64);
-        let nf = n_total as f64;
-        let edf = ((3.0 * (nf - 1.0) / (2.0 * mf) - 2.0 * (nf - 2.0) / nf) * 4.0 * mf * mf / (4.0 * mf * mf + 5.0)).max(1.0);
+        // Summed over the runs that hold a window of 2m samples; N of the formula is the
+        // run's number of phase points (samples + 1).
+        let edf = cum
+            .iter()
+            .filter(|c| c.len() > 2 * m + 1)
+            .map(|c| {
+                let nf = c.len() as f64;
+                ((3.0 * (nf - 1.0) / (2.0 * mf) - 2.0 * (nf - 2.0) / nf) * 4.0 * mf * mf / (4.0 * mf * mf + 5.0)).max(1.0)
+            })
+            .sum::<f64>();
         let (lo, hi) = match ChiSquared::new(edf) {
             Ok(d) => ((avar * edf / d.inverse_cdf(1.0 - a)).sqrt(), (avar * edf / d.inverse_cdf(a)).sqrt()),
             Err(_) => (f64::NAN, f64::NAN),

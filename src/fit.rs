@@ -77,7 +77,9 @@ impl Default for BinOptions {
 /// Groups a PSD's FFT bins k ≥ k_min into log bins, as [`crate::psd`]'s `bins` but starting at
 /// k_min (the degrees of freedom of each bin follow the same rule).
 pub fn bins_from_psd(p: &Psd, o: &BinOptions) -> FitBins {
-    let k0 = o.k_min.max(1);
+    // A least-squares line removed from each segment takes power from the low bins too
+    // (falling as about k⁻³ under Hann): start higher then.
+    let k0 = if p.detrend == crate::psd::Detrend::Linear { o.k_min.max(4) } else { o.k_min.max(1) };
     let wmax = o.omega_max_rad_s.unwrap_or(f64::INFINITY);
     let mut b = FitBins::default();
     if p.psd.len() <= k0 {
@@ -348,8 +350,10 @@ pub fn fit_with(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64], fixed: Opti
         Some(inv) if inv.iter().all(|v| v.is_finite()) && (0..p).all(|i| inv[(i, i)] > 0.0) => inv * scale,
         _ => DMatrix::from_element(p, p, f64::NAN),
     };
-    let pf = p as f64;
-    let aicc = chi2 + 2.0 * pf + if n > p + 1 { 2.0 * pf * (pf + 1.0) / (n - p - 1) as f64 } else { f64::INFINITY };
+    // The penalty counts every parameter of the model, a held one too (as Stats.n_params).
+    let pk = kind.n_params();
+    let pf = pk as f64;
+    let aicc = chi2 + 2.0 * pf + if n > pk + 1 { 2.0 * pf * (pf + 1.0) / (n - pk - 1) as f64 } else { f64::INFINITY };
     // Back to the full θ: the held parameter has no variance.
     let full = prob.full(&theta);
     let pn = full.len();
@@ -471,6 +475,10 @@ pub struct Gm1Fit {
     pub white_m: f64,
     pub white_m_se: f64,
     pub with_white: bool,
+    /// β held at a bound of the band the bins cover (its standard error is then NaN).
+    pub beta_at_bound: bool,
+    /// β at least twice the lowest frequency fitted: the flat part below β is in the data.
+    pub plateau_seen: bool,
     pub time_constant_s: f64,
     /// S(ω) = psd_numerator/(ω² + psd_pole²): 2σ²β and β² (Table 1's first-order row).
     pub psd_numerator: f64,
@@ -543,10 +551,12 @@ pub fn gm1_from(r: &RawFit, dt_model_s: f64) -> Gm1Fit {
         sigma_m: s,
         beta_per_s: b,
         sigma_m_se: s * se_of(&r.cov, p, 0),
-        beta_per_s_se: b * se_of(&r.cov, p, 1),
+        beta_per_s_se: if r.at_bound == Some(1) { f64::NAN } else { b * se_of(&r.cov, p, 1) },
         white_m: w,
         white_m_se: wse,
         with_white: r.kind.white(),
+        beta_at_bound: r.at_bound == Some(1),
+        plateau_seen: true,
         time_constant_s: 1.0 / b,
         psd_numerator: 2.0 * s * s * b,
         psd_beta_sq: b * b,
@@ -640,13 +650,25 @@ pub struct SeriesFit {
 /// length (for the warnings and the bound).
 pub fn fit_psd(p: &Psd, record_s: f64, o: &FitOptions) -> SeriesFit {
     let bins = bins_from_psd(p, &o.bins);
-    fit_bins(bins, p.dt_s, p.variance, record_s, p.resolution_rad_s, o)
+    let mut f = fit_bins(bins, p.dt_s, p.variance, record_s, p.resolution_rad_s, o);
+    // The bound counts the samples present, not the span with its gaps.
+    if let (Some(g), Some(_)) = (f.gm1.as_ref(), f.beta_rel_sd_bound) {
+        f.beta_rel_sd_bound = Some(crate::plan::beta_bound(g.beta_per_s, p.n_samples as f64 * p.dt_s, p.dt_s));
+    }
+    f
 }
 
 /// Fits the models to prepared bins (the entry point the curve_fit comparison uses).
 pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution_rad_s: f64, o: &FitOptions) -> SeriesFit {
     let mut warnings = Vec::new();
-    let dt_model = o.dt_model_s.unwrap_or(dt);
+    let dt_model = match o.dt_model_s {
+        Some(d) if d.is_finite() && d > 0.0 => d,
+        Some(d) => {
+            warnings.push(format!("dt_model_s = {d} is not a positive number of seconds: the series' interval {dt} s is used"));
+            dt
+        }
+        None => dt,
+    };
     let n = bins.y.len();
     let mut out = SeriesFit { gm1: None, gm2: None, selected: None, warnings: vec![], bins, record_s, beta_rel_sd_bound: None, raw: vec![] };
     if n < 6 {
@@ -665,7 +687,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
     let g2 = if o.model == ModelChoice::Gm1 { None } else { pick(&g2_kinds) };
     let nyq = std::f64::consts::PI / dt;
     if let Some(r) = &g1 {
-        let f = gm1_from(r, dt_model);
+        let mut f = gm1_from(r, dt_model);
         if !r.converged {
             warnings.push("gm1: the least-squares search did not converge".into());
         }
@@ -686,7 +708,8 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
             warnings.push(format!("gm1: β = {:.3e} /s is near or above the Nyquist frequency {:.3e} rad/s: the spectrum is flat, no correlated component is resolved", f.beta_per_s, nyq));
         }
         let w_lo = out.bins.omega_rad_s[0].max(resolution_rad_s);
-        if f.beta_per_s < 2.0 * w_lo {
+        f.plateau_seen = f.beta_per_s >= 2.0 * w_lo;
+        if !f.plateau_seen {
             warnings.push(format!(
                 "gm1: β = {:.3e} /s is below twice the lowest frequency fitted ({:.3e} rad/s): the flat part of the spectrum below β is hardly seen, so β rests on the segment length; use longer segments",
                 f.beta_per_s, w_lo
@@ -720,7 +743,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         let rel = [f.a_se / f.a, f.b_se / f.b, f.zeta_se / f.zeta, f.omega_n_rad_s_se / f.omega_n_rad_s];
         gm2_determined = rel.iter().all(|v| *v < 0.5);
         if !gm2_determined {
-            warnings.push("gm2: some parameters are not determined (standard error above their value): the data do not support a second-order model".into());
+            warnings.push("gm2: some parameters are not determined (standard error above half their value): the data do not support a second-order model".into());
         }
         if let Some([_, p2]) = f.poles_rad_s {
             if p2 > 2.0 * nyq {

@@ -72,6 +72,18 @@ pub fn axis_on_grid(summary: &series::Summary, s: &series::Series, axis: series:
     if !col.iter().any(|v| v.is_finite()) {
         return Err(format!("the log has no {} {} values", axis.name(), if axis.unit() == "m" { "position" } else { "velocity" }));
     }
+    // A date or clock jump can stretch the time line far beyond the epochs on it.
+    let span = times.last().copied().unwrap_or(0.0) - times.first().copied().unwrap_or(0.0);
+    let points = span.abs() / dt + 1.0;
+    if points > 1e6 && points > 20.0 * times.len() as f64 {
+        return Err(format!(
+            "the {} values span {:.0} s on the time line ({:.0} grid points for {} epochs): a date or clock jump? analyse the sessions separately",
+            axis.name(),
+            span,
+            points,
+            times.len()
+        ));
+    }
     let (g, off) = psd::on_grid(&s.t_s, col, dt).map_err(|e| e.to_string())?;
     Ok((g, dt, off))
 }

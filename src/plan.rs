@@ -12,6 +12,10 @@
 //!   (rad/s) and the segment length 2π/W.
 //! - Random error ε_r = 1/√n_d (eq. 5) gives n_d = ⌈1/ε_r²⌉ segments, and the record
 //!   T_r = n_d · 2π/W (eq. 6, non-overlapping segments).
+//! - Both hold for the paper's Bartlett averaging: rectangular, non-overlapping segments
+//!   (`psd --window rect --overlap 0`). The Hann window's 1.5-bin noise bandwidth makes the
+//!   bias about 2.25 times larger at the same segment length, and overlap changes ν
+//!   (`psd`'s `dof` gives the real figure).
 //!
 //! # The β planner
 //! For a first-order Gauss–Markov series sampled every Δt, Ψ = e^{−βΔt} is the coefficient of
@@ -343,8 +347,8 @@ pub fn monte_carlo_beta(o: &MonteCarloOptions) -> Result<MonteCarlo, String> {
     if n < 3 || o.runs < 2 {
         return Err("need at least 3 samples per record and 2 runs".into());
     }
-    if (n as f64) * (o.runs as f64) > 2e9 {
-        return Err(format!("{} runs of {n} samples is too much work", o.runs));
+    if n > 100_000_000 || (n as f64) * (o.runs as f64) > 2e9 {
+        return Err(format!("{} runs of {n} samples is too much work (at most 1e8 samples a run and 2e9 in all)", o.runs));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let p = Gm1 { sigma_m: o.sigma_m, beta_per_s: o.beta_per_s };

@@ -250,6 +250,12 @@ fn flagged(g: &Gm1Fit, dt: f64) -> Option<String> {
     if g.beta_per_s > 0.5 * std::f64::consts::PI / dt {
         return Some(format!("β = {:.3e} /s is near the Nyquist frequency: no correlated error resolved", g.beta_per_s));
     }
+    if !g.plateau_seen {
+        return Some(format!("β = {:.3e} /s rests on the segment length (the flat part of the spectrum below it is hardly seen): not identified", g.beta_per_s));
+    }
+    if g.beta_at_bound {
+        return Some(format!("β is held at a bound of the band the spectrum covers ({:.3e} /s): not identified", g.beta_per_s));
+    }
     if !(g.beta_per_s_se / g.beta_per_s < 0.5) {
         return Some(format!("β's standard error is {:.0} % of β: not determined", 100.0 * g.beta_per_s_se / g.beta_per_s));
     }

@@ -21,14 +21,15 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
-import { chromium } from 'playwright-core';
+import { pathToFileURL } from 'node:url';
+import {
+  ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, recompute as recomputeView, outputs as viewOutputs, canvasStats, selectIn,
+} from './harness.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
 const AXES = ['north', 'east', 'up'];
 // The sample's true models (gpsnoise simulate's defaults = the paper's Table 2).
@@ -39,33 +40,7 @@ const GM1_KEYS = ['sigma_m', 'sigma_m_se', 'beta_per_s', 'beta_per_s_se', 'time_
   'discrete.psi', 'discrete.gain_m', 'discrete.paper_eq12_gain', 'stats.chi2', 'stats.aicc'];
 const GM2_PARAMS = ['a', 'b', 'zeta', 'omega_n_rad_s'];
 
-let server;
-let baseUrl;
-let browser;
 let tmp;
-
-function findChromium() {
-  if (process.env.CHROMIUM) return process.env.CHROMIUM;
-  const r = spawnSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' });
-  const found = r.stdout.trim().split('\n')[0];
-  if (!found) throw new Error('No Chromium found (command -v chromium). Install the distribution\'s chromium package or set CHROMIUM=/path/to/chromium.');
-  return found;
-}
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
-    let out = '', err = '';
-    const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /^Serving GPS Noise Lab at (http:\/\/127\.0\.0\.1:\d+\/)$/m.exec(out);
-      if (m) { clearTimeout(timer); resolve({ child, url: m[1] }); }
-    });
-    child.stderr.on('data', (d) => { err += d; });
-    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited with ${code}.\n${err}`)); });
-  });
-}
 
 function cli(args) {
   const r = spawnSync(CLI, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
@@ -85,103 +60,20 @@ async function analyzeWasm(file, options) {
   return wasmCore.analyze(readFileSync(file), options);
 }
 
-before(async () => {
-  if (!process.env.SKIP_BUILD) {
-    const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
-    if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
-  }
-  if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
+startSiteAndBrowser();
+
+before(() => {
   if (!existsSync(CLI)) throw new Error(`${CLI} is missing: run bash scripts/build.sh`);
   tmp = mkdtempSync(path.join(os.tmpdir(), 'gpsnoise-identify-'));
-  const s = await startServer();
-  server = s.child;
-  baseUrl = s.url;
-  browser = await chromium.launch({
-    executablePath: findChromium(),
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
 });
 
-after(async () => {
-  await browser?.close();
-  server?.kill();
+after(() => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
-async function openPage() {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
-  const page = await context.newPage();
-  const problems = [];
-  const requests = new Set();
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('crash', () => problems.push('page crashed'));
-  page.on('request', (r) => requests.add(r.url()));
-  context.on('request', (r) => requests.add(r.url()));
-  const response = await page.goto(baseUrl);
-  assert.equal(response.status(), 200);
-  await page.waitForFunction(() => ['ready', 'failed'].includes(document.body.dataset.engine), null, { timeout: 30000 });
-  assert.equal(await page.evaluate(() => document.body.dataset.engine), 'ready', `the WebAssembly core did not load: ${await page.locator('#alerts').innerText()}`);
-  await page.evaluate(() => {
-    window.__states = [];
-    new MutationObserver(() => window.__states.push(document.body.dataset.state ?? ''))
-      .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
-  });
-  return { context, page, problems, requests };
-}
-
-function assertClean({ problems, requests }) {
-  assert.deepEqual(problems, [], 'no console error, page error or crash');
-  const origin = new URL(baseUrl).origin;
-  const foreign = [...requests].filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('blob:') && !u.startsWith('data:'));
-  assert.deepEqual(foreign, [], 'every request stays on the page\'s origin');
-}
-
-async function waitForView(page, view, timeout = 120000) {
-  await page.waitForFunction((v) => {
-    const s = document.querySelector(`#view-${v}`)?.dataset.state;
-    return (s === 'done' || s === 'error') && document.body.dataset.state !== 'running';
-  }, view, { timeout });
-  return page.evaluate((v) => document.querySelector(`#view-${v}`).dataset.state, view);
-}
-
-/** Do something that makes the view recompute; check body[data-state] went running → done. */
-async function recompute(page, view, action) {
-  await page.evaluate(() => { window.__states = []; delete document.body.dataset.state; });
-  await action();
-  await page.waitForFunction(() => document.body.dataset.state === 'done' || document.body.dataset.state === 'error', null, { timeout: 120000 });
-  const state = await waitForView(page, view);
-  const states = await page.evaluate(() => window.__states);
-  const run = states.indexOf('running');
-  assert.ok(run >= 0 && states.indexOf('done', run) > run, `data-state went running → done (saw ${JSON.stringify(states)})`);
-  if (state !== 'done') assert.fail(`#view-${view} ended in ${state}: ${(await page.locator(`#view-${view}`).innerText()).slice(0, 600)}`);
-}
-
-/** Every [data-out] of the view: path → number (or string when not numeric, '' for none). */
-async function outputs(page) {
-  const pairs = await page.$$eval('#view-identify [data-out]', (els) => els.map((e) => [e.dataset.out, e.dataset.value]));
-  const m = new Map();
-  for (const [k, v] of pairs) {
-    assert.ok(!m.has(k), `${k} appears once`);
-    m.set(k, v !== '' && Number.isFinite(Number(v)) ? Number(v) : v);
-  }
-  return m;
-}
-
-/** uPlot canvases inside a root: size and clearly coloured (series) pixels. */
-async function canvasStats(page, root) {
-  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} .uplot canvas`)].map((c) => {
-    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
-    let coloured = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      const mx = Math.max(data[i], data[i + 1], data[i + 2]), mn = Math.min(data[i], data[i + 1], data[i + 2]);
-      if (data[i + 3] > 100 && mx - mn > 60) coloured++;
-    }
-    return { width: c.width, height: c.height, coloured };
-  }), root);
-}
+// This view's [data-out] values; a failed recomputation quotes the view's first 600 characters.
+const outputs = (page) => viewOutputs(page, 'identify');
+const recompute = (page, view, action) => recomputeView(page, view, action, { maxText: 600 });
 
 const getPath = (o, p) => p.split('.').reduce((v, k) => (v == null ? undefined : v[k]), o);
 const isNum = (v) => typeof v === 'number' && Number.isFinite(v);
@@ -294,8 +186,6 @@ async function downloadText(page, name) {
   const [dl] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name }).click()]);
   return readFileSync(await dl.path(), 'utf8');
 }
-
-const selectIn = (page, id, value) => page.locator(`#${id}`).selectOption(String(value));
 
 // ------------------------------------------------------------------ the sample
 

@@ -5,95 +5,20 @@
 // GPSNOISE_BIN overrides the path), playwright-core from node_modules and a system Chromium
 // (`command -v chromium`, or CHROMIUM=/path). Never downloads a browser.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync, readdirSync, mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { ROOT, baseUrl, browser, startSiteAndBrowser, openPage, assertClean, canvasStats } from './harness.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const LOG = path.join(ROOT, 'tests', 'data', 'logs', 'gpsd_telit-he910.log');
 const CLI = process.env.GPSNOISE_BIN || path.join(ROOT, 'target', 'release', 'gpsnoise');
 const HEADERS = JSON.parse(readFileSync(path.join(ROOT, 'pkg-config', 'headers.json'), 'utf8'));
 const REL = 1e-9;
 
-let server;
-let baseUrl;
-let browser;
-
-function findChromium() {
-  if (process.env.CHROMIUM) return process.env.CHROMIUM;
-  const r = spawnSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' });
-  const found = r.stdout.trim().split('\n')[0];
-  if (!found) throw new Error('No Chromium found (command -v chromium). Install the distribution\'s chromium package or set CHROMIUM=/path/to/chromium.');
-  return found;
-}
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
-    let out = '', err = '';
-    const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /^Serving GPS Noise Lab at (http:\/\/127\.0\.0\.1:\d+\/)$/m.exec(out);
-      if (m) { clearTimeout(timer); resolve({ child, url: m[1], firstLine: out.split('\n')[0] }); }
-    });
-    child.stderr.on('data', (d) => { err += d; });
-    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited with ${code}.\n${err}`)); });
-  });
-}
-
-before(async () => {
-  if (!process.env.SKIP_BUILD) {
-    const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
-    if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
-  }
-  if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
-  const s = await startServer();
-  server = s.child;
-  baseUrl = s.url;
-  browser = await chromium.launch({
-    executablePath: findChromium(),
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-});
-
-after(async () => {
-  await browser?.close();
-  server?.kill();
-});
-
-/** A fresh context and page that records console errors, page errors and every request. */
-async function openPage() {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-  const page = await context.newPage();
-  const problems = [];
-  const requests = new Set();
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('crash', () => problems.push('page crashed'));
-  page.on('request', (r) => requests.add(r.url()));
-  context.on('request', (r) => requests.add(r.url()));
-  const response = await page.goto(baseUrl);
-  assert.equal(response.status(), 200);
-  await page.waitForFunction(() => document.body.dataset.engine === 'ready' || document.body.dataset.engine === 'failed', null, { timeout: 30000 });
-  const engine = await page.evaluate(() => document.body.dataset.engine);
-  assert.equal(engine, 'ready', `the WebAssembly core did not load: ${await page.locator('#alerts').innerText()}`);
-  return { context, page, problems, requests, response };
-}
-
-function assertClean({ problems, requests }) {
-  assert.deepEqual(problems, [], 'no console error, page error or crash');
-  const origin = new URL(baseUrl).origin;
-  const foreign = [...requests].filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('blob:') && !u.startsWith('data:'));
-  assert.deepEqual(foreign, [], 'every request stays on the page\'s origin');
-}
+startSiteAndBrowser();
 
 async function waitForResults(page, timeout = 60000) {
   await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state), null, { timeout });
@@ -162,21 +87,6 @@ async function runAndWait(page, action, timeout = 60000) {
   await page.evaluate(() => { delete document.body.dataset.state; });
   await action();
   await waitForResults(page, timeout);
-}
-
-/** Every uPlot canvas: its size and how many clearly coloured (series) pixels it has. */
-async function canvasStats(page) {
-  return page.evaluate(() => [...document.querySelectorAll('.uplot canvas')].map((c) => {
-    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
-    let painted = 0, coloured = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      if (data[i + 3] === 0) continue;
-      painted++;
-      const mx = Math.max(data[i], data[i + 1], data[i + 2]), mn = Math.min(data[i], data[i + 1], data[i + 2]);
-      if (data[i + 3] > 100 && mx - mn > 60) coloured++;
-    }
-    return { width: c.width, height: c.height, painted, coloured };
-  }));
 }
 
 test('the served page sends the headers of pkg-config/headers.json', async () => {

@@ -128,7 +128,8 @@ pub fn untrustworthy_fits_are_flagged() {
     let x = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 1.0 }, 1.0, 20_000, 10);
     let p = psd::welch(&x, 1.0, &PsdOptions::default()).unwrap();
     let f = fit::fit_psd(&p, 20_000.0, &FitOptions { white: Some(false), model: ModelChoice::Gm1, ..Default::default() });
-    assert!(has(&f.warnings, "flat") || has(&f.warnings, "not determined"), "{:?}", f.warnings);
+    // Flat: β pushed to or past Nyquist (held at the upper bound, or warned as near Nyquist).
+    assert!(has(&f.warnings, "upper bound") || has(&f.warnings, "Nyquist"), "{:?}", f.warnings);
     // Too few bins to fit anything.
     let x = sim::series(AxisModel::gm1(1.0, 0.1), 1.0, 40, 11);
     let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(8), ..Default::default() }).unwrap();
