@@ -57,8 +57,9 @@ def main():
                 need = run(["plan", "--model", "gm1", "--beta", str(beta), "--beta-accuracy", "0.1", "--json"])["record_s"]
                 tr = run(["plan", "--model", "gm1", "--beta", str(beta), "--eps-b", "0.01", "--eps-r", "0.2", "--json"])["record_s"]
                 bound = f.get("beta_rel_sd_bound")
-                sig = f"{g['sigma_m']:.3g} ± {g['sigma_m_se']:.2g}"
-                bet = f"{beta:.3g} ± {g['beta_per_s_se']:.2g}"
+                fmt = lambda v: "–" if v is None else f"{v:.2g}"
+                sig = f"{g['sigma_m']:.3g} ± {fmt(g['sigma_m_se'])}"
+                bet = f"{beta:.3g} ± {fmt(g['beta_per_s_se'])}"
                 cr = f"{100 * bound:.0f} %" if bound is not None else "–"
                 needs, trs = hours(need), hours(tr)
             else:
