@@ -723,7 +723,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
                 10.0 * f.time_constant_s
             ));
         }
-        if !(f.beta_per_s_se / f.beta_per_s < 0.5) {
+        if !f.beta_at_bound && !(f.beta_per_s_se / f.beta_per_s < 0.5) {
             warnings.push(format!("gm1: β's standard error is {:.0} % of β: not determined", 100.0 * f.beta_per_s_se / f.beta_per_s));
         }
         if f.with_white && !(f.white_m_se / f.white_m < 0.5) {
