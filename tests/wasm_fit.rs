@@ -42,9 +42,11 @@ fn binding_analyze_equals_the_core() {
     let mut diffs = Vec::new();
     for axis in ["north", "east", "up"] {
         for k in ["sigma_m", "beta_per_s", "sigma_m_se", "beta_per_s_se", "white_m"] {
-            let (g, w) = (got["fits"][axis]["gm1"][k].as_f64().unwrap(), want["fits"][axis]["gm1"][k].as_f64().unwrap());
-            if (g - w).abs() > 1e-9 * w.abs().max(1e-12) {
-                diffs.push(format!("{axis} {k}: {g} vs {w}"));
+            // A value with no standard error (NaN) is null in both.
+            match (got["fits"][axis]["gm1"][k].as_f64(), want["fits"][axis]["gm1"][k].as_f64()) {
+                (Some(g), Some(w)) if (g - w).abs() <= 1e-9 * w.abs().max(1e-12) => {}
+                (None, None) => {}
+                (g, w) => diffs.push(format!("{axis} {k}: {g:?} vs {w:?}")),
             }
         }
         assert_eq!(got["fits"][axis]["selected"], want["fits"][axis]["selected"]);
