@@ -47,24 +47,36 @@ impl Gm2 {
 }
 
 /// The error model of one axis: first- or second-order, plus white noise (`white_m`, default
-/// 0). In JSON the fields decide: `{sigma_m, beta_per_s}` or `{a, b, zeta, omega_n_rad_s}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// 0). In JSON the fields decide: `{sigma_m, beta_per_s}` or `{a, b, zeta, omega_n_rad_s}`;
+/// a field of neither, or a mix, is an error naming it (not silently a default).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum AxisModel {
-    Gm1 {
-        sigma_m: f64,
-        beta_per_s: f64,
-        #[serde(default)]
-        white_m: f64,
-    },
-    Gm2 {
-        a: f64,
-        b: f64,
-        zeta: f64,
-        omega_n_rad_s: f64,
-        #[serde(default)]
-        white_m: f64,
-    },
+    Gm1 { sigma_m: f64, beta_per_s: f64, white_m: f64 },
+    Gm2 { a: f64, b: f64, zeta: f64, omega_n_rad_s: f64, white_m: f64 },
+}
+
+impl<'de> Deserialize<'de> for AxisModel {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let m = std::collections::BTreeMap::<String, f64>::deserialize(d)?;
+        const GM1: [&str; 3] = ["sigma_m", "beta_per_s", "white_m"];
+        const GM2: [&str; 5] = ["a", "b", "zeta", "omega_n_rad_s", "white_m"];
+        let get = |k: &str| m.get(k).copied().ok_or_else(|| D::Error::custom(format!("axis model: missing field `{k}`")));
+        let white_m = m.get("white_m").copied().unwrap_or(0.0);
+        let first_order = m.contains_key("sigma_m") || m.contains_key("beta_per_s");
+        let allowed: &[&str] = if first_order { &GM1 } else { &GM2 };
+        if let Some(k) = m.keys().find(|k| !allowed.contains(&k.as_str())) {
+            return Err(D::Error::custom(format!(
+                "axis model: unknown field `{k}` (a first-order model has sigma_m, beta_per_s, white_m; a second-order one a, b, zeta, omega_n_rad_s, white_m)"
+            )));
+        }
+        Ok(if first_order {
+            AxisModel::Gm1 { sigma_m: get("sigma_m")?, beta_per_s: get("beta_per_s")?, white_m }
+        } else {
+            AxisModel::Gm2 { a: get("a")?, b: get("b")?, zeta: get("zeta")?, omega_n_rad_s: get("omega_n_rad_s")?, white_m }
+        })
+    }
 }
 
 impl AxisModel {
@@ -370,6 +382,18 @@ mod tests {
         let neff = n * (1.0 - psi * psi) / (1.0 + psi * psi);
         assert!((var / 4.0 - 1.0).abs() < 4.0 * (2.0 / neff).sqrt(), "var {var}");
         assert!((c1 / var - psi).abs() < 4.0 * ((1.0 - psi * psi) / n).sqrt() + 0.01, "rho1 {}", c1 / var);
+    }
+
+    #[test]
+    fn axis_model_json_refuses_unknown_and_mixed_fields() {
+        let ok: AxisModel = serde_json::from_str(r#"{"sigma_m": 1, "beta_per_s": 0.01}"#).unwrap();
+        assert_eq!(ok, AxisModel::gm1(1.0, 0.01));
+        let g2: AxisModel = serde_json::from_str(r#"{"a": 1, "b": 2, "zeta": 3, "omega_n_rad_s": 0.5, "white_m": 0.1}"#).unwrap();
+        assert_eq!(g2, AxisModel::Gm2 { a: 1.0, b: 2.0, zeta: 3.0, omega_n_rad_s: 0.5, white_m: 0.1 });
+        for bad in [r#"{"sigma_m": 1, "beta_per_s": 0.01, "whitem": 0.3}"#, r#"{"sigma_m": 1, "beta_per_s": 0.01, "zeta": 2}"#, r#"{"sigma_m": 1}"#] {
+            let e = serde_json::from_str::<AxisModel>(bad).unwrap_err().to_string();
+            assert!(e.contains("axis model"), "{bad}: {e}");
+        }
     }
 
     #[test]
