@@ -74,44 +74,21 @@ impl Default for BinOptions {
     }
 }
 
-/// Groups a PSD's FFT bins k ≥ k_min into log bins, as [`crate::psd`]'s `bins` but starting at
-/// k_min (the degrees of freedom of each bin follow the same rule).
+/// Groups a PSD's FFT bins k ≥ k_min into log bins with [`crate::psd::log_bin_groups`] (as the
+/// PSD's display `bins`, but from k_min), bias-corrected for the fit.
 pub fn bins_from_psd(p: &Psd, o: &BinOptions) -> FitBins {
     // A least-squares line removed from each segment takes power from the low bins too
     // (falling as about k⁻³ under Hann): start higher then.
     let k0 = if p.detrend == crate::psd::Detrend::Linear { o.k_min.max(4) } else { o.k_min.max(1) };
     let wmax = o.omega_max_rad_s.unwrap_or(f64::INFINITY);
     let mut b = FitBins::default();
-    if p.psd.len() <= k0 {
-        return b;
-    }
-    let rho2: Vec<f64> = (0..3.min(p.nperseg)).map(|j| p.window.bin_rho2(j)).collect();
-    let first = p.omega_rad_s[k0];
-    let per = o.bins_per_decade.max(1) as f64;
-    let edge_of = |k: usize| ((p.omega_rad_s[k] / first).log10() * per + 1e-9).floor() as i64;
-    let l = p.nperseg;
-    let mut k = k0;
-    while k < p.psd.len() && p.omega_rad_s[k] <= wmax {
-        let e = edge_of(k);
-        let mut j = k;
-        while j < p.psd.len() && edge_of(j) == e && p.omega_rad_s[j] <= wmax {
-            j += 1;
+    for g in crate::psd::log_bin_groups(&p.omega_rad_s, &p.psd, p.dof, p.nperseg, p.window, k0, o.bins_per_decade, wmax) {
+        if g.psd > 0.0 {
+            b.omega_rad_s.push(g.omega_rad_s);
+            b.y.push(g.psd.ln() - log_chi2_bias(g.dof));
+            b.s.push(trigamma(g.dof / 2.0).sqrt());
+            b.dof.push(g.dof);
         }
-        let m = (j - k) as f64;
-        let mut c = m;
-        for (d, r) in rho2.iter().enumerate().skip(1).take((j - k).saturating_sub(1)) {
-            c += 2.0 * (m - d as f64) * r;
-        }
-        let nyq_only = j - k == 1 && l % 2 == 0 && k == l / 2;
-        let dof = if nyq_only { p.dof / 2.0 } else { p.dof * m * m / c };
-        let mean = p.psd[k..j].iter().sum::<f64>() / m;
-        if mean > 0.0 {
-            b.omega_rad_s.push(p.omega_rad_s[k..j].iter().sum::<f64>() / m);
-            b.y.push(mean.ln() - log_chi2_bias(dof));
-            b.s.push(trigamma(dof / 2.0).sqrt());
-            b.dof.push(dof);
-        }
-        k = j;
     }
     b
 }

@@ -543,7 +543,7 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     let ci_high = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { hi_e } else { hi_i }).collect();
     let integral = one_sided.iter().sum::<f64>() / (l as f64 * dt_s);
     let n_samples = run_lens.iter().sum();
-    let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, &wl.w, o.window, o.bins_per_decade, o.confidence) } else { Bins::default() };
+    let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, l, o.window, o.bins_per_decade, o.confidence) } else { Bins::default() };
     Ok(Psd {
         convention: CONVENTION,
         dt_s,
@@ -575,21 +575,35 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     })
 }
 
-/// Groups interior frequencies (and Nyquist) into log-spaced bins.
-fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], window: Window, per_decade: usize, confidence: f64) -> Bins {
-    let mut b = Bins::default();
-    if omega.len() < 2 {
-        return b;
+/// One log-spaced bin: the FFT bins k..k + count, their mean ω and S (two-sided per rad/s),
+/// and the degrees of freedom of that mean.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogBin {
+    pub k: usize,
+    pub count: usize,
+    pub omega_rad_s: f64,
+    pub psd: f64,
+    pub dof: f64,
+}
+
+/// Groups the FFT bins k ≥ `k0` with ω ≤ `omega_max` into `per_decade` bins per decade
+/// (counted from bin k0). Each FFT bin has ν degrees of freedom; the mean of m adjacent ones has
+/// ν m²/c with c = m + 2Σ_d (m − d)ρ²(d), ρ² the window's bin correlation; a Nyquist bin alone
+/// (real-valued) has ν/2. Shared by the PSD's display bins and the fit's bins.
+pub fn log_bin_groups(omega: &[f64], psd: &[f64], nu: f64, nperseg: usize, window: Window, k0: usize, per_decade: usize, omega_max: f64) -> Vec<LogBin> {
+    let mut out = Vec::new();
+    if omega.len() <= k0 {
+        return out;
     }
-    let l = w.len();
-    let rho2: Vec<f64> = (0..3.min(l)).map(|j| window.bin_rho2(j)).collect();
-    let first = omega[1];
-    let edge_of = |k: usize| ((omega[k] / first).log10() * per_decade as f64 + 1e-9).floor() as i64;
-    let mut k = 1;
-    while k < omega.len() {
+    let rho2: Vec<f64> = (0..3.min(nperseg)).map(|j| window.bin_rho2(j)).collect();
+    let first = omega[k0];
+    let per = per_decade.max(1) as f64;
+    let edge_of = |k: usize| ((omega[k] / first).log10() * per + 1e-9).floor() as i64;
+    let mut k = k0;
+    while k < omega.len() && omega[k] <= omega_max {
         let e = edge_of(k);
         let mut j = k;
-        while j < omega.len() && edge_of(j) == e {
+        while j < omega.len() && edge_of(j) == e && omega[j] <= omega_max {
             j += 1;
         }
         let m = j - k;
@@ -599,18 +613,31 @@ fn log_bins(omega: &[f64], psd: &[f64], nu: f64, w: &[f64], window: Window, per_
             c += 2.0 * (mf - d as f64) * r;
         }
         // Var of the mean of m bins = (S²·2/ν)·c/m²; so ν_bin = ν m²/c.
-        let nyq_only = m == 1 && l % 2 == 0 && k == l / 2;
-        let dof = if nyq_only { nu / 2.0 } else { nu * mf * mf / c };
-        let mean_psd = psd[k..j].iter().sum::<f64>() / mf;
-        let (lo, hi) = chi2_interval(dof, confidence);
-        b.omega_rad_s.push(omega[k..j].iter().sum::<f64>() / mf);
-        b.psd.push(mean_psd);
-        b.ci_low.push(mean_psd * lo);
-        b.ci_high.push(mean_psd * hi);
-        b.dof.push(dof);
-        b.count.push(m);
-        b.log_bias.push(log_chi2_bias(dof));
+        let nyq_only = m == 1 && nperseg % 2 == 0 && k == nperseg / 2;
+        out.push(LogBin {
+            k,
+            count: m,
+            omega_rad_s: omega[k..j].iter().sum::<f64>() / mf,
+            psd: psd[k..j].iter().sum::<f64>() / mf,
+            dof: if nyq_only { nu / 2.0 } else { nu * mf * mf / c },
+        });
         k = j;
+    }
+    out
+}
+
+/// Groups interior frequencies (and Nyquist) into log-spaced bins.
+fn log_bins(omega: &[f64], psd: &[f64], nu: f64, nperseg: usize, window: Window, per_decade: usize, confidence: f64) -> Bins {
+    let mut b = Bins::default();
+    for g in log_bin_groups(omega, psd, nu, nperseg, window, 1, per_decade, f64::INFINITY) {
+        let (lo, hi) = chi2_interval(g.dof, confidence);
+        b.omega_rad_s.push(g.omega_rad_s);
+        b.psd.push(g.psd);
+        b.ci_low.push(g.psd * lo);
+        b.ci_high.push(g.psd * hi);
+        b.dof.push(g.dof);
+        b.count.push(g.count);
+        b.log_bias.push(log_chi2_bias(g.dof));
     }
     b
 }
