@@ -416,29 +416,37 @@ pub fn fit_kind(kind: Kind, bins: &FitBins, dt: f64, variance: f64) -> Option<Ra
             }
         }
         Kind::Gm2 | Kind::Gm2White => {
-            // From the first-order fit: the slow pole at β, a fast pole p2 = r·β; S(0) =
-            // b²/ω_n⁴ matches 2σ²/β, and the zero b/a sits at the fast pole.
             let g1 = fit_kind(if kind.white() { Kind::Gm1White } else { Kind::Gm1 }, bins, dt, variance)?;
-            let (sig, beta) = (g1.theta[0].exp(), g1.theta[1].exp());
-            let nyq = std::f64::consts::PI / dt;
-            let mut starts = Vec::new();
-            for r in [3.0, 30.0, 300.0] {
-                let p2 = (beta * r).min(10.0 * nyq);
-                let wn = (beta * p2).sqrt();
-                let zeta = (beta + p2) / (2.0 * wn);
-                let b = (2.0 * sig * sig / beta).sqrt() * wn * wn;
-                for za in [0.3, 3.0] {
-                    let a = b / (p2 * za);
-                    let mut t = vec![a.ln(), b.ln(), wn.ln(), zeta.ln()];
-                    if kind.white() {
-                        t.push(g1.theta[2]);
-                    }
-                    starts.push(t);
-                }
-            }
-            best(starts.iter().map(|t| fit_from(kind, bins, dt, t)))
+            fit_gm2_from(kind, bins, dt, &g1)
         }
     }
+}
+
+/// The second-order fit started from a first-order one (of the same white-floor choice): the
+/// slow pole at β, a fast pole p2 = r·β; S(0) = b²/ω_n⁴ matches 2σ²/β, and the zero b/a sits at
+/// the fast pole.
+pub fn fit_gm2_from(kind: Kind, bins: &FitBins, dt: f64, g1: &RawFit) -> Option<RawFit> {
+    if bins.y.len() < kind.n_params() + 2 {
+        return None;
+    }
+    let (sig, beta) = (g1.theta[0].exp(), g1.theta[1].exp());
+    let nyq = std::f64::consts::PI / dt;
+    let mut starts = Vec::new();
+    for r in [3.0, 30.0, 300.0] {
+        let p2 = (beta * r).min(10.0 * nyq);
+        let wn = (beta * p2).sqrt();
+        let zeta = (beta + p2) / (2.0 * wn);
+        let b = (2.0 * sig * sig / beta).sqrt() * wn * wn;
+        for za in [0.3, 3.0] {
+            let a = b / (p2 * za);
+            let mut t = vec![a.ln(), b.ln(), wn.ln(), zeta.ln()];
+            if kind.white() {
+                t.push(g1.theta[2]);
+            }
+            starts.push(t);
+        }
+    }
+    best(starts.iter().map(|t| fit_from(kind, bins, dt, t)))
 }
 
 /// A first-order fit in the paper's forms (Table 1 and Table 2).
@@ -657,11 +665,17 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         Some(false) => &[false],
         None => &[false, true],
     };
-    let pick = |kinds: &[Kind]| best_aicc(kinds.iter().filter_map(|&k| fit_kind(k, &out.bins, dt, variance)));
-    let g1_kinds: Vec<Kind> = whites.iter().map(|&w| if w { Kind::Gm1White } else { Kind::Gm1 }).collect();
-    let g2_kinds: Vec<Kind> = whites.iter().map(|&w| if w { Kind::Gm2White } else { Kind::Gm2 }).collect();
-    let g1 = pick(&g1_kinds);
-    let g2 = if o.model == ModelChoice::Gm1 { None } else { pick(&g2_kinds) };
+    // Each first-order fit once: the second-order fits start from them.
+    let firsts: Vec<(bool, RawFit)> = whites
+        .iter()
+        .filter_map(|&w| fit_kind(if w { Kind::Gm1White } else { Kind::Gm1 }, &out.bins, dt, variance).map(|r| (w, r)))
+        .collect();
+    let g1 = best_aicc(firsts.iter().map(|(_, r)| r.clone()));
+    let g2 = if o.model == ModelChoice::Gm1 {
+        None
+    } else {
+        best_aicc(firsts.iter().filter_map(|(w, r)| fit_gm2_from(if *w { Kind::Gm2White } else { Kind::Gm2 }, &out.bins, dt, r)))
+    };
     let nyq = std::f64::consts::PI / dt;
     if let Some(r) = &g1 {
         let mut f = gm1_from(r, dt_model);
