@@ -4,7 +4,7 @@ licence or a GPL one).
 
 For each log: `gpsnoise summary --json` must exit 0 (usable) or 2 (nothing usable), never panic
 or die on a signal, and its counts and statistics must agree with the independent reference
-(scripts/reference/summary_ref.py: pynmea2 + pyproj + numpy). The receiver-measured facts in
+(tests/reference/summary_ref.py: pynmea2 + pyproj + numpy). The receiver-measured facts in
 MANIFEST.tsv are printed beside ours for the reader; they were counted with other definitions
 (see tests/data/README.md), so they are shown, not asserted.
 
@@ -16,7 +16,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "scripts", "reference"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "reference"))
 import summary_ref  # noqa: E402
 
 SHARED = os.environ.get("GPSNOISE_SHARED", os.path.join(ROOT, "..", "shared", "data", "nmea"))

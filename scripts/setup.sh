@@ -34,7 +34,7 @@ if [ "$mode" = test ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
   fi
-  req=scripts/requirements.txt
+  req=tests/reference/requirements.txt
   if [ ! -x .venv/bin/python ] || ! cmp -s "$req" .venv/.gpsnoise-req; then
     say "python venv (.venv) from $req"
     python3 -m venv .venv

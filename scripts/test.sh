@@ -16,10 +16,10 @@ set +e
 status=0
 run() { say "$*"; "$@" || { echo "FAILED: $*" >&2; status=1; }; }
 run cargo test --release --locked
-run python3 scripts/reference/summary_ref.py --check
-run python3 scripts/reference/spectra_ref.py --check
-run python3 scripts/reference/fit_ref.py --check
-run python3 scripts/reference/kalman_ref.py --check
+run python3 tests/reference/summary_ref.py --check
+run python3 tests/reference/spectra_ref.py --check
+run python3 tests/reference/fit_ref.py --check
+run python3 tests/reference/kalman_ref.py --check
 run cargo test --release --locked --target wasm32-unknown-unknown --test wasm --test wasm_spectra --test wasm_fit --test wasm_kalman
 run node --test tests/e2e/
 run python3 scripts/check-shared.py

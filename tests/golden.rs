@@ -1,5 +1,5 @@
 //! Golden tests: the summary of real receiver logs against an independent implementation
-//! (scripts/reference/summary_ref.py: pynmea2 + pyproj + numpy) of docs/reading-nmea.md.
+//! (tests/reference/summary_ref.py: pynmea2 + pyproj + numpy) of docs/reading-nmea.md.
 
 mod common;
 

@@ -2,7 +2,7 @@
 //! and covariance from the joint Gaussian of the whole trajectory (one big covariance matrix,
 //! built here from the paper's section 4 written out anew), FilterPy's
 //! `KalmanFilter.update_correlated` and a numpy batch estimator (tests/data/expected/kalman,
-//! made by scripts/reference/kalman_ref.py), the discrete Riccati equation (solved here by
+//! made by tests/reference/kalman_ref.py), the discrete Riccati equation (solved here by
 //! doubling, and by scipy in the reference file), and Monte Carlo χ² bands for NEES and NIS.
 
 mod kalman_common;

@@ -1,5 +1,5 @@
 //! Shared by the native golden test and the wasm test: the committed real logs and their
-//! expected summaries (written by scripts/reference/summary_ref.py, an independent
+//! expected summaries (written by tests/reference/summary_ref.py, an independent
 //! implementation with pynmea2, pyproj and numpy), and the comparison.
 
 #![allow(dead_code)]

@@ -201,7 +201,7 @@ pub fn sampled_spectra_are_right() {
 }
 
 /// The same bins and objective through scipy.optimize.curve_fit (absolute sigma, method lm,
-/// many starts; tests/data/expected/fit/*.curve_fit.json from scripts/reference/fit_ref.py):
+/// many starts; tests/data/expected/fit/*.curve_fit.json from tests/reference/fit_ref.py):
 /// the same optimum and standard errors.
 pub fn fit_matches_curve_fit() {
     use serde_json::Value;

@@ -229,7 +229,7 @@ pub fn riccati(f: &DMatrix<f64>, q: &DMatrix<f64>, h: &DMatrix<f64>, r: &DMatrix
     (x, k)
 }
 
-/// The FilterPy reference file (scripts/reference/kalman_ref.py).
+/// The FilterPy reference file (tests/reference/kalman_ref.py).
 pub const FILTERPY_JSON: &str = include_str!("../data/expected/kalman/filterpy.json");
 
 /// Compares the core's filters on the reference file's data with the FilterPy and numpy-batch

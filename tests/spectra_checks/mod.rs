@@ -1,6 +1,6 @@
 //! Checks of the spectra, Allan deviation, autocorrelation, planner and simulator against
 //! independent results: scipy.signal.welch and allantools vectors (committed, made by
-//! scripts/reference/spectra_ref.py), Parseval, analytic spectra with Monte Carlo bounds, and
+//! tests/reference/spectra_ref.py), Parseval, analytic spectra with Monte Carlo bounds, and
 //! hand-derived planner values. Shared by the native tests (tests/spectra.rs) and the wasm
 //! tests (tests/wasm_spectra.rs): each function panics with a message saying what disagreed.
 #![allow(dead_code)]

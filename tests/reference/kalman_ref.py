@@ -14,8 +14,8 @@ record simulated here with numpy's own generator (PCG64, seed 2012), it runs:
   - scipy.linalg.solve_discrete_are: the steady-state P+ and gain of the hybrid filter.
 
 Usage (paths relative to the repository root):
-  python3 scripts/reference/kalman_ref.py --write   writes tests/data/expected/kalman/filterpy.json
-  python3 scripts/reference/kalman_ref.py --check   exits 1 if that file is not what this computes
+  python3 tests/reference/kalman_ref.py --write   writes tests/data/expected/kalman/filterpy.json
+  python3 tests/reference/kalman_ref.py --check   exits 1 if that file is not what this computes
 """
 import argparse
 import json
@@ -154,7 +154,7 @@ def compute():
     ev = V / (1 - PSI * PSI)
     c = np.array([[1.0, 0, 0], [0, 1, 0]])
     return {
-        "about": "scripts/reference/kalman_ref.py: FilterPy 1.4.5 / numpy / scipy reference; "
+        "about": "tests/reference/kalman_ref.py: FilterPy 1.4.5 / numpy / scipy reference; "
                  "estimates p, v, a and the diagonal of the covariance per step",
         "model": {"dt_s": DT, "q": Q, "d": D, "v": V, "psi": PSI},
         "prior": {"x0": X0, "p0": P0},

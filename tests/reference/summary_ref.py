@@ -6,9 +6,9 @@ geodetic <-> ECEF) and numpy (ENU rotation, statistics). It is written without l
 Rust code; its output is the golden files in tests/data/expected/.
 
 Usage (paths are relative to the repository root, found from this file's location):
-  python3 scripts/reference/summary_ref.py FILE...   one JSON object per file, one per line
-  python3 scripts/reference/summary_ref.py --write   writes tests/data/expected/<name>.json
-  python3 scripts/reference/summary_ref.py --check   exits 1 if an expected file is not current
+  python3 tests/reference/summary_ref.py FILE...   one JSON object per file, one per line
+  python3 tests/reference/summary_ref.py --write   writes tests/data/expected/<name>.json
+  python3 tests/reference/summary_ref.py --check   exits 1 if an expected file is not current
 
 Readings of ambiguous points
 ----------------------------

@@ -9,15 +9,15 @@ starting points, keeps the smallest chi^2 and writes tests/data/expected/fit/<na
 It is written from the conventions in the issue, without looking at the Rust fitting code.
 
 Usage (paths relative to the repository root, found from this file's location):
-  python3 scripts/reference/fit_ref.py --write          writes <name>.curve_fit.json next to
-                                                        every <name>.bins.json
-  python3 scripts/reference/fit_ref.py --check          exits 1 if a curve_fit file is missing or
-                                                        not what this script computes, or a
-                                                        self-check of the model spectra fails
-  python3 scripts/reference/fit_ref.py --self-check     only the model-spectrum self-checks
-  python3 scripts/reference/fit_ref.py --dev-bins DIR   writes DIR/gm1_white.bins.json from
-                                                        scipy.signal.welch + this script's own log
-                                                        binning (for development only)
+  python3 tests/reference/fit_ref.py --write          writes <name>.curve_fit.json next to
+                                                      every <name>.bins.json
+  python3 tests/reference/fit_ref.py --check          exits 1 if a curve_fit file is missing or
+                                                      not what this script computes, or a
+                                                      self-check of the model spectra fails
+  python3 tests/reference/fit_ref.py --self-check     only the model-spectrum self-checks
+  python3 tests/reference/fit_ref.py --dev-bins DIR   writes DIR/gm1_white.bins.json from
+                                                      scipy.signal.welch + this script's own log
+                                                      binning (for development only)
   --bins-dir DIR   read (and write next to) bins files in DIR instead of tests/data/expected/fit
 
 Conventions

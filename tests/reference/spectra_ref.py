@@ -7,11 +7,11 @@ values read back from those files, what the Rust core must reproduce: scipy.sign
 written without looking at the Rust code; its output is tests/data/expected/spectra/<series>.json.
 
 Usage (paths are relative to the repository root, found from this file's location):
-  python3 scripts/reference/spectra_ref.py --make-series  writes tests/data/series/*.csv
-  python3 scripts/reference/spectra_ref.py --write        writes tests/data/expected/spectra/*.json
-  python3 scripts/reference/spectra_ref.py --check        exits 1 if a series file is not what the
-                                                          generator makes or an expected file is
-                                                          not what this script computes (1e-12)
+  python3 tests/reference/spectra_ref.py --make-series  writes tests/data/series/*.csv
+  python3 tests/reference/spectra_ref.py --write        writes tests/data/expected/spectra/*.json
+  python3 tests/reference/spectra_ref.py --check        exits 1 if a series file is not what the
+                                                        generator makes or an expected file is
+                                                        not what this script computes (1e-12)
 
 Conventions
 -----------
