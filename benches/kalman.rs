@@ -1,4 +1,4 @@
-//! Native side of the Kalman benchmark (scripts/bench_kalman.py drives it):
+//! Native side of the Kalman benchmark (benches/kalman.py drives it):
 //!   `cargo bench --bench kalman -- data FILE STEPS` writes STEPS steps of the paper's
 //!   simulation (seed 1) to FILE as little-endian f64: all z_pos, then all z_vel;
 //!   `cargo bench --bench kalman -- FILE [REPEATS]` prints one JSON line with the median time of

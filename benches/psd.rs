@@ -1,9 +1,9 @@
-//! Native side of the Welch PSD benchmark (scripts/bench_psd.py drives it):
+//! Native side of the Welch PSD benchmark (benches/psd.py drives it):
 //! `cargo bench --bench psd -- FILE [REPEATS] [OUT_PREFIX]` reads FILE (raw little-endian f64,
 //! dt = 0.05 s), times `psd::welch` with Hann, nperseg 65536, overlap 0.5, mean removal (the same
-//! work as scipy.signal.welch in the script; no log bins) after one warm-up run, and prints one JSON line.
+//! work as scipy.signal.welch in the driver; no log bins) after one warm-up run, and prints one JSON line.
 //! With OUT_PREFIX it also writes the last result as OUT_PREFIX.omega.f64 and OUT_PREFIX.psd.f64
-//! (raw little-endian f64) for the script's agreement check. The file read is not timed.
+//! (raw little-endian f64) for the driver's agreement check. The file read is not timed.
 
 use std::time::Instant;
 

@@ -1,4 +1,4 @@
-//! Native side of the reading benchmark (scripts/bench_read.py drives it):
+//! Native side of the reading benchmark (benches/read.py drives it):
 //! `cargo bench --bench read -- FILE [REPEATS]` prints one JSON line with the median time of
 //! reading, epoch assembly, NEU conversion and statistics of FILE held in memory.
 

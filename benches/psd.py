@@ -1,32 +1,30 @@
 #!/usr/bin/env python3
 """Welch PSD benchmark (issue 3): 10^7 samples (GM1 + white, 20 Hz, seeded), Hann window,
-nperseg 65536, overlap 32768, mean removal per segment, in wasm under Node and natively
-(`benches/psd.rs`, the bench profile, i.e. release), against scipy.signal.welch on the same samples,
-in the same run. Only the PSD is timed (not the file read); each side does one warm-up run.
-The three results are compared (scipy's one-sided per-Hz P converted to the core's two-sided
-S(omega) per rad/s), so the benchmark cannot time different work.
+nperseg 65536, overlap 32768, mean removal per segment, in wasm under Node (benches/psd.mjs) and
+natively (benches/psd.rs, the bench profile, i.e. release), against scipy.signal.welch on the
+same samples, in the same run. Only the PSD is timed (not the file read); each side does one
+warm-up run. The three results are compared (scipy's one-sided per-Hz P converted to the core's
+two-sided S(omega) per rad/s), so the benchmark cannot time different work.
 
-    python3 scripts/bench_psd.py [REPEATS]   (after scripts/build.sh; uses .venv's numpy/scipy)
+    python3 benches/psd.py [REPEATS] [--quick] [--json]   (after scripts/build.sh; .venv's scipy)
 
-Prints a Markdown table for BENCHMARKS.md and writes bench-out/bench_psd.json.
+Prints a Markdown table for BENCHMARKS.md and writes bench-out/psd.json; with --json, one JSON
+line for benches/run.py instead of the table. --quick: 2^20 samples, one timed run per side.
 """
 import json
 import math
 import os
-import platform
 import statistics
-import subprocess
-import sys
 import time
 
 import numpy as np
 import scipy
 import scipy.signal
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-OUT = os.path.join(ROOT, "bench-out")
-N = 10_000_000
-DT_S = 0.05          # 20 Hz; must equal DT_S in benches/psd.rs and scripts/bench-psd.mjs
+import common
+
+N, N_QUICK = 10_000_000, 1 << 20
+DT_S = 0.05          # 20 Hz; must equal DT_S in benches/psd.rs and benches/psd.mjs
 NPERSEG = 65536
 NOVERLAP = 32768
 SEED = 1
@@ -34,19 +32,15 @@ SIGMA_M, BETA_PER_S, WHITE_SIGMA_M = 4.0, 0.002, 0.5
 MAX_REL_DIFF = 1e-9
 
 
-def sh(*args):
-    return subprocess.run(args, check=True, capture_output=True, cwd=ROOT).stdout
-
-
-def make_series():
+def make_series(n):
     """GM1 by its exact discretisation (x0 ~ N(0, s^2), x(k+1) = Psi x(k) + s sqrt(1-Psi^2) u(k))
     plus white noise."""
     rng = np.random.default_rng(SEED)
     psi = math.exp(-BETA_PER_S * DT_S)
     x0 = SIGMA_M * rng.standard_normal()
-    u = rng.standard_normal(N - 1)
+    u = rng.standard_normal(n - 1)
     y = scipy.signal.lfilter([SIGMA_M * math.sqrt(1 - psi * psi)], [1.0, -psi], u, zi=[psi * x0])[0]
-    x = np.concatenate(([x0], y)) + WHITE_SIGMA_M * rng.standard_normal(N)
+    x = np.concatenate(([x0], y)) + WHITE_SIGMA_M * rng.standard_normal(n)
     return x.astype("<f8")
 
 
@@ -66,13 +60,13 @@ def rel_diff(a, b):
     return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
-def main(argv):
-    repeats = int(argv[0]) if argv else 7
-    os.makedirs(OUT, exist_ok=True)
-    path = os.path.join(OUT, "psd_1e7.f64")
-    make_series().tofile(path)
+def main():
+    a = common.arguments(__doc__, [("repeats", 7, "timed runs per side")])
+    n, repeats = (N_QUICK, 1) if a.quick else (N, a.repeats)
+    path = os.path.join(common.OUT, f"psd_{n}.f64")
+    make_series(n).tofile(path)
     x = read_f64(path)
-    assert len(x) == N
+    assert len(x) == n
 
     # scipy: one warm-up, then REPEATS timed runs
     f, p = scipy_welch(x)
@@ -85,39 +79,41 @@ def main(argv):
     s[0] = p[0]                       # DC not doubled by scipy
     s[-1] = p[-1]                     # nor the Nyquist bin (nperseg even)
     omega = 2.0 * np.pi * f
-    n_segments = (N - NOVERLAP) // (NPERSEG - NOVERLAP)
+    n_segments = (n - NOVERLAP) // (NPERSEG - NOVERLAP)
 
-    native = json.loads(sh("cargo", "bench", "--quiet", "--bench", "psd", "--", path, str(repeats),
-                           os.path.join(OUT, "psd_native")))
-    wasm = json.loads(sh("node", "scripts/bench-psd.mjs", path, str(repeats),
-                         os.path.join(OUT, "psd_wasm")))
+    native = common.native("psd", path, repeats, os.path.join(common.OUT, "psd_native"))
+    wasm = common.wasm("psd", path, repeats, os.path.join(common.OUT, "psd_wasm"))
     agree = {}
     for name, res in (("native", native), ("wasm", wasm)):
-        assert res["n"] == N and res["n_segments"] == n_segments, (name, res, n_segments)
+        assert res["n"] == n and res["n_segments"] == n_segments, (name, res, n_segments)
+        out = os.path.join(common.OUT, f"psd_{name}")
         agree[name] = {
-            "omega_max_rel_diff": rel_diff(read_f64(os.path.join(OUT, f"psd_{name}.omega.f64"))[1:], omega[1:]),
-            "psd_max_rel_diff": rel_diff(read_f64(os.path.join(OUT, f"psd_{name}.psd.f64")), s),
+            "omega_max_rel_diff": rel_diff(read_f64(out + ".omega.f64")[1:], omega[1:]),
+            "psd_max_rel_diff": rel_diff(read_f64(out + ".psd.f64"), s),
         }
         for k, v in agree[name].items():
             assert v <= MAX_REL_DIFF, f"{name} {k} = {v:.3g}: not the same work as scipy"
 
     py_med, py_min = statistics.median(py_times), min(py_times)
     res = {
-        "n": N, "dt_s": DT_S, "nperseg": NPERSEG, "noverlap": NOVERLAP, "window": "hann",
+        "n": n, "dt_s": DT_S, "nperseg": NPERSEG, "noverlap": NOVERLAP, "window": "hann",
         "detrend": "mean", "n_segments": n_segments, "repeats": repeats,
         "scipy_median_s": py_med, "scipy_min_s": py_min,
         "wasm_median_s": wasm["median_s"], "wasm_min_s": wasm["min_s"],
         "native_median_s": native["median_s"], "native_min_s": native["min_s"],
         "wasm_vs_scipy": py_med / wasm["median_s"], "native_vs_scipy": py_med / native["median_s"],
         "agreement": agree, "wasm_memory_bytes": wasm["wasm_memory_bytes"],
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} "
-                   f"{platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
-                   f"node {sh('node', '--version').decode().strip()}",
+        "machine": common.machine(f"numpy {np.__version__}", f"scipy {scipy.__version__}"),
     }
-    with open(os.path.join(OUT, "bench_psd.json"), "w") as fh:
+    with open(os.path.join(common.OUT, "psd.json"), "w") as fh:
         json.dump(res, fh, indent=1)
+    if a.json:
+        common.emit("psd", [common.row(f"Welch PSD of {n:.2g} samples, {n_segments} segments of {NPERSEG}",
+                                       f"scipy.signal.welch (scipy {scipy.__version__})", py_med, wasm["median_s"], native["median_s"])],
+                    res["machine"], agreement=agree)
+        return 0
 
-    print(f"Welch PSD of {N:.0e} samples (dt {DT_S} s), Hann, nperseg {NPERSEG}, noverlap {NOVERLAP}, "
+    print(f"Welch PSD of {n:.0e} samples (dt {DT_S} s), Hann, nperseg {NPERSEG}, noverlap {NOVERLAP}, "
           f"mean removal: {n_segments} segments, {NPERSEG // 2 + 1} bins. {res['machine']}.\n")
     print("| what | median | best | vs scipy (median) |")
     print("|---|---|---|---|")
@@ -133,4 +129,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    raise SystemExit(main())

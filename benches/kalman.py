@@ -1,37 +1,32 @@
 #!/usr/bin/env python3
 """Kalman benchmark: the hybrid filter of issue 5 (4 states, 2 measurements: state augmentation
 plus measurement differencing, the update with correlated noise of Simon 7.1) on the paper's
-section 4 simulation, in wasm under Node and natively, against FilterPy's predict() +
-update_correlated() on the same data, in the same run.
+section 4 simulation, in wasm under Node (benches/kalman.mjs) and natively (benches/kalman.rs),
+against FilterPy's predict() + update_correlated() on the same data, in the same run.
 
-    bash scripts/build.sh && .venv/bin/python scripts/bench_kalman.py [STEPS]
+    bash scripts/build.sh && .venv/bin/python benches/kalman.py [STEPS] [--quick] [--json]
 
 STEPS (default 2 000 000) is the record for wasm and native; FilterPy runs on its first
 100 000 steps (at its speed the whole record would take minutes), and its last estimate there
 is checked against the core's to make sure the same filter is timed (tests/kalman.rs checks
-every step). Prints a Markdown table
-for BENCHMARKS.md and writes bench-out/kalman.json.
+every step). Prints a Markdown table for BENCHMARKS.md and writes bench-out/kalman.json; with
+--json, one JSON line for benches/run.py instead of the table. --quick: 100 000 steps (FilterPy
+10 000), one run per side.
 """
 import json
 import os
-import platform
 import statistics
-import subprocess
-import sys
 import time
 
 import filterpy
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-OUT = os.path.join(ROOT, "bench-out")
+import common
+
 DT, Q, D, V, PSI = 0.05, 1e-6, 1e-4, 9e-4, 0.999925
 FILTERPY_STEPS = 100_000
-
-
-def sh(*args):
-    return subprocess.run(args, check=True, capture_output=True, cwd=ROOT).stdout
+OTHER_FILTERS = ["bryson_henrikson", "augmented", "naive"]
 
 
 def model():
@@ -63,35 +58,34 @@ def filterpy_hybrid(zp, zv):
     return time.perf_counter() - t, p, var_p
 
 
-def main(argv):
-    steps = int(argv[0]) if argv else 2_000_000
-    os.makedirs(OUT, exist_ok=True)
-    data = os.path.join(OUT, "kalman_z_%d.f64" % steps)
-    sh("cargo", "bench", "--quiet", "--bench", "kalman", "--", "data", data, str(steps))
+def main():
+    a = common.arguments(__doc__, [("steps", 2_000_000, "steps of the wasm and native runs")])
+    steps, fp_steps, py_runs, runs = (100_000, 10_000, 1, 1) if a.quick else (a.steps, FILTERPY_STEPS, 3, 7)
+    data = os.path.join(common.OUT, "kalman_z_%d.f64" % steps)
+    common.cargo_bench("kalman", "data", data, steps)
     z = np.fromfile(data, dtype="<f8")
     zp, zv = z[:steps], z[steps:]
 
-    native = json.loads(sh("cargo", "bench", "--quiet", "--bench", "kalman", "--", data, "7"))
-    wasm = json.loads(sh("node", "scripts/bench-kalman.mjs", data, "7"))
+    native = common.native("kalman", data, runs)
+    wasm = common.wasm("kalman", data, runs)
     py_times = []
-    for _ in range(3):
-        dt, p, var_p = filterpy_hybrid(zp[:FILTERPY_STEPS], zv[:FILTERPY_STEPS])
+    for _ in range(py_runs):
+        dt, p, var_p = filterpy_hybrid(zp[:fp_steps], zv[:fp_steps])
         py_times.append(dt)
     py = statistics.median(py_times)
-    py_rate = FILTERPY_STEPS / py
+    py_rate = fp_steps / py
 
     # The same filter: FilterPy's last estimate against the core's on the FilterPy steps.
-    sub = os.path.join(OUT, "kalman_z_sub.f64")
-    np.concatenate([zp[:FILTERPY_STEPS], zv[:FILTERPY_STEPS]]).astype("<f8").tofile(sub)
-    core = json.loads(sh("cargo", "bench", "--quiet", "--bench", "kalman", "--", sub, "1"))
+    sub = os.path.join(common.OUT, "kalman_z_sub.f64")
+    np.concatenate([zp[:fp_steps], zv[:fp_steps]]).astype("<f8").tofile(sub)
+    core = common.native("kalman", sub, 1)
     dp = abs(core["hybrid_last_p"] - p[-1]) / np.sqrt(var_p[-1])
     assert dp < 1e-6 and abs(core["hybrid_last_var_p"] / var_p[-1] - 1) < 1e-9, ("FilterPy and the core differ", core, p[-1], var_p[-1])
     assert abs(wasm["hybrid_last_p"] - native["hybrid_last_p"]) <= 1e-6 * np.sqrt(native["hybrid_last_var_p"]), (wasm, native)
 
-    node = sh("node", "--version").decode().strip()
     res = {
         "steps": steps,
-        "filterpy_steps": FILTERPY_STEPS,
+        "filterpy_steps": fp_steps,
         "native_hybrid_steps_per_s": native["hybrid_steps_per_s"],
         "wasm_hybrid_steps_per_s": wasm["hybrid_steps_per_s"],
         "filterpy_hybrid_steps_per_s": py_rate,
@@ -100,22 +94,30 @@ def main(argv):
         "filterpy_vs_core_max_sd": dp,
         "native": native,
         "wasm": wasm,
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} {platform.python_version()}, "
-                   f"numpy {np.__version__}, filterpy {filterpy.__version__}, node {node}",
+        "machine": common.machine(f"numpy {np.__version__}", f"filterpy {filterpy.__version__}"),
     }
-    with open(os.path.join(OUT, "kalman.json"), "w") as f:
+    with open(os.path.join(common.OUT, "kalman.json"), "w") as f:
         json.dump(res, f, indent=1)
+    if a.json:
+        common.emit("kalman", [common.row(f"hybrid Kalman filter, {steps:,} steps (FilterPy: the first {fp_steps:,})",
+                                          f"FilterPy {filterpy.__version__}", py, wasm["hybrid_median_s"], native["hybrid_median_s"],
+                                          peer_share=fp_steps / steps)], res["machine"],
+                    filterpy_vs_core_max_sd=dp,
+                    other_filters_steps_per_s={m: [wasm[m + "_steps_per_s"], native[m + "_steps_per_s"]]
+                                               for m in OTHER_FILTERS})
+        return 0
     print(f"Hybrid filter (4 states, 2 measurements), the paper's section 4 simulation, seed 1; {res['machine']}.\n")
     print("| what | steps | median time | steps/s | vs FilterPy |")
     print("|---|---|---|---|---|")
-    print(f"| FilterPy predict + update_correlated (3 runs) | {FILTERPY_STEPS:,} | {py:.2f} s | {py_rate:,.0f} | 1× |")
-    print(f"| gpsnoise wasm in Node, kalman('hybrid') (7 runs) | {steps:,} | {wasm['hybrid_median_s'] * 1e3:.0f} ms | {wasm['hybrid_steps_per_s']:,.0f} | {res['wasm_vs_filterpy']:,.0f}× |")
-    print(f"| gpsnoise native, kalman::run (7 runs) | {steps:,} | {native['hybrid_median_s'] * 1e3:.0f} ms | {native['hybrid_steps_per_s']:,.0f} | {res['native_vs_filterpy']:,.0f}× |")
+    print(f"| FilterPy predict + update_correlated ({py_runs} runs) | {fp_steps:,} | {py:.2f} s | {py_rate:,.0f} | 1× |")
+    print(f"| gpsnoise wasm in Node, kalman('hybrid') ({runs} runs) | {steps:,} | {wasm['hybrid_median_s'] * 1e3:.0f} ms | {wasm['hybrid_steps_per_s']:,.0f} | {res['wasm_vs_filterpy']:,.0f}× |")
+    print(f"| gpsnoise native, kalman::run ({runs} runs) | {steps:,} | {native['hybrid_median_s'] * 1e3:.0f} ms | {native['hybrid_steps_per_s']:,.0f} | {res['native_vs_filterpy']:,.0f}× |")
     print()
     print("Other filters, steps/s (wasm / native): " + ", ".join(
-        f"{m} {wasm[m + '_steps_per_s']:,.0f} / {native[m + '_steps_per_s']:,.0f}" for m in ["bryson_henrikson", "augmented", "naive"]))
-    print(f"FilterPy's estimate of p after {FILTERPY_STEPS:,} steps equals the core's to {dp:.1e} sd.")
+        f"{m} {wasm[m + '_steps_per_s']:,.0f} / {native[m + '_steps_per_s']:,.0f}" for m in OTHER_FILTERS))
+    print(f"FilterPy's estimate of p after {fp_steps:,} steps equals the core's to {dp:.1e} sd.")
+    return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    raise SystemExit(main())

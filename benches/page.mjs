@@ -1,6 +1,7 @@
 // Page benchmark: time from handing the page a file (the file input's change event, as a drop
-// does) to the first results shown (body[data-state=done]), in Debian's Chromium, headless.
-//   node scripts/bench-page.mjs FILE [RUNS]     (after scripts/build.sh; prints one JSON line)
+// does) to the first results shown (body[data-state=done]), in Debian's Chromium, headless. It has
+// no peer; benches/run.py runs it on the reading benchmark's log.
+//   node benches/page.mjs FILE [RUNS]     (after scripts/build.sh; prints one JSON line)
 import { spawn, execSync } from 'node:child_process';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';

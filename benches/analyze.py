@@ -1,19 +1,19 @@
 #!/usr/bin/env python3
 """End-to-end identification benchmark (issue 4 item 8): `analyze` of (a) a 24-hour 1 Hz log and
 (b) a 1-hour 20 Hz log (GGA+RMC, made by `gpsnoise simulate --seed 1`), in wasm under Node
-(scripts/bench-analyze.mjs, analyze(bytes) on a Uint8Array) and natively (`gpsnoise analyze FILE
+(benches/analyze.mjs, analyze(bytes) on a Uint8Array) and natively (`gpsnoise analyze FILE
 --json > /dev/null`, a process per run, so start-up and JSON writing are in), against a Python
 pipeline doing the same steps, in the same run:
 
   1. read: pynmea2.parse of every line (checksums checked), the GGA and RMC fields used, epochs
-     by time stamp (as scripts/bench_read.py);
+     by time stamp (as benches/read.py);
   2. North/East/Up errors about the mean: pyproj WGS-84 geodetic -> ECEF, reference = the geodetic
      point of the mean ECEF position, numpy ENU rotation; RMC speed/course -> north/east velocity;
      every series on its regular time grid (NaN where an epoch is missing);
   3. per axis (north, east, up and the velocity axes): scipy.signal.welch, periodic Hann, nperseg
      the largest power of two (>= 16) giving >= 8 segments at 50 % overlap, mean removal; the
      core's two-sided S(w) per rad/s; log bins, 10 per decade from FFT bin K_MIN, with degrees of
-     freedom, the log-chi^2 bias and s = sqrt(trigamma(nu/2)) (scripts/reference/fit_ref.py);
+     freedom, the log-chi^2 bias and s = sqrt(trigamma(nu/2)) (tests/reference/fit_ref.py);
   4. position axes: scipy.optimize.curve_fit (method 'lm', sigma = s, absolute_sigma) of the sampled
      gm1, gm1+white, gm2 and gm2+white spectra (fit_ref.py's model functions), from the same
      automatic starts as the core (gm1: beta = {0.3, 1, 3} x 2 var/S_lo; gm2: 6 starts from the gm1
@@ -26,19 +26,20 @@ the autocorrelations of data and simulation), so the ratios are if anything in P
 The Python results (bins and first-order fits) are compared with the native ones, so the
 benchmark cannot time different work.
 
-    python3 scripts/bench_analyze.py [PY_RUNS [RUNS]]   (defaults 3 and 7; after scripts/build.sh)
+    python3 benches/analyze.py [PY_RUNS [RUNS]] [--quick] [--json]   (after scripts/build.sh)
 
-Prints a Markdown table for BENCHMARKS.md and writes bench-out/bench_analyze.json.
+PY_RUNS (default 3) runs of the Python pipeline, RUNS (default 7) of the wasm and native sides.
+
+Prints a Markdown table for BENCHMARKS.md and writes bench-out/analyze.json; with --json, one JSON
+line for benches/run.py instead of the table. --quick: one 1-hour 1 Hz log, one run per side.
 """
 import os
 
 # One BLAS thread: the fits solve tiny (2x2) systems, and OpenBLAS's thread pool on a busy
 # 2-core machine made them 6-15x slower (must be set before numpy is imported).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-import datetime
 import json
 import math
-import platform
 import statistics
 import subprocess
 import sys
@@ -49,14 +50,13 @@ import pynmea2
 import pyproj
 import scipy
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference"))
-import fit_ref  # noqa: E402  (same directory tree; the model spectra and the log bins)
+import common
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-OUT = os.path.join(ROOT, "bench-out")
-CLI = os.path.join(ROOT, "target", "release", "gpsnoise")
-CASES = [("24 h at 1 Hz", "sim_24h_1hz.nmea", ["--hours", "24", "--rate", "1", "--seed", "1"]),
-         ("1 h at 20 Hz", "sim_1h_20hz.nmea", ["--hours", "1", "--rate", "20", "--seed", "1"])]
+sys.path.insert(0, os.path.join(common.ROOT, "tests", "reference"))
+import fit_ref  # noqa: E402  (the test oracle's model spectra and log bins)
+
+CASES = [(24, 1), (1, 20)]          # (hours, rate in Hz)
+QUICK_CASES = [(1, 1)]
 KNOT_MPS = 1852.0 / 3600.0
 # curve_fit as a Python user would call it: its defaults for 'lm' (ftol = xtol = 1.49e-8,
 # maxfev = 200 (p + 1)), not the reference's tight tolerances.
@@ -64,10 +64,6 @@ CF_KW = {"method": "lm"}
 # First FFT bin of the log bins: the core's BinOptions default (src/fit.rs; it was 3, now 2).
 K_MIN = 2
 TO_ECEF = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
-
-
-def sh(*args, **kw):
-    return subprocess.run(args, check=True, capture_output=True, cwd=ROOT, **kw).stdout
 
 
 # ---------------------------------------------------------------------------------------------
@@ -231,7 +227,7 @@ def native_runs(path, runs):
     times = []
     for _ in range(runs):
         t = time.perf_counter()
-        subprocess.run([CLI, "analyze", path, "--json"], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run([common.CLI, "analyze", path, "--json"], check=True, stdout=subprocess.DEVNULL)
         times.append(time.perf_counter() - t)
     return times
 
@@ -273,73 +269,70 @@ def slim(py):
     return {"epochs": py["epochs"], "dt_s": py["dt_s"], "fits": fits, "velocity_noise": py["velocity_noise"]}
 
 
-def main(argv):
-    py_runs = int(argv[0]) if argv else 3
-    runs = int(argv[1]) if len(argv) > 1 else 7
-    os.makedirs(OUT, exist_ok=True)
-    if not os.path.exists(CLI):
-        subprocess.run(["cargo", "build", "--release"], check=True, cwd=ROOT)
-    have_wasm = os.path.exists(os.path.join(ROOT, "pkg", "gpsnoise.js")) and \
-        b"analyze" in open(os.path.join(ROOT, "pkg", "gpsnoise.js"), "rb").read()
+def main():
+    a = common.arguments(__doc__, [("py_runs", 3, "runs of the Python pipeline"),
+                                   ("runs", 7, "runs of the native and the wasm side")])
+    cases, py_runs, runs = (QUICK_CASES, 1, 1) if a.quick else (CASES, a.py_runs, a.runs)
     results = []
-    for label, fname, args in CASES:
-        path = os.path.join(OUT, fname)
-        with open(path, "wb") as f:
-            subprocess.run([CLI, "simulate"] + args, check=True, stdout=f)
+    for hours, rate_hz in cases:
+        label = f"{hours} h at {rate_hz} Hz"
+        path = os.path.join(common.OUT, f"sim_{hours}h_{rate_hz}hz.nmea")
+        common.simulate(path, hours, rate_hz)
         size = os.path.getsize(path)
         py_times, py = [], None
         for _ in range(py_runs):
             py = python_pipeline(path)
             py_times.append(py["times"])
-        native_json = json.loads(sh(CLI, "analyze", path, "--json"))
+        native_json = json.loads(common.sh(common.CLI, "analyze", path, "--json"))
         nt = native_runs(path, runs)
-        wasm = json.loads(sh("node", "scripts/bench-analyze.mjs", path, str(runs))) if have_wasm else None
+        wasm = common.wasm("analyze", path, runs)
         tot = [t["total_s"] for t in py_times]
         r = {
-            "case": label, "file": os.path.relpath(path, ROOT), "file_bytes": size, "epochs": py["epochs"],
+            "case": label, "file": os.path.relpath(path, common.ROOT), "file_bytes": size, "epochs": py["epochs"],
             "dt_s": py["dt_s"], "python_runs": py_runs, "runs": runs,
             "python_median_s": statistics.median(tot), "python_min_s": min(tot),
             "python_stages_median_s": {k: statistics.median(t[k] for t in py_times) for k in py_times[0]},
             "native_median_s": statistics.median(nt), "native_min_s": min(nt),
-            "wasm_median_s": wasm["median_s"] if wasm else None, "wasm_min_s": wasm["min_s"] if wasm else None,
-            "wasm_memory_bytes": wasm["wasm_memory_bytes"] if wasm else None,
+            "wasm_median_s": wasm["median_s"], "wasm_min_s": wasm["min_s"],
+            "wasm_memory_bytes": wasm["wasm_memory_bytes"],
             "agreement_native": compare(py, native_json),
-            "agreement_wasm": compare(py, wasm) if wasm else None,
+            "agreement_wasm": compare(py, wasm),
             "python_results": slim(py),
         }
         r["native_vs_python"] = r["python_median_s"] / r["native_median_s"]
-        r["wasm_vs_python"] = r["python_median_s"] / r["wasm_median_s"] if wasm else None
+        r["wasm_vs_python"] = r["python_median_s"] / r["wasm_median_s"]
         results.append(r)
         for name, ag in (("native", r["agreement_native"]), ("wasm", r["agreement_wasm"])):
-            for axis, d in (ag or {}).items():
+            for axis, d in ag.items():
                 if isinstance(d, str) or "bins_count" in d or d.get("bins_y_max_abs_diff", 0) > 1e-6:
                     print(f"WARNING {label} {name} {axis}: not the same bins as Python: {d}", file=sys.stderr)
-    node = sh("node", "--version").decode().strip()
-    machine = (f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} "
-               f"{platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
-               f"pynmea2 {pynmea2.version}, pyproj {pyproj.__version__}, node {node}")
-    with open(os.path.join(OUT, "bench_analyze.json"), "w") as fh:
+    machine = common.machine(f"numpy {np.__version__}", f"scipy {scipy.__version__}",
+                             f"pynmea2 {pynmea2.version}", f"pyproj {pyproj.__version__}")
+    with open(os.path.join(common.OUT, "analyze.json"), "w") as fh:
         json.dump({"machine": machine, "cases": results}, fh, indent=1)
+    if a.json:
+        common.emit("analyze", [common.row(f"analyze a {r['file_bytes'] / 1e6:.1f} MB log ({r['case']})",
+                                           "Python pipeline (pynmea2, pyproj, scipy)", r["python_median_s"], r["wasm_median_s"],
+                                           r["native_median_s"]) for r in results], machine,
+                    python_stages_median_s={r["case"]: r["python_stages_median_s"] for r in results})
+        return 0
     print(f"Whole identification (read, N/E/U, Welch, log bins, GM1/GM2 fits, velocity flatness). {machine}.\n")
     print("| log | file | Python (median of %d) | wasm in Node (median of %d) | native CLI (median of %d) | wasm vs Python | native vs Python |"
           % (py_runs, runs, runs))
     print("|---|---|---|---|---|---|---|")
     for r in results:
-        w = f"{r['wasm_median_s'] * 1e3:.0f} ms" if r["wasm_median_s"] else "—"
-        wr = f"{r['wasm_vs_python']:.0f}×" if r["wasm_vs_python"] else "—"
-        print(f"| {r['case']} | {r['file_bytes'] / 1e6:.1f} MB | {r['python_median_s']:.2f} s | {w} | "
-              f"{r['native_median_s'] * 1e3:.0f} ms | {wr} | {r['native_vs_python']:.0f}× |")
+        print(f"| {r['case']} | {r['file_bytes'] / 1e6:.1f} MB | {r['python_median_s']:.2f} s | "
+              f"{r['wasm_median_s'] * 1e3:.0f} ms | {r['native_median_s'] * 1e3:.0f} ms | "
+              f"{r['wasm_vs_python']:.0f}× | {r['native_vs_python']:.0f}× |")
     print()
     for r in results:
         st = r["python_stages_median_s"]
         print(f"Python stages, {r['case']}: read {st['read_s']:.2f} s, N/E/U {st['neu_s']:.3f} s, "
               f"Welch + bins + fits {st['psd_fit_s']:.3f} s, velocity {st['velocity_s']:.3f} s; "
-              f"best runs: Python {r['python_min_s']:.2f} s, native {r['native_min_s'] * 1e3:.0f} ms"
-              + (f", wasm {r['wasm_min_s'] * 1e3:.0f} ms" if r["wasm_min_s"] else "") + ".")
-    if not have_wasm:
-        print("\npkg/gpsnoise.js has no analyze: wasm not run (scripts/build.sh after the wasm API has it).")
+              f"best runs: Python {r['python_min_s']:.2f} s, native {r['native_min_s'] * 1e3:.0f} ms, "
+              f"wasm {r['wasm_min_s'] * 1e3:.0f} ms.")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    raise SystemExit(main())
