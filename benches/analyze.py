@@ -11,7 +11,9 @@ pipeline doing the same steps, in the same run:
      point of the mean ECEF position, numpy ENU rotation; RMC speed/course -> north/east velocity;
      every series on its regular time grid (NaN where an epoch is missing);
   3. per axis (north, east, up and the velocity axes): scipy.signal.welch, periodic Hann, nperseg
-     the largest power of two (>= 16) giving >= 8 segments at 50 % overlap, mean removal; the
+     the largest power of two (>= 16) giving >= 8 segments at 50 % overlap (for the position
+     axes doubled, as the core does, while the first-order beta of step 4 sits below twice the
+     lowest bin and at least 4 segments remain), mean removal; the
      core's two-sided S(w) per rad/s; log bins, 10 per decade from FFT bin K_MIN, with degrees of
      freedom, the log-chi^2 bias and s = sqrt(trigamma(nu/2)) (tests/reference/fit_ref.py);
   4. position axes: scipy.optimize.curve_fit (method 'lm', sigma = s, absolute_sigma) of the sampled
@@ -23,8 +25,8 @@ pipeline doing the same steps, in the same run:
 
 The core's analyze does more than this (Bode diagrams, a simulation of each identified model and
 the autocorrelations of data and simulation), so the ratios are if anything in Python's favour.
-The Python results (bins and first-order fits) are compared with the native ones, so the
-benchmark cannot time different work.
+The Python results (bins and first-order fits) are compared with the native ones; the driver
+stops when the bins differ, so the benchmark cannot time different work.
 
     python3 benches/analyze.py [PY_RUNS [RUNS]] [--quick] [--json]   (after scripts/build.sh)
 
@@ -151,9 +153,24 @@ def aicc(chi2, n, p):
 
 
 def fit_axis(x, dt):
+    """Fits the spectrum; as the core's automatic segment length (src/analyze.rs), doubles the
+    segment while the first-order beta sits below twice the lowest frequency fitted and at least
+    four segments remain (at most four times)."""
     if np.isnan(x).any():
         raise ValueError("gaps: the benchmark logs have none")
-    opts, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=K_MIN)
+    f = fit_segments(x, dt)
+    for _ in range(4):
+        nperseg = 2 * f["psd_options"]["nperseg"]
+        if f["gm1"]["beta_per_s"] >= 2 * f["bins"]["omega_rad_s"][0] or (len(x) - nperseg // 2) // (nperseg // 2) < 4:
+            break
+        f = fit_segments(x, dt, nperseg)
+    return f
+
+
+def fit_segments(x, dt, nperseg=None):
+    """Welch PSD (segments of NPERSEG, or fit_ref's automatic length), log bins, the four fits
+    and the choice by AICc."""
+    opts, b = fit_ref.welch_bins(x, dt, per_decade=10, k_min=K_MIN, nperseg=nperseg)
     omega, y, s = (np.asarray(b[k]) for k in ("omega_rad_s", "y", "s"))
     n = len(y)
     var = segment_variance(x, opts["nperseg"])
@@ -304,8 +321,8 @@ def main():
         results.append(r)
         for name, ag in (("native", r["agreement_native"]), ("wasm", r["agreement_wasm"])):
             for axis, d in ag.items():
-                if isinstance(d, str) or "bins_count" in d or d.get("bins_y_max_abs_diff", 0) > 1e-6:
-                    print(f"WARNING {label} {name} {axis}: not the same bins as Python: {d}", file=sys.stderr)
+                same = not isinstance(d, str) and "bins_count" not in d and d.get("bins_y_max_abs_diff", 0) <= 1e-6
+                assert same, f"{label} {name} {axis}: not the same bins as Python, so not the same work: {d}"
     machine = common.machine(f"numpy {np.__version__}", f"scipy {scipy.__version__}",
                              f"pynmea2 {pynmea2.version}", f"pyproj {pyproj.__version__}")
     with open(os.path.join(common.OUT, "analyze.json"), "w") as fh:

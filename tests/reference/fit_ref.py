@@ -452,11 +452,11 @@ def nperseg_for(n, segments=8):
     return L
 
 
-def welch_bins(x, dt, per_decade=10, k_min=3):
-    """scipy.signal.welch (periodic Hann, 50 % overlap, mean detrend) -> the core's two-sided S(w)
-    per rad/s -> log bins."""
+def welch_bins(x, dt, per_decade=10, k_min=3, nperseg=None):
+    """scipy.signal.welch (periodic Hann, 50 % overlap, mean detrend; segments of NPERSEG or
+    nperseg_for) -> the core's two-sided S(w) per rad/s -> log bins."""
     n = len(x)
-    L = nperseg_for(n)
+    L = nperseg or nperseg_for(n)
     nov = L // 2
     f, p = scipy.signal.welch(x, fs=1.0 / dt, window="hann", nperseg=L, noverlap=nov,
                               detrend="constant", return_onesided=True, scaling="density")
