@@ -15,7 +15,7 @@ the spread (min-max), and the speed-ups wasm vs peer and native vs peer (peer ti
 for the same work, computed per round).
 
 --quick runs small inputs once each (one round unless --rounds is given): it proves that every
-benchmark and the runner work, in about 15 s once built; its numbers measure nothing.
+benchmark and the runner work, in 10–25 s once built; its numbers measure nothing.
 Writes every round's JSON lines to bench-out/run.json.
 """
 import argparse
