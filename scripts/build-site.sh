@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Assemble the static site into site/ (gitignored):
-#   site/*.html|js|css|svg   from www/
+#   site/**.html|js|css|svg  from www/, keeping its folders (ui/, charts/, views/, work/)
 #   site/vendor/             uPlot.esm.js and uPlot.min.css from node_modules/uplot/dist/
 #   site/pkg/                the wasm-pack output (wasm-pack build --target web), copied from pkg/
 #   site/_headers            Netlify / Cloudflare Pages headers, generated from pkg-config/headers.json
@@ -29,8 +29,11 @@ node "$ROOT/scripts/headers.mjs" --check "$ROOT/pkg-config/_headers" || die "pkg
 rm -rf "$SITE"
 mkdir -p "$SITE/vendor" "$SITE/pkg"
 
-# Front end: every regular file of www/ (flat: html, js, css, svg).
-find "$ROOT/www" -maxdepth 1 -type f \( -name '*.html' -o -name '*.js' -o -name '*.css' -o -name '*.svg' \) -exec cp {} "$SITE/" \;
+# Front end: every html, js, css and svg file of www/, at the same path below site/.
+(cd "$ROOT/www" && find . -type f \( -name '*.html' -o -name '*.js' -o -name '*.css' -o -name '*.svg' \)) | while IFS= read -r f; do
+  mkdir -p "$SITE/$(dirname "$f")"
+  cp "$ROOT/www/$f" "$SITE/$f"
+done
 
 cp "$UPLOT/uPlot.esm.js" "$UPLOT/uPlot.min.css" "$SITE/vendor/"
 [ -f "$ROOT/node_modules/uplot/LICENSE" ] && cp "$ROOT/node_modules/uplot/LICENSE" "$SITE/vendor/uPlot.LICENSE.txt"

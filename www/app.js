@@ -2,12 +2,12 @@
 // messages, and handing results to the views. All the work happens in worker.js.
 
 import { Engine } from './engine.js';
-import { mountViews } from './views.js';
-import { createAlerts } from './alerts.js';
-import { onThemeChange } from './theme.js';
-import { $ } from './dom.js';
-import { formatBytes, formatInt } from './format.js';
-import { lineBreakdown } from './health.js';
+import { mountViews } from './views/tabs.js';
+import { createAlerts } from './ui/alerts.js';
+import { onThemeChange } from './ui/theme.js';
+import { $ } from './ui/dom.js';
+import { formatBytes, formatInt } from './ui/format.js';
+import { lineBreakdown } from './views/log/health.js';
 
 const SAMPLE_PARAMS = { hours: 24, rate_hz: 1, seed: 1 };
 

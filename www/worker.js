@@ -20,8 +20,8 @@
 // A job superseded by a newer one of its channel before it starts is dropped without a reply (the
 // page has already let go of it).
 
-import { teachingSim, filterLogDisplay } from './kalman-work.js';
-import { identifyDisplay } from './identify-work.js';
+import { teachingSim, filterLogDisplay } from './work/kalman.js';
+import { identifyDisplay } from './work/identify.js';
 
 const CHUNK = 1 << 20; // 1 MiB
 const PROGRESS_EVERY_MS = 50;

@@ -7,11 +7,11 @@
 // position), variance = (1/2π)∫S(ω)dω over −∞..∞; the one-sided density per hertz is
 // P(f) = 2·S(2πf) (DC and Nyquist not doubled), variance = ∫₀^{f_N} P(f) df.
 
-import { h, clear, uniqueId } from './dom.js';
-import { formatInt, formatSci, formatSpan, outCell } from './format.js';
-import { XYChart, withAlpha } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
+import { h, clear, uniqueId } from '../ui/dom.js';
+import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { chartTheme } from '../ui/theme.js';
+import { WorkState } from '../ui/busy.js';
 
 export const AXES = [
   { key: 'north_m', group: 'north', label: 'North', kind: 'position' },

@@ -1,12 +1,12 @@
 // The "Log" view: log health, statistics and the three charts for one analysed log.
 
-import { h, clear, uniqueId } from './dom.js';
-import { formatInt, formatBytes, formatDuration, formatFixed } from './format.js';
-import { renderHealth } from './health.js';
-import { renderStats } from './stats.js';
-import { TimeChart, ScatterChart, CdfChart, ZoomGroup, timeOfDay } from './charts.js';
-import { prepareTimeSeries, prepareScatter, radialCdf } from './series.js';
-import { chartTheme } from './theme.js';
+import { h, clear, uniqueId } from '../ui/dom.js';
+import { formatInt, formatBytes, formatDuration, formatFixed } from '../ui/format.js';
+import { renderHealth } from './log/health.js';
+import { renderStats } from './log/stats.js';
+import { TimeChart, ScatterChart, CdfChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
+import { prepareTimeSeries, prepareScatter, radialCdf } from '../charts/series.js';
+import { chartTheme } from '../ui/theme.js';
 
 function card(title, sub, ...content) {
   const id = uniqueId('card');

@@ -2,7 +2,7 @@
 // helpers, and equations written in plain HTML (sub/superscripts, matrices as CSS grids): no
 // MathJax, nothing from outside the page's origin, no innerHTML.
 
-import { h, uniqueId } from './dom.js';
+import { h, uniqueId } from '../ui/dom.js';
 
 export const METHODS = [
   { id: 'hybrid', label: 'Hybrid', long: 'Hybrid (augmentation + differencing, derived right)', color: '--kf-hybrid', style: 'line' },

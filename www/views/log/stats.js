@@ -1,7 +1,7 @@
 // The statistics panel: position errors, accuracy measures, velocities, time line, reference.
 
-import { h } from './dom.js';
-import { fieldCell, getPath } from './format.js';
+import { h } from '../../ui/dom.js';
+import { fieldCell, getPath } from '../../ui/format.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 

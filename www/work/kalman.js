@@ -9,7 +9,7 @@
 // filterLogDisplay(core, bytes, options): runs the core's filterLog(bytes, options) and returns
 // the same result with each axis' columns decimated for the charts and its scalars untouched.
 
-import { decimateMinMax } from './series.js';
+import { decimateMinMax } from '../charts/series.js';
 
 export const TEACHING_MAX_STEPS = 100000;
 const BUCKETS = 2500;

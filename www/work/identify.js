@@ -8,7 +8,7 @@
 // the series whose autocorrelation and standard deviation the analysis reports. Both are
 // min/max-decimated to at most 2·BUCKETS points: the page never receives the whole day of epochs.
 
-import { decimateMinMax } from './series.js';
+import { decimateMinMax } from '../charts/series.js';
 
 const BUCKETS = 3000;
 const POSITION = ['north', 'east', 'up'];

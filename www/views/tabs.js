@@ -4,13 +4,13 @@
 // while visible). Log, Spectra and Planner are live; the others are placeholders for later
 // versions (model fitting, Kalman filtering).
 
-import { h } from './dom.js';
-import { createLogView } from './log-view.js';
-import { createSpectraView } from './spectra-view.js';
-import { createPlannerView } from './planner-view.js';
-import { createIdentifyView } from './identify-view.js'; // Identification (issue 4)
-import { createFilterView } from './filter-view.js'; // Kalman: Filter and Teaching views
-import { createTeachingView } from './teaching-view.js';
+import { h } from '../ui/dom.js';
+import { createLogView } from './log.js';
+import { createSpectraView } from './spectra.js';
+import { createPlannerView } from './planner.js';
+import { createIdentifyView } from './identify.js'; // Identification (issue 4)
+import { createFilterView } from './filter.js'; // Kalman: Filter and Teaching views
+import { createTeachingView } from './teaching.js';
 
 export const VIEWS = [
   { id: 'log', label: 'Log', create: createLogView },

@@ -12,12 +12,12 @@
 // smoothed_sd_m, naive_m, naive_sd_m, raw_velocity_mps, velocity_mps, … } } }. The worker
 // (kalman-work.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
 
-import { h, clear } from './dom.js';
-import { formatSci, formatInt, outCell, DASH } from './format.js';
-import { XYChart, withAlpha } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
-import { card, math, kalmanColors } from './kalman-ui.js';
+import { h, clear } from '../ui/dom.js';
+import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { chartTheme } from '../ui/theme.js';
+import { WorkState } from '../ui/busy.js';
+import { card, math, kalmanColors } from './kalman.js';
 
 const DEBOUNCE_MS = 300;
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];

@@ -6,10 +6,10 @@
 //
 // Used by the Spectra view (PSD, Allan deviation, autocorrelation) and the Planner (Fig. 1).
 
-import uPlot from './vendor/uPlot.esm.js';
-import { h } from './dom.js';
-import { formatSci, superscript } from './format.js';
-import { baseAxis, axisSize, formatTicks, watchWidth } from './charts.js';
+import uPlot from '../vendor/uPlot.esm.js';
+import { h } from '../ui/dom.js';
+import { formatSci, superscript } from '../ui/format.js';
+import { baseAxis, axisSize, formatTicks, watchWidth } from './time-chart.js';
 
 /** "#0072b2" / "rgb(0, 114, 178)" with an alpha. */
 export function withAlpha(color, a) {

@@ -5,9 +5,9 @@
 // - ScatterChart: north against east with equal metres per pixel on both axes, CEP50/CEP95 circles
 //   drawn in a uPlot draw hook, rectangle zoom that keeps the aspect, nearest-point read-out.
 
-import uPlot from './vendor/uPlot.esm.js';
-import { h } from './dom.js';
-import { formatFixed, formatInt } from './format.js';
+import uPlot from '../vendor/uPlot.esm.js';
+import { h } from '../ui/dom.js';
+import { formatFixed, formatInt } from '../ui/format.js';
 import { decimateMinMax, thinScatter, lowerBound } from './series.js';
 
 export const dpr = () => window.devicePixelRatio || 1;

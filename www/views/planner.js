@@ -4,11 +4,11 @@
 // record length for a wanted accuracy of the fitted β itself (Cramér–Rao), with a Monte Carlo check.
 // And Fig. 1 (a)–(d) redrawn from the formulas.
 
-import { h, clear, uniqueId } from './dom.js';
-import { formatInt, formatSci, formatSpan, outCell } from './format.js';
-import { XYChart } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
+import { h, clear, uniqueId } from '../ui/dom.js';
+import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { XYChart } from '../charts/xy-chart.js';
+import { chartTheme } from '../ui/theme.js';
+import { WorkState } from '../ui/busy.js';
 
 const DEBOUNCE_MS = 250;
 const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];

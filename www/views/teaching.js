@@ -7,12 +7,12 @@
 // per step with its χ² band, a table of RMS errors and mean NEES/NIS, and the equations with the
 // paper's errata. The worker decimates the series (min/max per bucket) before sending them.
 
-import { h, clear } from './dom.js';
-import { formatInt, formatSci, formatSpan, outCell } from './format.js';
-import { XYChart, withAlpha } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
-import { METHODS, METHOD, kalmanColors, card, math, matrix, eq, para, numberField, chi2MeanBand } from './kalman-ui.js';
+import { h, clear } from '../ui/dom.js';
+import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { chartTheme } from '../ui/theme.js';
+import { WorkState } from '../ui/busy.js';
+import { METHODS, METHOD, kalmanColors, card, math, matrix, eq, para, numberField, chi2MeanBand } from './kalman.js';
 
 const DEBOUNCE_MS = 300;
 const MAX_STEPS = 100000;

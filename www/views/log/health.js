@@ -1,7 +1,7 @@
 // The log-health panel: what was read, what was kept, what was dropped and why.
 
-import { h } from './dom.js';
-import { fieldCell, formatInt, formatBytes } from './format.js';
+import { h } from '../../ui/dom.js';
+import { fieldCell, formatInt, formatBytes } from '../../ui/format.js';
 
 export const REASONS = {
   bad_checksum: ['Bad checksum', 'The *hh checksum does not match the sentence.'],

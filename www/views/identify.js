@@ -11,13 +11,13 @@
 // per Hz. The core's bins hold y = ln S (bias-corrected) and s, its sd in log units: the band is
 // exp(y ± 1.96 s). The curves' bands are ±1.96 se of the fitted ln S (delta method, in the core).
 
-import { h, clear, uniqueId } from './dom.js';
-import { formatInt, formatSci, formatSpan, outCell, DASH } from './format.js';
-import { XYChart, withAlpha } from './xy-chart.js';
-import { TimeChart } from './charts.js';
-import { prepareTimeSeries } from './series.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
+import { h, clear, uniqueId } from '../ui/dom.js';
+import { formatInt, formatSci, formatSpan, outCell, DASH } from '../ui/format.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { TimeChart } from '../charts/time-chart.js';
+import { prepareTimeSeries } from '../charts/series.js';
+import { chartTheme } from '../ui/theme.js';
+import { WorkState } from '../ui/busy.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 const MODEL_NAME = { gm1: 'first-order Gauss\u2013Markov', gm2: 'second-order Gauss\u2013Markov' };
