@@ -9,7 +9,7 @@
 import uPlot from '../vendor/uPlot.esm.js';
 import { h } from '../ui/dom.js';
 import { formatSci, superscript } from '../ui/format.js';
-import { baseAxis, axisSize, formatTicks, watchWidth } from './time-chart.js';
+import { baseAxis, axisSize, formatTicks, watchWidth } from './common.js';
 
 /** "#0072b2" / "rgb(0, 114, 178)" with an alpha. */
 export function withAlpha(color, a) {

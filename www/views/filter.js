@@ -14,10 +14,11 @@
 
 import { h, clear } from '../ui/dom.js';
 import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';
+import { card, emptyState, numberField } from '../ui/widgets.js';
+import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
-import { chartTheme } from '../ui/theme.js';
+import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { WorkState } from '../ui/busy.js';
-import { card, math, kalmanColors } from './kalman.js';
 
 const DEBOUNCE_MS = 300;
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
@@ -58,14 +59,11 @@ export function createFilterView(panel, ctx) {
     timer = 0;
     data = null; error = null; els = null;
     if (!result) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'No log yet' }),
-        h('p', { text: 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.' }),
-        h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: () => ctx.loadSample?.() } }))));
+      panel.append(emptyState('No log yet', 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
       return;
     }
     if (!(result.summary?.fixed_epochs > 1)) {
-      panel.append(h('div', { class: 'empty' }, h('h2', { text: 'Nothing to filter' }), h('p', { text: 'This log has fewer than two fixed epochs.' })));
+      panel.append(emptyState('Nothing to filter', 'This log has fewer than two fixed epochs.'));
       panel.dataset.state = 'done';
       return;
     }
@@ -76,10 +74,7 @@ export function createFilterView(panel, ctx) {
       axes: h('div', { class: 'chart-stack' }),
       form: h('form', { class: 'fv-form', attrs: { 'aria-label': 'Model overrides', novalidate: true } }),
     };
-    const field = (id, label, help) => h('div', { class: 'field' },
-      h('label', { attrs: { for: id } }, math(label)),
-      h('input', { id, name: id, type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-      help ? h('p', { class: 'field-help', text: help }) : null);
+    const field = (id, label, help) => numberField(id, math(label), null, { help, min: '0' });
     els.form.append(
       h('div', { class: 'fv-grid' },
         AXES.map(([a, label]) => h('fieldset', { class: 'fv-axis' },
@@ -87,10 +82,7 @@ export function createFilterView(panel, ctx) {
           field(`fv-${a}-sigma`, 'σ (m)', 'Gauss\u2013Markov σ'),
           field(`fv-${a}-beta`, 'β (1/s)', null),
           field(`fv-${a}-vel`, 'σ_{vel} (m/s)', 'velocity noise'))),
-        h('div', { class: 'field' },
-          h('label', { attrs: { for: 'fv-q' } }, 'q (m\u00b2/s\u2075)'),
-          h('input', { id: 'fv-q', name: 'fv-q', type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-          h('p', { class: 'field-help', text: 'jerk noise PSD of the motion' }))),
+        numberField('fv-q', 'q (m\u00b2/s\u2075)', null, { help: 'jerk noise PSD of the motion', min: '0' })),
       h('div', { class: 'field-row' },
         h('button', { type: 'submit', class: 'btn btn-small', text: 'Filter with these values' }),
         h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'fv-clear', text: 'Use the log\u2019s models' }),

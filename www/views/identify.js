@@ -12,6 +12,7 @@
 // exp(y ± 1.96 s). The curves' bands are ±1.96 se of the fitted ln S (delta method, in the core).
 
 import { h, clear, uniqueId } from '../ui/dom.js';
+import { card, emptyState, selectField, numberField, kv, kvTable, download } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell, DASH } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { TimeChart } from '../charts/time-chart.js';
@@ -37,31 +38,6 @@ function countFinite(a) {
   if (a) for (let i = 0; i < a.length; i++) if (Number.isFinite(a[i])) n++;
   return n;
 }
-
-function card(title, sub, ...content) {
-  const id = uniqueId('card');
-  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
-    h('h2', { id, text: title }),
-    sub ? h('p', { class: 'card-sub', text: sub }) : null,
-    ...content);
-}
-
-function select(id, label, options, value, help) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('select', { id, name: id },
-      options.map(([v, text]) => h('option', { value: String(v), text, selected: String(v) === String(value) }))),
-    help ? h('p', { class: 'field-help', text: help }) : null);
-}
-
-function numberInput(id, label, value, { placeholder, step = 'any', min, help } = {}) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('input', { id, name: id, type: 'number', step, min, value: value == null ? '' : String(value), placeholder, attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-    help ? h('p', { class: 'field-help', text: help }) : null);
-}
-
-const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
 
 /** "+ 4.6 × 10⁻⁶" / "− 0.3": a signed term of a polynomial. */
 const term = (v, d = 4) => (Number(v) < 0 ? ` \u2212 ${sci(-v, d)}` : ` + ${sci(v, d)}`);
@@ -98,15 +74,6 @@ function csvCell(v) {
   if (typeof v === 'number') return Number.isFinite(v) ? String(v) : '';
   const s = String(v);
   return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
-}
-
-function download(name, type, text) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
-  const a = h('a', { href: url, download: name, hidden: true });
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10000);
 }
 
 /** A plain copy with non-finite numbers as null (JSON has no NaN). */
@@ -152,19 +119,14 @@ export function createIdentifyView(panel, ctx) {
     timer = 0;
     data = null; error = null; hosts = null; els = null; usedOptions = null; requestedKey = null;
     if (!result) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'No log yet' }),
-        h('p', { text: 'First- and second-order Gauss\u2013Markov models of the north, east and up errors, with their uncertainties, Bode diagrams and a simulation beside the data, appear here for a log you choose or drop above, or for the synthetic sample.' }),
-        h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: () => ctx.loadSample?.() } }))));
+      panel.append(emptyState('No log yet', 'First- and second-order Gauss\u2013Markov models of the north, east and up errors, with their uncertainties, Bode diagrams and a simulation beside the data, appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
       return;
     }
     const { summary, series } = result;
     axes = AXES.filter(([k]) => countFinite(series?.[`${k}_m`]) >= MIN_SAMPLES);
     const dt = summary.interval_s;
     if (!axes.length || !(dt > 0)) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'Nothing to identify' }),
-        h('p', { text: !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum to fit.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.` })));
+      panel.append(emptyState('Nothing to identify', !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum to fit.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.`));
       panel.dataset.state = 'done';
       return;
     }
@@ -174,12 +136,12 @@ export function createIdentifyView(panel, ctx) {
 
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Identification options', novalidate: true } },
-        select('id-model', 'Model', [['auto', 'auto (AICc)'], ['gm1', 'first order'], ['gm2', 'second order']], 'auto'),
-        select('id-white', 'White-noise floor', [['auto', 'auto (AICc)'], ['yes', 'yes'], ['no', 'no']], 'auto'),
-        select('id-nperseg', 'Segment length (samples)', lengths, 'auto'),
-        numberInput('id-dtmodel', 'Discrete model \u0394t (s)', null, { placeholder: `${formatSci(dt, 4)} (the log\u2019s)`, min: '0' }),
-        numberInput('id-seed', 'Simulation seed', 0, { step: '1', min: '0' }),
-        select('id-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two')),
+        selectField('id-model', 'Model', [['auto', 'auto (AICc)'], ['gm1', 'first order'], ['gm2', 'second order']], 'auto'),
+        selectField('id-white', 'White-noise floor', [['auto', 'auto (AICc)'], ['yes', 'yes'], ['no', 'no']], 'auto'),
+        selectField('id-nperseg', 'Segment length (samples)', lengths, 'auto'),
+        numberField('id-dtmodel', 'Discrete model \u0394t (s)', null, { placeholder: `${formatSci(dt, 4)} (the log\u2019s)`, min: '0' }),
+        numberField('id-seed', 'Simulation seed', 0, { step: '1', min: '0' }),
+        selectField('id-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two')),
       status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
       formError: h('p', { class: 'field-error', attrs: { 'aria-live': 'polite' } }),
     };
@@ -407,19 +369,18 @@ export function createIdentifyView(panel, ctx) {
     if (g1) {
       const b = `fit.${axis}.gm1`;
       const d = g1.discrete || {};
-      out.first = (h('table', { class: 'data kv id-kv' },
-        h('caption', {}, 'First order (Table 1 form) ', sel('gm1')),
-        h('tbody', {},
-          kv('S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2)', h('td', { class: 'mono', text: `${sci(g1.psd_numerator)} / (\u03c9\u00b2 + ${sci(g1.psd_beta_sq)})` }), 'two-sided, m\u00b2\u00b7s per rad/s'),
-          kv('G(s) = \u221a(2\u03c3\u00b2\u03b2)/(s + \u03b2)', h('td', { class: 'mono', text: `${sci(g1.tf_gain)} / (s + ${sci(g1.beta_per_s)})` })),
-          kv('2\u03c3\u00b2\u03b2', outCell(`${b}.psd_numerator`, g1.psd_numerator, `${sci(g1.psd_numerator, 6)} m\u00b2/s`)),
-          kv('\u03b2\u00b2', outCell(`${b}.psd_beta_sq`, g1.psd_beta_sq, `${sci(g1.psd_beta_sq, 6)} s\u207b\u00b2`)),
-          kv('\u221a(2\u03c3\u00b2\u03b2)', outCell(`${b}.tf_gain`, g1.tf_gain, `${sci(g1.tf_gain, 6)} m/\u221as`)),
-          kv(`\u03a8 = e^(\u2212\u03b2\u0394t), \u0394t = ${formatSci(numOrNaN(d.dt_s), 4)} s`, outCell(`${b}.discrete.psi`, d.psi, sci(d.psi, 9)), 'x(k+1) = \u03a8 x(k) + gain \u00b7 u(k), u ~ N(0, 1)'),
-          kv('Gain \u03c3\u221a(1 \u2212 \u03a8\u00b2) (exact)', outCell(`${b}.discrete.gain_m`, d.gain_m, `${sci(d.gain_m, 6)} m`, { className: 'emph' }), 'stationary variance \u03c3\u00b2'),
-          kv('Paper\u2019s eq. 12 gain (1/\u03b2)\u221a(2\u03c3\u00b2\u03b2)(1 \u2212 \u03a8)', outCell(`${b}.discrete.paper_eq12_gain`, d.paper_eq12_gain, `${sci(d.paper_eq12_gain, 6)} m`, { className: 'muted-num' }), 'zero-order-hold approximation: variance \u2248 \u03c3\u00b2\u0394t, not \u03c3\u00b2 (equal only at \u0394t = 1 s)'),
-          kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g1.stats?.chi2, `${sci(g1.stats?.chi2, 4)} / ${formatInt(g1.stats?.n_bins)}`), `${g1.stats?.n_params ?? ''} parameters${g1.stats?.converged === false ? ', did not converge' : ''}`),
-          kv('AICc', outCell(`${b}.stats.aicc`, g1.stats?.aicc, sci(g1.stats?.aicc, 5), { className: f.selected === 'gm1' ? 'emph' : null })))));
+      out.first = kvTable('id-kv', ['First order (Table 1 form) ', sel('gm1')], [
+        kv('S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2)', h('td', { class: 'mono', text: `${sci(g1.psd_numerator)} / (\u03c9\u00b2 + ${sci(g1.psd_beta_sq)})` }), 'two-sided, m\u00b2\u00b7s per rad/s'),
+        kv('G(s) = \u221a(2\u03c3\u00b2\u03b2)/(s + \u03b2)', h('td', { class: 'mono', text: `${sci(g1.tf_gain)} / (s + ${sci(g1.beta_per_s)})` })),
+        kv('2\u03c3\u00b2\u03b2', outCell(`${b}.psd_numerator`, g1.psd_numerator, `${sci(g1.psd_numerator, 6)} m\u00b2/s`)),
+        kv('\u03b2\u00b2', outCell(`${b}.psd_beta_sq`, g1.psd_beta_sq, `${sci(g1.psd_beta_sq, 6)} s\u207b\u00b2`)),
+        kv('\u221a(2\u03c3\u00b2\u03b2)', outCell(`${b}.tf_gain`, g1.tf_gain, `${sci(g1.tf_gain, 6)} m/\u221as`)),
+        kv(`\u03a8 = e^(\u2212\u03b2\u0394t), \u0394t = ${formatSci(numOrNaN(d.dt_s), 4)} s`, outCell(`${b}.discrete.psi`, d.psi, sci(d.psi, 9)), 'x(k+1) = \u03a8 x(k) + gain \u00b7 u(k), u ~ N(0, 1)'),
+        kv('Gain \u03c3\u221a(1 \u2212 \u03a8\u00b2) (exact)', outCell(`${b}.discrete.gain_m`, d.gain_m, `${sci(d.gain_m, 6)} m`, { className: 'emph' }), 'stationary variance \u03c3\u00b2'),
+        kv('Paper\u2019s eq. 12 gain (1/\u03b2)\u221a(2\u03c3\u00b2\u03b2)(1 \u2212 \u03a8)', outCell(`${b}.discrete.paper_eq12_gain`, d.paper_eq12_gain, `${sci(d.paper_eq12_gain, 6)} m`, { className: 'muted-num' }), 'zero-order-hold approximation: variance \u2248 \u03c3\u00b2\u0394t, not \u03c3\u00b2 (equal only at \u0394t = 1 s)'),
+        kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g1.stats?.chi2, `${sci(g1.stats?.chi2, 4)} / ${formatInt(g1.stats?.n_bins)}`), `${g1.stats?.n_params ?? ''} parameters${g1.stats?.converged === false ? ', did not converge' : ''}`),
+        kv('AICc', outCell(`${b}.stats.aicc`, g1.stats?.aicc, sci(g1.stats?.aicc, 5), { className: f.selected === 'gm1' ? 'emph' : null })),
+      ]);
     }
     if (g2) {
       const b = `fit.${axis}.gm2`;
@@ -434,27 +395,25 @@ export function createIdentifyView(panel, ctx) {
         ];
       };
       const poles = g2.poles_rad_s;
-      out.second = (h('table', { class: 'data kv id-kv' },
-        h('caption', {}, 'Second order (eq. 9\u201310) ', sel('gm2')),
-        h('tbody', {},
-          kv('S(\u03c9) = (a\u00b2\u03c9\u00b2 + b\u00b2)/(\u03c9\u2074 + 2\u03c9_n\u00b2(2\u03b6\u00b2\u22121)\u03c9\u00b2 + \u03c9_n\u2074)', h('td', { class: 'mono', text: `(${sci(a2)} \u03c9\u00b2${term(b2)}) / (\u03c9\u2074${term(c2)} \u03c9\u00b2${term(d2)})` })),
-          kv('G(s) = (as + b)/(s\u00b2 + 2\u03b6\u03c9_n s + \u03c9_n\u00b2)', h('td', { class: 'mono', text: `(${sci(ta)} s${term(tb)}) / (s\u00b2${term(tc)} s${term(td)})` })),
-          ...par('a', 'a', 'm/\u221as'), ...par('b', 'b', 'm\u00b7s^(\u22123/2)'), ...par('zeta', '\u03b6', ''), ...par('omega_n_rad_s', '\u03c9_n', 'rad/s'),
-          kv('Poles', poles ? h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: poles.join(',') }, text: `\u2212${sci(poles[0])}, \u2212${sci(poles[1])} rad/s` }) : h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: '' }, text: 'complex pair (\u03b6 < 1)' }),
-            poles ? `overdamped: two real first-order parts, time constants ${formatSpan(1 / poles[0])} and ${formatSpan(1 / poles[1])}` : 'underdamped: a resonance'),
-          kv('\u03c3 of the second-order part', outCell(`${b}.sigma_m`, g2.sigma_m, `${sci(g2.sigma_m)} m`)),
-          kv('White floor', outCell(`${b}.white_m`, g2.with_white ? g2.white_m : 0, g2.with_white ? `${sci(g2.white_m, 3)} m` : 'none')),
-          kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g2.stats?.chi2, `${sci(g2.stats?.chi2, 4)} / ${formatInt(g2.stats?.n_bins)}`), `${g2.stats?.n_params ?? ''} parameters${g2.stats?.converged === false ? ', did not converge' : ''}`),
-          kv('AICc', outCell(`${b}.stats.aicc`, g2.stats?.aicc, sci(g2.stats?.aicc, 5), { className: f.selected === 'gm2' ? 'emph' : null }), 'lower is better; a difference below ~2 is no preference'))));
+      out.second = kvTable('id-kv', ['Second order (eq. 9\u201310) ', sel('gm2')], [
+        kv('S(\u03c9) = (a\u00b2\u03c9\u00b2 + b\u00b2)/(\u03c9\u2074 + 2\u03c9_n\u00b2(2\u03b6\u00b2\u22121)\u03c9\u00b2 + \u03c9_n\u2074)', h('td', { class: 'mono', text: `(${sci(a2)} \u03c9\u00b2${term(b2)}) / (\u03c9\u2074${term(c2)} \u03c9\u00b2${term(d2)})` })),
+        kv('G(s) = (as + b)/(s\u00b2 + 2\u03b6\u03c9_n s + \u03c9_n\u00b2)', h('td', { class: 'mono', text: `(${sci(ta)} s${term(tb)}) / (s\u00b2${term(tc)} s${term(td)})` })),
+        ...par('a', 'a', 'm/\u221as'), ...par('b', 'b', 'm\u00b7s^(\u22123/2)'), ...par('zeta', '\u03b6', ''), ...par('omega_n_rad_s', '\u03c9_n', 'rad/s'),
+        kv('Poles', poles ? h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: poles.join(',') }, text: `\u2212${sci(poles[0])}, \u2212${sci(poles[1])} rad/s` }) : h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: '' }, text: 'complex pair (\u03b6 < 1)' }),
+          poles ? `overdamped: two real first-order parts, time constants ${formatSpan(1 / poles[0])} and ${formatSpan(1 / poles[1])}` : 'underdamped: a resonance'),
+        kv('\u03c3 of the second-order part', outCell(`${b}.sigma_m`, g2.sigma_m, `${sci(g2.sigma_m)} m`)),
+        kv('White floor', outCell(`${b}.white_m`, g2.with_white ? g2.white_m : 0, g2.with_white ? `${sci(g2.white_m, 3)} m` : 'none')),
+        kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g2.stats?.chi2, `${sci(g2.stats?.chi2, 4)} / ${formatInt(g2.stats?.n_bins)}`), `${g2.stats?.n_params ?? ''} parameters${g2.stats?.converged === false ? ', did not converge' : ''}`),
+        kv('AICc', outCell(`${b}.stats.aicc`, g2.stats?.aicc, sci(g2.stats?.aicc, 5), { className: f.selected === 'gm2' ? 'emph' : null }), 'lower is better; a difference below ~2 is no preference'),
+      ]);
     }
     if (!g1) out.first = h('p', { class: 'missing', text: 'No first-order model could be fitted (see the warnings).' });
     if (!g2) out.second = h('p', { class: 'missing', text: 'No second-order model could be fitted (see the warnings).' });
-    out.record = (h('table', { class: 'data kv id-kv' },
-      h('caption', { text: 'Record and spectrum' }),
-      h('tbody', {},
-        kv('Record length T', outCell(`fit.${axis}.record_s`, f.record_s, `${formatSpan(f.record_s)}`)),
-        kv('Segments \u00d7 length', h('td', { class: 'num', text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
-        kv('Lowest frequency', h('td', { class: 'num', text: `${sci(f.spectrum?.resolution_rad_s)} rad/s` }), 'the resolution 2\u03c0/(segment length)'))));
+    out.record = kvTable('id-kv', 'Record and spectrum', [
+      kv('Record length T', outCell(`fit.${axis}.record_s`, f.record_s, `${formatSpan(f.record_s)}`)),
+      kv('Segments \u00d7 length', h('td', { class: 'num', text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
+      kv('Lowest frequency', h('td', { class: 'num', text: `${sci(f.spectrum?.resolution_rad_s)} rad/s` }), 'the resolution 2\u03c0/(segment length)'),
+    ]);
     return out;
   }
 
@@ -576,10 +535,11 @@ export function createIdentifyView(panel, ctx) {
         formatX: (v) => `${formatSci(v, 4)} s`, formatY: (v) => formatSci(v, 3),
         describe: `Chart of the autocorrelation of the ${label.toLowerCase()} error and of its simulated model against lag.`,
       }));
-      acfHost.append(h('table', { class: 'data kv id-kv' }, h('tbody', {},
+      acfHost.append(kvTable('id-kv', null, [
         kv('Standard deviation, real', outCell(`sim.${axis}.sd_data`, sim.sd_data, `${sci(sim.sd_data)} m`)),
         kv('Standard deviation, simulated', outCell(`sim.${axis}.sd_simulated`, sim.sd_simulated, `${sci(sim.sd_simulated)} m`)),
-        kv('Seed', outCell(`sim.${axis}.seed`, sim.seed, String(sim.seed))))));
+        kv('Seed', outCell(`sim.${axis}.seed`, sim.seed, String(sim.seed))),
+      ]));
     }
   }
 

@@ -1,20 +1,15 @@
 // The "Log" view: log health, statistics and the three charts for one analysed log.
 
 import { h, clear, uniqueId } from '../ui/dom.js';
+import { card, emptyState } from '../ui/widgets.js';
 import { formatInt, formatBytes, formatDuration, formatFixed } from '../ui/format.js';
 import { renderHealth } from './log/health.js';
 import { renderStats } from './log/stats.js';
-import { TimeChart, ScatterChart, CdfChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
+import { TimeChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
+import { ScatterChart } from '../charts/scatter-chart.js';
+import { CdfChart } from '../charts/distribution-chart.js';
 import { prepareTimeSeries, prepareScatter, radialCdf } from '../charts/series.js';
 import { chartTheme } from '../ui/theme.js';
-
-function card(title, sub, ...content) {
-  const id = uniqueId('card');
-  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
-    h('h2', { id, text: title }),
-    sub ? h('p', { class: 'card-sub', text: sub }) : null,
-    ...content);
-}
 
 function describeSource(meta, summary) {
   if (meta.kind === 'sample') {
@@ -28,9 +23,7 @@ export function createLogView(panel) {
   let charts = [];
   let chartHosts = null;
 
-  const empty = h('div', { class: 'empty' },
-    h('h2', { text: 'No log yet' }),
-    h('p', { text: 'Choose or drop an NMEA 0183 log above, or try the synthetic sample. Results appear here: the log\u2019s health, North/East/Up position errors, velocities and accuracy statistics.' }));
+  const empty = emptyState('No log yet', 'Choose or drop an NMEA 0183 log above, or try the synthetic sample. Results appear here: the log\u2019s health, North/East/Up position errors, velocities and accuracy statistics.');
   panel.append(empty);
 
   function destroyCharts() {

@@ -4,7 +4,8 @@
 // record length for a wanted accuracy of the fitted β itself (Cramér–Rao), with a Monte Carlo check.
 // And Fig. 1 (a)–(d) redrawn from the formulas.
 
-import { h, clear, uniqueId } from '../ui/dom.js';
+import { h, clear } from '../ui/dom.js';
+import { card, selectField, numberField, kv, kvTable } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
@@ -12,29 +13,6 @@ import { WorkState } from '../ui/busy.js';
 
 const DEBOUNCE_MS = 250;
 const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];
-
-function card(title, sub, ...content) {
-  const id = uniqueId('card');
-  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
-    h('h2', { id, text: title }),
-    sub ? h('p', { class: 'card-sub', text: sub }) : null,
-    ...content);
-}
-
-function numberField(id, label, value, { help, step = 'any', min } = {}) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('input', { id, name: id, type: 'number', step, min, value: value == null ? '' : String(value), attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-    help ? h('p', { class: 'field-help', text: help }) : null);
-}
-
-function selectField(id, label, options, value) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('select', { id, name: id }, options.map(([v, t]) => h('option', { value: String(v), text: t, selected: String(v) === String(value) }))));
-}
-
-const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
 
 export function createPlannerView(panel, ctx) {
   const { engine } = ctx;
@@ -237,38 +215,35 @@ export function createPlannerView(panel, ctx) {
   function renderPlan(r) {
     clear(planOut);
     const seg = r.segment_s;
-    planOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}` }),
-      h('tbody', {},
-        kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
-        kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
-        kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
-        kv('Segment length', outCell('plan.segment_s', seg, `${formatSpan(seg)} (${formatSci(seg, 5)} s)`), '2\u03c0/W'),
-        kv('Segments n_d', outCell('plan.n_segments', r.n_segments, formatSci(r.n_segments, 4)), '1/\u03b5_r\u00b2'),
-        kv('Record length T_r', outCell('plan.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'n_d \u00b7 2\u03c0/W'))));
+    planOut.append(kvTable('planner-table', `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}`, [
+      kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
+      kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
+      kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
+      kv('Segment length', outCell('plan.segment_s', seg, `${formatSpan(seg)} (${formatSci(seg, 5)} s)`), '2\u03c0/W'),
+      kv('Segments n_d', outCell('plan.n_segments', r.n_segments, formatSci(r.n_segments, 4)), '1/\u03b5_r\u00b2'),
+      kv('Record length T_r', outCell('plan.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'n_d \u00b7 2\u03c0/W'),
+    ]));
   }
 
   function renderAccuracy(r) {
     clear(accOut);
-    accOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: 'Record length for the wanted accuracy of \u03b2\u0302' }),
-      h('tbody', {},
-        kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
-        kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
-        kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
-        kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? '')), null))));
+    accOut.append(kvTable('planner-table', 'Record length for the wanted accuracy of \u03b2\u0302', [
+      kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
+      kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
+      kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
+      kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? ''))),
+    ]));
   }
 
   function renderMonteCarlo(v) {
     clear(mcOut);
     const { mc, plan } = v;
-    mcOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}` }),
-      h('tbody', {},
-        kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
-        kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),
-        kv('Cram\u00e9r\u2013Rao bound', outCell('mc.bound_rel_sd', mc.bound_rel_sd, formatSci(mc.bound_rel_sd, 3))),
-        kv('Runs', outCell('mc.runs', mc.runs, formatInt(mc.runs))))),
+    mcOut.append(kvTable('planner-table', `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}`, [
+      kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
+      kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),
+      kv('Cram\u00e9r\u2013Rao bound', outCell('mc.bound_rel_sd', mc.bound_rel_sd, formatSci(mc.bound_rel_sd, 3))),
+      kv('Runs', outCell('mc.runs', mc.runs, formatInt(mc.runs))),
+    ]),
     h('p', { class: 'chart-note', text: mc.rel_sd_ci_low <= mc.bound_rel_sd && mc.bound_rel_sd <= mc.rel_sd_ci_high
       ? 'The bound lies inside the Monte Carlo interval: the fit reaches it at this record length.'
       : mc.bound_rel_sd < mc.rel_sd_ci_low

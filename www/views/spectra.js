@@ -7,7 +7,8 @@
 // position), variance = (1/2π)∫S(ω)dω over −∞..∞; the one-sided density per hertz is
 // P(f) = 2·S(2πf) (DC and Nyquist not doubled), variance = ∫₀^{f_N} P(f) df.
 
-import { h, clear, uniqueId } from '../ui/dom.js';
+import { h, clear } from '../ui/dom.js';
+import { card, emptyState, selectField } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
@@ -77,22 +78,6 @@ function countFinite(a) {
   return n;
 }
 
-function card(title, sub, ...content) {
-  const id = uniqueId('card');
-  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
-    h('h2', { id, text: title }),
-    sub ? h('p', { class: 'card-sub', text: sub }) : null,
-    ...content);
-}
-
-function select(id, label, options, value, help) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('select', { id, name: id },
-      options.map(([v, text]) => h('option', { value: String(v), text, selected: String(v) === String(value) }))),
-    help ? h('p', { class: 'field-help', text: help }) : null);
-}
-
 export function createSpectraView(panel, ctx) {
   const { engine } = ctx;
   const work = new WorkState(panel);
@@ -126,19 +111,14 @@ export function createSpectraView(panel, ctx) {
     timer = 0;
     data = {}; errors = {}; hosts = null; els = null;
     if (!result) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'No log yet' }),
-        h('p', { text: 'Spectra, Allan deviations and autocorrelations of the north, east and up errors appear here for a log you choose or drop above, or for the synthetic sample.' }),
-        h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: () => ctx.loadSample?.() } }))));
+      panel.append(emptyState('No log yet', 'Spectra, Allan deviations and autocorrelations of the north, east and up errors appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
       return;
     }
     const { summary, series } = result;
     axes = AXES.filter((a) => countFinite(series?.[a.key]) >= MIN_SAMPLES);
     const dt = summary.interval_s;
     if (!axes.length || !(dt > 0)) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'Nothing to analyse' }),
-        h('p', { text: !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.` })));
+      panel.append(emptyState('Nothing to analyse', !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.`));
       panel.dataset.state = 'done'; // nothing to compute
       return;
     }
@@ -154,15 +134,15 @@ export function createSpectraView(panel, ctx) {
     const segCount = h('div', { class: 'field', hidden: true },
       h('label', { attrs: { for: 'sp-count' }, text: 'Number of segments n_d' }),
       h('input', { id: 'sp-count', name: 'sp-count', type: 'number', min: '1', step: '1', value: '8', attrs: { inputmode: 'numeric' } }));
-    const segLength = select('sp-nperseg', 'Segment length (samples)', lengths, 'auto');
+    const segLength = selectField('sp-nperseg', 'Segment length (samples)', lengths, 'auto');
     els.form.append(
-      select('sp-window', 'Window', [['hann', 'Hann'], ['rect', 'Rectangular (the paper\u2019s)']], 'hann'),
-      select('sp-segmode', 'Segments by', [['length', 'length'], ['count', 'number']], 'length'),
+      selectField('sp-window', 'Window', [['hann', 'Hann'], ['rect', 'Rectangular (the paper\u2019s)']], 'hann'),
+      selectField('sp-segmode', 'Segments by', [['length', 'length'], ['count', 'number']], 'length'),
       segLength, segCount,
-      select('sp-overlap', 'Overlap', [[0, '0 %'], [0.25, '25 %'], [0.5, '50 %'], [0.75, '75 %']], 0.5),
-      select('sp-detrend', 'Detrend (per segment)', [['mean', 'mean'], ['linear', 'linear']], 'mean'),
-      select('sp-confidence', 'Confidence band', [[0.9, '90 %'], [0.95, '95 %'], [0.99, '99 %']], 0.95),
-      select('sp-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two'),
+      selectField('sp-overlap', 'Overlap', [[0, '0 %'], [0.25, '25 %'], [0.5, '50 %'], [0.75, '75 %']], 0.5),
+      selectField('sp-detrend', 'Detrend (per segment)', [['mean', 'mean'], ['linear', 'linear']], 'mean'),
+      selectField('sp-confidence', 'Confidence band', [[0.9, '90 %'], [0.95, '95 %'], [0.99, '99 %']], 0.95),
+      selectField('sp-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two'),
       h('fieldset', { class: 'axis-toggles' },
         h('legend', { text: 'Axes' }),
         GROUPS.map(([g, label]) => h('label', { class: `axis-toggle axis-${g}` },
@@ -190,7 +170,7 @@ export function createSpectraView(panel, ctx) {
       allan: h('div', { class: 'chart-stack' }),
       acf: h('div', { class: 'chart-stack' }),
     };
-    const maxLag = select('sp-maxlag', 'Largest lag', [['auto', 'auto'], [600, '10 min'], [3600, '1 h'], [10800, '3 h'], [43200, '12 h']], 'auto');
+    const maxLag = selectField('sp-maxlag', 'Largest lag', [['auto', 'auto'], [600, '10 min'], [3600, '1 h'], [10800, '3 h'], [43200, '12 h']], 'auto');
 
     panel.append(
       h('div', { class: 'result-head' },

@@ -9,10 +9,12 @@
 
 import { h, clear } from '../ui/dom.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { card, numberField } from '../ui/widgets.js';
+import { math, matrix, eq, para } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
-import { chartTheme } from '../ui/theme.js';
+import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { WorkState } from '../ui/busy.js';
-import { METHODS, METHOD, kalmanColors, card, math, matrix, eq, para, numberField, chi2MeanBand } from './kalman.js';
+import { METHODS, METHOD, chi2MeanBand } from './teaching/methods.js';
 
 const DEBOUNCE_MS = 300;
 const MAX_STEPS = 100000;

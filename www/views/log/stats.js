@@ -2,6 +2,7 @@
 
 import { h } from '../../ui/dom.js';
 import { fieldCell, getPath } from '../../ui/format.js';
+import { kv, kvTable } from '../../ui/widgets.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 
@@ -34,13 +35,9 @@ function axisTable(summary, group, unit, kind, caption, unitLabel) {
   );
 }
 
-function kvTable(summary, caption, rows) {
-  return h('table', { class: 'data kv' },
-    h('caption', { text: caption }),
-    h('tbody', {}, rows.map(([label, path, kind, opts]) => h('tr', {},
-      h('th', { scope: 'row' }, label, opts?.hint ? h('span', { class: 'hint', text: opts.hint }) : null),
-      fieldCell(summary, path, kind, opts)))),
-  );
+/** A key-value table of Summary fields: rows of [label, path, kind, { hint, display, className }]. */
+function fieldTable(summary, caption, rows) {
+  return kvTable(null, caption, rows.map(([label, path, kind, opts]) => kv(label, fieldCell(summary, path, kind, opts), opts?.hint)));
 }
 
 export function renderStats(summary) {
@@ -52,20 +49,20 @@ export function renderStats(summary) {
   root.append(
     h('div', { class: 'stats-grid' },
       posTable,
-      kvTable(summary, 'Accuracy', [
+      fieldTable(summary, 'Accuracy', [
         ['CEP50', 'position.cep50_m', 'm', { hint: 'median horizontal error' }],
         ['CEP95', 'position.cep95_m', 'm', { hint: '95 % of horizontal errors are smaller' }],
         ['2DRMS', 'position.drms2_m', 'm', { hint: 'twice the horizontal RMS error' }],
         ['Vertical 95 %', 'position.vertical95_m', 'm', { hint: '95th percentile of |up|' }],
       ]),
-      kvTable(summary, 'Reference', [
+      fieldTable(summary, 'Reference', [
         ['Latitude', 'reference.lat_deg', 'deg'],
         ['Longitude', 'reference.lon_deg', 'deg'],
         ['Ellipsoidal height', 'reference.height_m', 'm'],
         ['Kind', 'reference.kind', 'text', { display: REFERENCE_KIND[getPath(summary, 'reference.kind')] ?? getPath(summary, 'reference.kind') ?? undefined }],
       ]),
       velTable,
-      kvTable(summary, 'Epochs', [
+      fieldTable(summary, 'Epochs', [
         ['Epochs', 'epochs', 'count'],
         ['Fixed epochs', 'fixed_epochs', 'count', { hint: 'epochs with a position' }],
         ['Rate', 'rate_hz', 'hz', { hint: 'from the median interval' }],
@@ -74,7 +71,7 @@ export function renderStats(summary) {
         ['Longest gap', 'gaps.longest_s', 'seconds'],
         ['Time going backwards', 'time_backwards', 'count', { hint: 'intervals with a negative step' }],
       ]),
-      kvTable(summary, 'Time span', [
+      fieldTable(summary, 'Time span', [
         ['Start', 'start_utc', 'text', { className: 'mono', display: utcText(summary.start_utc) }],
         ['End', 'end_utc', 'text', { className: 'mono', display: utcText(summary.end_utc) }],
         ['Duration', 'duration_s', 'seconds'],

@@ -1,0 +1,77 @@
+// The page's recurring pieces, built once: a card, a view's empty state, form fields (select,
+// number), key-value tables, a file download, and one warning of the core as a list item.
+// Labels and help texts may be strings or nodes (e.g. from math() for sub- and superscripts).
+
+import { h, uniqueId } from './dom.js';
+
+/** A titled card: <section class="card"> labelled by its heading, with an optional subtitle. */
+export function card(title, sub, ...content) {
+  const id = uniqueId('card');
+  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
+    h('h2', { id, text: title }),
+    sub ? h('p', { class: 'card-sub', text: sub }) : null,
+    ...content);
+}
+
+/** What a view shows when it has nothing to show: a title, a sentence, and "Try the sample" when `loadSample` is given. */
+export function emptyState(title, text, loadSample) {
+  return h('div', { class: 'empty' },
+    h('h2', { text: title }),
+    h('p', { text }),
+    loadSample ? h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: loadSample } })) : null);
+}
+
+/** A labelled <select> of [value, text] options, `value` selected. */
+export function selectField(id, label, options, value, help) {
+  return h('div', { class: 'field' },
+    h('label', { attrs: { for: id } }, label),
+    h('select', { id, name: id },
+      options.map(([v, text]) => h('option', { value: String(v), text, selected: String(v) === String(value) }))),
+    help ? h('p', { class: 'field-help' }, help) : null);
+}
+
+/** A labelled number input (`value` null: empty). */
+export function numberField(id, label, value, { help, step = 'any', min, max, placeholder } = {}) {
+  return h('div', { class: 'field' },
+    h('label', { attrs: { for: id } }, label),
+    h('input', {
+      id, name: id, type: 'number', step, min, max, placeholder,
+      value: value == null ? '' : String(value), attrs: { inputmode: 'decimal', autocomplete: 'off' },
+    }),
+    help ? h('p', { class: 'field-help' }, help) : null);
+}
+
+/** A row of a key-value table: the label (with an optional hint under it) and the value's cell. */
+export const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
+
+/** A key-value table (class "data kv" and `className`) of kv() rows, with a caption unless it is null. */
+export const kvTable = (className, caption, rows) => h('table', { class: ['data kv', className] },
+  caption == null ? null : h('caption', {}, caption), h('tbody', {}, rows));
+
+/** Offer `text` as a file download. */
+export function download(name, type, text) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = h('a', { href: url, download: name, hidden: true });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+/** A warning of the core as { code, message }: code is a stable snake_case name, or null. */
+export function asWarning(w) {
+  if (typeof w === 'string') return { code: null, message: w }; // until the warning registry lands
+  return { code: w?.code ?? null, message: String(w?.message ?? '') };
+}
+
+/**
+ * One warning of the core as an <li>: its message (after `prefix: ` when given), data-code, and
+ * with `out` the test hook data-out/data-value (the message).
+ */
+export function warningItem(w, { out, prefix, className } = {}) {
+  const { code, message } = asWarning(w);
+  const dataset = {};
+  if (out) Object.assign(dataset, { out, value: message });
+  if (code != null) dataset.code = code;
+  return h('li', { class: className, dataset, text: prefix ? `${prefix}: ${message}` : message });
+}
