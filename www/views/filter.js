@@ -18,9 +18,8 @@ import { card, emptyState, numberField } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
-import { WorkState } from '../ui/busy.js';
+import { Computing } from '../ui/compute.js';
 
-const DEBOUNCE_MS = 300;
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 const SOURCES = {
   identified: 'identified from this log', given: 'entered here', entered: 'entered here',
@@ -37,14 +36,9 @@ const num = (v) => (v == null || v === '' || !Number.isFinite(Number(v)) ? null 
 
 export function createFilterView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
+  const job = new Computing(panel, { run: request });
   let result = null;
-  let visible = false;
-  let dirty = false;
-  let timer = 0;
-  let seq = 0;
   let data = null;
-  let error = null;
   let charts = [];
   let els = null;
 
@@ -55,16 +49,15 @@ export function createFilterView(panel, ctx) {
   function render() {
     destroyCharts();
     clear(panel);
-    clearTimeout(timer);
-    timer = 0;
-    data = null; error = null; els = null;
+    job.reset();
+    data = null; els = null;
     if (!result) {
       panel.append(emptyState('No log yet', 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
       return;
     }
     if (!(result.summary?.fixed_epochs > 1)) {
       panel.append(emptyState('Nothing to filter', 'This log has fewer than two fixed epochs.'));
-      panel.dataset.state = 'done';
+      job.idle();
       return;
     }
     els = {
@@ -102,8 +95,7 @@ export function createFilterView(panel, ctx) {
       els.status,
       els.axes,
     );
-    dirty = true;
-    if (visible) queueMicrotask(compute);
+    job.reset(['filter']);
   }
 
   function readOptions() {
@@ -131,44 +123,28 @@ export function createFilterView(panel, ctx) {
     return { ok: true, options: o };
   }
 
-  function onControls() {
-    dirty = true;
-    if (!visible) return;
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
-  }
+  const onControls = () => job.changed('filter');
 
-  function compute() {
-    clearTimeout(timer);
-    timer = 0;
-    if (!result || !els || !dirty) { if (work.running) work.finish(error ? 'error' : 'done'); return; }
+  /** Ask the worker to filter the current log with the form's overrides. */
+  function request() {
     const r = readOptions();
     $('fv-error').textContent = r.ok ? '' : r.error;
-    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); work.finish('error'); return; }
-    dirty = false;
-    const logId = result.meta.log_id;
-    const mine = ++seq;
-    work.start();
+    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); return false; }
     els.status.textContent = 'Filtering and smoothing in the background worker\u2026';
     els.status.classList.remove('field-error');
-    engine.request('filterLog', { log_id: logId, options: r.options }, { channel: 'filter-log' })
-      .then((v) => {
-        if (v?.cancelled || mine !== seq || result?.meta.log_id !== logId) return;
-        data = v; error = null;
+    job.track(engine.request('filterLog', { log_id: result.meta.log_id, options: r.options }, { channel: 'filter-log' }),
+      (v) => {
+        data = v;
         els.status.textContent = '';
         draw();
-        if (!timer) work.finish('done');
-      })
-      .catch((e) => {
-        if (mine !== seq || e?.stale || result?.meta.log_id !== logId) return;
-        error = e?.message || String(e);
+      },
+      (message) => {
         data = null;
-        els.status.textContent = `Could not filter this log: ${error}`;
+        els.status.textContent = `Could not filter this log: ${message}`;
         els.status.classList.add('field-error');
         destroyCharts(); clear(els.axes); clear(els.model);
-        if (!timer) work.finish('error');
       });
+    return true;
   }
 
   // ------------------------------------------------------------------ drawing
@@ -268,10 +244,7 @@ export function createFilterView(panel, ctx) {
   return {
     update(r) { result = r; render(); },
     clear() { result = null; render(); },
-    refresh() { if (visible && data) draw(); },
-    visible(on) {
-      visible = on;
-      if (on && dirty && result && els) { work.start(); compute(); }
-    },
+    refresh() { if (job.shown && data) draw(); },
+    visible: (on) => job.visible(on),
   };
 }

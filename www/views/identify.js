@@ -18,12 +18,11 @@ import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { TimeChart } from '../charts/time-chart.js';
 import { prepareTimeSeries } from '../charts/series.js';
 import { chartTheme } from '../ui/theme.js';
-import { WorkState } from '../ui/busy.js';
+import { Computing } from '../ui/compute.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 const MODEL_NAME = { gm1: 'first-order Gauss\u2013Markov', gm2: 'second-order Gauss\u2013Markov' };
 const MIN_SAMPLES = 16;
-const DEBOUNCE_MS = 250;
 const TWO_PI = 2 * Math.PI;
 const Z95 = 1.96;
 const FLOOR = 1e-12; // the smallest density the PSD chart draws (m²·s)
@@ -90,10 +89,8 @@ function jsonable(v) {
 
 export function createIdentifyView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
+  const job = new Computing(panel, { run: request, settle: showOutcome });
   let result = null;
-  let visible = false;
-  let dirty = false;
   let data = null; // the worker's identify value
   let error = null;
   let usedOptions = null;
@@ -101,8 +98,6 @@ export function createIdentifyView(panel, ctx) {
   let charts = [];
   let hosts = null;
   let els = null;
-  let timer = 0;
-  let pending = 0;
   let axes = []; // [key, label] with position data
   let nGrid = 0;
 
@@ -115,8 +110,7 @@ export function createIdentifyView(panel, ctx) {
   function render() {
     destroyCharts();
     clear(panel);
-    clearTimeout(timer);
-    timer = 0;
+    job.reset();
     data = null; error = null; hosts = null; els = null; usedOptions = null; requestedKey = null;
     if (!result) {
       panel.append(emptyState('No log yet', 'First- and second-order Gauss\u2013Markov models of the north, east and up errors, with their uncertainties, Bode diagrams and a simulation beside the data, appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
@@ -127,7 +121,7 @@ export function createIdentifyView(panel, ctx) {
     const dt = summary.interval_s;
     if (!axes.length || !(dt > 0)) {
       panel.append(emptyState('Nothing to identify', !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum to fit.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.`));
-      panel.dataset.state = 'done';
+      job.idle();
       return;
     }
     nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
@@ -175,8 +169,7 @@ export function createIdentifyView(panel, ctx) {
       card('Velocity noise', 'The velocity error as band-limited white noise: the weighted slope of its log PSD (0 dB/decade when white) with its standard error, and \u03c3.', hosts.velocity),
     );
     els.status.textContent = 'Identifying in the background worker\u2026';
-    dirty = true;
-    if (visible) queueMicrotask(compute);
+    job.reset(['fit']);
   }
 
   // ------------------------------------------------------------------ controls and computing
@@ -203,55 +196,28 @@ export function createIdentifyView(panel, ctx) {
     return { ok: true, options };
   }
 
-  function onControls() {
-    dirty = true;
-    if (!visible) return;
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
-  }
+  const onControls = () => job.changed('fit');
 
-  function compute() {
-    clearTimeout(timer);
-    timer = 0;
-    if (!result || !els || !dirty) { if (!pending) work.finish(error ? 'error' : 'done'); return; }
-    dirty = false;
+  /** Ask the worker to identify the current log with the form's options (unless just asked). */
+  function request() {
     const r = readOptions();
     els.formError.textContent = r.ok ? '' : r.error;
-    if (!r.ok) { if (!pending) work.finish('error'); return; }
-    const logId = result.meta.log_id;
+    if (!r.ok) return false;
     const key = JSON.stringify(r.options);
-    if (key === requestedKey && !error) { if (!pending) settle(); return; }
+    if (key === requestedKey && !error) return true;
     requestedKey = key;
-    work.start();
     els.status.textContent = 'Identifying in the background worker\u2026';
-    pending++;
     const options = r.options;
-    engine.request('identify', { log_id: logId, options }, { channel: 'identify' })
-      .then((v) => {
-        if (v?.cancelled || result?.meta.log_id !== logId) return;
-        data = v; error = null; usedOptions = options;
-        draw();
-      })
-      .catch((e) => {
-        if (e?.stale || result?.meta.log_id !== logId) return;
-        requestedKey = null;
-        error = e?.message || String(e);
-        data = null;
-        draw();
-      })
-      .finally(() => {
-        pending--;
-        if (!pending && !timer) settle();
-      });
+    job.track(engine.request('identify', { log_id: result.meta.log_id, options }, { channel: 'identify' }),
+      (v) => { data = v; error = null; usedOptions = options; draw(); },
+      (message) => { requestedKey = null; error = message; data = null; draw(); });
+    return true;
   }
 
-  function settle() {
-    if (els) {
-      els.status.textContent = error ? `Could not identify: ${error}` : '';
-      els.status.classList.toggle('field-error', !!error);
-    }
-    work.finish(error ? 'error' : 'done');
+  function showOutcome() {
+    if (!els) return;
+    els.status.textContent = error ? `Could not identify: ${error}` : '';
+    els.status.classList.toggle('field-error', !!error);
   }
 
   // ------------------------------------------------------------------ drawing
@@ -655,11 +621,8 @@ export function createIdentifyView(panel, ctx) {
   return {
     update(r) { result = r; render(); },
     clear() { result = null; render(); },
-    refresh() { if (visible) rebuild(); },
-    visible(on) {
-      visible = on;
-      if (on && dirty && result && els) { work.start(); compute(); }
-    },
+    refresh() { if (job.shown) rebuild(); },
+    visible: (on) => job.visible(on),
   };
 }
 

@@ -9,19 +9,14 @@ import { card, selectField, numberField, kv, kvTable } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
-import { WorkState } from '../ui/busy.js';
+import { Computing } from '../ui/compute.js';
 
-const DEBOUNCE_MS = 250;
 const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];
 
 export function createPlannerView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
-  let visible = false;
-  let started = false;
-  let timer = 0;
-  let pending = 0;
-  let failed = false;
+  // The paper's table and Fig. 1 once, the two planners after every change.
+  const job = new Computing(panel, { run: request, dirty: ['paper', 'plans'] });
   let figure = null;
   let figCharts = [];
 
@@ -142,10 +137,7 @@ export function createPlannerView(panel, ctx) {
 
   function onInput(e) {
     if (e.target.name === 'pl-model' || e.target.name === 'pl-given') syncFields();
-    if (!visible) return;
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
+    job.changed('plans');
   }
   for (const f of [planForm, accForm]) {
     f.addEventListener('input', onInput);
@@ -155,38 +147,35 @@ export function createPlannerView(panel, ctx) {
 
   // ------------------------------------------------------------------ computing
 
-  function track(promise, onValue, onError) {
-    pending++;
-    work.start();
-    return promise
-      .then((v) => { if (!v?.cancelled) onValue(v); })
-      .catch((e) => { failed = true; onError(e?.message || String(e)); })
-      .finally(() => { pending--; if (!pending && !timer) work.finish(failed ? 'error' : 'done'); });
+  function request(parts) {
+    if (parts.has('paper')) requestPaper();
+    return parts.has('plans') ? requestPlans() : true;
   }
 
-  function compute() {
-    failed = false;
+  /** Both planners from their forms; false when a form is invalid. */
+  function requestPlans() {
     const p = readPlan();
     showError('pl-error', p);
     if (p.ok) {
-      track(engine.request('plan', { options: p.options }, { channel: 'planner-plan' }), renderPlan,
+      job.track(engine.request('plan', { options: p.options }, { channel: 'planner-plan' }), renderPlan,
         (m) => { clear(planOut); planOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
     } else clear(planOut);
     const a = readAccuracy();
     showError('pa-error', a);
     if (a.ok) {
-      track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
+      job.track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
         (m) => { clear(accOut); accOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
     } else clear(accOut);
-    if (!pending) work.finish(p.ok && a.ok ? 'done' : 'error');
+    return p.ok && a.ok;
   }
 
-  function computeOnce() {
+  /** The paper's Table 2 plans and Fig. 1. */
+  function requestPaper() {
     const opts = [];
     for (const at of ['zero', 'peak']) for (const [, beta] of TABLE2) opts.push({ model: 'gm1', beta_per_s: beta, eps_b: 0.01, eps_r: 0.2, at });
-    track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
+    job.track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
       (m) => { clear(paperOut); paperOut.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); });
-    track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
+    job.track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
       (m) => { for (const host of Object.values(figHosts)) { clear(host); host.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); } });
   }
 
@@ -206,7 +195,7 @@ export function createPlannerView(panel, ctx) {
       const mc = await engine.request('planMonteCarlo', { options }, { channel: 'planner-mc' });
       return mc?.cancelled ? mc : { mc, plan, options };
     };
-    track(go(), renderMonteCarlo, (m) => { clear(mcOut); mcOut.append(h('p', { class: 'field-error', text: `The Monte Carlo check failed: ${m}` })); })
+    job.track(go(), renderMonteCarlo, (m) => { clear(mcOut); mcOut.append(h('p', { class: 'field-error', text: `The Monte Carlo check failed: ${m}` })); })
       .finally(() => { btn.disabled = false; });
   }
 
@@ -350,15 +339,7 @@ export function createPlannerView(panel, ctx) {
   return {
     update() {},
     clear() {},
-    refresh() { if (visible && figure) drawFigure(); },
-    visible(on) {
-      visible = on;
-      if (on && !started) {
-        started = true;
-        work.start();
-        computeOnce();
-        compute();
-      }
-    },
+    refresh() { if (job.shown && figure) drawFigure(); },
+    visible: (on) => job.visible(on),
   };
 }

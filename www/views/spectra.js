@@ -12,7 +12,7 @@ import { card, emptyState, selectField } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
-import { WorkState } from '../ui/busy.js';
+import { Computing } from '../ui/compute.js';
 
 export const AXES = [
   { key: 'north_m', group: 'north', label: 'North', kind: 'position' },
@@ -30,7 +30,6 @@ const KINDS = {
 
 const GROUPS = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 const MIN_SAMPLES = 16;
-const DEBOUNCE_MS = 200;
 const TWO_PI = 2 * Math.PI;
 
 /** The density label for a kind and a convention: "S(ω), two-sided, m²·s per rad/s". */
@@ -80,18 +79,13 @@ function countFinite(a) {
 
 export function createSpectraView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
+  const job = new Computing(panel, { run: request, settle: showOutcome });
   let result = null;
-  let visible = false;
-  let dirty = new Set();
   let data = {}; // psd | allan | acf → { log_id, dt_s, results }
   let errors = {};
   let charts = { psd: [], allan: [], acf: [] };
   let hosts = null;
   let els = null;
-  let timer = 0;
-  let pending = 0;
-  let failed = false;
   let axes = []; // AXES entries with data
   let nGrid = 0;
 
@@ -107,8 +101,7 @@ export function createSpectraView(panel, ctx) {
   function render() {
     destroyCharts();
     clear(panel);
-    clearTimeout(timer);
-    timer = 0;
+    job.reset();
     data = {}; errors = {}; hosts = null; els = null;
     if (!result) {
       panel.append(emptyState('No log yet', 'Spectra, Allan deviations and autocorrelations of the north, east and up errors appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
@@ -119,7 +112,7 @@ export function createSpectraView(panel, ctx) {
     const dt = summary.interval_s;
     if (!axes.length || !(dt > 0)) {
       panel.append(emptyState('Nothing to analyse', !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.`));
-      panel.dataset.state = 'done'; // nothing to compute
+      job.idle();
       return;
     }
     nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
@@ -183,9 +176,7 @@ export function createSpectraView(panel, ctx) {
         h('div', { class: 'spectra-controls compact' }, maxLag), hosts.acf),
     );
     maxLag.querySelector('select').addEventListener('change', () => onControls('acf'));
-    dirty = new Set(['psd', 'allan', 'acf']);
-    // After the caller's own bookkeeping (app.js marks the run done right after update()).
-    if (visible) queueMicrotask(compute);
+    job.reset(['psd', 'allan', 'acf']);
   }
 
   // ------------------------------------------------------------------ controls and computing
@@ -214,55 +205,26 @@ export function createSpectraView(panel, ctx) {
     return {};
   }
 
-  function onControls(part) {
-    dirty.add(part);
-    if (!visible) return;
-    work.start(); // at once, so that a test (or a person) sees the change is being worked on
-    clearTimeout(timer);
-    // `timer` is non-zero while a debounced compute is still to come.
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
-  }
+  const onControls = (part) => job.changed(part);
 
-  function compute() {
-    clearTimeout(timer);
-    timer = 0;
-    if (!result || !els || !dirty.size) { if (!pending) settle(); return; }
-    const logId = result.meta.log_id;
-    const parts = [...dirty];
-    dirty = new Set();
-    work.start();
-    failed = false;
+  /** Ask the worker for the parts (psd, allan, acf) of the current log. */
+  function request(parts) {
     els.status.textContent = 'Computing in the background worker\u2026';
     for (const part of parts) {
-      pending++;
-      engine.request(part, { log_id: logId, axes: axes.map((a) => a.key), options: optionsFor(part) }, { channel: `spectra-${part}` })
-        .then((r) => {
-          if (r?.cancelled || result?.meta.log_id !== logId) return;
-          data[part] = r;
-          delete errors[part];
-          draw(part);
-        })
-        .catch((e) => {
-          if (e?.stale || result?.meta.log_id !== logId) return;
-          errors[part] = e?.message || String(e);
-          failed = true;
-          draw(part);
-        })
-        .finally(() => {
-          pending--;
-          if (!pending && !timer) settle();
-        });
+      const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options: optionsFor(part) }, { channel: `spectra-${part}` });
+      job.track(ask,
+        (r) => { data[part] = r; delete errors[part]; draw(part); },
+        (message) => { errors[part] = message; draw(part); });
     }
   }
 
-  function settle() {
-    if (!els) { work.finish('done'); return; }
+  function showOutcome() {
+    if (!els) return;
     const bad = Object.entries(errors);
     const reordered = Object.values(data).some((d) => d?.reordered);
     els.status.textContent = bad.length ? `Could not compute: ${bad.map(([p, m]) => `${p}: ${m}`).join('; ')}`
       : reordered ? 'Time went backwards in this log: its epochs are taken in time order, on a grid from the earliest one.' : '';
     els.status.classList.toggle('field-error', bad.length > 0);
-    work.finish(failed ? 'error' : 'done');
   }
 
   // ------------------------------------------------------------------ drawing
@@ -450,10 +412,7 @@ export function createSpectraView(panel, ctx) {
   return {
     update(r) { result = r; render(); },
     clear() { result = null; render(); },
-    refresh() { if (visible) rebuildAll(); },
-    visible(on) {
-      visible = on;
-      if (on && dirty.size && result) { work.start(); compute(); }
-    },
+    refresh() { if (job.shown) rebuildAll(); },
+    visible: (on) => job.visible(on),
   };
 }

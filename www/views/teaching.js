@@ -13,10 +13,9 @@ import { card, numberField } from '../ui/widgets.js';
 import { math, matrix, eq, para } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
-import { WorkState } from '../ui/busy.js';
+import { Computing } from '../ui/compute.js';
 import { METHODS, METHOD, chi2MeanBand } from './teaching/methods.js';
 
-const DEBOUNCE_MS = 300;
 const MAX_STEPS = 100000;
 // The paper's section 4: q = 0.001², D = 0.01², V = 0.03², Ψ = 0.999925, Δt = 0.05 s.
 const PAPER = { q: 1e-6, d: 1e-4, v: 9e-4, psi: 0.999925, dt_s: 0.05, steps: 20000, seed: 1 };
@@ -29,11 +28,7 @@ const roundSig = (x, n = 3) => Number(x.toPrecision(n));
 
 export function createTeachingView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
-  let visible = false;
-  let started = false;
-  let timer = 0;
-  let seq = 0;
+  const job = new Computing(panel, { run: request, dirty: ['sim'] });
   let sim = null;
   let charts = [];
 
@@ -215,40 +210,38 @@ export function createTeachingView(panel, ctx) {
     el.textContent = `β = ${formatSci(beta, 4)} /s (time constant ${formatSpan(1 / beta)}) \u00b7 stationary σ_e = √(V/(1−Ψ²)) = ${formatSci(sdE, 4)} m \u00b7 duration ${formatSpan(T)} = ${formatSci(T * beta, 3)} time constants \u00b7 ${formatSci(1 / o.dt_s, 4)} Hz`;
   }
 
-  function schedule() {
+  /** readOptions(), its error or derived numbers shown under the form. */
+  function checkedOptions() {
     const r = readOptions();
     $('tv-error').textContent = r.ok ? '' : r.error;
-    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); showDerived(null); return; }
-    showDerived(r.options);
-    if (!visible) { started = false; return; }
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
+    if (!r.ok) r.field?.setAttribute('aria-invalid', 'true');
+    showDerived(r.ok ? r.options : null);
+    return r;
+  }
+
+  /** A value changed: run again when the values are valid (else only the error is shown). */
+  function schedule() {
+    if (checkedOptions().ok) job.changed('sim');
   }
 
   // ------------------------------------------------------------------ computing
 
-  function compute() {
-    const r = readOptions();
-    if (!r.ok) { work.finish('error'); return; }
-    const mine = ++seq;
-    work.start();
+  function request() {
+    const r = checkedOptions();
+    if (!r.ok) return false;
     status.textContent = `Simulating ${formatInt(r.options.steps)} steps and running the filters in the background worker\u2026`;
     status.classList.remove('field-error');
-    engine.request('paperSim', { options: r.options }, { channel: 'teaching-sim' })
-      .then((v) => {
-        if (v?.cancelled || mine !== seq) return;
+    job.track(engine.request('paperSim', { options: r.options }, { channel: 'teaching-sim' }),
+      (v) => {
         sim = v;
         status.textContent = '';
         render();
-        if (!timer) work.finish('done');
-      })
-      .catch((e) => {
-        if (mine !== seq) return;
-        status.textContent = `Could not run the simulation: ${e?.message || e}`;
+      },
+      (message) => {
+        status.textContent = `Could not run the simulation: ${message}`;
         status.classList.add('field-error');
-        if (!timer) work.finish('error');
       });
+    return true;
   }
 
   // ------------------------------------------------------------------ output
@@ -502,14 +495,7 @@ export function createTeachingView(panel, ctx) {
   return {
     update() {},
     clear() {},
-    refresh() { if (visible && sim) drawCharts(); },
-    visible(on) {
-      visible = on;
-      if (on && !started) {
-        started = true;
-        work.start();
-        schedule();
-      }
-    },
+    refresh() { if (job.shown && sim) drawCharts(); },
+    visible: (on) => job.visible(on),
   };
 }
