@@ -1,5 +1,16 @@
 // Turning the worker's Float64Array series into arrays uPlot can draw, and decimating them so
-// that a day of 1 Hz epochs (86 400 points per axis) stays responsive.
+// that a day of 1 Hz epochs (86 400 points per axis) stays responsive. No DOM: the worker's jobs
+// (work/) use these too.
+
+/** A numeric column as a Float64Array (NaN for null), the array itself when it is one; null stays null. */
+export const f64 = (a) => (a == null ? null : a instanceof Float64Array ? a : Float64Array.from(a, (v) => (v == null ? NaN : Number(v))));
+
+/** How many values of a column are finite (0 for none). */
+export function countFinite(a) {
+  let n = 0;
+  if (a) for (let i = 0; i < a.length; i++) if (Number.isFinite(a[i])) n++;
+  return n;
+}
 
 /**
  * Prepare a time series for display.
@@ -143,6 +154,19 @@ export function decimateMinMax(x, ys, x0, x1, buckets) {
   }
   if (b > i1) pushRaw(b - 1);
   return { data: [X, ...Y], shown: X.length, inWindow, decimated: true };
+}
+
+/**
+ * Named columns sharing one ascending x, min/max-decimated over their whole range into `buckets`,
+ * as Float64Arrays (NaN for the breaks) to transfer: { x, cols: { name: Float64Array }, decimated,
+ * points (before), shown (after) }.
+ */
+export function decimateColumns(x, named, buckets) {
+  const names = Object.keys(named);
+  const d = decimateMinMax(x, names.map((k) => named[k]), x[0], x[x.length - 1], buckets);
+  const cols = {};
+  names.forEach((k, i) => { cols[k] = f64(d.data[i + 1]); });
+  return { x: f64(d.data[0]), cols, decimated: d.decimated, points: x.length, shown: d.shown };
 }
 
 /**

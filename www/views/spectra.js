@@ -302,7 +302,7 @@ export function createSpectraView(panel, ctx) {
       const c = inConvention(p, one);
       const sq = KINDS[a.kind].sq;
       const integral = psdIntegral(p);
-      const segS = p.nperseg * (p.dt_s ?? data.psd.dt_s);
+      const segS = p.nperseg * p.dt_s; // the axis' own grid interval
       rows.push(h('tr', {}, th,
         outCell(`${base}.n_segments`, p.n_segments, formatInt(p.n_segments)),
         outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`),

@@ -9,24 +9,13 @@
 // filterLogDisplay(core, bytes, options): runs the core's filterLog(bytes, options) and returns
 // the same result with each axis' columns decimated for the charts and its scalars untouched.
 
-import { decimateMinMax } from '../charts/series.js';
+import { f64, decimateColumns } from '../charts/series.js';
 
-export const TEACHING_MAX_STEPS = 100000;
+const TEACHING_MAX_STEPS = 100000;
 const BUCKETS = 2500;
 
-const f64 = (a) => (a == null ? null : a instanceof Float64Array ? a : Float64Array.from(a, (v) => (v == null ? NaN : Number(v))));
 const num = (v) => (v == null || !Number.isFinite(Number(v)) ? null : Number(v));
 const sqrtOf = (a) => a.map((v) => (v >= 0 ? Math.sqrt(v) : NaN));
-
-/** Decimate named columns sharing one x: { x, cols: { name: Float64Array } }. */
-function decimate(x, named, buckets = BUCKETS) {
-  const names = Object.keys(named);
-  const ys = names.map((k) => named[k]);
-  const d = decimateMinMax(x, ys, x[0], x[x.length - 1], buckets);
-  const cols = {};
-  names.forEach((k, i) => { cols[k] = Float64Array.from(d.data[i + 1], (v) => (v == null ? NaN : v)); });
-  return { x: Float64Array.from(d.data[0]), cols, decimated: d.decimated, points: x.length, shown: d.shown };
-}
 
 export function teachingSim(core, options) {
   const steps = Number(options?.steps);
@@ -80,7 +69,7 @@ export function teachingSim(core, options) {
       final_sd: { p: sd.p[sd.p.length - 1], v: sd.v[sd.v.length - 1], a: sd.a[sd.a.length - 1] },
     });
   }
-  const series = decimate(t, cols);
+  const series = decimateColumns(t, cols, BUCKETS);
   return {
     options: s.options, steps: t.length, dt_s: Number(s.options.dt_s),
     nees_dof: Number(s.nees_dof), nees_band95: band, nis_dof: Number(s.nis_dof), nis_band95: Array.from(s.nis_band95, Number),
@@ -110,9 +99,8 @@ export function filterLogDisplay(core, bytes, options) {
       const column = ArrayBuffer.isView(v) || (Array.isArray(v) && v.length === t.length && v.length > 0 && (typeof v[0] === 'number' || v[0] == null));
       if (column) { if (v.length === t.length) named[k] = f64(v); } else scalars[k] = v;
     }
-    axes[name] = { ...scalars, n: t.length, series: t.length ? decimate(t, named) : null };
+    axes[name] = { ...scalars, n: t.length, series: t.length ? decimateColumns(t, named, BUCKETS) : null };
   }
   const errors = r.errors instanceof Map ? Object.fromEntries(r.errors) : (r.errors || {});
-  const warnings = Array.from(r.warnings || [], String);
-  return { dt_s: r.dt_s ?? null, warnings, errors, options: r.options ?? null, axes };
+  return { dt_s: r.dt_s ?? null, warnings: Array.from(r.warnings || []), errors, options: r.options ?? null, axes };
 }
