@@ -14,7 +14,7 @@
 
 import { h, clear } from '../ui/dom.js';
 import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';
-import { card, emptyState, numberField } from '../ui/widgets.js';
+import { card, emptyState, numberField, warningItem } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
@@ -153,7 +153,7 @@ export function createFilterView(panel, ctx) {
     if (!els || !data) return;
     destroyCharts();
     clear(els.axes); clear(els.model); clear(els.warnings);
-    for (const w of data.warnings || []) els.warnings.append(h('li', { class: 'field-help', text: String(w) }));
+    for (const w of data.warnings || []) els.warnings.append(warningItem(w, { className: 'field-help' }));
     const present = AXES.filter(([a]) => data.axes?.[a]);
     // The model table.
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
@@ -187,7 +187,7 @@ export function createFilterView(panel, ctx) {
       if (vel) { const none = modelD(m) == null && m.vel_sigma_mps == null; vel.disabled = none; if (none) vel.placeholder = 'no velocity'; }
     }
     for (const [k, v] of Object.entries(data.errors || {})) els.warnings.append(h('li', { class: 'field-error', text: `${k}: ${v}` }));
-    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(h('li', { class: 'field-help', text: `${label}: ${w}` }));
+    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(warningItem(w, { className: 'field-help', prefix: label }));
     if (!present.length) { els.axes.append(h('p', { class: 'missing', text: 'No axis could be filtered.' })); return; }
     const theme = chartTheme();
     const colors = kalmanColors();

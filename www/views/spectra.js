@@ -11,6 +11,7 @@ import { h, clear } from '../ui/dom.js';
 import { card, emptyState, selectField } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { f64, countFinite } from '../charts/series.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
@@ -37,8 +38,6 @@ export function densityLabel(kind, oneSided) {
   const k = KINDS[kind];
   return oneSided ? `P(f), one-sided, ${k.sqOne}` : `S(\u03c9), two-sided, ${k.sqTwo}`;
 }
-
-const f64 = (a) => (a == null ? null : a instanceof Float64Array ? a : Float64Array.from(a, (v) => (v == null ? NaN : Number(v))));
 
 /** The PSD in the chosen convention: { x, y, lo, hi, bins: { x, y, lo, hi } } (DC included in x[0]). */
 export function inConvention(p, oneSided) {
@@ -68,13 +67,6 @@ export function psdIntegral(p) {
   let s = 0;
   for (let i = 0; i < P.length; i++) if (Number.isFinite(P[i])) s += P[i];
   return s * df;
-}
-
-function countFinite(a) {
-  if (!a) return 0;
-  let n = 0;
-  for (let i = 0; i < a.length; i++) if (Number.isFinite(a[i])) n++;
-  return n;
 }
 
 export function createSpectraView(panel, ctx) {

@@ -1,0 +1,202 @@
+// The tables of the Identification view: the parameters per axis (Table 2 form), each axis' card
+// with its warnings and model tables (Table 1 form, the discrete model, χ²/AICc), and the velocity
+// noise. Every computed value carries data-out/data-value (README: test hooks).
+
+import { h, uniqueId } from '../../ui/dom.js';
+import { kv, kvTable, warningItem } from '../../ui/widgets.js';
+import { formatInt, formatSci, formatSpan, outCell, DASH } from '../../ui/format.js';
+
+export const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
+export const MODEL_NAME = { gm1: 'first-order Gauss\u2013Markov', gm2: 'second-order Gauss\u2013Markov' };
+
+const numOrNaN = (v) => (v == null ? NaN : Number(v));
+const fin = (v) => v != null && Number.isFinite(Number(v));
+export const sci = (v, d = 4) => formatSci(numOrNaN(v), d);
+
+/** "+ 4.6 × 10⁻⁶" / "− 0.3": a signed term of a polynomial. */
+const term = (v, d = 4) => (Number(v) < 0 ? ` \u2212 ${sci(-v, d)}` : ` + ${sci(v, d)}`);
+
+/** A parameter whose standard error is missing or above its value is not determined. */
+const undetermined = (v, se) => !fin(se) || Math.abs(Number(se)) > Math.abs(Number(v));
+
+/** The parameters of every axis in the paper's Table 2 form, and the options the fit used, into `host`. */
+export function renderParams(host, data, axes, usedOptions) {
+  const rows = [];
+  for (const [axis, label] of axes) {
+    const f = data.fits?.[axis];
+    const th = h('th', { scope: 'row' }, h('span', { class: `key key-${axis}` }), ` ${label}`);
+    const err = data.errors?.[axis];
+    if (!f) {
+      rows.push(h('tr', {}, th, h('td', { class: 'missing field-error', attrs: { colspan: '11' }, dataset: { out: `errors.${axis}`, value: err || '' }, text: `Not analysed: ${err || 'no result'}` })));
+      continue;
+    }
+    const g = f.gm1 || {};
+    const base = `fit.${axis}.gm1`;
+    const nWarn = f.warnings?.length || 0;
+    const relSe = fin(g.beta_per_s_se) && g.beta_per_s > 0 ? g.beta_per_s_se / g.beta_per_s : NaN;
+    rows.push(h('tr', { class: f.selected ? null : 'id-none' }, th,
+      outCell(`fit.${axis}.selected`, f.selected ?? '', f.selected ? (f.selected === 'gm1' ? 'first order' : 'second order') : 'none', { className: 'id-selected' }),
+      outCell(`${base}.sigma_m`, g.sigma_m, sci(g.sigma_m), { className: 'emph' }),
+      outCell(`${base}.sigma_m_se`, g.sigma_m_se, `\u00b1 ${sci(g.sigma_m_se, 3)}`),
+      outCell(`${base}.beta_per_s`, g.beta_per_s, sci(g.beta_per_s), { className: 'emph' }),
+      outCell(`${base}.beta_per_s_se`, g.beta_per_s_se, `\u00b1 ${sci(g.beta_per_s_se, 3)}`),
+      outCell(`${base}.time_constant_s`, g.time_constant_s, fin(g.time_constant_s) ? `${formatSpan(g.time_constant_s)}` : DASH),
+      outCell(`${base}.white_m`, g.with_white ? g.white_m : 0, g.with_white ? `${sci(g.white_m, 3)} \u00b1 ${sci(g.white_m_se, 2)}` : 'none'),
+      outCell(`fit.${axis}.beta_rel_se`, relSe, fin(relSe) ? `${sci(100 * relSe, 3)} %` : DASH, { className: 'muted-num' }),
+      outCell(`fit.${axis}.beta_rel_sd_bound`, f.beta_rel_sd_bound, fin(f.beta_rel_sd_bound) ? `${sci(100 * f.beta_rel_sd_bound, 3)} %` : DASH),
+      outCell(`fit.${axis}.n_warnings`, nWarn, nWarn ? `\u26a0 ${nWarn}` : 'none', { className: nWarn ? 'id-warn-count' : 'muted-num' })));
+  }
+  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
+  host.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table id-params' },
+    h('caption', { text: 'First-order Gauss\u2013Markov fits (the paper\u2019s Table 2), with the selected model' }),
+    h('thead', {}, h('tr', {},
+      h('th', { scope: 'col', text: 'Axis' }),
+      col('Selected', 'The model AICc prefers (or the one asked for), when its parameters are determined'),
+      col('\u03c3 (m)', 'Standard deviation of the first-order process'), col('se', 'Standard error of \u03c3'),
+      col('\u03b2 (1/s)', 'Inverse time constant'), col('se', 'Standard error of \u03b2'),
+      col('T = 1/\u03b2', 'Time constant'),
+      col('White floor (m)', 'Standard deviation of the white-noise floor fitted with the first-order model'),
+      col('se(\u03b2)/\u03b2', 'Relative standard error of \u03b2'),
+      col('Cram\u00e9r\u2013Rao', 'Smallest possible sd(\u03b2\u0302)/\u03b2 from this record: \u221a(2/(\u03b2T))'),
+      col('Warnings', 'Warnings of the fit (listed with each axis below)'))),
+    h('tbody', {}, rows))));
+  const dts = axes.map(([a]) => data.fits?.[a]?.gm1?.discrete?.dt_s).find(fin);
+  if (usedOptions) {
+    const o = usedOptions;
+    host.append(h('p', { class: 'chart-note', text: `Model ${o.fit.model}, white floor ${o.fit.white == null ? 'auto' : o.fit.white ? 'yes' : 'no'}, segment length ${o.psd?.nperseg ? formatInt(o.psd.nperseg) : 'auto'}, discrete \u0394t ${fin(dts) ? `${formatSci(dts, 4)} s` : DASH}, seed ${o.seed}.` }));
+  }
+}
+
+function warningsBlock(axis, f) {
+  const list = f?.warnings || [];
+  if (!list.length) return h('p', { class: 'id-nowarn', text: 'No warnings: the fit is determined and its assumptions are not contradicted by the data.' });
+  return h('div', { class: 'id-warnings', attrs: { role: 'note', 'aria-label': `Warnings of the ${axis} fit` } },
+    h('p', { class: 'id-warnings-title', text: `\u26a0 ${list.length === 1 ? 'Warning' : `${list.length} warnings`}: read before using these numbers` }),
+    h('ul', {}, list.map((w, i) => warningItem(w, { out: `fit.${axis}.warnings.${i}` }))));
+}
+
+/** The card of one axis: its warnings, tables and the hosts of its charts (data-chart="psd-|sim-|acf-<axis>"). */
+export function axisCard(data, axis, label, oneSided) {
+  const f = data.fits?.[axis];
+  const id = uniqueId('card');
+  const section = h('section', { class: 'card id-axis', dataset: { axis }, attrs: { 'aria-labelledby': id } });
+  const title = h('h2', { id }, h('span', { class: `key key-${axis}` }), ` ${label}`);
+  section.append(title);
+  if (!f) {
+    section.append(h('p', { class: 'field-error', text: `This axis could not be analysed: ${data.errors?.[axis] || 'no result'}` }));
+    return section;
+  }
+  title.append(h('span', { class: 'id-model-name', text: f.selected ? `: ${MODEL_NAME[f.selected]} selected` : ': no model could be fitted' }));
+  const psdHost = h('div', { class: 'chart-host', dataset: { chart: `psd-${axis}` } });
+  const simHost = h('div', { class: 'chart-host', dataset: { chart: `sim-${axis}` } });
+  const acfHost = h('div', { class: 'chart-host', dataset: { chart: `acf-${axis}` } });
+  const tables = modelTables(axis, f);
+  section.append(
+    warningsBlock(axis, f),
+    h('div', { class: 'cards-2 even inner id-axis-grid' },
+      h('div', { class: 'chart-block' },
+        h('h3', { class: 'chart-title' }, 'Spectrum and fits: ', h('span', { class: 'density-label', dataset: { out: `fit.${axis}.density`, value: oneSided ? 'one_sided_per_hz' : 'two_sided_per_rad_s' } })),
+        psdHost),
+      h('div', { class: 'id-forms' }, tables.first),
+      h('div', { class: 'id-forms' }, tables.second),
+      h('div', { class: 'id-forms' }, tables.record)),
+    h('h3', { class: 'subhead', text: 'The identified model simulated beside the data (Fig. 2d)' }),
+    h('div', { class: 'cards-2 even inner' },
+      h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title', text: `${label} error against time: real and simulated` }), simHost),
+      h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title', text: 'Autocorrelation: real and simulated' }), acfHost)));
+  return section;
+}
+
+/** The first-order, second-order and record tables of one axis: { first, second, record }. */
+
+/** The first-order, second-order and record tables of one axis: { first, second, record }. */
+function modelTables(axis, f) {
+  const out = { first: null, second: null, record: null };
+  const g1 = f.gm1, g2 = f.gm2;
+  const sel = (m) => (f.selected === m ? h('span', { class: 'badge badge-note id-badge', text: 'selected' }) : null);
+  if (g1) {
+    const b = `fit.${axis}.gm1`;
+    const d = g1.discrete || {};
+    out.first = kvTable('id-kv', ['First order (Table 1 form) ', sel('gm1')], [
+      kv('S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2)', h('td', { class: 'mono', text: `${sci(g1.psd_numerator)} / (\u03c9\u00b2 + ${sci(g1.psd_beta_sq)})` }), 'two-sided, m\u00b2\u00b7s per rad/s'),
+      kv('G(s) = \u221a(2\u03c3\u00b2\u03b2)/(s + \u03b2)', h('td', { class: 'mono', text: `${sci(g1.tf_gain)} / (s + ${sci(g1.beta_per_s)})` })),
+      kv('2\u03c3\u00b2\u03b2', outCell(`${b}.psd_numerator`, g1.psd_numerator, `${sci(g1.psd_numerator, 6)} m\u00b2/s`)),
+      kv('\u03b2\u00b2', outCell(`${b}.psd_beta_sq`, g1.psd_beta_sq, `${sci(g1.psd_beta_sq, 6)} s\u207b\u00b2`)),
+      kv('\u221a(2\u03c3\u00b2\u03b2)', outCell(`${b}.tf_gain`, g1.tf_gain, `${sci(g1.tf_gain, 6)} m/\u221as`)),
+      kv(`\u03a8 = e^(\u2212\u03b2\u0394t), \u0394t = ${formatSci(numOrNaN(d.dt_s), 4)} s`, outCell(`${b}.discrete.psi`, d.psi, sci(d.psi, 9)), 'x(k+1) = \u03a8 x(k) + gain \u00b7 u(k), u ~ N(0, 1)'),
+      kv('Gain \u03c3\u221a(1 \u2212 \u03a8\u00b2) (exact)', outCell(`${b}.discrete.gain_m`, d.gain_m, `${sci(d.gain_m, 6)} m`, { className: 'emph' }), 'stationary variance \u03c3\u00b2'),
+      kv('Paper\u2019s eq. 12 gain (1/\u03b2)\u221a(2\u03c3\u00b2\u03b2)(1 \u2212 \u03a8)', outCell(`${b}.discrete.paper_eq12_gain`, d.paper_eq12_gain, `${sci(d.paper_eq12_gain, 6)} m`, { className: 'muted-num' }), 'zero-order-hold approximation: variance \u2248 \u03c3\u00b2\u0394t, not \u03c3\u00b2 (equal only at \u0394t = 1 s)'),
+      kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g1.stats?.chi2, `${sci(g1.stats?.chi2, 4)} / ${formatInt(g1.stats?.n_bins)}`), `${g1.stats?.n_params ?? ''} parameters${g1.stats?.converged === false ? ', did not converge' : ''}`),
+      kv('AICc', outCell(`${b}.stats.aicc`, g1.stats?.aicc, sci(g1.stats?.aicc, 5), { className: f.selected === 'gm1' ? 'emph' : null })),
+    ]);
+  }
+  if (g2) {
+    const b = `fit.${axis}.gm2`;
+    const [a2, b2, c2, d2] = g2.psd_coefficients || [];
+    const [ta, tb, tc, td] = g2.tf_coefficients || [];
+    const par = (key, label, unit) => {
+      const v = g2[key], se = g2[`${key}_se`];
+      const bad = undetermined(v, se);
+      return [
+        kv(label, outCell(`${b}.${key}`, v, `${sci(v)}${unit ? ` ${unit}` : ''}`, { className: bad ? 'id-undetermined' : null })),
+        kv(h('span', { class: 'hint-inline', text: `se(${label})` }), outCell(`${b}.${key}_se`, se, fin(se) ? `\u00b1 ${sci(se, 3)}${bad ? ' (not determined)' : ''}` : 'not determined', { className: bad ? 'id-undetermined' : 'muted-num' })),
+      ];
+    };
+    const poles = g2.poles_rad_s;
+    out.second = kvTable('id-kv', ['Second order (eq. 9\u201310) ', sel('gm2')], [
+      kv('S(\u03c9) = (a\u00b2\u03c9\u00b2 + b\u00b2)/(\u03c9\u2074 + 2\u03c9_n\u00b2(2\u03b6\u00b2\u22121)\u03c9\u00b2 + \u03c9_n\u2074)', h('td', { class: 'mono', text: `(${sci(a2)} \u03c9\u00b2${term(b2)}) / (\u03c9\u2074${term(c2)} \u03c9\u00b2${term(d2)})` })),
+      kv('G(s) = (as + b)/(s\u00b2 + 2\u03b6\u03c9_n s + \u03c9_n\u00b2)', h('td', { class: 'mono', text: `(${sci(ta)} s${term(tb)}) / (s\u00b2${term(tc)} s${term(td)})` })),
+      ...par('a', 'a', 'm/\u221as'), ...par('b', 'b', 'm\u00b7s^(\u22123/2)'), ...par('zeta', '\u03b6', ''), ...par('omega_n_rad_s', '\u03c9_n', 'rad/s'),
+      kv('Poles', poles ? h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: poles.join(',') }, text: `\u2212${sci(poles[0])}, \u2212${sci(poles[1])} rad/s` }) : h('td', { class: 'num', dataset: { out: `${b}.poles_rad_s`, value: '' }, text: 'complex pair (\u03b6 < 1)' }),
+        poles ? `overdamped: two real first-order parts, time constants ${formatSpan(1 / poles[0])} and ${formatSpan(1 / poles[1])}` : 'underdamped: a resonance'),
+      kv('\u03c3 of the second-order part', outCell(`${b}.sigma_m`, g2.sigma_m, `${sci(g2.sigma_m)} m`)),
+      kv('White floor', outCell(`${b}.white_m`, g2.with_white ? g2.white_m : 0, g2.with_white ? `${sci(g2.white_m, 3)} m` : 'none')),
+      kv('\u03c7\u00b2 / bins', outCell(`${b}.stats.chi2`, g2.stats?.chi2, `${sci(g2.stats?.chi2, 4)} / ${formatInt(g2.stats?.n_bins)}`), `${g2.stats?.n_params ?? ''} parameters${g2.stats?.converged === false ? ', did not converge' : ''}`),
+      kv('AICc', outCell(`${b}.stats.aicc`, g2.stats?.aicc, sci(g2.stats?.aicc, 5), { className: f.selected === 'gm2' ? 'emph' : null }), 'lower is better; a difference below ~2 is no preference'),
+    ]);
+  }
+  if (!g1) out.first = h('p', { class: 'missing', text: 'No first-order model could be fitted (see the warnings).' });
+  if (!g2) out.second = h('p', { class: 'missing', text: 'No second-order model could be fitted (see the warnings).' });
+  out.record = kvTable('id-kv', 'Record and spectrum', [
+    kv('Record length T', outCell(`fit.${axis}.record_s`, f.record_s, `${formatSpan(f.record_s)}`)),
+    kv('Segments \u00d7 length', h('td', { class: 'num', text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
+    kv('Lowest frequency', h('td', { class: 'num', text: `${sci(f.spectrum?.resolution_rad_s)} rad/s` }), 'the resolution 2\u03c0/(segment length)'),
+  ]);
+  return out;
+}
+
+/** The velocity noise of each axis (band-limited white noise?) into `host`. */
+export function renderVelocity(host, data) {
+  const rows = [];
+  for (const [axis, label] of AXES) {
+    const v = data.velocity_noise?.[axis];
+    const err = data.errors?.[`vel-${axis}`];
+    if (!v && !err) continue;
+    const th = h('th', { scope: 'row' }, h('span', { class: `key key-${axis}` }), ` ${label}`);
+    if (!v) {
+      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '6' }, dataset: { out: `errors.vel-${axis}`, value: err }, text: `Not analysed: ${err}` })));
+      continue;
+    }
+    const b = `velocity.${axis}`;
+    rows.push(h('tr', {}, th,
+      outCell(`${b}.sigma`, v.sigma, `${sci(v.sigma)} m/s`, { className: 'emph' }),
+      outCell(`${b}.sigma_from_level`, v.sigma_from_level, `${sci(v.sigma_from_level)} m/s`),
+      outCell(`${b}.slope_db_per_decade`, v.slope_db_per_decade, `${sci(v.slope_db_per_decade, 3)} dB/dec`),
+      outCell(`${b}.slope_db_per_decade_se`, v.slope_db_per_decade_se, `\u00b1 ${sci(v.slope_db_per_decade_se, 3)}`),
+      outCell(`${b}.flat`, String(!!v.flat), v.flat ? 'yes: band-limited white' : 'no: coloured', { className: v.flat ? 'id-flat' : 'id-notflat' }),
+      outCell(`${b}.n_bins`, v.n_bins, formatInt(v.n_bins), { className: 'muted-num' })));
+  }
+  if (!rows.length) { host.append(h('p', { class: 'missing', text: 'This log has no velocity errors.' })); return; }
+  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
+  host.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
+    h('caption', { text: 'Velocity error per axis' }),
+    h('thead', {}, h('tr', {},
+      h('th', { scope: 'col', text: 'Axis' }),
+      col('\u03c3', 'Standard deviation of the velocity error series'),
+      col('\u03c3 from the level', '\u221a(S/\u0394t) from the mean level S of the PSD: equal to \u03c3 for white noise'),
+      col('PSD slope', 'Weighted slope of 10 log\u2081\u2080 S against log\u2081\u2080 \u03c9'),
+      col('se', 'Standard error of the slope (inflated by the residual scatter)'),
+      col('Flat?', '|slope| below 3 standard errors or 1 dB/decade'),
+      col('Bins', 'Log-spaced frequency bins'))),
+    h('tbody', {}, rows))));
+}
