@@ -6,15 +6,19 @@
 // shows Fig. 4 redrawn (estimates against the truth), the gains, the errors with ±σ bands, NEES
 // per step with its χ² band, a table of RMS errors and mean NEES/NIS, and the equations with the
 // paper's errata. The worker decimates the series (min/max per bucket) before sending them.
+// Its parts: teaching/methods.js (the filters), teaching/table.js (the comparison table and its
+// notes), teaching/explanation.js (the equations and errata).
 
 import { h, clear } from '../ui/dom.js';
-import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { formatInt, formatSci, formatSpan } from '../ui/format.js';
 import { card, numberField } from '../ui/widgets.js';
-import { math, matrix, eq, para } from '../ui/math.js';
+import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
-import { METHODS, METHOD, chi2MeanBand } from './teaching/methods.js';
+import { METHODS, METHOD } from './teaching/methods.js';
+import { renderTable, renderNotes } from './teaching/table.js';
+import { explanation } from './teaching/explanation.js';
 
 const MAX_STEPS = 100000;
 // The paper's section 4: q = 0.001², D = 0.01², V = 0.03², Ψ = 0.999925, Δt = 0.05 s.
@@ -258,90 +262,10 @@ export function createTeachingView(panel, ctx) {
   }
 
   function render() {
-    renderTable();
-    renderNotes();
+    renderTable(tableHost, sim);
+    renderNotes(notesHost, sim);
     renderGainOptions();
     drawCharts();
-  }
-
-  function renderTable() {
-    clear(tableHost);
-    const band = sim.nees_band95;
-    const nisBand = chi2MeanBand(sim.nis_dof, sim.steps);
-    const f4 = (x) => formatSci(x, 4);
-    const verdict = (path, ok) => h('td', { class: ['tv-verdict', ok == null ? 'missing' : ok ? 'ok' : 'bad'], dataset: { out: path, value: ok == null ? '' : String(ok) }, text: ok == null ? '\u2014' : ok ? 'inside' : 'outside' });
-    const rows = sim.runs.map((r) => {
-      const m = METHOD[r.method] || { label: r.method };
-      const base = `kf.${r.method}`;
-      const neesOk = r.mean_nees == null ? null : r.mean_nees >= band[0] && r.mean_nees <= band[1];
-      const nisOk = r.mean_nis == null ? null : r.mean_nis >= nisBand[0] && r.mean_nis <= nisBand[1];
-      const dev = r.max_dev_sigma?.p;
-      return h('tr', { class: [`tv-row-${r.method}`], dataset: { method: r.method } },
-        h('th', { scope: 'row' }, h('span', { class: ['key', `kf-key-${r.method}`] }), ` ${m.label}`),
-        outCell(`${base}.rms_p_m`, r.rms_p_m, f4(r.rms_p_m)),
-        outCell(`${base}.rms_v_mps`, r.rms_v_mps, f4(r.rms_v_mps)),
-        outCell(`${base}.rms_a_mps2`, r.rms_a_mps2, f4(r.rms_a_mps2)),
-        outCell(`${base}.final_sd_p_m`, r.final_sd.p, f4(r.final_sd.p)),
-        outCell(`${base}.mean_nees`, r.mean_nees, f4(r.mean_nees), { className: 'emph' }),
-        verdict(`${base}.nees_ok`, neesOk),
-        outCell(`${base}.nees_inside`, r.nees_inside, `${formatSci(100 * r.nees_inside, 3)} %`),
-        outCell(`${base}.mean_nis`, r.mean_nis, f4(r.mean_nis)),
-        verdict(`${base}.nis_ok`, nisOk),
-        outCell(`${base}.dev_p_sigma`, dev, formatSci(dev, 2)),
-        outCell(`${base}.max_cond_innov`, r.max_cond_innov, formatSci(r.max_cond_innov, 3)));
-    });
-    const col = (text, title, cls = 'num') => h('th', { scope: 'col', class: cls, attrs: { title } }, math(text));
-    tableHost.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data tv-compare' },
-      h('caption', {},
-        `${formatInt(sim.steps)} steps of ${formatSci(sim.dt_s, 3)} s, seed ${sim.options.seed}. NEES band (χ²(${sim.nees_dof}), 95 %, per step): `,
-        h('span', { class: 'num', dataset: { out: 'kf.nees_band95.low', value: String(band[0]) }, text: f4(band[0]) }), ' \u2013 ',
-        h('span', { class: 'num', dataset: { out: 'kf.nees_band95.high', value: String(band[1]) }, text: f4(band[1]) }),
-        `; band of the mean NIS (χ²(${2 * sim.steps})/${sim.steps}, 95 %): `,
-        h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.low', value: String(nisBand[0]) }, text: f4(nisBand[0]) }), ' \u2013 ',
-        h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.high', value: String(nisBand[1]) }, text: f4(nisBand[1]) }),
-        h('span', { class: 'visually-hidden', dataset: { out: 'kf.options', value: JSON.stringify(sim.options) } })),
-      h('thead', {}, h('tr', {},
-        h('th', { scope: 'col', text: 'Filter' }),
-        col('RMS p (m)', 'Root mean square of the position estimate\u2019s error'),
-        col('RMS v (m/s)', 'Root mean square of the velocity estimate\u2019s error'),
-        col('RMS a (m/s²)', 'Root mean square of the acceleration estimate\u2019s error'),
-        col('σ_{p} claimed, last step (m)', 'The filter\u2019s own standard deviation of p at the last step'),
-        col('mean NEES', 'Mean over the steps of the normalised estimation error squared (3 for an exact filter)'),
-        col('in band?', 'Mean NEES inside the per-step 95 % band of χ²(3)', ''),
-        col('steps in band', 'Share of steps whose NEES is inside the band (about 95 % for an exact filter)'),
-        col('mean NIS', 'Mean normalised innovation squared (2 for an exact filter)'),
-        col('in band?', 'Mean NIS inside the 95 % band of its mean over N steps', ''),
-        col('max |p\u0302 − p\u0302_{hybrid}| / σ', 'Largest difference from the hybrid\u2019s position estimate, in units of the hybrid\u2019s σ_p'),
-        col('max cond S_{innov}', 'Largest condition number of the innovation covariance (the augmented filter\u2019s perfect measurement makes it large)'))),
-      h('tbody', {}, rows))));
-  }
-
-  function renderNotes() {
-    clear(notesHost);
-    const by = Object.fromEntries(sim.runs.map((r) => [r.method, r]));
-    const band = sim.nees_band95;
-    const nisBand = chi2MeanBand(sim.nis_dof, sim.steps);
-    const f = (x, d = 4) => formatSci(x, d);
-    const li = (cls, ...parts) => notesHost.append(h('li', { class: cls }, parts.map((p) => (typeof p === 'string' ? math(p) : p))));
-    const hy = by.hybrid, bh = by['bryson-henrikson'], au = by.augmented, nv = by.naive, pr = by['hybrid-printed'], rts = by.rts;
-    if (hy && (bh || au)) {
-      const same = [hy, bh, au].filter(Boolean);
-      const parts = same.map((r) => `${METHOD[r.method].label} ${f(r.rms_p_m)} m`).join(', ');
-      const devs = [bh && `Bryson\u2013Henrikson ${f(bh.max_dev_sigma.p, 2)} σ`, au && `augmented ${f(au.max_dev_sigma.p, 2)} σ (ε = ${f(sim.options.eps, 2)} m²)`].filter(Boolean).join(', ');
-      li('tv-note-same', 'The same filter three ways. RMS position error: ', parts, `. Largest difference from the hybrid's estimate: ${devs}. Derived right, augmentation plus differencing, Bryson\u2013Henrikson differencing and augmentation with the perfect measurement compute the same conditional mean E[x(k) | z(0..k)].`);
-    }
-    if (nv) {
-      li('tv-note-naive', `The naive filter is far outside its band: mean NEES ${f(nv.mean_nees)}, ${f(nv.mean_nees / band[1], 3)}× the band's upper end ${f(band[1])}; ${f(100 * nv.nees_inside, 3)} % of its steps are inside. At the last step it claims σ_{p} = ${f(nv.final_sd.p, 3)} m while its RMS error is ${f(nv.rms_p_m, 3)} m: treating a correlated error as white averages it away as if each epoch were new information.`);
-    }
-    if (pr) {
-      const nisOut = pr.mean_nis < nisBand[0] || pr.mean_nis > nisBand[1];
-      li('tv-note-printed', `The printed R (67) and S (68) count the driving noise v_{c} twice: the filter is the optimal one for a model with 2V. Its mean NIS is ${f(pr.mean_nis)}, ${nisOut ? 'outside' : 'inside'} the band ${f(nisBand[0])} \u2013 ${f(nisBand[1])} of a mean of ${formatInt(sim.steps)} white \u03c7\u00b2(2) values`,
-        pr.max_dev_sigma ? `, and its position estimate differs from the optimal one by up to ${f(pr.max_dev_sigma.p, 2)} σ.` : '.',
-        hy ? ` On one run its RMS error (${f(pr.rms_p_m)} m against the hybrid's ${f(hy.rms_p_m)} m) can be lower or higher: with a time constant of ${formatSpan(1 / (-Math.log(sim.options.psi) / sim.dt_s))} one run holds few independent errors. The hybrid is best on average, not in every run (try other seeds).` : '');
-    }
-    if (rts && hy) {
-      li('tv-note-rts', `The RTS smoother uses the whole run (every measurement, before and after): RMS position error ${f(rts.rms_p_m)} m against the filter's ${f(hy.rms_p_m)} m, velocity ${f(rts.rms_v_mps)} against ${f(hy.rms_v_mps)} m/s. Only for logs processed afterwards, not in real time.`);
-    }
   }
 
   function renderGainOptions() {
@@ -447,49 +371,6 @@ export function createTeachingView(panel, ctx) {
         describe: `Chart of the ${rn} row of the Kalman gain against time, for the position and velocity measurements.`,
       });
     });
-  }
-
-  // ------------------------------------------------------------------ the explanation
-
-  function explanation() {
-    const sec = (title, ...content) => h('section', { class: 'tv-explain-part' }, h('h3', { class: 'chart-title', text: title }), ...content);
-    return card('How it works: the model, the filters and the paper\u2019s errata', 'Kim & Suk (2012), sections 3\u20134, derived again (see also D. Simon, Optimal State Estimation, 2006, \u00a77.1\u20137.2).',
-      h('div', { class: 'tv-explain' },
-        sec('The model (one axis)',
-          para('Position p, velocity v and acceleration a with white jerk of PSD q (m²/s⁵), at step T = Δt:'),
-          eq('x(k+1) = Φ x(k) + w(k),   Φ = ', matrix([['1', 'T', 'T²/2'], ['0', '1', 'T'], ['0', '0', '1']]),
-            ',   Q = E[wwᵀ] = q', matrix([['T⁵/20', 'T⁴/8', 'T³/6'], ['T⁴/8', 'T³/3', 'T²/2'], ['T³/6', 'T²/2', 'T']])),
-          para('The position is measured with a first-order Gauss\u2013Markov error e, the velocity with white noise d:'),
-          eq('z_{pos}(k) = p(k) + e(k),   e(k+1) = Ψ e(k) + v_{c}(k),   v_{c} ~ N(0, V),   Ψ = e^{−βT}'),
-          eq('z_{vel}(k) = v(k) + d(k),   d ~ N(0, D)'),
-          para('The stationary variance of e is V/(1 − Ψ²). With the paper\u2019s Ψ = 0.999925 at T = 0.05 s, β = 0.0015 /s: a time constant of 11 minutes, so the position error of one epoch is almost that of the next.')),
-        sec('The augmented state',
-          para('Put e into the state: x_{a} = [p, v, a, e]ᵀ, Φ_{a} = diag(Φ, Ψ), Q_{a} = diag(Q, V), and'),
-          eq('z(k) = C_{a} x_{a}(k) + [0; d(k)],   C_{a} = ', matrix([['1', '0', '0', '1'], ['0', '1', '0', '0']])),
-          para('The position channel now has no noise at all: a perfect measurement, which the ordinary Kalman update handles badly (R singular).')),
-        sec('Measurement differencing',
-          para('Difference the correlated channel to remove e:'),
-          eq('y(k) = [z_{pos}(k) − Ψ z_{pos}(k−1);  z_{vel}(k)] = H x_{a}(k) + s(k)'),
-          eq('A = Ψ N C_{a} Φ_{a}^{−1}  (N = diag(1, 0) picks the correlated channel),   H = C_{a} − A'),
-          eq('s(k) = A w_{a}(k−1) + [0; d(k)],   R = E[s sᵀ] = A Q_{a} Aᵀ + diag(0, D),   S = E[w_{a}(k−1) s(k)ᵀ] = Q_{a} Aᵀ'),
-          para('H\u2019s e column is zero. The new measurement noise s(k) is white but correlated with the process noise of the step before, through S.')),
-        sec('The gain with correlated process and measurement noise (Simon \u00a77.1)',
-          eq('P^{−} = Φ_{a} P^{+} Φ_{a}ᵀ + Q_{a}'),
-          eq('K = (P^{−}Hᵀ + S)(HP^{−}Hᵀ + HS + SᵀHᵀ + R)^{−1}'),
-          eq('x\u0302^{+} = x\u0302^{−} + K(y − Hx\u0302^{−}),   P^{+} = P^{−} − K(HP^{−} + Sᵀ)'),
-          para('This is the hybrid filter. Bryson\u2013Henrikson differencing does the same on p, v, a alone (the white channel is the Ψ = 0 case) as a one-step predictor; its gain equals the hybrid\u2019s kinematic rows. The augmented filter keeps z(k) and regularises the perfect measurement with R = diag(ε, D); as ε \u2192 0 it tends to the hybrid. The naive filter drops e from the state and uses R = diag(V/(1 − Ψ²), D) as if the error were white.')),
-        sec('The start (the paper leaves it open)',
-          para('Prior x(0) ~ N(x_{0}, P_{0}) for p, v, a; e(0) has zero mean and its stationary variance V/(1 − Ψ²). At k = 0 there is no z(k−1) to difference: an ordinary update with z(0), H_{0} = C_{a}, R_{0} = diag(0, D). From k = 1 the differenced measurement, after the time update. Here x_{0} = 0 and P_{0} = diag(1, 0.01, 0.0001), and the true start is drawn from that prior, so NEES is exactly χ²(3) at every step for a right filter.')),
-        sec('Errata of the paper',
-          h('ul', { class: 'tv-errata' },
-            h('li', {}, math('The printed R (67) adds diag(V, 0) and S (68) adds V at (4, 1): v_{c}(k−1) is counted twice, because A w_{a}(k−1) already contains it through the e entry (Ψ·Ψ^{−1} = 1). With them the filter is optimal for a model with 2V, not V: its NIS is too small and its estimate is off by a fraction of σ (the \u201cHybrid, printed R/S\u201d row).')),
-            h('li', {}, math('(51) must read K = (P^{−}Hᵀ + S)(HP^{−}Hᵀ + HS + SᵀHᵀ + R)^{−1}: with Sᵀ alone the shapes do not even match. (53), P^{+} = P^{−} − K(HP^{−} + Sᵀ), is right; (50) uses Φ_{a}, not Φ.')),
-            h('li', {}, math('In section 4, Φ_{13} = T²/2 and Q_{32} = qT²/2 (lost in the printed matrices).')),
-            h('li', {}, math('Eq. 12\u2019s gain (1/β)√(2σ²β)(1 − e^{−βΔt}) is a zero-order-hold approximation: with unit-variance input it gives variance σ²Δt, not σ² (equal only at Δt = 1 s). Exact: e(k+1) = Ψ e(k) + σ√(1 − Ψ²) u(k).')),
-            h('li', {}, math('(36) should read y_{n}(k) = [0 I 0 0] x_{a}(k) + d(k). And differencing does not need every channel correlated: a white channel is Ψ = 0.')),
-            h('li', {}, math('The start at k = 0 is not given; the one above is a choice, stated.')))),
-        sec('Reading the checks',
-          para('NEES(k) = (x − x\u0302)ᵀ P^{−1} (x − x\u0302) over p, v, a is χ²(3) at each step when the filter\u2019s covariance is right; its two-sided 95 % band is 0.216 \u2013 9.35. Consecutive NEES values are strongly correlated (so is the error), so the mean of one run is only loosely tied to 3. NIS(k), the innovation normalised by its covariance, is χ²(2) and white for a right filter: the mean over N steps has the narrow band of χ²(2N)/N, which is what exposes the printed equations.'))));
   }
 
   return {

@@ -1,0 +1,103 @@
+// The PSD in the Spectra view's two conventions, and its table of segments and checks.
+//
+// Density conventions (../shared/paper/NOTES.md): the core's S(ω) is two-sided per rad/s (m²·s for
+// position), variance = (1/2π)∫S(ω)dω over −∞..∞; the one-sided density per hertz is
+// P(f) = 2·S(2πf) (DC and Nyquist not doubled), variance = ∫₀^{f_N} P(f) df.
+
+import { h } from '../../ui/dom.js';
+import { formatInt, formatSci, formatSpan, outCell } from '../../ui/format.js';
+import { f64 } from '../../charts/series.js';
+
+export const KINDS = {
+  position: { title: 'Position error', unit: 'm', sq: 'm\u00b2', sqTwo: 'm\u00b2\u00b7s per rad/s', sqOne: 'm\u00b2/Hz' },
+  velocity: { title: 'Velocity error', unit: 'm/s', sq: '(m/s)\u00b2', sqTwo: '(m/s)\u00b2\u00b7s per rad/s', sqOne: '(m/s)\u00b2/Hz' },
+};
+
+const TWO_PI = 2 * Math.PI;
+
+/** The density label for a kind and a convention: "S(ω), two-sided, m²·s per rad/s". */
+export function densityLabel(kind, oneSided) {
+  const k = KINDS[kind];
+  return oneSided ? `P(f), one-sided, ${k.sqOne}` : `S(\u03c9), two-sided, ${k.sqTwo}`;
+}
+
+/** The PSD in the chosen convention: { x, y, lo, hi, bins: { x, y, lo, hi } } (DC included in x[0]). */
+export function inConvention(p, oneSided) {
+  const omega = f64(p.omega_rad_s), S = f64(p.psd), lo = f64(p.ci_low), hi = f64(p.ci_high);
+  const b = p.bins || {};
+  const bx = f64(b.omega_rad_s) || new Float64Array(0), by = f64(b.psd) || new Float64Array(0);
+  const blo = f64(b.ci_low), bhi = f64(b.ci_high);
+  if (!oneSided) return { x: omega, y: S, lo, hi, bins: { x: bx, y: by, lo: blo, hi: bhi } };
+  const P = f64(p.psd_one_sided_per_hz);
+  const fx = p.freq_hz ? f64(p.freq_hz) : omega.map((w) => w / TWO_PI);
+  // The bounds scale like the density: by P/S per frequency (2 inside, 1 at DC and Nyquist).
+  const k = S.map((s, i) => (s > 0 && Number.isFinite(P[i]) ? P[i] / s : 2));
+  const scale = (a, f) => (a ? a.map((v, i) => v * f(i)) : null);
+  return {
+    x: fx, y: P, lo: scale(lo, (i) => k[i]), hi: scale(hi, (i) => k[i]),
+    // Bins exclude DC; the Nyquist term is one of many in the last bin: factor 2.
+    bins: { x: bx.map((w) => w / TWO_PI), y: scale(by, () => 2), lo: scale(blo, () => 2), hi: scale(bhi, () => 2) },
+  };
+}
+
+/** ∫ of the PSD over frequency = Σ P(f_k)·Δf (equal to (1/2π)∫S dω over the two-sided axis). */
+export function psdIntegral(p) {
+  const P = f64(p.psd_one_sided_per_hz);
+  const f = p.freq_hz ? f64(p.freq_hz) : f64(p.omega_rad_s).map((w) => w / TWO_PI);
+  if (!P || P.length < 2) return NaN;
+  const df = f[1] - f[0];
+  let s = 0;
+  for (let i = 0; i < P.length; i++) if (Number.isFinite(P[i])) s += P[i];
+  return s * df;
+}
+
+const withHint = (cell, text) => { if (text) cell.append(h('span', { class: 'hint', text })); return cell; };
+
+/** The segments, dof, ε_r and Parseval check of each axis' PSD (`res`: axis key → psd result) in the convention `one`. */
+export function psdTable(axes, res, one) {
+  const rows = [];
+  const unitX = one ? 'Hz' : 'rad/s';
+  for (const a of axes) {
+    const p = res[a.key];
+    const base = `psd.${a.key}`;
+    const th = h('th', { scope: 'row' }, h('span', { class: `key key-${a.group}` }), ` ${a.label} ${a.kind}`);
+    if (!p || p.empty || p.error) {
+      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '9' }, text: p?.error ? `Not computed: ${p.error}` : 'Too few samples.' })));
+      continue;
+    }
+    const c = inConvention(p, one);
+    const sq = KINDS[a.kind].sq;
+    const integral = psdIntegral(p);
+    const segS = p.nperseg * p.dt_s; // the axis' own grid interval
+    rows.push(h('tr', {}, th,
+      outCell(`${base}.n_segments`, p.n_segments, formatInt(p.n_segments)),
+      outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`),
+      outCell(`${base}.noverlap`, p.noverlap, formatInt(p.noverlap), { className: 'muted-num' }),
+      withHint(outCell(`${base}.n_samples_used`, p.n_samples_used, formatInt(p.n_samples_used)), p.n_samples_unused ? `${formatInt(p.n_samples_unused)} unused` : null),
+      withHint(outCell(`${base}.n_runs`, p.n_runs, formatInt(p.n_runs)), p.n_runs_used != null && p.n_runs_used !== p.n_runs ? `${formatInt(p.n_runs_used)} used` : null),
+      outCell(`${base}.dof`, p.dof, formatSci(p.dof, 4)),
+      outCell(`${base}.eps_r`, p.eps_r, formatSci(p.eps_r, 3)),
+      outCell(`${base}.integral`, integral, `${formatSci(integral, 4)} ${sq}`),
+      outCell(`${base}.variance`, p.variance, `${formatSci(p.variance, 4)} ${sq}`, { className: 'muted-num' }),
+      outCell(`${base}.first_x`, c.x?.[1], `${formatSci(c.x?.[1], 4)} ${unitX}`, { className: 'muted-num' }),
+      outCell(`${base}.first_density`, c.y?.[1], formatSci(c.y?.[1], 4)),
+    ));
+  }
+  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
+  return h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
+    h('caption', { text: `Segments and checks (${one ? 'P(f) one-sided per Hz' : 'S(\u03c9) two-sided per rad/s'})` }),
+    h('thead', {}, h('tr', {},
+      h('th', { scope: 'col', text: 'Series' }),
+      col('n_d', 'Number of averaged segments'),
+      col('Segment', 'Samples per segment (and its length in time)'),
+      col('Overlap', 'Samples shared by neighbouring segments'),
+      col('Samples used', 'Samples inside segments; samples of runs too short for a segment, or left at a run\u2019s end, are unused'),
+      col('Runs', 'Contiguous pieces between gaps'),
+      col('dof', 'Equivalent degrees of freedom of the average (window and overlap)'),
+      col('\u03b5_r', 'Relative random error 1/\u221an_d'),
+      col('\u222b PSD', 'The density integrated over frequency: (1/2\u03c0)\u222bS(\u03c9)d\u03c9 = \u222bP(f)df. Parseval: equals the mean square of the windowed, detrended segments'),
+      col('Variance', 'Variance reported by the core'),
+      col(one ? 'f\u2081' : '\u03c9\u2081', 'Lowest non-zero frequency (the resolution)'),
+      col(one ? 'P(f\u2081)' : 'S(\u03c9\u2081)', 'Density at the lowest non-zero frequency (for a GM1 error about 2\u03c3\u00b2/\u03b2 two-sided)'))),
+    h('tbody', {}, rows)));
+}
