@@ -12,12 +12,13 @@
 
 import { h, clear } from '../ui/dom.js';
 import { card, emptyState, selectField, numberField } from '../ui/widgets.js';
-import { formatInt, formatSci, formatSpan } from '../ui/format.js';
+import { formatInt, formatSci } from '../ui/format.js';
 import { countFinite } from '../charts/series.js';
 import { Computing } from '../ui/compute.js';
 import { AXES, renderParams, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
+import { segmentLengths } from './spectra/psd.js';
 
 const MIN_SAMPLES = 16;
 
@@ -36,7 +37,6 @@ export function createIdentifyView(panel, ctx) {
   let hosts = null;
   let els = null;
   let axes = []; // [key, label] with position data
-  let nGrid = 0;
 
   const destroyCharts = () => { [...charts, ...psd].forEach((c) => c.destroy()); charts = []; psd = []; };
   const value = (id) => panel.querySelector(`#${id}`)?.value;
@@ -61,9 +61,7 @@ export function createIdentifyView(panel, ctx) {
       job.idle();
       return;
     }
-    nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
-    const lengths = [['auto', 'auto (\u2265 8 segments)']];
-    for (let n = 256; n <= nGrid; n *= 2) lengths.push([n, `${formatInt(n)} (${formatSpan(n * dt)})`]);
+    const { nGrid, options: lengths } = segmentLengths(summary, 256);
 
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Identification options', novalidate: true } },

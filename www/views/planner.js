@@ -290,49 +290,46 @@ export function createPlannerView(panel, ctx) {
       }
       figCharts.push(new XYChart(figHosts[key], { theme, height: 280, formatY: (v) => formatSci(v, 3), ...opts }));
     };
+    // (a), (c): |SR| at ω = 0 and at its peak; (b), (d): record length against ε_b, a curve per model.
+    const srChart = (key, fig, x, [zero, peak], opts) => mk(key, {
+      yLabel: '|SR| (s\u00b2)',
+      traces: [
+        { label: zero, group: 'zero', color: theme.north, x, y: abs(fig.sr_zero_s2) },
+        { label: peak, group: 'peak', color: theme.east, x, y: abs(fig.sr_peak_s2), style: 'dash' },
+      ],
+      ...opts,
+    });
+    const recordChart = (key, fig, title, curveLabel, describe) => {
+      const cols = palette(theme, fig.curves?.length || 0);
+      figTitles[key].textContent = `${title} (\u03b5_r = ${fig.eps_r})`;
+      mk(key, {
+        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
+        traces: (fig.curves || []).map((cv, i) => ({ label: curveLabel(cv), group: `${key}${i}`, color: cols[i], x: arr(fig.eps_b), y: hours(cv.record_s) })),
+        describe,
+      });
+    };
     const { a, b, c, d } = figure;
     if (a) {
-      const x = arr(a.time_constant_s);
-      mk('a', {
-        xLabel: 'Time constant T (s)', xName: 'T', formatX: (v) => `${formatSci(v, 3)} s`, yLabel: '|SR| (s\u00b2)',
-        traces: [
-          { label: '|SR(0)| = 2T\u00b2', group: 'zero', color: theme.north, x, y: abs(a.sr_zero_s2) },
-          { label: 'SR at its peak = 9T\u00b2/8', group: 'peak', color: theme.east, x, y: abs(a.sr_peak_s2), style: 'dash' },
-        ],
+      srChart('a', a, arr(a.time_constant_s), ['|SR(0)| = 2T\u00b2', 'SR at its peak = 9T\u00b2/8'], {
+        xLabel: 'Time constant T (s)', xName: 'T', formatX: (v) => `${formatSci(v, 3)} s`,
         describe: 'Log-log chart of the first-order model\u2019s SR against its time constant, at zero frequency and at the peak.',
       });
     }
     if (b) {
-      const x = arr(b.eps_b);
-      const cols = palette(theme, b.curves?.length || 0);
-      figTitles.b.textContent = `(b) First order: record length against \u03b5_b (\u03b5_r = ${b.eps_r})`;
-      mk('b', {
-        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
-        traces: (b.curves || []).map((cv, i) => ({ label: `T = ${formatSci(cv.time_constant_s, 3)} s`, group: `b${i}`, color: cols[i], x, y: hours(cv.record_s) })),
-        describe: 'Log-log chart of the record length a first-order error needs against the bias error, one curve per time constant.',
-      });
+      recordChart('b', b, '(b) First order: record length against \u03b5_b', (cv) => `T = ${formatSci(cv.time_constant_s, 3)} s`,
+        'Log-log chart of the record length a first-order error needs against the bias error, one curve per time constant.');
     }
     if (c) {
       const x = arr(c.zeta);
       figTitles.c.textContent = `(c) Second order: SR against damping ratio (\u03c9_n = ${formatSci(c.omega_n_rad_s, 3)} rad/s)`;
-      mk('c', {
-        xLabel: 'Damping ratio \u03b6', xName: '\u03b6', xLog: logWorthy(x), formatX: (v) => formatSci(v, 3), yLabel: '|SR| (s\u00b2)',
-        traces: [
-          { label: '|SR(0)|', group: 'zero', color: theme.north, x, y: abs(c.sr_zero_s2) },
-          { label: '|SR| at its peak', group: 'peak', color: theme.east, x, y: abs(c.sr_peak_s2), style: 'dash' },
-        ],
+      srChart('c', c, x, ['|SR(0)|', '|SR| at its peak'], {
+        xLabel: 'Damping ratio \u03b6', xName: '\u03b6', xLog: logWorthy(x), formatX: (v) => formatSci(v, 3),
         describe: 'Chart of the second-order model\u2019s SR against its damping ratio, at zero frequency and at the peak.',
       });
     }
     if (d) {
-      const x = arr(d.eps_b);
-      const cols = palette(theme, d.curves?.length || 0);
-      figTitles.d.textContent = `(d) Second order: record length against \u03b5_b (\u03b5_r = ${d.eps_r})`;
-      mk('d', {
-        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
-        traces: (d.curves || []).map((cv, i) => ({ label: `\u03b6 = ${formatSci(cv.zeta, 3)}`, group: `d${i}`, color: cols[i], x, y: hours(cv.record_s) })),
-        describe: 'Log-log chart of the record length a second-order error needs against the bias error, one curve per damping ratio.',
-      });
+      recordChart('d', d, '(d) Second order: record length against \u03b5_b', (cv) => `\u03b6 = ${formatSci(cv.zeta, 3)}`,
+        'Log-log chart of the record length a second-order error needs against the bias error, one curve per damping ratio.');
     }
   }
 

@@ -6,10 +6,10 @@
 
 import { h, clear } from '../ui/dom.js';
 import { card, emptyState, selectField } from '../ui/widgets.js';
-import { formatInt, formatSci, formatSpan } from '../ui/format.js';
+import { formatInt, formatSci } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
-import { KINDS, densityLabel, inConvention, psdTable } from './spectra/psd.js';
+import { KINDS, densityLabel, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
@@ -34,7 +34,6 @@ export function createSpectraView(panel, ctx) {
   let hosts = null;
   let els = null;
   let axes = []; // AXES entries with data
-  let nGrid = 0;
 
   function destroyCharts(part) {
     for (const p of part ? [part] : Object.keys(charts)) {
@@ -62,10 +61,7 @@ export function createSpectraView(panel, ctx) {
       job.idle();
       return;
     }
-    nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
-
-    const lengths = [['auto', 'auto (\u2265 8 segments)']];
-    for (let n = 64; n <= nGrid; n *= 2) lengths.push([n, `${formatInt(n)} (${formatSpan(n * dt)})`]);
+    const { nGrid, options: lengths } = segmentLengths(summary, 64);
 
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Spectrum options', novalidate: true } }),
@@ -233,70 +229,59 @@ export function createSpectraView(panel, ctx) {
     applyVisibility(charts.psd);
   }
 
-  function buildAllan() {
+  /** The Allan deviation or autocorrelation charts (`part`): one per kind (position, velocity), a trace per axis. */
+  function buildPerKind(part, { title, missing, trace, options }) {
     if (!hosts) return;
-    destroyCharts('allan');
-    clear(hosts.allan);
-    if (errorBox('allan', hosts.allan) || !data.allan) return;
+    destroyCharts(part);
+    clear(hosts[part]);
+    if (errorBox(part, hosts[part]) || !data[part]) return;
     const theme = chartTheme();
-    const res = data.allan.results || {};
+    const res = data[part].results || {};
     const grid = h('div', { class: 'cards-2 even inner' });
-    hosts.allan.append(grid);
+    hosts[part].append(grid);
     for (const kind of kindsPresent()) {
-      const traces = [];
-      for (const a of axes.filter((x) => x.kind === kind)) {
-        const r = res[a.key];
-        if (!r || r.empty || r.error) continue;
-        traces.push({ label: a.label, group: a.group, color: theme[a.group], x: f64(r.tau_s), y: f64(r.adev), lo: f64(r.ci_low), hi: f64(r.ci_high), style: 'points', bandColor: withAlpha(theme[a.group], 0.16) });
-      }
+      const found = axes.filter((a) => a.kind === kind).map((a) => [a, res[a.key]]).filter(([, r]) => r && !r.empty && !r.error);
       const host = h('div', { class: 'chart-host' });
-      grid.append(h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title', text: `${KINDS[kind].title}: \u03c3_A(\u03c4), ${KINDS[kind].unit}` }), host));
-      if (!traces.length) { host.append(h('p', { class: 'missing', text: 'No Allan deviation for this quantity.' })); continue; }
-      charts.allan.push(new XYChart(host, {
-        theme, traces, xLabel: '\u03c4 (s)', xName: '\u03c4', yLabel: `\u03c3_A (${KINDS[kind].unit})`,
-        formatX: (v) => `${formatSci(v, 4)} s`, formatY: (v) => formatSci(v, 3), height: 300,
-        describe: `Log-log chart of the Allan deviation of the ${KINDS[kind].title.toLowerCase()} against averaging time, with confidence intervals shaded.`,
+      grid.append(h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title', text: title(KINDS[kind]) }), host));
+      if (!found.length) { host.append(h('p', { class: 'missing', text: missing })); continue; }
+      charts[part].push(new XYChart(host, {
+        theme, traces: found.map(([a, r]) => trace(a, r, theme)), formatY: (v) => formatSci(v, 3), ...options(KINDS[kind], found),
       }));
     }
-    applyVisibility(charts.allan);
+    applyVisibility(charts[part]);
   }
 
-  function buildAcf() {
-    if (!hosts) return;
-    destroyCharts('acf');
-    clear(hosts.acf);
-    if (errorBox('acf', hosts.acf) || !data.acf) return;
-    const theme = chartTheme();
-    const res = data.acf.results || {};
-    const grid = h('div', { class: 'cards-2 even inner' });
-    hosts.acf.append(grid);
-    for (const kind of kindsPresent()) {
-      const traces = [];
-      let band = null;
-      for (const a of axes.filter((x) => x.kind === kind)) {
-        const r = res[a.key];
-        if (!r || r.empty || r.error) continue;
-        const x = f64(r.lag_s);
-        const b = Number(r.band95);
-        band = b;
-        traces.push({
-          label: a.label, group: a.group, color: theme[a.group], x, y: f64(r.acf), style: 'line',
-          lo: x.map(() => -b), hi: x.map(() => b), bandColor: withAlpha(theme.muted, 0.12),
-        });
-      }
-      const host = h('div', { class: 'chart-host' });
-      grid.append(h('div', { class: 'chart-block' },
-        h('h3', { class: 'chart-title', text: `${KINDS[kind].title}: autocorrelation` }), host));
-      if (!traces.length) { host.append(h('p', { class: 'missing', text: 'No autocorrelation for this quantity.' })); continue; }
-      charts.acf.push(new XYChart(host, {
-        theme, traces, xLog: false, yLog: false, xLabel: 'Lag (s)', xName: 'lag', yLabel: 'Autocorrelation',
-        formatX: (v) => `${formatSci(v, 4)} s`, formatY: (v) => formatSci(v, 3), height: 280, bandLabel: 'shaded: \u00b11.96/\u221an',
-        describe: `Chart of the autocorrelation of the ${KINDS[kind].title.toLowerCase()} against lag, with the \u00b11.96/\u221an band shaded.`,
-        note: band != null ? `Band \u00b1${formatSci(band, 3)} (1.96/\u221an).` : undefined,
-      }));
-    }
-    applyVisibility(charts.acf);
-  }
+  const buildAllan = () => buildPerKind('allan', {
+    title: (k) => `${k.title}: \u03c3_A(\u03c4), ${k.unit}`,
+    missing: 'No Allan deviation for this quantity.',
+    trace: (a, r, theme) => ({
+      label: a.label, group: a.group, color: theme[a.group], x: f64(r.tau_s), y: f64(r.adev), lo: f64(r.ci_low), hi: f64(r.ci_high),
+      style: 'points', bandColor: withAlpha(theme[a.group], 0.16),
+    }),
+    options: (k) => ({
+      xLabel: '\u03c4 (s)', xName: '\u03c4', yLabel: `\u03c3_A (${k.unit})`, formatX: (v) => `${formatSci(v, 4)} s`, height: 300,
+      describe: `Log-log chart of the Allan deviation of the ${k.title.toLowerCase()} against averaging time, with confidence intervals shaded.`,
+    }),
+  });
+
+  const buildAcf = () => buildPerKind('acf', {
+    title: (k) => `${k.title}: autocorrelation`,
+    missing: 'No autocorrelation for this quantity.',
+    trace: (a, r, theme) => {
+      const x = f64(r.lag_s);
+      const b = Number(r.band95);
+      return {
+        label: a.label, group: a.group, color: theme[a.group], x, y: f64(r.acf), style: 'line',
+        lo: x.map(() => -b), hi: x.map(() => b), bandColor: withAlpha(theme.muted, 0.12),
+      };
+    },
+    options: (k, found) => ({
+      xLog: false, yLog: false, xLabel: 'Lag (s)', xName: 'lag', yLabel: 'Autocorrelation',
+      formatX: (v) => `${formatSci(v, 4)} s`, height: 280, bandLabel: 'shaded: \u00b11.96/\u221an',
+      describe: `Chart of the autocorrelation of the ${k.title.toLowerCase()} against lag, with the \u00b11.96/\u221an band shaded.`,
+      note: `Band \u00b1${formatSci(Number(found[found.length - 1][1].band95), 3)} (1.96/\u221an).`,
+    }),
+  });
 
   function rebuildAll() {
     if (data.psd || errors.psd) buildPsd();

@@ -15,6 +15,18 @@ export const KINDS = {
 
 const TWO_PI = 2 * Math.PI;
 
+/**
+ * The log's number of grid points and the segment lengths a PSD of it can use, as options of a
+ * select: 'auto', then powers of two from `smallest` up to the grid (each with its duration).
+ */
+export function segmentLengths(summary, smallest) {
+  const dt = summary.interval_s;
+  const nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
+  const options = [['auto', 'auto (\u2265 8 segments)']];
+  for (let n = smallest; n <= nGrid; n *= 2) options.push([n, `${formatInt(n)} (${formatSpan(n * dt)})`]);
+  return { nGrid, options };
+}
+
 /** The density label for a kind and a convention: "S(ω), two-sided, m²·s per rad/s". */
 export function densityLabel(kind, oneSided) {
   const k = KINDS[kind];
