@@ -87,8 +87,8 @@ export class Engine {
    *   'psd' | 'allan' | 'acf'  { log_id, axes: ['north_m', …], options }  → { log_id, dt_s, results: { axis: object | { error } } }
    *   'plan' { options } (an options object, or an array of them) → the plan (or an array of plans)
    *   'planFigure' { options } | 'planMonteCarlo' { options } → their objects
-   *   'paperSim' { options } → the simulation for the Teaching view (kalman-work.js)
-   *   'filterLog' { log_id, options } → the filtered log for the Filter view (kalman-work.js)
+   *   'paperSim' { options } → the simulation for the Teaching view (work/kalman.js)
+   *   'filterLog' { log_id, options } → the filtered log for the Filter view (work/kalman.js)
    * Resolves with the worker's value, or { cancelled: true } when a newer job of `channel` came first.
    */
   request(type, payload = {}, { channel = type } = {}) {

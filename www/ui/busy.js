@@ -1,4 +1,4 @@
-// Work state of the views that compute in the worker (Spectra, Planner), for people (aria-busy) and
+// Work state of the views that compute in the worker (through compute.js), for people (aria-busy) and
 // tests: the view's panel gets data-state="running"|"done"|"error", and so does body[data-state]
 // (running while any view works; the last outcome afterwards), as app.js does for reading a log.
 

@@ -10,7 +10,7 @@
 // vel_source, q_m2_s5 }, epochs, position_epochs, velocity_epochs, restarts, rms: { mean_m, raw_m,
 // filtered_m, smoothed_m, naive_m }, warnings, t_s, raw_m, filtered_m, filtered_sd_m, smoothed_m,
 // smoothed_sd_m, naive_m, naive_sd_m, raw_velocity_mps, velocity_mps, … } } }. The worker
-// (kalman-work.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
+// (work/kalman.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
 
 import { h, clear } from '../ui/dom.js';
 import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';

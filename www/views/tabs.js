@@ -1,8 +1,7 @@
 // The view (tab) bar. Each view is a module with `create(panel, ctx)` returning a controller
 // { update(result), clear(), refresh(), visible?(on) }; `visible(true)` is called when its tab is
 // selected and `visible(false)` when another is (views that compute in the worker compute only
-// while visible). Log, Spectra and Planner are live; the others are placeholders for later
-// versions (model fitting, Kalman filtering).
+// while visible: ui/compute.js). Log, Spectra, Planner, Identification, Filter and Teaching.
 
 import { h } from '../ui/dom.js';
 import { createLogView } from './log.js';
