@@ -10,16 +10,16 @@
 // vel_source, q_m2_s5 }, epochs, position_epochs, velocity_epochs, restarts, rms: { mean_m, raw_m,
 // filtered_m, smoothed_m, naive_m }, warnings, t_s, raw_m, filtered_m, filtered_sd_m, smoothed_m,
 // smoothed_sd_m, naive_m, naive_sd_m, raw_velocity_mps, velocity_mps, … } } }. The worker
-// (kalman-work.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
+// (work/kalman.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
 
-import { h, clear } from './dom.js';
-import { formatSci, formatInt, outCell, DASH } from './format.js';
-import { XYChart, withAlpha } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
-import { card, math, kalmanColors } from './kalman-ui.js';
+import { h, clear } from '../ui/dom.js';
+import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';
+import { card, emptyState, numberField, warningItem } from '../ui/widgets.js';
+import { math } from '../ui/math.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { chartTheme, kalmanColors } from '../ui/theme.js';
+import { Computing } from '../ui/compute.js';
 
-const DEBOUNCE_MS = 300;
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 const SOURCES = {
   identified: 'identified from this log', given: 'entered here', entered: 'entered here',
@@ -36,14 +36,9 @@ const num = (v) => (v == null || v === '' || !Number.isFinite(Number(v)) ? null 
 
 export function createFilterView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
+  const job = new Computing(panel, { run: request });
   let result = null;
-  let visible = false;
-  let dirty = false;
-  let timer = 0;
-  let seq = 0;
   let data = null;
-  let error = null;
   let charts = [];
   let els = null;
 
@@ -54,19 +49,15 @@ export function createFilterView(panel, ctx) {
   function render() {
     destroyCharts();
     clear(panel);
-    clearTimeout(timer);
-    timer = 0;
-    data = null; error = null; els = null;
+    job.reset();
+    data = null; els = null;
     if (!result) {
-      panel.append(h('div', { class: 'empty' },
-        h('h2', { text: 'No log yet' }),
-        h('p', { text: 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.' }),
-        h('p', { class: 'empty-action' }, h('button', { type: 'button', class: 'btn', text: 'Try the sample', on: { click: () => ctx.loadSample?.() } }))));
+      panel.append(emptyState('No log yet', 'The Kalman filter and smoother of the north, east and up positions, using the velocity, appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
       return;
     }
     if (!(result.summary?.fixed_epochs > 1)) {
-      panel.append(h('div', { class: 'empty' }, h('h2', { text: 'Nothing to filter' }), h('p', { text: 'This log has fewer than two fixed epochs.' })));
-      panel.dataset.state = 'done';
+      panel.append(emptyState('Nothing to filter', 'This log has fewer than two fixed epochs.'));
+      job.idle();
       return;
     }
     els = {
@@ -76,10 +67,7 @@ export function createFilterView(panel, ctx) {
       axes: h('div', { class: 'chart-stack' }),
       form: h('form', { class: 'fv-form', attrs: { 'aria-label': 'Model overrides', novalidate: true } }),
     };
-    const field = (id, label, help) => h('div', { class: 'field' },
-      h('label', { attrs: { for: id } }, math(label)),
-      h('input', { id, name: id, type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-      help ? h('p', { class: 'field-help', text: help }) : null);
+    const field = (id, label, help) => numberField(id, math(label), null, { help, min: '0' });
     els.form.append(
       h('div', { class: 'fv-grid' },
         AXES.map(([a, label]) => h('fieldset', { class: 'fv-axis' },
@@ -87,10 +75,7 @@ export function createFilterView(panel, ctx) {
           field(`fv-${a}-sigma`, 'σ (m)', 'Gauss\u2013Markov σ'),
           field(`fv-${a}-beta`, 'β (1/s)', null),
           field(`fv-${a}-vel`, 'σ_{vel} (m/s)', 'velocity noise'))),
-        h('div', { class: 'field' },
-          h('label', { attrs: { for: 'fv-q' } }, 'q (m\u00b2/s\u2075)'),
-          h('input', { id: 'fv-q', name: 'fv-q', type: 'number', step: 'any', min: '0', attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-          h('p', { class: 'field-help', text: 'jerk noise PSD of the motion' }))),
+        numberField('fv-q', 'q (m\u00b2/s\u2075)', null, { help: 'jerk noise PSD of the motion', min: '0' })),
       h('div', { class: 'field-row' },
         h('button', { type: 'submit', class: 'btn btn-small', text: 'Filter with these values' }),
         h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'fv-clear', text: 'Use the log\u2019s models' }),
@@ -110,8 +95,7 @@ export function createFilterView(panel, ctx) {
       els.status,
       els.axes,
     );
-    dirty = true;
-    if (visible) queueMicrotask(compute);
+    job.reset(['filter']);
   }
 
   function readOptions() {
@@ -139,44 +123,28 @@ export function createFilterView(panel, ctx) {
     return { ok: true, options: o };
   }
 
-  function onControls() {
-    dirty = true;
-    if (!visible) return;
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
-  }
+  const onControls = () => job.changed('filter');
 
-  function compute() {
-    clearTimeout(timer);
-    timer = 0;
-    if (!result || !els || !dirty) { if (work.running) work.finish(error ? 'error' : 'done'); return; }
+  /** Ask the worker to filter the current log with the form's overrides. */
+  function request() {
     const r = readOptions();
     $('fv-error').textContent = r.ok ? '' : r.error;
-    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); work.finish('error'); return; }
-    dirty = false;
-    const logId = result.meta.log_id;
-    const mine = ++seq;
-    work.start();
+    if (!r.ok) { r.field?.setAttribute('aria-invalid', 'true'); return false; }
     els.status.textContent = 'Filtering and smoothing in the background worker\u2026';
     els.status.classList.remove('field-error');
-    engine.request('filterLog', { log_id: logId, options: r.options }, { channel: 'filter-log' })
-      .then((v) => {
-        if (v?.cancelled || mine !== seq || result?.meta.log_id !== logId) return;
-        data = v; error = null;
+    job.track(engine.request('filterLog', { log_id: result.meta.log_id, options: r.options }, { channel: 'filter-log' }),
+      (v) => {
+        data = v;
         els.status.textContent = '';
         draw();
-        if (!timer) work.finish('done');
-      })
-      .catch((e) => {
-        if (mine !== seq || e?.stale || result?.meta.log_id !== logId) return;
-        error = e?.message || String(e);
+      },
+      (message) => {
         data = null;
-        els.status.textContent = `Could not filter this log: ${error}`;
+        els.status.textContent = `Could not filter this log: ${message}`;
         els.status.classList.add('field-error');
         destroyCharts(); clear(els.axes); clear(els.model);
-        if (!timer) work.finish('error');
       });
+    return true;
   }
 
   // ------------------------------------------------------------------ drawing
@@ -185,7 +153,7 @@ export function createFilterView(panel, ctx) {
     if (!els || !data) return;
     destroyCharts();
     clear(els.axes); clear(els.model); clear(els.warnings);
-    for (const w of data.warnings || []) els.warnings.append(h('li', { class: 'field-help', text: String(w) }));
+    for (const w of data.warnings || []) els.warnings.append(warningItem(w, { className: 'field-help' }));
     const present = AXES.filter(([a]) => data.axes?.[a]);
     // The model table.
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
@@ -219,7 +187,7 @@ export function createFilterView(panel, ctx) {
       if (vel) { const none = modelD(m) == null && m.vel_sigma_mps == null; vel.disabled = none; if (none) vel.placeholder = 'no velocity'; }
     }
     for (const [k, v] of Object.entries(data.errors || {})) els.warnings.append(h('li', { class: 'field-error', text: `${k}: ${v}` }));
-    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(h('li', { class: 'field-help', text: `${label}: ${w}` }));
+    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(warningItem(w, { className: 'field-help', prefix: label }));
     if (!present.length) { els.axes.append(h('p', { class: 'missing', text: 'No axis could be filtered.' })); return; }
     const theme = chartTheme();
     const colors = kalmanColors();
@@ -276,10 +244,7 @@ export function createFilterView(panel, ctx) {
   return {
     update(r) { result = r; render(); },
     clear() { result = null; render(); },
-    refresh() { if (visible && data) draw(); },
-    visible(on) {
-      visible = on;
-      if (on && dirty && result && els) { work.start(); compute(); }
-    },
+    refresh() { if (job.shown && data) draw(); },
+    visible: (on) => job.visible(on),
   };
 }

@@ -4,46 +4,19 @@
 // record length for a wanted accuracy of the fitted β itself (Cramér–Rao), with a Monte Carlo check.
 // And Fig. 1 (a)–(d) redrawn from the formulas.
 
-import { h, clear, uniqueId } from './dom.js';
-import { formatInt, formatSci, formatSpan, outCell } from './format.js';
-import { XYChart } from './xy-chart.js';
-import { chartTheme } from './theme.js';
-import { WorkState } from './busy.js';
+import { h, clear } from '../ui/dom.js';
+import { card, selectField, numberField, kv, kvTable } from '../ui/widgets.js';
+import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
+import { XYChart } from '../charts/xy-chart.js';
+import { chartTheme } from '../ui/theme.js';
+import { Computing } from '../ui/compute.js';
 
-const DEBOUNCE_MS = 250;
 const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];
-
-function card(title, sub, ...content) {
-  const id = uniqueId('card');
-  return h('section', { class: 'card', attrs: { 'aria-labelledby': id } },
-    h('h2', { id, text: title }),
-    sub ? h('p', { class: 'card-sub', text: sub }) : null,
-    ...content);
-}
-
-function numberField(id, label, value, { help, step = 'any', min } = {}) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('input', { id, name: id, type: 'number', step, min, value: value == null ? '' : String(value), attrs: { inputmode: 'decimal', autocomplete: 'off' } }),
-    help ? h('p', { class: 'field-help', text: help }) : null);
-}
-
-function selectField(id, label, options, value) {
-  return h('div', { class: 'field' },
-    h('label', { attrs: { for: id }, text: label }),
-    h('select', { id, name: id }, options.map(([v, t]) => h('option', { value: String(v), text: t, selected: String(v) === String(value) }))));
-}
-
-const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
 
 export function createPlannerView(panel, ctx) {
   const { engine } = ctx;
-  const work = new WorkState(panel);
-  let visible = false;
-  let started = false;
-  let timer = 0;
-  let pending = 0;
-  let failed = false;
+  // The paper's table and Fig. 1 once, the two planners after every change.
+  const job = new Computing(panel, { run: request, dirty: ['paper', 'plans'] });
   let figure = null;
   let figCharts = [];
 
@@ -164,10 +137,7 @@ export function createPlannerView(panel, ctx) {
 
   function onInput(e) {
     if (e.target.name === 'pl-model' || e.target.name === 'pl-given') syncFields();
-    if (!visible) return;
-    work.start();
-    clearTimeout(timer);
-    timer = setTimeout(() => { timer = 0; compute(); }, DEBOUNCE_MS);
+    job.changed('plans');
   }
   for (const f of [planForm, accForm]) {
     f.addEventListener('input', onInput);
@@ -177,38 +147,35 @@ export function createPlannerView(panel, ctx) {
 
   // ------------------------------------------------------------------ computing
 
-  function track(promise, onValue, onError) {
-    pending++;
-    work.start();
-    return promise
-      .then((v) => { if (!v?.cancelled) onValue(v); })
-      .catch((e) => { failed = true; onError(e?.message || String(e)); })
-      .finally(() => { pending--; if (!pending && !timer) work.finish(failed ? 'error' : 'done'); });
+  function request(parts) {
+    if (parts.has('paper')) requestPaper();
+    return parts.has('plans') ? requestPlans() : true;
   }
 
-  function compute() {
-    failed = false;
+  /** Both planners from their forms; false when a form is invalid. */
+  function requestPlans() {
     const p = readPlan();
     showError('pl-error', p);
     if (p.ok) {
-      track(engine.request('plan', { options: p.options }, { channel: 'planner-plan' }), renderPlan,
+      job.track(engine.request('plan', { options: p.options }, { channel: 'planner-plan' }), renderPlan,
         (m) => { clear(planOut); planOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
     } else clear(planOut);
     const a = readAccuracy();
     showError('pa-error', a);
     if (a.ok) {
-      track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
+      job.track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
         (m) => { clear(accOut); accOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
     } else clear(accOut);
-    if (!pending) work.finish(p.ok && a.ok ? 'done' : 'error');
+    return p.ok && a.ok;
   }
 
-  function computeOnce() {
+  /** The paper's Table 2 plans and Fig. 1. */
+  function requestPaper() {
     const opts = [];
     for (const at of ['zero', 'peak']) for (const [, beta] of TABLE2) opts.push({ model: 'gm1', beta_per_s: beta, eps_b: 0.01, eps_r: 0.2, at });
-    track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
+    job.track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
       (m) => { clear(paperOut); paperOut.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); });
-    track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
+    job.track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
       (m) => { for (const host of Object.values(figHosts)) { clear(host); host.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); } });
   }
 
@@ -228,7 +195,7 @@ export function createPlannerView(panel, ctx) {
       const mc = await engine.request('planMonteCarlo', { options }, { channel: 'planner-mc' });
       return mc?.cancelled ? mc : { mc, plan, options };
     };
-    track(go(), renderMonteCarlo, (m) => { clear(mcOut); mcOut.append(h('p', { class: 'field-error', text: `The Monte Carlo check failed: ${m}` })); })
+    job.track(go(), renderMonteCarlo, (m) => { clear(mcOut); mcOut.append(h('p', { class: 'field-error', text: `The Monte Carlo check failed: ${m}` })); })
       .finally(() => { btn.disabled = false; });
   }
 
@@ -237,38 +204,35 @@ export function createPlannerView(panel, ctx) {
   function renderPlan(r) {
     clear(planOut);
     const seg = r.segment_s;
-    planOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}` }),
-      h('tbody', {},
-        kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
-        kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
-        kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
-        kv('Segment length', outCell('plan.segment_s', seg, `${formatSpan(seg)} (${formatSci(seg, 5)} s)`), '2\u03c0/W'),
-        kv('Segments n_d', outCell('plan.n_segments', r.n_segments, formatSci(r.n_segments, 4)), '1/\u03b5_r\u00b2'),
-        kv('Record length T_r', outCell('plan.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'n_d \u00b7 2\u03c0/W'))));
+    planOut.append(kvTable('planner-table', `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}`, [
+      kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
+      kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
+      kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
+      kv('Segment length', outCell('plan.segment_s', seg, `${formatSpan(seg)} (${formatSci(seg, 5)} s)`), '2\u03c0/W'),
+      kv('Segments n_d', outCell('plan.n_segments', r.n_segments, formatSci(r.n_segments, 4)), '1/\u03b5_r\u00b2'),
+      kv('Record length T_r', outCell('plan.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'n_d \u00b7 2\u03c0/W'),
+    ]));
   }
 
   function renderAccuracy(r) {
     clear(accOut);
-    accOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: 'Record length for the wanted accuracy of \u03b2\u0302' }),
-      h('tbody', {},
-        kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
-        kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
-        kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
-        kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? '')), null))));
+    accOut.append(kvTable('planner-table', 'Record length for the wanted accuracy of \u03b2\u0302', [
+      kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
+      kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
+      kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
+      kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? ''))),
+    ]));
   }
 
   function renderMonteCarlo(v) {
     clear(mcOut);
     const { mc, plan } = v;
-    mcOut.append(h('table', { class: 'data kv planner-table' },
-      h('caption', { text: `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}` }),
-      h('tbody', {},
-        kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
-        kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),
-        kv('Cram\u00e9r\u2013Rao bound', outCell('mc.bound_rel_sd', mc.bound_rel_sd, formatSci(mc.bound_rel_sd, 3))),
-        kv('Runs', outCell('mc.runs', mc.runs, formatInt(mc.runs))))),
+    mcOut.append(kvTable('planner-table', `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}`, [
+      kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
+      kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),
+      kv('Cram\u00e9r\u2013Rao bound', outCell('mc.bound_rel_sd', mc.bound_rel_sd, formatSci(mc.bound_rel_sd, 3))),
+      kv('Runs', outCell('mc.runs', mc.runs, formatInt(mc.runs))),
+    ]),
     h('p', { class: 'chart-note', text: mc.rel_sd_ci_low <= mc.bound_rel_sd && mc.bound_rel_sd <= mc.rel_sd_ci_high
       ? 'The bound lies inside the Monte Carlo interval: the fit reaches it at this record length.'
       : mc.bound_rel_sd < mc.rel_sd_ci_low
@@ -326,64 +290,53 @@ export function createPlannerView(panel, ctx) {
       }
       figCharts.push(new XYChart(figHosts[key], { theme, height: 280, formatY: (v) => formatSci(v, 3), ...opts }));
     };
+    // (a), (c): |SR| at ω = 0 and at its peak; (b), (d): record length against ε_b, a curve per model.
+    const srChart = (key, fig, x, [zero, peak], opts) => mk(key, {
+      yLabel: '|SR| (s\u00b2)',
+      traces: [
+        { label: zero, group: 'zero', color: theme.north, x, y: abs(fig.sr_zero_s2) },
+        { label: peak, group: 'peak', color: theme.east, x, y: abs(fig.sr_peak_s2), style: 'dash' },
+      ],
+      ...opts,
+    });
+    const recordChart = (key, fig, title, curveLabel, describe) => {
+      const cols = palette(theme, fig.curves?.length || 0);
+      figTitles[key].textContent = `${title} (\u03b5_r = ${fig.eps_r})`;
+      mk(key, {
+        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
+        traces: (fig.curves || []).map((cv, i) => ({ label: curveLabel(cv), group: `${key}${i}`, color: cols[i], x: arr(fig.eps_b), y: hours(cv.record_s) })),
+        describe,
+      });
+    };
     const { a, b, c, d } = figure;
     if (a) {
-      const x = arr(a.time_constant_s);
-      mk('a', {
-        xLabel: 'Time constant T (s)', xName: 'T', formatX: (v) => `${formatSci(v, 3)} s`, yLabel: '|SR| (s\u00b2)',
-        traces: [
-          { label: '|SR(0)| = 2T\u00b2', group: 'zero', color: theme.north, x, y: abs(a.sr_zero_s2) },
-          { label: 'SR at its peak = 9T\u00b2/8', group: 'peak', color: theme.east, x, y: abs(a.sr_peak_s2), style: 'dash' },
-        ],
+      srChart('a', a, arr(a.time_constant_s), ['|SR(0)| = 2T\u00b2', 'SR at its peak = 9T\u00b2/8'], {
+        xLabel: 'Time constant T (s)', xName: 'T', formatX: (v) => `${formatSci(v, 3)} s`,
         describe: 'Log-log chart of the first-order model\u2019s SR against its time constant, at zero frequency and at the peak.',
       });
     }
     if (b) {
-      const x = arr(b.eps_b);
-      const cols = palette(theme, b.curves?.length || 0);
-      figTitles.b.textContent = `(b) First order: record length against \u03b5_b (\u03b5_r = ${b.eps_r})`;
-      mk('b', {
-        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
-        traces: (b.curves || []).map((cv, i) => ({ label: `T = ${formatSci(cv.time_constant_s, 3)} s`, group: `b${i}`, color: cols[i], x, y: hours(cv.record_s) })),
-        describe: 'Log-log chart of the record length a first-order error needs against the bias error, one curve per time constant.',
-      });
+      recordChart('b', b, '(b) First order: record length against \u03b5_b', (cv) => `T = ${formatSci(cv.time_constant_s, 3)} s`,
+        'Log-log chart of the record length a first-order error needs against the bias error, one curve per time constant.');
     }
     if (c) {
       const x = arr(c.zeta);
       figTitles.c.textContent = `(c) Second order: SR against damping ratio (\u03c9_n = ${formatSci(c.omega_n_rad_s, 3)} rad/s)`;
-      mk('c', {
-        xLabel: 'Damping ratio \u03b6', xName: '\u03b6', xLog: logWorthy(x), formatX: (v) => formatSci(v, 3), yLabel: '|SR| (s\u00b2)',
-        traces: [
-          { label: '|SR(0)|', group: 'zero', color: theme.north, x, y: abs(c.sr_zero_s2) },
-          { label: '|SR| at its peak', group: 'peak', color: theme.east, x, y: abs(c.sr_peak_s2), style: 'dash' },
-        ],
+      srChart('c', c, x, ['|SR(0)|', '|SR| at its peak'], {
+        xLabel: 'Damping ratio \u03b6', xName: '\u03b6', xLog: logWorthy(x), formatX: (v) => formatSci(v, 3),
         describe: 'Chart of the second-order model\u2019s SR against its damping ratio, at zero frequency and at the peak.',
       });
     }
     if (d) {
-      const x = arr(d.eps_b);
-      const cols = palette(theme, d.curves?.length || 0);
-      figTitles.d.textContent = `(d) Second order: record length against \u03b5_b (\u03b5_r = ${d.eps_r})`;
-      mk('d', {
-        xLabel: '\u03b5_b', xName: '\u03b5_b', formatX: (v) => formatSci(v, 3), yLabel: 'T_r (h)', formatY: (v) => `${formatSci(v, 3)} h`,
-        traces: (d.curves || []).map((cv, i) => ({ label: `\u03b6 = ${formatSci(cv.zeta, 3)}`, group: `d${i}`, color: cols[i], x, y: hours(cv.record_s) })),
-        describe: 'Log-log chart of the record length a second-order error needs against the bias error, one curve per damping ratio.',
-      });
+      recordChart('d', d, '(d) Second order: record length against \u03b5_b', (cv) => `\u03b6 = ${formatSci(cv.zeta, 3)}`,
+        'Log-log chart of the record length a second-order error needs against the bias error, one curve per damping ratio.');
     }
   }
 
   return {
     update() {},
     clear() {},
-    refresh() { if (visible && figure) drawFigure(); },
-    visible(on) {
-      visible = on;
-      if (on && !started) {
-        started = true;
-        work.start();
-        computeOnce();
-        compute();
-      }
-    },
+    refresh() { if (job.shown && figure) drawFigure(); },
+    visible: (on) => job.visible(on),
   };
 }

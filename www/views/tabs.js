@@ -1,16 +1,15 @@
 // The view (tab) bar. Each view is a module with `create(panel, ctx)` returning a controller
 // { update(result), clear(), refresh(), visible?(on) }; `visible(true)` is called when its tab is
 // selected and `visible(false)` when another is (views that compute in the worker compute only
-// while visible). Log, Spectra and Planner are live; the others are placeholders for later
-// versions (model fitting, Kalman filtering).
+// while visible: ui/compute.js). Log, Spectra, Planner, Identification, Filter and Teaching.
 
-import { h } from './dom.js';
-import { createLogView } from './log-view.js';
-import { createSpectraView } from './spectra-view.js';
-import { createPlannerView } from './planner-view.js';
-import { createIdentifyView } from './identify-view.js'; // Identification (issue 4)
-import { createFilterView } from './filter-view.js'; // Kalman: Filter and Teaching views
-import { createTeachingView } from './teaching-view.js';
+import { h } from '../ui/dom.js';
+import { createLogView } from './log.js';
+import { createSpectraView } from './spectra.js';
+import { createPlannerView } from './planner.js';
+import { createIdentifyView } from './identify.js'; // Identification (issue 4)
+import { createFilterView } from './filter.js'; // Kalman: Filter and Teaching views
+import { createTeachingView } from './teaching.js';
 
 export const VIEWS = [
   { id: 'log', label: 'Log', create: createLogView },

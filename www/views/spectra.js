@@ -1,0 +1,300 @@
+// The "Spectra" view: power spectral densities (Welch / Bartlett, with χ² confidence bands and the
+// log-binned curve), Allan deviations and autocorrelations of the north/east/up position and
+// velocity errors of the analysed log. Everything is computed in the worker (on its own copy of the
+// series, placed on the regular time grid with gaps kept as gaps); this module only asks and draws.
+// The PSD's conventions (S(ω) two-sided per rad/s, P(f) one-sided per Hz) and its table: spectra/psd.js.
+
+import { h, clear } from '../ui/dom.js';
+import { card, emptyState, selectField } from '../ui/widgets.js';
+import { formatInt, formatSci } from '../ui/format.js';
+import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { f64, countFinite } from '../charts/series.js';
+import { KINDS, densityLabel, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
+import { chartTheme } from '../ui/theme.js';
+import { Computing } from '../ui/compute.js';
+
+export const AXES = [
+  { key: 'north_m', group: 'north', label: 'North', kind: 'position' },
+  { key: 'east_m', group: 'east', label: 'East', kind: 'position' },
+  { key: 'up_m', group: 'up', label: 'Up', kind: 'position' },
+  { key: 'vel_north_mps', group: 'north', label: 'North', kind: 'velocity' },
+  { key: 'vel_east_mps', group: 'east', label: 'East', kind: 'velocity' },
+  { key: 'vel_up_mps', group: 'up', label: 'Up', kind: 'velocity' },
+];
+
+const GROUPS = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
+const MIN_SAMPLES = 16;
+export function createSpectraView(panel, ctx) {
+  const { engine } = ctx;
+  const job = new Computing(panel, { run: request, settle: showOutcome });
+  let result = null;
+  let data = {}; // psd | allan | acf → { log_id, dt_s, results }
+  let errors = {};
+  let charts = { psd: [], allan: [], acf: [] };
+  let hosts = null;
+  let els = null;
+  let axes = []; // AXES entries with data
+
+  function destroyCharts(part) {
+    for (const p of part ? [part] : Object.keys(charts)) {
+      charts[p].forEach((c) => c.destroy());
+      charts[p] = [];
+    }
+  }
+
+  // ------------------------------------------------------------------ layout
+
+  function render() {
+    destroyCharts();
+    clear(panel);
+    job.reset();
+    data = {}; errors = {}; hosts = null; els = null;
+    if (!result) {
+      panel.append(emptyState('No log yet', 'Spectra, Allan deviations and autocorrelations of the north, east and up errors appear here for a log you choose or drop above, or for the synthetic sample.', ctx.loadSample));
+      return;
+    }
+    const { summary, series } = result;
+    axes = AXES.filter((a) => countFinite(series?.[a.key]) >= MIN_SAMPLES);
+    const dt = summary.interval_s;
+    if (!axes.length || !(dt > 0)) {
+      panel.append(emptyState('Nothing to analyse', !(dt > 0) ? 'This log has no regular sampling interval, so it has no spectrum.' : `This log has fewer than ${MIN_SAMPLES} fixed epochs with errors on any axis.`));
+      job.idle();
+      return;
+    }
+    const { nGrid, options: lengths } = segmentLengths(summary, 64);
+
+    els = {
+      form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Spectrum options', novalidate: true } }),
+      status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
+    };
+    const segCount = h('div', { class: 'field', hidden: true },
+      h('label', { attrs: { for: 'sp-count' }, text: 'Number of segments n_d' }),
+      h('input', { id: 'sp-count', name: 'sp-count', type: 'number', min: '1', step: '1', value: '8', attrs: { inputmode: 'numeric' } }));
+    const segLength = selectField('sp-nperseg', 'Segment length (samples)', lengths, 'auto');
+    els.form.append(
+      selectField('sp-window', 'Window', [['hann', 'Hann'], ['rect', 'Rectangular (the paper\u2019s)']], 'hann'),
+      selectField('sp-segmode', 'Segments by', [['length', 'length'], ['count', 'number']], 'length'),
+      segLength, segCount,
+      selectField('sp-overlap', 'Overlap', [[0, '0 %'], [0.25, '25 %'], [0.5, '50 %'], [0.75, '75 %']], 0.5),
+      selectField('sp-detrend', 'Detrend (per segment)', [['mean', 'mean'], ['linear', 'linear']], 'mean'),
+      selectField('sp-confidence', 'Confidence band', [[0.9, '90 %'], [0.95, '95 %'], [0.99, '99 %']], 0.95),
+      selectField('sp-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two'),
+      h('fieldset', { class: 'axis-toggles' },
+        h('legend', { text: 'Axes' }),
+        GROUPS.map(([g, label]) => h('label', { class: `axis-toggle axis-${g}` },
+          h('input', { type: 'checkbox', name: `sp-show-${g}`, checked: true, dataset: { group: g } }),
+          h('span', { class: `key key-${g}` }), label))),
+    );
+    els.segLength = segLength; els.segCount = segCount;
+    els.form.addEventListener('submit', (e) => { e.preventDefault(); onControls('psd'); });
+    els.form.addEventListener('change', (e) => {
+      const name = e.target.name || '';
+      if (name.startsWith('sp-show-')) { for (const p of Object.keys(charts)) charts[p].forEach((c) => c.setGroupVisible(e.target.dataset.group, e.target.checked)); return; }
+      if (name === 'sp-density') { buildPsd(); return; }
+      if (name === 'sp-segmode') {
+        const byCount = e.target.value === 'count';
+        segLength.hidden = byCount; segCount.hidden = !byCount;
+      }
+      if (name === 'sp-maxlag') { onControls('acf'); return; }
+      onControls('psd');
+    });
+    els.form.addEventListener('input', (e) => { if (e.target.name === 'sp-count') onControls('psd'); });
+
+    hosts = {
+      stats: h('div', { class: 'spectra-stats' }),
+      psd: h('div', { class: 'chart-stack psd-charts' }),
+      allan: h('div', { class: 'chart-stack' }),
+      acf: h('div', { class: 'chart-stack' }),
+    };
+    const maxLag = selectField('sp-maxlag', 'Largest lag', [['auto', 'auto'], [600, '10 min'], [3600, '1 h'], [10800, '3 h'], [43200, '12 h']], 'auto');
+
+    panel.append(
+      h('div', { class: 'result-head' },
+        h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
+        h('p', { class: 'result-meta', text: `${axes.map((a) => `${a.label.toLowerCase()} ${a.kind}`).join(', ')} \u00b7 sampling interval ${formatSci(dt, 4)} s \u00b7 ${formatInt(nGrid)} grid points, gaps kept as gaps (segments never straddle one; nothing is interpolated)` })),
+      card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
+        els.form, els.status, hosts.stats, hosts.psd),
+      card('Allan deviation', 'Overlapping Allan deviation \u03c3_A(\u03c4) at octave-spaced \u03c4, each series taken as rate data, with its confidence interval. White noise falls as \u03c4^\u2212\u00bd; a Gauss\u2013Markov error rises, peaks near its time constant, then falls.', hosts.allan),
+      card('Autocorrelation', 'Sample autocorrelation against lag. The band is \u00b11.96/\u221an: a white series stays inside it at 95 % of lags. A first-order Gauss\u2013Markov error decays as e^\u2212\u03b2\u03c4.',
+        h('div', { class: 'spectra-controls compact' }, maxLag), hosts.acf),
+    );
+    maxLag.querySelector('select').addEventListener('change', () => onControls('acf'));
+    job.reset(['psd', 'allan', 'acf']);
+  }
+
+  // ------------------------------------------------------------------ controls and computing
+
+  const value = (id) => panel.querySelector(`#${id}`)?.value;
+  const oneSided = () => value('sp-density') === 'one';
+  const shownGroups = () => new Set(GROUPS.map(([g]) => g).filter((g) => panel.querySelector(`input[name="sp-show-${g}"]`)?.checked !== false));
+
+  function psdOptions() {
+    const o = {
+      window: value('sp-window'), overlap: Number(value('sp-overlap')),
+      detrend: value('sp-detrend'), confidence: Number(value('sp-confidence')),
+    };
+    if (value('sp-segmode') === 'count') {
+      const n = Math.floor(Number(value('sp-count')));
+      if (n >= 1) o.n_segments = n;
+    } else if (value('sp-nperseg') !== 'auto') {
+      o.nperseg = Number(value('sp-nperseg'));
+    }
+    return o;
+  }
+
+  function optionsFor(part) {
+    if (part === 'psd') return psdOptions();
+    if (part === 'acf') { const m = value('sp-maxlag'); return m && m !== 'auto' ? { max_lag_s: Number(m) } : {}; }
+    return {};
+  }
+
+  const onControls = (part) => job.changed(part);
+
+  /** Ask the worker for the parts (psd, allan, acf) of the current log. */
+  function request(parts) {
+    els.status.textContent = 'Computing in the background worker\u2026';
+    for (const part of parts) {
+      const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options: optionsFor(part) }, { channel: `spectra-${part}` });
+      job.track(ask,
+        (r) => { data[part] = r; delete errors[part]; draw(part); },
+        (message) => { errors[part] = message; draw(part); });
+    }
+  }
+
+  function showOutcome() {
+    if (!els) return;
+    const bad = Object.entries(errors);
+    const reordered = Object.values(data).some((d) => d?.reordered);
+    els.status.textContent = bad.length ? `Could not compute: ${bad.map(([p, m]) => `${p}: ${m}`).join('; ')}`
+      : reordered ? 'Time went backwards in this log: its epochs are taken in time order, on a grid from the earliest one.' : '';
+    els.status.classList.toggle('field-error', bad.length > 0);
+  }
+
+  // ------------------------------------------------------------------ drawing
+
+  function draw(part) {
+    if (part === 'psd') buildPsd();
+    else if (part === 'allan') buildAllan();
+    else buildAcf();
+  }
+
+  const kindsPresent = () => Object.keys(KINDS).filter((k) => axes.some((a) => a.kind === k));
+  const errorBox = (part, host) => {
+    if (!errors[part]) return false;
+    host.append(h('p', { class: 'missing field-error', text: `Could not compute: ${errors[part]}` }));
+    return true;
+  };
+
+  function applyVisibility(chartList) {
+    const shown = shownGroups();
+    for (const c of chartList) for (const [g] of GROUPS) if (!shown.has(g)) c.setGroupVisible(g, false);
+  }
+
+  function buildPsd() {
+    if (!hosts) return;
+    destroyCharts('psd');
+    clear(hosts.psd); clear(hosts.stats);
+    if (errorBox('psd', hosts.psd) || !data.psd) return;
+    const theme = chartTheme();
+    const one = oneSided();
+    const res = data.psd.results || {};
+    hosts.stats.append(psdTable(axes, res, one));
+    for (const kind of kindsPresent()) {
+      const traces = [];
+      for (const a of axes.filter((x) => x.kind === kind)) {
+        const p = res[a.key];
+        if (!p || p.empty || p.error) continue;
+        const c = inConvention(p, one);
+        const color = theme[a.group];
+        traces.push({ label: a.label, group: a.group, color, x: c.x, y: c.y, lo: c.lo, hi: c.hi, style: 'thin', bandColor: withAlpha(color, 0.13) });
+        if (c.bins.x.length) traces.push({ label: `${a.label} binned`, group: a.group, color, x: c.bins.x, y: c.bins.y, style: 'bold' });
+      }
+      const label = densityLabel(kind, one);
+      const host = h('div', { class: 'chart-host' });
+      hosts.psd.append(h('div', { class: 'chart-block' },
+        h('h3', { class: 'chart-title' }, `${KINDS[kind].title}: `,
+          h('span', { class: 'density-label', dataset: { out: `psd.${kind}.density`, value: one ? 'one_sided_per_hz' : 'two_sided_per_rad_s' }, text: label })),
+        host));
+      if (!traces.length) { host.append(h('p', { class: 'missing', text: 'No spectrum for this quantity.' })); continue; }
+      charts.psd.push(new XYChart(host, {
+        theme, traces,
+        xLabel: one ? 'f (Hz)' : '\u03c9 (rad/s)', xName: one ? 'f' : '\u03c9',
+        yLabel: one ? `P(f), one-sided (${KINDS[kind].sqOne})` : `S(\u03c9), two-sided (${KINDS[kind].sqTwo})`,
+        formatX: (v) => `${formatSci(v, 4)} ${one ? 'Hz' : 'rad/s'}`,
+        formatY: (v) => formatSci(v, 3),
+        describe: `Log-log chart of the ${KINDS[kind].title.toLowerCase()} power spectral density, ${label}, of ${traces.filter((t) => t.style === 'thin').map((t) => t.label.toLowerCase()).join(', ')}, with the confidence band shaded and the log-binned curve in bold. The numbers are in the table above.`,
+        note: `Thin line: the averaged periodogram, shaded: its ${Math.round(100 * (Number(value('sp-confidence')) || 0.95))} % confidence band; bold: the log-binned mean (bias of averaging χ² variables accounted for by the core). DC is not shown on the log axis.`,
+      }));
+    }
+    applyVisibility(charts.psd);
+  }
+
+  /** The Allan deviation or autocorrelation charts (`part`): one per kind (position, velocity), a trace per axis. */
+  function buildPerKind(part, { title, missing, trace, options }) {
+    if (!hosts) return;
+    destroyCharts(part);
+    clear(hosts[part]);
+    if (errorBox(part, hosts[part]) || !data[part]) return;
+    const theme = chartTheme();
+    const res = data[part].results || {};
+    const grid = h('div', { class: 'cards-2 even inner' });
+    hosts[part].append(grid);
+    for (const kind of kindsPresent()) {
+      const found = axes.filter((a) => a.kind === kind).map((a) => [a, res[a.key]]).filter(([, r]) => r && !r.empty && !r.error);
+      const host = h('div', { class: 'chart-host' });
+      grid.append(h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title', text: title(KINDS[kind]) }), host));
+      if (!found.length) { host.append(h('p', { class: 'missing', text: missing })); continue; }
+      charts[part].push(new XYChart(host, {
+        theme, traces: found.map(([a, r]) => trace(a, r, theme)), formatY: (v) => formatSci(v, 3), ...options(KINDS[kind], found),
+      }));
+    }
+    applyVisibility(charts[part]);
+  }
+
+  const buildAllan = () => buildPerKind('allan', {
+    title: (k) => `${k.title}: \u03c3_A(\u03c4), ${k.unit}`,
+    missing: 'No Allan deviation for this quantity.',
+    trace: (a, r, theme) => ({
+      label: a.label, group: a.group, color: theme[a.group], x: f64(r.tau_s), y: f64(r.adev), lo: f64(r.ci_low), hi: f64(r.ci_high),
+      style: 'points', bandColor: withAlpha(theme[a.group], 0.16),
+    }),
+    options: (k) => ({
+      xLabel: '\u03c4 (s)', xName: '\u03c4', yLabel: `\u03c3_A (${k.unit})`, formatX: (v) => `${formatSci(v, 4)} s`, height: 300,
+      describe: `Log-log chart of the Allan deviation of the ${k.title.toLowerCase()} against averaging time, with confidence intervals shaded.`,
+    }),
+  });
+
+  const buildAcf = () => buildPerKind('acf', {
+    title: (k) => `${k.title}: autocorrelation`,
+    missing: 'No autocorrelation for this quantity.',
+    trace: (a, r, theme) => {
+      const x = f64(r.lag_s);
+      const b = Number(r.band95);
+      return {
+        label: a.label, group: a.group, color: theme[a.group], x, y: f64(r.acf), style: 'line',
+        lo: x.map(() => -b), hi: x.map(() => b), bandColor: withAlpha(theme.muted, 0.12),
+      };
+    },
+    options: (k, found) => ({
+      xLog: false, yLog: false, xLabel: 'Lag (s)', xName: 'lag', yLabel: 'Autocorrelation',
+      formatX: (v) => `${formatSci(v, 4)} s`, height: 280, bandLabel: 'shaded: \u00b11.96/\u221an',
+      describe: `Chart of the autocorrelation of the ${k.title.toLowerCase()} against lag, with the \u00b11.96/\u221an band shaded.`,
+      note: `Band \u00b1${formatSci(Number(found[found.length - 1][1].band95), 3)} (1.96/\u221an).`,
+    }),
+  });
+
+  function rebuildAll() {
+    if (data.psd || errors.psd) buildPsd();
+    if (data.allan || errors.allan) buildAllan();
+    if (data.acf || errors.acf) buildAcf();
+  }
+
+  render();
+
+  return {
+    update(r) { result = r; render(); },
+    clear() { result = null; render(); },
+    refresh() { if (job.shown) rebuildAll(); },
+    visible: (on) => job.visible(on),
+  };
+}
