@@ -7,11 +7,12 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::codes::{Warning, WarningCode};
 use crate::fit::{self, Bode, FitOptions, Flatness, SeriesFit};
+use crate::model::ModelKind;
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
-use crate::sim::{self, AxisModel};
-use crate::{allan, LogOptions};
+use crate::{allan, sim, LogOptions};
 
 /// Options of [`analyze`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -64,7 +65,7 @@ pub struct Curves {
 /// The identified model simulated (seeded) beside the data, compared by autocorrelation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Simulation {
-    pub model: &'static str,
+    pub model: ModelKind,
     pub seed: u64,
     pub lag_s: Vec<f64>,
     pub acf_data: Vec<f64>,
@@ -119,15 +120,6 @@ fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
     }
 }
 
-/// The model of the selected fit, for simulation.
-pub fn selected_model(f: &SeriesFit) -> Option<AxisModel> {
-    match f.selected {
-        Some("gm1") => f.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
-        Some("gm2") => f.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
-        _ => None,
-    }
-}
-
 fn sd(x: &[f64]) -> f64 {
     let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
     let n = v.len() as f64;
@@ -165,29 +157,29 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     // record's variance describes the fast part only.
     let var_total = sd(x).powi(2);
     let model_var = match f.selected {
-        Some("gm1") => f.gm1.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
-        Some("gm2") => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
-        _ => None,
+        Some(ModelKind::Gm1) => f.gm1.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
+        Some(ModelKind::Gm2) => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
+        None => None,
     };
     // Receivers in a "static navigation" mode hold the position while the speed is low: the
     // error is then piecewise constant, which no Gauss–Markov model describes.
     let pairs = x.windows(2).filter(|w| w[0].is_finite() && w[1].is_finite());
     let (same, total) = pairs.fold((0usize, 0usize), |(s, t), w| (s + (w[0] == w[1]) as usize, t + 1));
     if total > 10 && same * 2 > total {
-        f.warnings.push(format!(
+        f.warnings.push(Warning::new(WarningCode::PositionHeld, format!(
             "the receiver held its position: {:.0} % of consecutive epochs repeat the previous value exactly (a static-navigation or position-pinning mode); the error is piecewise constant, not a Gauss–Markov process, and the fit describes only its steps",
             100.0 * same as f64 / total as f64
-        ));
+        )));
     }
     if let Some(mv) = model_var {
         if mv < 0.5 * var_total {
-            f.warnings.push(format!(
+            f.warnings.push(Warning::new(WarningCode::ModelExplainsLittle, format!(
                 "the model's variance ({:.3e} m²) is {:.0} % of the record's ({:.3e} m²): most of the error varies more slowly than a segment ({:.0} s) and is not described; use longer segments or a longer record without gaps",
                 mv,
                 100.0 * mv / var_total,
                 var_total,
                 p.nperseg as f64 * dt
-            ));
+            )));
         }
     }
     let mut curves = Curves::default();
@@ -196,17 +188,17 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     curves.omega_rad_s = (0..80).map(|i| w0 * (nyq / w0).powf(i as f64 / 79.0)).collect();
     for r in &f.raw {
         let (c, lo, hi) = fit::curve(r, dt, &curves.omega_rad_s);
-        if r.kind.second_order() {
+        if r.kind.model() == ModelKind::Gm2 {
             (curves.gm2, curves.gm2_low, curves.gm2_high) = (c, lo, hi);
         } else {
             (curves.gm1, curves.gm1_low, curves.gm1_high) = (c, lo, hi);
         }
     }
     let bode = match f.selected {
-        Some("gm2") => fit::bode(None, f.gm2.as_ref(), w0 / 10.0, nyq, 100),
+        Some(ModelKind::Gm2) => fit::bode(None, f.gm2.as_ref(), w0 / 10.0, nyq, 100),
         _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
     };
-    let simulation = selected_model(&f).map(|m| {
+    let simulation = f.selected_model().map(|m| {
         // The same gaps as the data, so both ACFs see the same pairs.
         let mut s = sim::series(m, dt, x.len(), seed);
         for (v, d) in s.iter_mut().zip(x) {
@@ -226,7 +218,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         let step = (lag.len() / 400).max(1);
         let thin = |v: &Vec<f64>| v.iter().step_by(step).copied().collect::<Vec<f64>>();
         Simulation {
-            model: f.selected.unwrap_or("gm1"),
+            model: m.kind(),
             seed,
             lag_s: thin(&lag),
             acf_data: thin(&ad),

@@ -7,7 +7,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::nmea::{self, Checksum, ChecksumPolicy, Days, Kind, LatLon, Reason, Sentence, TimeOfDayMs, KNOT_MPS};
+use crate::codes::{Note, Reason};
+use crate::nmea::{self, Checksum, ChecksumPolicy, Days, Kind, LatLon, Sentence, TimeOfDayMs, KNOT_MPS};
 
 /// How many example lines are kept per reason.
 pub const EXAMPLES: usize = 5;
@@ -103,42 +104,6 @@ fn example_text(text: &[u8]) -> String {
         out.push('…');
     }
     out
-}
-
-/// Things worth telling that are not lost lines.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Note {
-    MissingChecksum,
-    ChecksumIgnored,
-    TimeBackwards,
-    Gap,
-    DateDisagrees,
-    NoHeight,
-}
-
-impl Note {
-    pub const ALL: [Note; 6] =
-        [Note::MissingChecksum, Note::ChecksumIgnored, Note::TimeBackwards, Note::Gap, Note::DateDisagrees, Note::NoHeight];
-    pub fn key(self) -> &'static str {
-        match self {
-            Note::MissingChecksum => "missing_checksum",
-            Note::ChecksumIgnored => "checksum_ignored",
-            Note::TimeBackwards => "time_backwards",
-            Note::Gap => "gap",
-            Note::DateDisagrees => "date_disagrees",
-            Note::NoHeight => "no_height",
-        }
-    }
-    pub fn message(self) -> &'static str {
-        match self {
-            Note::MissingChecksum => "sentence without checksum: accepted",
-            Note::ChecksumIgnored => "checksum wrong but accepted because checksums are ignored",
-            Note::TimeBackwards => "time went backwards from the previous epoch",
-            Note::Gap => "gap: more than 1.5 sample intervals since the previous epoch",
-            Note::DateDisagrees => "date differs from the log's (receiver default date before a fix, or a date jump): time placed on the log's time line",
-            Note::NoHeight => "fixed epoch without height (RMC/GLL only): not used for the up axis",
-        }
-    }
 }
 
 /// Options of the reader.

@@ -31,6 +31,8 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn, Matrix2};
 use serde::{Deserialize, Serialize};
 
+use crate::codes::{Warning, WarningCode as W};
+use crate::model::{AxisModel, ModelKind};
 use crate::psd::{log_chi2_bias, Psd};
 
 /// ψ'(x), the trigamma function (recurrence to x ≥ 10, then the asymptotic series: relative
@@ -115,8 +117,11 @@ impl Kind {
     pub fn white(self) -> bool {
         matches!(self, Kind::Gm1White | Kind::Gm2White)
     }
-    pub fn second_order(self) -> bool {
-        matches!(self, Kind::Gm2 | Kind::Gm2White)
+    pub fn model(self) -> ModelKind {
+        match self {
+            Kind::Gm1 | Kind::Gm1White => ModelKind::Gm1,
+            Kind::Gm2 | Kind::Gm2White => ModelKind::Gm2,
+        }
     }
 }
 
@@ -585,14 +590,25 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
     }
 }
 
-/// Which model to report as selected.
+/// Which model to report as selected: `"auto"` (by AICc, see the module docs) or one model's
+/// code (`"gm1"`: the second order is then not fitted; `"gm2"`: selected when it can be fitted).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelChoice {
-    Gm1,
-    Gm2,
     #[default]
     Auto,
+    #[serde(untagged)]
+    Only(ModelKind),
+}
+
+impl std::str::FromStr for ModelChoice {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(ModelChoice::Auto),
+            m => m.parse().map(ModelChoice::Only).map_err(|_| format!("model must be gm1, gm2 or auto, not {s:?}")),
+        }
+    }
 }
 
 /// Options of [`fit_psd`].
@@ -618,9 +634,9 @@ impl Default for FitOptions {
 pub struct SeriesFit {
     pub gm1: Option<Gm1Fit>,
     pub gm2: Option<Gm2Fit>,
-    /// "gm1", "gm2" or null when nothing could be fitted.
-    pub selected: Option<&'static str>,
-    pub warnings: Vec<String>,
+    /// The selected model; null when nothing could be fitted.
+    pub selected: Option<ModelKind>,
+    pub warnings: Vec<Warning>,
     pub bins: FitBins,
     /// The record length the spectrum came from, s.
     pub record_s: f64,
@@ -629,6 +645,16 @@ pub struct SeriesFit {
     pub beta_rel_sd_bound: Option<f64>,
     #[serde(skip)]
     pub raw: Vec<RawFit>,
+}
+
+impl SeriesFit {
+    /// The selected fit as an axis model (for simulation).
+    pub fn selected_model(&self) -> Option<AxisModel> {
+        match self.selected? {
+            ModelKind::Gm1 => self.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
+            ModelKind::Gm2 => self.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
+        }
+    }
 }
 
 /// Fits the models to a PSD of a series sampled every `p.dt_s`; `record_s` is the record's
@@ -645,11 +671,12 @@ pub fn fit_psd(p: &Psd, record_s: f64, o: &FitOptions) -> SeriesFit {
 
 /// Fits the models to prepared bins (the entry point the curve_fit comparison uses).
 pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution_rad_s: f64, o: &FitOptions) -> SeriesFit {
+    use ModelKind::{Gm1, Gm2};
     let mut warnings = Vec::new();
     let dt_model = match o.dt_model_s {
         Some(d) if d.is_finite() && d > 0.0 => d,
         Some(d) => {
-            warnings.push(format!("dt_model_s = {d} is not a positive number of seconds: the series' interval {dt} s is used"));
+            warnings.push(Warning::new(W::DtModelInvalid, format!("dt_model_s = {d} is not a positive number of seconds: the series' interval {dt} s is used")));
             dt
         }
         None => dt,
@@ -657,7 +684,8 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
     let n = bins.y.len();
     let mut out = SeriesFit { gm1: None, gm2: None, selected: None, warnings: vec![], bins, record_s, beta_rel_sd_bound: None, raw: vec![] };
     if n < 6 {
-        out.warnings.push(format!("only {n} frequency bins: too short a record or too few samples per segment to fit a model"));
+        warnings.push(Warning::new(W::TooFewBins, format!("only {n} frequency bins: too short a record or too few samples per segment to fit a model")));
+        out.warnings = warnings;
         return out;
     }
     let whites: &[bool] = match o.white {
@@ -671,7 +699,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         .filter_map(|&w| fit_kind(if w { Kind::Gm1White } else { Kind::Gm1 }, &out.bins, dt, variance).map(|r| (w, r)))
         .collect();
     let g1 = best_aicc(firsts.iter().map(|(_, r)| r.clone()));
-    let g2 = if o.model == ModelChoice::Gm1 {
+    let g2 = if o.model == ModelChoice::Only(Gm1) {
         None
     } else {
         best_aicc(firsts.iter().filter_map(|(w, r)| fit_gm2_from(if *w { Kind::Gm2White } else { Kind::Gm2 }, &out.bins, dt, r)))
@@ -680,95 +708,106 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
     if let Some(r) = &g1 {
         let mut f = gm1_from(r, dt_model);
         if !r.converged {
-            warnings.push("gm1: the least-squares search did not converge".into());
+            warnings.push(Warning::about(Gm1, W::NoConvergence, "the least-squares search did not converge"));
         }
         if r.at_bound == Some(1) {
             let (lo, _) = gm1_beta_bounds(&out.bins, dt);
             if (f.beta_per_s - lo).abs() <= 1e-9 * lo {
-                warnings.push(format!(
-                    "gm1: β is held at its lower bound {:.3e} /s (a tenth of the lowest frequency fitted): the spectrum does not flatten in the band, so the time constant is longer than {:.0} s and only 2σ²β = {:.4e} m²/s (the in-band level, as for a random walk) is determined",
+                warnings.push(Warning::about(Gm1, W::BetaAtLowerBound, format!(
+                    "β is held at its lower bound {:.3e} /s (a tenth of the lowest frequency fitted): the spectrum does not flatten in the band, so the time constant is longer than {:.0} s and only 2σ²β = {:.4e} m²/s (the in-band level, as for a random walk) is determined",
                     lo,
                     1.0 / lo,
                     f.psd_numerator
-                ));
+                )));
             } else {
-                warnings.push(format!("gm1: β is held at its upper bound {:.3e} /s (ten times Nyquist): the spectrum is flat, white noise", f.beta_per_s));
+                warnings.push(Warning::about(Gm1, W::BetaAtUpperBound, format!("β is held at its upper bound {:.3e} /s (ten times Nyquist): the spectrum is flat, white noise", f.beta_per_s)));
             }
         }
         if f.beta_per_s > 0.5 * nyq {
-            warnings.push(format!("gm1: β = {:.3e} /s is near or above the Nyquist frequency {:.3e} rad/s: the spectrum is flat, no correlated component is resolved", f.beta_per_s, nyq));
+            warnings.push(Warning::about(
+                Gm1,
+                W::BetaNearNyquist,
+                format!("β = {:.3e} /s is near or above the Nyquist frequency {:.3e} rad/s: the spectrum is flat, no correlated component is resolved", f.beta_per_s, nyq),
+            ));
         }
         let w_lo = out.bins.omega_rad_s[0].max(resolution_rad_s);
         f.plateau_seen = f.beta_per_s >= 2.0 * w_lo;
         if !f.plateau_seen {
-            warnings.push(format!(
-                "gm1: β = {:.3e} /s is below twice the lowest frequency fitted ({:.3e} rad/s): the flat part of the spectrum below β is hardly seen, so β rests on the segment length; use longer segments",
+            warnings.push(Warning::about(Gm1, W::PlateauNotSeen, format!(
+                "β = {:.3e} /s is below twice the lowest frequency fitted ({:.3e} rad/s): the flat part of the spectrum below β is hardly seen, so β rests on the segment length; use longer segments",
                 f.beta_per_s, w_lo
-            ));
+            )));
         }
         if f.time_constant_s > record_s / 10.0 {
-            warnings.push(format!(
-                "gm1: the time constant 1/β = {:.0} s exceeds a tenth of the record ({:.0} s): β is poorly determined (record at least {:.0} s)",
+            warnings.push(Warning::about(Gm1, W::RecordTooShort, format!(
+                "the time constant 1/β = {:.0} s exceeds a tenth of the record ({:.0} s): β is poorly determined (record at least {:.0} s)",
                 f.time_constant_s,
                 record_s,
                 10.0 * f.time_constant_s
-            ));
+            )));
         }
         if !f.beta_at_bound && !(f.beta_per_s_se / f.beta_per_s < 0.5) {
-            warnings.push(format!("gm1: β's standard error is {:.0} % of β: not determined", 100.0 * f.beta_per_s_se / f.beta_per_s));
+            warnings.push(Warning::about(Gm1, W::BetaNotDetermined, format!("β's standard error is {:.0} % of β: not determined", 100.0 * f.beta_per_s_se / f.beta_per_s)));
         }
         if f.with_white && !(f.white_m_se / f.white_m < 0.5) {
-            warnings.push("gm1: the white-noise floor is not determined (standard error above half its value)".into());
+            warnings.push(Warning::about(Gm1, W::WhiteNotDetermined, "the white-noise floor is not determined (standard error above half its value)"));
         }
         out.beta_rel_sd_bound = Some(crate::plan::beta_bound(f.beta_per_s, record_s, dt));
         out.gm1 = Some(f);
     } else {
-        warnings.push("gm1: no fit (the least-squares search found no finite solution)".into());
+        warnings.push(Warning::about(Gm1, W::NoFit, "no fit (the least-squares search found no finite solution)"));
     }
     let mut gm2_determined = false;
     if let Some(r) = &g2 {
         let f = gm2_from(r);
         if !r.converged {
-            warnings.push("gm2: the least-squares search did not converge".into());
+            warnings.push(Warning::about(Gm2, W::NoConvergence, "the least-squares search did not converge"));
         }
         let rel = [f.a_se / f.a, f.b_se / f.b, f.zeta_se / f.zeta, f.omega_n_rad_s_se / f.omega_n_rad_s];
         gm2_determined = rel.iter().all(|v| *v < 0.5);
         if !gm2_determined {
-            warnings.push("gm2: some parameters are not determined (standard error above half their value): the data do not support a second-order model".into());
+            warnings.push(Warning::about(
+                Gm2,
+                W::ParametersNotDetermined,
+                "some parameters are not determined (standard error above half their value): the data do not support a second-order model",
+            ));
         }
         if let Some([_, p2]) = f.poles_rad_s {
             if p2 > 2.0 * nyq {
-                warnings.push(format!("gm2: the fast pole {:.3e} rad/s lies above the Nyquist frequency: it only shapes the aliased tail", p2));
+                warnings.push(Warning::about(Gm2, W::FastPoleAboveNyquist, format!("the fast pole {:.3e} rad/s lies above the Nyquist frequency: it only shapes the aliased tail", p2)));
             }
         }
         out.gm2 = Some(f);
     }
     out.selected = match (&g1, &g2, o.model) {
-        (Some(_), _, ModelChoice::Gm1) => Some("gm1"),
-        (_, Some(_), ModelChoice::Gm2) => Some("gm2"),
+        (Some(_), _, ModelChoice::Only(Gm1)) => Some(Gm1),
+        (_, Some(_), ModelChoice::Only(Gm2)) => Some(Gm2),
         (Some(a), Some(b), ModelChoice::Auto) => {
             if b.aicc < a.aicc - 2.0 && gm2_determined {
-                Some("gm2")
+                Some(Gm2)
             } else if b.aicc < a.aicc - 2.0 {
-                warnings.push(format!("the second-order fit lowers AICc ({:.1} vs {:.1}) but its parameters are not determined: the first order is kept", b.aicc, a.aicc));
-                Some("gm1")
+                warnings.push(Warning::new(
+                    W::Gm2Rejected,
+                    format!("the second-order fit lowers AICc ({:.1} vs {:.1}) but its parameters are not determined: the first order is kept", b.aicc, a.aicc),
+                ));
+                Some(Gm1)
             } else {
-                warnings.push(format!("the second-order fit adds nothing over the first (AICc {:.1} vs {:.1})", b.aicc, a.aicc));
-                Some("gm1")
+                warnings.push(Warning::new(W::Gm2AddsNothing, format!("the second-order fit adds nothing over the first (AICc {:.1} vs {:.1})", b.aicc, a.aicc)));
+                Some(Gm1)
             }
         }
-        (Some(_), None, _) => Some("gm1"),
-        (None, Some(_), _) => Some("gm2"),
+        (Some(_), None, _) => Some(Gm1),
+        (None, Some(_), _) => Some(Gm2),
         (None, None, _) => None,
     };
     let chi = |r: &RawFit| r.chi2 / (r.n_bins - r.kind.n_params()).max(1) as f64;
     if let Some(r) = match out.selected {
-        Some("gm1") => g1.as_ref(),
-        Some("gm2") => g2.as_ref(),
-        _ => None,
+        Some(Gm1) => g1.as_ref(),
+        Some(Gm2) => g2.as_ref(),
+        None => None,
     } {
         if chi(r) > 3.0 {
-            warnings.push(format!("the selected model fits poorly (χ²/dof = {:.1}): its standard errors are inflated accordingly", chi(r)));
+            warnings.push(Warning::new(W::PoorChi2, format!("the selected model fits poorly (χ²/dof = {:.1}): its standard errors are inflated accordingly", chi(r))));
         }
     }
     out.raw = g1.into_iter().chain(g2).collect();

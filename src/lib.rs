@@ -11,10 +11,12 @@
 
 pub mod allan;
 pub mod analyze;
+pub mod codes;
 pub mod epochs;
 pub mod fit;
 pub mod geodesy;
 pub mod kalman;
+pub mod model;
 pub mod nmea;
 pub mod plan;
 pub mod psd;

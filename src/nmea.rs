@@ -6,96 +6,11 @@
 //! fields of the sentences we use into [`Sentence`] values. Nothing here aborts: every line ends
 //! as a [`Sentence`] or as a [`Reason`] it was not used for.
 
-use std::fmt;
+use crate::codes::Reason;
 
 /// Longest line accepted, in bytes. NMEA allows 82 characters; logger prefixes and
 /// high-precision receivers make real lines longer, binary junk makes them much longer.
 pub const MAX_LINE: usize = 1024;
-
-/// Why a line (or a sentence) was not used. Rejected reasons are errors in the input;
-/// the others are valid input this program has no use for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Reason {
-    Overlong,
-    NoSentence,
-    BadChecksum,
-    NonAscii,
-    BadAddress,
-    Malformed,
-    Comment,
-    UnusedType,
-    BeforeFirstEpoch,
-    DuplicateInEpoch,
-}
-
-impl Reason {
-    pub const ALL: [Reason; 10] = [
-        Reason::Overlong,
-        Reason::NoSentence,
-        Reason::BadChecksum,
-        Reason::NonAscii,
-        Reason::BadAddress,
-        Reason::Malformed,
-        Reason::Comment,
-        Reason::UnusedType,
-        Reason::BeforeFirstEpoch,
-        Reason::DuplicateInEpoch,
-    ];
-
-    /// The key used in JSON output (`rejected` / `not_used` maps).
-    pub fn key(self) -> &'static str {
-        match self {
-            Reason::Overlong => "overlong",
-            Reason::NoSentence => "no_sentence",
-            Reason::BadChecksum => "bad_checksum",
-            Reason::NonAscii => "non_ascii",
-            Reason::BadAddress => "bad_address",
-            Reason::Malformed => "malformed",
-            Reason::Comment => "comment",
-            Reason::UnusedType => "unused_type",
-            Reason::BeforeFirstEpoch => "before_first_epoch",
-            Reason::DuplicateInEpoch => "duplicate_in_epoch",
-        }
-    }
-
-    /// True for input errors, false for valid lines that are not used.
-    pub fn is_rejection(self) -> bool {
-        matches!(
-            self,
-            Reason::Overlong
-                | Reason::NoSentence
-                | Reason::BadChecksum
-                | Reason::NonAscii
-                | Reason::BadAddress
-                | Reason::Malformed
-        )
-    }
-
-    pub fn message(self) -> &'static str {
-        match self {
-            Reason::Overlong => "line longer than 1024 bytes (binary data or lines run together)",
-            Reason::NoSentence => "no '$' in the line: not an NMEA sentence (binary data, garbage or another format)",
-            Reason::BadChecksum => "checksum after '*' missing, not hexadecimal or not matching the sentence",
-            Reason::NonAscii => "sentence contains bytes outside printable ASCII",
-            Reason::BadAddress => "sentence address (talker + type) empty or shorter than 3 characters",
-            Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
-            Reason::Comment => "comment line starting with '#'",
-            Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
-            Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
-            Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
-        }
-    }
-
-    pub(crate) fn index(self) -> usize {
-        self as usize
-    }
-}
-
-impl fmt::Display for Reason {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
 
 /// Splits a byte stream into lines at LF, CR or CRLF, in chunks of any size.
 ///

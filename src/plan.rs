@@ -31,7 +31,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-use crate::sim::{Gm1, Gm1Process};
+use crate::model::{Gm1, ModelKind, TABLE2};
+use crate::sim::Gm1Process;
 
 /// A spectrum model for SR.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,6 +44,13 @@ pub enum Spectrum {
 }
 
 impl Spectrum {
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            Spectrum::Gm1 { .. } => ModelKind::Gm1,
+            Spectrum::Gm2 { .. } => ModelKind::Gm2,
+        }
+    }
+
     /// S''(ω)/S(ω), s².
     pub fn sr(&self, w: f64) -> f64 {
         match *self {
@@ -118,12 +126,12 @@ pub enum At {
     Peak,
 }
 
-/// Options of [`plan`]; the model is "gm1" (β or time constant) or "gm2" (ζ, ω_n, a, b). With
+/// Options of [`plan`]; the model is `gm1` (β or time constant) or `gm2` (ζ, ω_n, a, b). With
 /// `beta_accuracy` the β planner answers instead of the PSD planner.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlanOptions {
-    pub model: String,
+    pub model: ModelKind,
     pub beta_per_s: Option<f64>,
     pub time_constant_s: Option<f64>,
     pub zeta: Option<f64>,
@@ -142,7 +150,7 @@ pub struct PlanOptions {
 impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
-            model: "gm1".into(),
+            model: ModelKind::Gm1,
             beta_per_s: None,
             time_constant_s: None,
             zeta: None,
@@ -161,7 +169,7 @@ impl Default for PlanOptions {
 /// The PSD planner's answer.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PsdPlan {
-    pub model: String,
+    pub model: ModelKind,
     pub at: At,
     /// The ω at which SR was taken, rad/s.
     pub omega_at_rad_s: f64,
@@ -179,7 +187,7 @@ pub struct PsdPlan {
 /// The β planner's answer.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BetaPlan {
-    pub model: String,
+    pub model: ModelKind,
     pub beta_per_s: f64,
     pub beta_accuracy: f64,
     pub dt_s: f64,
@@ -219,9 +227,9 @@ fn gm1_beta(o: &PlanOptions) -> Result<f64, String> {
 
 /// The spectrum the options describe.
 pub fn spectrum(o: &PlanOptions) -> Result<Spectrum, String> {
-    match o.model.as_str() {
-        "gm1" => Ok(Spectrum::Gm1 { beta_per_s: gm1_beta(o)? }),
-        "gm2" => {
+    match o.model {
+        ModelKind::Gm1 => Ok(Spectrum::Gm1 { beta_per_s: gm1_beta(o)? }),
+        ModelKind::Gm2 => {
             let zeta = positive("zeta", o.zeta)?;
             let wn = positive("omega_n_rad_s", o.omega_n_rad_s)?;
             let a = o.a.unwrap_or(0.0);
@@ -231,7 +239,6 @@ pub fn spectrum(o: &PlanOptions) -> Result<Spectrum, String> {
             }
             Ok(Spectrum::Gm2 { a, b, zeta, omega_n_rad_s: wn })
         }
-        m => Err(format!("model must be gm1 or gm2, not {m:?}")),
     }
 }
 
@@ -245,10 +252,7 @@ pub fn psd_plan(s: &Spectrum, eps_b: f64, eps_r: f64, at: At) -> PsdPlan {
     let segment_s = 2.0 * std::f64::consts::PI / w;
     let n_d = (1.0 / (eps_r * eps_r) - 1e-9).ceil().max(1.0) as usize;
     PsdPlan {
-        model: match s {
-            Spectrum::Gm1 { .. } => "gm1".into(),
-            Spectrum::Gm2 { .. } => "gm2".into(),
-        },
+        model: s.kind(),
         at,
         omega_at_rad_s: w_at,
         sr_s2: sr,
@@ -266,7 +270,7 @@ pub fn beta_plan(beta_per_s: f64, accuracy: f64, dt_s: f64) -> BetaPlan {
     let psi = (-beta_per_s * dt_s).exp();
     let n = (1.0 - psi * psi) / (accuracy * psi * beta_per_s * dt_s).powi(2);
     BetaPlan {
-        model: "gm1".into(),
+        model: ModelKind::Gm1,
         beta_per_s,
         beta_accuracy: accuracy,
         dt_s,
@@ -288,7 +292,7 @@ pub fn beta_bound(beta_per_s: f64, record_s: f64, dt_s: f64) -> f64 {
 /// Either planner, from options (the CLI's and the wasm API's entry point).
 pub fn plan(o: &PlanOptions) -> Result<Plan, String> {
     if let Some(f) = o.beta_accuracy {
-        if o.model != "gm1" {
+        if o.model != ModelKind::Gm1 {
             return Err("the β planner is for the first-order model (model gm1)".into());
         }
         let f = positive("beta_accuracy", Some(f))?;
@@ -489,9 +493,9 @@ pub fn figure(o: &FigureOptions) -> Figure {
     };
     let eb = logspace(1e-3, 1e-1, 41);
     let b = FigB {
-        curves: [100.0, 1.0 / 0.0023, 1.0 / 0.0020, 1.0 / 0.0016]
-            .iter()
-            .map(|&t| Curve {
+        curves: std::iter::once(100.0)
+            .chain(TABLE2.axes().map(|m| 1.0 / m.beta_per_s))
+            .map(|t| Curve {
                 key: TimeConstant { time_constant_s: t },
                 record_s: eb.iter().map(|&e| psd_plan(&Spectrum::Gm1 { beta_per_s: 1.0 / t }, e, o.eps_r, o.at).record_s).collect(),
             })

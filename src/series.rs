@@ -8,11 +8,12 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::epochs::{Example, Log, Note};
+use crate::codes::Note;
+use crate::epochs::{Example, Log};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
 use crate::nmea;
 #[cfg(test)]
-use crate::nmea::Reason;
+use crate::codes::Reason;
 
 /// How the reference point was chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -271,14 +272,14 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         lost += tally.count;
         let kind = if r.is_rejection() { DiagnosticKind::Rejected } else { DiagnosticKind::NotUsed };
         if r.is_rejection() {
-            rejected.insert(r.key(), tally.count);
+            rejected.insert(r.code(), tally.count);
         } else {
-            not_used.insert(r.key(), tally.count);
+            not_used.insert(r.code(), tally.count);
         }
-        diagnostics.push(Diagnostic { reason: r.key(), kind, count: tally.count, message: r.message(), examples: tally.examples.clone() });
+        diagnostics.push(Diagnostic { reason: r.code(), kind, count: tally.count, message: r.message(), examples: tally.examples.clone() });
     }
     for (n, tally) in &log.notes {
-        diagnostics.push(Diagnostic { reason: n.key(), kind: DiagnosticKind::Note, count: tally.count, message: n.message(), examples: tally.examples.clone() });
+        diagnostics.push(Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: tally.count, message: n.message(), examples: tally.examples.clone() });
     }
     let (first, last) = (log.epochs.first(), log.epochs.last());
     let summary = Summary {
@@ -346,7 +347,7 @@ mod tests {
 
     #[test]
     fn reason_keys_unique() {
-        let mut keys: Vec<_> = Reason::ALL.iter().map(|r| r.key()).collect();
+        let mut keys: Vec<_> = Reason::ALL.iter().map(|r| r.code()).collect();
         keys.sort();
         assert!(keys.windows(2).all(|w| w[0] != w[1]));
     }

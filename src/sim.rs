@@ -18,98 +18,8 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::geodesy::{Geodetic, LocalFrame};
+use crate::model::{AxisModel, Gm1, Gm2, TABLE2};
 use crate::nmea::{self, KNOT_MPS};
-
-/// First-order Gauss-Markov parameters of one axis.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Gm1 {
-    pub sigma_m: f64,
-    pub beta_per_s: f64,
-}
-
-/// Second-order model of eq. 9: G(s) = (a s + b)/(s² + 2ζω_n s + ω_n²) driven by white noise
-/// of unit two-sided PSD, so S(ω) = (a²ω² + b²)/(ω⁴ + 2ω_n²(2ζ² − 1)ω² + ω_n⁴) (eq. 10 with
-/// the factor 2 Table 1 drops) and variance b²/(4ζω_n³) + a²/(4ζω_n). ζ > 1 (the paper's
-/// fits) is two real poles.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Gm2 {
-    pub a: f64,
-    pub b: f64,
-    pub zeta: f64,
-    pub omega_n_rad_s: f64,
-}
-
-impl Gm2 {
-    pub fn variance(&self) -> f64 {
-        let (z, w) = (self.zeta, self.omega_n_rad_s);
-        self.b * self.b / (4.0 * z * w.powi(3)) + self.a * self.a / (4.0 * z * w)
-    }
-}
-
-/// The error model of one axis: first- or second-order, plus white noise (`white_m`, default
-/// 0). In JSON the fields decide: `{sigma_m, beta_per_s}` or `{a, b, zeta, omega_n_rad_s}`;
-/// a field of neither, or a mix, is an error naming it (not silently a default).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum AxisModel {
-    Gm1 { sigma_m: f64, beta_per_s: f64, white_m: f64 },
-    Gm2 { a: f64, b: f64, zeta: f64, omega_n_rad_s: f64, white_m: f64 },
-}
-
-impl<'de> Deserialize<'de> for AxisModel {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let m = std::collections::BTreeMap::<String, f64>::deserialize(d)?;
-        const GM1: [&str; 3] = ["sigma_m", "beta_per_s", "white_m"];
-        const GM2: [&str; 5] = ["a", "b", "zeta", "omega_n_rad_s", "white_m"];
-        let get = |k: &str| m.get(k).copied().ok_or_else(|| D::Error::custom(format!("axis model: missing field `{k}`")));
-        let white_m = m.get("white_m").copied().unwrap_or(0.0);
-        let first_order = m.contains_key("sigma_m") || m.contains_key("beta_per_s");
-        let allowed: &[&str] = if first_order { &GM1 } else { &GM2 };
-        if let Some(k) = m.keys().find(|k| !allowed.contains(&k.as_str())) {
-            return Err(D::Error::custom(format!(
-                "axis model: unknown field `{k}` (a first-order model has sigma_m, beta_per_s, white_m; a second-order one a, b, zeta, omega_n_rad_s, white_m)"
-            )));
-        }
-        Ok(if first_order {
-            AxisModel::Gm1 { sigma_m: get("sigma_m")?, beta_per_s: get("beta_per_s")?, white_m }
-        } else {
-            AxisModel::Gm2 { a: get("a")?, b: get("b")?, zeta: get("zeta")?, omega_n_rad_s: get("omega_n_rad_s")?, white_m }
-        })
-    }
-}
-
-impl AxisModel {
-    pub fn gm1(sigma_m: f64, beta_per_s: f64) -> Self {
-        AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 }
-    }
-    pub fn white_m(&self) -> f64 {
-        match *self {
-            AxisModel::Gm1 { white_m, .. } | AxisModel::Gm2 { white_m, .. } => white_m,
-        }
-    }
-    /// Checks the parameters; the message says which is wrong.
-    pub fn validate(&self) -> Result<(), String> {
-        let pos = |v: f64| v.is_finite() && v > 0.0;
-        let w = self.white_m();
-        if !(w.is_finite() && w >= 0.0) {
-            return Err(format!("white_m must be ≥ 0, not {w}"));
-        }
-        match *self {
-            AxisModel::Gm1 { sigma_m, beta_per_s, .. } => {
-                if !(sigma_m.is_finite() && sigma_m >= 0.0 && pos(beta_per_s)) {
-                    return Err("sigma_m must be ≥ 0 and beta_per_s > 0".into());
-                }
-            }
-            AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, .. } => {
-                if !(a.is_finite() && b.is_finite() && pos(zeta) && pos(omega_n_rad_s)) {
-                    return Err("gm2 needs finite a, b and positive zeta, omega_n_rad_s".into());
-                }
-            }
-        }
-        Ok(())
-    }
-}
 
 /// A second-order process, discretised exactly: the state x = [ξ, ξ'] of
 /// ξ'' + 2ζω_n ξ' + ω_n² ξ = u obeys x(k+1) = Φ x(k) + w(k), Φ = e^{AΔt}, w ~ N(0, Q_d),
@@ -217,10 +127,10 @@ impl Default for SimOptions {
             hours: 24.0,
             rate_hz: 1.0,
             seed: 1,
-            north: AxisModel::gm1(4.053, 0.0023),
-            east: AxisModel::gm1(3.023, 0.0020),
-            up: AxisModel::gm1(10.93, 0.0016),
-            vel_sigma_mps: 0.03,
+            north: TABLE2.north.into(),
+            east: TABLE2.east.into(),
+            up: TABLE2.up.into(),
+            vel_sigma_mps: TABLE2.vel_sigma_mps,
             // Busan, Korea (the paper's authors' region); ellipsoidal height.
             truth: Geodetic { lat_deg: 35.2340, lon_deg: 129.0790, height_m: 50.0 },
             // 2012-03-01T00:00:00Z
@@ -382,18 +292,6 @@ mod tests {
         let neff = n * (1.0 - psi * psi) / (1.0 + psi * psi);
         assert!((var / 4.0 - 1.0).abs() < 4.0 * (2.0 / neff).sqrt(), "var {var}");
         assert!((c1 / var - psi).abs() < 4.0 * ((1.0 - psi * psi) / n).sqrt() + 0.01, "rho1 {}", c1 / var);
-    }
-
-    #[test]
-    fn axis_model_json_refuses_unknown_and_mixed_fields() {
-        let ok: AxisModel = serde_json::from_str(r#"{"sigma_m": 1, "beta_per_s": 0.01}"#).unwrap();
-        assert_eq!(ok, AxisModel::gm1(1.0, 0.01));
-        let g2: AxisModel = serde_json::from_str(r#"{"a": 1, "b": 2, "zeta": 3, "omega_n_rad_s": 0.5, "white_m": 0.1}"#).unwrap();
-        assert_eq!(g2, AxisModel::Gm2 { a: 1.0, b: 2.0, zeta: 3.0, omega_n_rad_s: 0.5, white_m: 0.1 });
-        for bad in [r#"{"sigma_m": 1, "beta_per_s": 0.01, "whitem": 0.3}"#, r#"{"sigma_m": 1, "beta_per_s": 0.01, "zeta": 2}"#, r#"{"sigma_m": 1}"#] {
-            let e = serde_json::from_str::<AxisModel>(bad).unwrap_err().to_string();
-            assert!(e.contains("axis model"), "{bad}: {e}");
-        }
     }
 
     #[test]

@@ -6,8 +6,10 @@
 
 mod kalman_common;
 
-use gpsnoise::kalman::log::{self, FilterLogOptions, Gm1Model, PerAxis};
-use gpsnoise::sim::{self, AxisModel, SimOptions};
+use gpsnoise::codes::WarningCode;
+use gpsnoise::kalman::log::{self, FilterLogOptions, ModelSource, PerAxis};
+use gpsnoise::model::{AxisModel, Gm1};
+use gpsnoise::sim::{self, SimOptions};
 
 #[test]
 fn log_filter_with_gaps_and_missing_velocity_equals_the_joint_gaussian() {
@@ -60,7 +62,7 @@ fn sim_opts(seed: u64, hours: f64) -> SimOptions {
 
 fn given(o: &SimOptions, q: f64) -> FilterLogOptions {
     let gm = |m: AxisModel| match m {
-        AxisModel::Gm1 { sigma_m, beta_per_s, .. } => Gm1Model { sigma_m, beta_per_s },
+        AxisModel::Gm1 { sigma_m, beta_per_s, .. } => Gm1 { sigma_m, beta_per_s },
         _ => unreachable!(),
     };
     FilterLogOptions {
@@ -99,7 +101,7 @@ fn simulated_logs_filtered_and_smoothed_cover_the_truth_and_the_naive_filter_doe
             if i == 2 {
                 assert_eq!(a.velocity_epochs, 0);
                 assert!(a.model.as_ref().unwrap().vel_sigma_mps.is_none());
-                assert!(a.warnings.iter().any(|w| w.contains("positions alone")), "{:?}", a.warnings);
+                assert!(a.warnings.iter().any(|w| w.code == WarningCode::NoVelocity), "{:?}", a.warnings);
             } else {
                 assert_eq!(a.velocity_epochs, a.epochs);
             }
@@ -173,11 +175,11 @@ fn identification_supplies_the_models_and_a_failed_one_falls_back_to_table_2() {
     for (name, sigma, beta) in [("north", 3.0, 0.01), ("east", 2.0, 0.02), ("up", 6.0, 0.005)] {
         let m = f.axes[name].model.as_ref().unwrap();
         eprintln!("{name}: identified σ {:.3} β {:.4} ({}), σ_v {:?}; warnings {:?}", m.sigma_m, m.beta_per_s, m.source, m.vel_sigma_mps, f.axes[name].warnings);
-        assert_eq!(m.source, "identified", "{name}");
+        assert_eq!(m.source, ModelSource::Identified, "{name}");
         assert!((m.sigma_m / sigma - 1.0).abs() < 0.3 && (m.beta_per_s / beta - 1.0).abs() < 0.5, "{name}: σ {} β {}", m.sigma_m, m.beta_per_s);
         assert_eq!(m.q_m2_s5, log::DEFAULT_Q);
         if name != "up" {
-            assert_eq!(m.vel_source, Some("identified"));
+            assert_eq!(m.vel_source, Some(ModelSource::Identified));
             assert!((m.vel_sigma_mps.unwrap() / 0.03 - 1.0).abs() < 0.1);
         }
     }
@@ -186,8 +188,8 @@ fn identification_supplies_the_models_and_a_failed_one_falls_back_to_table_2() {
     let f = log::filter_log(&short, &FilterLogOptions::default());
     assert!(f.errors.is_empty(), "{:?}", f.errors);
     let a = &f.axes["north"];
-    assert_eq!(a.model.as_ref().unwrap().source, "table2", "{:?}", a.warnings);
-    assert!(a.warnings.iter().any(|w| w.contains("Table 2")), "{:?}", a.warnings);
+    assert_eq!(a.model.as_ref().unwrap().source, ModelSource::Table2, "{:?}", a.warnings);
+    assert!(a.warnings.iter().any(|w| w.code == WarningCode::Table2Used), "{:?}", a.warnings);
     // Bad options are reported, not panicked on.
     let f = log::filter_log(&short, &FilterLogOptions { q: -1.0, ..Default::default() });
     assert!(f.errors["options"].contains("q must be"));

@@ -45,7 +45,7 @@ fn sample_statistics_within_monte_carlo_bounds_of_table_2() {
         let p = s.position.unwrap();
         let t = 86_400.0;
         for (name, axis, gm) in [("north", p.north, o.north), ("east", p.east, o.east), ("up", p.up.unwrap(), o.up)] {
-            let gpsnoise::sim::AxisModel::Gm1 { sigma_m, beta_per_s, .. } = gm else { unreachable!("Table 2 is first order") };
+            let gpsnoise::model::AxisModel::Gm1 { sigma_m, beta_per_s, .. } = gm else { unreachable!("Table 2 is first order") };
             let rel = (axis.std_m.unwrap() / sigma_m).powi(2) - 1.0;
             let bound = 4.0 * (2.0 / (beta_per_s * t)).sqrt();
             assert!(rel.abs() < bound, "seed {seed} {name}: s²/σ² − 1 = {rel:.3}, bound {bound:.3}");

@@ -50,6 +50,9 @@ fn binding_analyze_equals_the_core() {
             }
         }
         assert_eq!(got["fits"][axis]["selected"], want["fits"][axis]["selected"]);
+        // The first-order fit's warnings by code (their numbers may differ in the last digits).
+        let gm1_codes = |v: &serde_json::Value| v["fits"][axis]["warnings"].as_array().unwrap().iter().filter(|w| w["model"] == "gm1").map(|w| w["code"].clone()).collect::<Vec<_>>();
+        assert_eq!(gm1_codes(&got), gm1_codes(&want), "{axis}: the first-order warnings");
     }
     assert!(diffs.is_empty(), "{diffs:?}");
     assert_eq!(got["velocity_noise"]["east"]["flat"], want["velocity_noise"]["east"]["flat"]);

@@ -136,7 +136,8 @@ fn wasm_log_filter_with_gaps_equals_the_joint_gaussian() {
 
 #[wasm_bindgen_test]
 fn binding_filter_log_returns_the_core_columns() {
-    use gpsnoise::kalman::log::{self, FilterLogOptions, Gm1Model, PerAxis};
+    use gpsnoise::kalman::log::{self, FilterLogOptions, PerAxis};
+    use gpsnoise::model::Gm1;
     let so = gpsnoise::sim::SimOptions { hours: 0.5, seed: 4, ..Default::default() };
     let (bytes, _) = gpsnoise::sim::simulate(&so);
     // Ten minutes cut out of the middle (GGA + RMC per epoch): a gap and a restart.
@@ -144,7 +145,7 @@ fn binding_filter_log_returns_the_core_columns() {
     let json = r#"{"models": {"north": {"sigma_m": 4.053, "beta_per_s": 0.0023}, "east": {"sigma_m": 3.023, "beta_per_s": 0.002},
                    "up": {"sigma_m": 10.93, "beta_per_s": 0.0016}}, "vel_sigma_mps": {"north": 0.03, "east": 0.03}, "q": 1e-6}"#;
     let got = gpsnoise::wasm::filter_log(&cut, js_sys::JSON::parse(json).unwrap()).unwrap();
-    let gm = |s, b| Some(Gm1Model { sigma_m: s, beta_per_s: b });
+    let gm = |s, b| Some(Gm1 { sigma_m: s, beta_per_s: b });
     let o = FilterLogOptions {
         models: PerAxis { north: gm(4.053, 0.0023), east: gm(3.023, 0.002), up: gm(10.93, 0.0016) },
         vel_sigma_mps: PerAxis { north: Some(0.03), east: Some(0.03), up: None },
@@ -158,6 +159,10 @@ fn binding_filter_log_returns_the_core_columns() {
         let w = &want.axes[name];
         assert_eq!(get(&a, "restarts").as_f64(), Some(1.0), "{name}");
         assert_eq!(get(&get(&a, "model"), "source").as_string().as_deref(), Some("given"));
+        // The warnings as {code, message}: the same as the core's.
+        let shown: Vec<(JsValue, JsValue)> = js_sys::Array::from(&get(&a, "warnings")).iter().map(|x| (get(&x, "code"), get(&x, "message"))).collect();
+        let core: Vec<(JsValue, JsValue)> = w.warnings.iter().map(|x| (JsValue::from_str(serde_json::to_value(x.code).unwrap().as_str().unwrap()), JsValue::from_str(&x.message))).collect();
+        assert_eq!(shown, core, "binding filterLog {name} warnings");
         for (k, c) in [("t_s", &w.t_s), ("filtered_m", &w.filtered_m), ("filtered_sd_m", &w.filtered_sd_m), ("smoothed_m", &w.smoothed_m), ("naive_sd_m", &w.naive_sd_m)] {
             assert_eq!(arr(&a, k), *c, "binding filterLog {name} {k} vs core");
         }

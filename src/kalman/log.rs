@@ -20,10 +20,9 @@
 //! stillness more); a receiver that walks or drives needs q of order 0.01–1 m²/s⁵, or the filter
 //! lags and its ±σ are too narrow.
 //!
-//! Models that cannot be had fall back to the paper's Table 2 (N 4.053 m / 0.0023 /s, E 3.023 /
-//! 0.0020, U 10.93 / 0.0016; velocity 0.03 m/s) with a warning: when identification fails, or
-//! its first-order fit is flagged (did not converge, β near Nyquist, β's standard error above
-//! half of β).
+//! Models that cannot be had fall back to the paper's Table 2 ([`crate::model::TABLE2`], with
+//! its velocity noise) with a warning: when identification fails, or its first-order fit is
+//! flagged (did not converge, β near Nyquist, β's standard error above half of β).
 //!
 //! # The filter through a real log
 //!
@@ -59,7 +58,9 @@ use serde::{Deserialize, Serialize};
 use super::core::Gauss;
 use super::{smoother, AxisModel};
 use crate::analyze::{self, AnalyzeOptions};
+use crate::codes::{Warning, WarningCode as W};
 use crate::fit::{FitOptions, Gm1Fit};
+use crate::model::{Gm1, ModelKind, TABLE2};
 use crate::psd::PsdOptions;
 use crate::series::{Axis, Series, Summary};
 
@@ -68,19 +69,8 @@ pub const DEFAULT_Q: f64 = 1e-4;
 /// Default prior variances of p, v, a (m², m²/s², m²/s⁴): position unknown to 100 m, velocity
 /// to 1 m/s, acceleration to 0.1 m/s².
 pub const DEFAULT_P0: [f64; 3] = [1e4, 1.0, 1e-2];
-/// The paper's Table 2 (σ m, β /s) per axis and its velocity noise (m/s): the fallback.
-pub const TABLE2: [(f64, f64); 3] = [(4.053, 0.0023), (3.023, 0.0020), (10.93, 0.0016)];
-pub const TABLE2_VEL_SIGMA_MPS: f64 = 0.03;
 /// Largest grid a log filter takes per axis (20 numbers per epoch kept for the smoother).
 pub const MAX_EPOCHS: usize = 20_000_000;
-
-/// A first-order Gauss-Markov model given by hand.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Gm1Model {
-    pub sigma_m: f64,
-    pub beta_per_s: f64,
-}
 
 /// One value per axis, each optional.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -111,7 +101,7 @@ pub struct FilterLogOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
     pub ignore_checksums: bool,
     /// Position error models by hand; an axis without one is identified.
-    pub models: PerAxis<Gm1Model>,
+    pub models: PerAxis<Gm1>,
     /// Velocity noise standard deviations by hand (m/s); an axis without one is identified.
     pub vel_sigma_mps: PerAxis<f64>,
     /// Jerk PSD (m²/s⁵).
@@ -168,6 +158,34 @@ impl FilterLogOptions {
     }
 }
 
+/// Where a model (or a velocity noise) the filter uses comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelSource {
+    /// From the log's identification.
+    Identified,
+    /// From the options.
+    Given,
+    /// The paper's fallback, [`TABLE2`].
+    Table2,
+}
+
+impl ModelSource {
+    pub fn code(self) -> &'static str {
+        match self {
+            ModelSource::Identified => "identified",
+            ModelSource::Given => "given",
+            ModelSource::Table2 => "table2",
+        }
+    }
+}
+
+impl std::fmt::Display for ModelSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.code())
+    }
+}
+
 /// The model an axis was filtered with.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UsedModel {
@@ -178,13 +196,12 @@ pub struct UsedModel {
     pub psi: f64,
     /// V = σ²(1−Ψ²), m².
     pub v_m2: f64,
-    /// "identified", "given" or "table2" (the paper's fallback).
-    pub source: &'static str,
+    pub source: ModelSource,
     /// Velocity noise σ_v (m/s) and D = σ_v² (m²/s²); null when the axis has no velocity.
     pub vel_sigma_mps: Option<f64>,
     pub d_m2_s2: Option<f64>,
-    /// "identified", "given", "table2" or null.
-    pub vel_source: Option<&'static str>,
+    /// Null when the axis has no velocity.
+    pub vel_source: Option<ModelSource>,
     pub q_m2_s5: f64,
 }
 
@@ -209,7 +226,7 @@ pub struct AxisFilterLog {
     /// Ordinary updates after the first (restarts after a gap in the positions).
     pub restarts: usize,
     pub rms: AgainstMean,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
     pub t_s: Vec<f64>,
     pub raw_m: Vec<f64>,
     pub raw_velocity_mps: Vec<f64>,
@@ -296,23 +313,25 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         let name = AXES[i].name();
         let mut warnings = Vec::new();
         let (sigma_m, beta_per_s, source) = match o.models.get(i) {
-            Some(m) => (m.sigma_m, m.beta_per_s, "given"),
+            Some(m) => (m.sigma_m, m.beta_per_s, ModelSource::Given),
             None => {
                 let a = analysis.as_ref().expect("identified");
                 let why = match (a.fits.get(name), a.errors.get(name)) {
                     (Some(f), _) => match &f.fit.gm1 {
                         Some(g) => match flagged(g, dt) {
                             None => {
-                                if f.fit.selected == Some("gm2") {
-                                    warnings.push("identification prefers the second-order model; the filter uses the first-order fit".into());
+                                if f.fit.selected == Some(ModelKind::Gm2) {
+                                    warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
                                 }
                                 if g.with_white && g.white_m > 0.0 {
-                                    warnings.push(format!(
+                                    warnings.push(Warning::new(W::WhiteFloorLeftOut, format!(
                                         "the fit has a white-noise floor of {:.3} m, which the filter's model leaves out (it takes p + e as measured exactly)",
                                         g.white_m
-                                    ));
+                                    )));
                                 }
-                                warnings.extend(f.fit.warnings.iter().filter(|w| w.starts_with("gm1:")).map(|w| format!("identification: {w}")));
+                                warnings.extend(
+                                    f.fit.warnings.iter().filter(|w| w.model == Some(ModelKind::Gm1)).map(|w| Warning { message: format!("identification: {}", w.message), ..w.clone() }),
+                                );
                                 Ok((g.sigma_m, g.beta_per_s))
                             }
                             Some(why) => Err(why),
@@ -323,38 +342,42 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                     (None, None) => Err("not identified".into()),
                 };
                 match why {
-                    Ok((s, b)) => (s, b, "identified"),
+                    Ok((s, b)) => (s, b, ModelSource::Identified),
                     Err(why) => {
-                        let (s, b) = TABLE2[i];
-                        warnings.push(format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {s} m, β = {b} /s) is used instead"));
-                        (s, b, "table2")
+                        let Gm1 { sigma_m: s, beta_per_s: b } = TABLE2.axes()[i];
+                        warnings.push(Warning::new(
+                            W::Table2Used,
+                            format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {s} m, β = {b} /s) is used instead"),
+                        ));
+                        (s, b, ModelSource::Table2)
                     }
                 }
             }
         };
         let vel = if has_vel(i) {
             Some(match o.vel_sigma_mps.get(i) {
-                Some(v) => (v, "given"),
+                Some(v) => (v, ModelSource::Given),
                 None => {
                     let a = analysis.as_ref().expect("identified");
                     let vname = &VEL[i].name()[4..];
                     match a.velocity_noise.get(vname) {
                         Some(vn) if vn.flatness.sigma.is_finite() && vn.flatness.sigma > 1e-4 => {
                             if !vn.flatness.flat {
-                                warnings.push(format!(
+                                warnings.push(Warning::new(W::VelocityNotWhite, format!(
                                     "the {vname} velocity noise is not white (PSD slope {:.1} ± {:.1} dB/decade); the filter takes it as white",
                                     vn.flatness.slope_db_per_decade, vn.flatness.slope_db_per_decade_se
-                                ));
+                                )));
                             }
-                            (vn.flatness.sigma, "identified")
+                            (vn.flatness.sigma, ModelSource::Identified)
                         }
                         other => {
                             let why = match other {
                                 Some(vn) => format!("its standard deviation is {:.2e} m/s, too small to be noise (a receiver that reports 0 when still?)", vn.flatness.sigma),
                                 None => a.errors.get(VEL[i].name()).cloned().unwrap_or_else(|| "not identified".into()),
                             };
-                            warnings.push(format!("the {vname} velocity noise could not be identified ({why}): σ_v = {TABLE2_VEL_SIGMA_MPS} m/s (the paper's) is used"));
-                            (TABLE2_VEL_SIGMA_MPS, "table2")
+                            let v = TABLE2.vel_sigma_mps;
+                            warnings.push(Warning::new(W::VelocityNotIdentified, format!("the {vname} velocity noise could not be identified ({why}): σ_v = {v} m/s (the paper's) is used")));
+                            (v, ModelSource::Table2)
                         }
                     }
                 }
@@ -363,16 +386,19 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
             None
         };
         if vel.is_none() {
-            warnings.push(format!("the log has no {} velocity: {name} is filtered from its positions alone", if i == 2 { "vertical (PUBX,00)" } else { "horizontal (RMC/VTG)" }));
+            warnings.push(Warning::new(
+                W::NoVelocity,
+                format!("the log has no {} velocity: {name} is filtered from its positions alone", if i == 2 { "vertical (PUBX,00)" } else { "horizontal (RMC/VTG)" }),
+            ));
         }
         // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
         // heights in a 10 Hz log), the velocity on the same grid.
         let r = crate::axis_on_grid(&out.summary, s, AXES[i]).and_then(|(z, dt_axis, off)| {
             if off > 0 {
-                warnings.push(format!("{off} epochs off the regular grid were left out"));
+                warnings.push(Warning::new(W::OffGrid, format!("{off} epochs off the regular grid were left out")));
             }
             if dt_axis != dt {
-                warnings.push(format!("{name} is sampled every {dt_axis} s, more slowly than the log ({dt} s): filtered on its own grid"));
+                warnings.push(Warning::new(W::SlowerAxis, format!("{name} is sampled every {dt_axis} s, more slowly than the log ({dt} s): filtered on its own grid")));
             }
             let zv = match vel {
                 Some(_) => crate::psd::on_grid(&s.t_s, s.column(VEL[i]), dt_axis).map_err(|e| e.to_string())?.0,
@@ -418,7 +444,7 @@ pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -
     if n > MAX_EPOCHS {
         return Err(format!("{n} epochs on the grid: more than the {MAX_EPOCHS} the filter takes"));
     }
-    let d = m.d_m2_s2.unwrap_or(TABLE2_VEL_SIGMA_MPS * TABLE2_VEL_SIGMA_MPS);
+    let d = m.d_m2_s2.unwrap_or(TABLE2.vel_sigma_mps * TABLE2.vel_sigma_mps);
     let am = AxisModel { dt_s: m.dt_s, q: m.q_m2_s5, d, v: m.v_m2, psi: m.psi };
     am.validate()?;
     let (h, r, s) = am.hybrid_matrices(false);

@@ -1,13 +1,14 @@
-//! Binding of identification: `analyze`, `fit`, `simulateModel`. The results are the objects
-//! `gpsnoise analyze --json` and `gpsnoise fit --json` print (their columns are short: bins,
-//! curves, Bode, thinned autocorrelations); the simulated series is a `Float64Array`.
+//! Binding of identification: `analyze`, `fit`, `simulateModel`, `table2`. The results are the
+//! objects `gpsnoise analyze --json` and `gpsnoise fit --json` print (their columns are short:
+//! bins, curves, Bode, thinned autocorrelations); the simulated series is a `Float64Array`.
 
 use js_sys::Float64Array;
 use wasm_bindgen::prelude::*;
 
 use super::{options, to_js};
 use crate::analyze::{self, AnalyzeOptions, FitSeriesOptions};
-use crate::sim::{self, AxisModel};
+use crate::model::{AxisModel, TABLE2};
+use crate::sim;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &str = r#"
@@ -21,6 +22,9 @@ export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | 
 /** An axis error model: first order {sigma_m, beta_per_s} or second order {a, b, zeta, omega_n_rad_s}, each with white_m. */
 export type AxisModel = { sigma_m: number; beta_per_s: number; white_m?: number }
   | { a: number; b: number; zeta: number; omega_n_rad_s: number; white_m?: number };
+export interface Gm1 { sigma_m: number; beta_per_s: number }
+/** The paper's Table 2 per axis, and the velocity noise paired with it (m/s). */
+export interface Table2 { north: Gm1; east: Gm1; up: Gm1; vel_sigma_mps: number }
 "#;
 
 /// Summary, spectra and fits of every axis of a log: the object of `gpsnoise analyze --json`.
@@ -36,6 +40,13 @@ pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "AnalyzeOptio
 pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ psd?: PsdOptions; fit?: FitOptions } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: FitSeriesOptions = options(options_js)?;
     to_js(&analyze::fit_series(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
+}
+
+/// The paper's Table 2: `{north, east, up: {sigma_m, beta_per_s}, vel_sigma_mps}`, the models the
+/// simulator's defaults and the log filter's fallback use.
+#[wasm_bindgen(unchecked_return_type = "Table2")]
+pub fn table2() -> Result<JsValue, JsError> {
+    to_js(&TABLE2)
 }
 
 /// `n` samples of an error model at step `dt_s` from `seed` (the identified model's

@@ -51,7 +51,7 @@ export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: num
  *  smoothed and naive columns are empty when switched off. `rms`: RMS about the mean of the raw
  *  positions (the errors of a static receiver). */
 export interface FilterLogAxis { model: FilterLogModel; epochs: number; position_epochs: number;
-  velocity_epochs: number; restarts: number; warnings: string[];
+  velocity_epochs: number; restarts: number; warnings: Warning[];
   rms: { mean_m: number; raw_m: number; filtered_m: number; smoothed_m: number | null; naive_m: number | null };
   t_s: Float64Array; raw_m: Float64Array; raw_velocity_mps: Float64Array; filtered_m: Float64Array;
   filtered_sd_m: Float64Array; velocity_mps: Float64Array; velocity_sd_mps: Float64Array;

@@ -43,10 +43,16 @@ export interface LogOptions {
 }
 export interface AxisStats { mean_m: number; std_m: number | null; rms_m: number; n: number }
 export interface VelStats { mean_mps: number; std_mps: number | null; rms_mps: number; n: number }
+/** `reason`: the stable code of a line reason or a note (src/codes.rs: Reason, Note). */
 export interface Diagnostic {
   reason: string; kind: "rejected" | "not_used" | "note"; count: number; message: string;
   examples: { line: number; text: string }[];
 }
+export type ModelKind = "gm1" | "gm2";
+/** A warning of a fit, an identification or a filter: `code` is stable snake_case (src/codes.rs:
+ *  WarningCode; match on it, not on the message); `model` is the fit it is about, when it is
+ *  about one (the message then begins "gm1: " or "gm2: "). */
+export interface Warning { code: string; message: string; model?: ModelKind }
 /** The object `gpsnoise summary --json` prints. */
 export interface Summary {
   lines: number; bytes: number; sentences: Record<string, number>; talkers: Record<string, number>;

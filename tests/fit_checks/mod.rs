@@ -4,9 +4,11 @@
 //! that cannot be trusted say so. Shared by tests/fit.rs (native) and tests/wasm_fit.rs.
 #![allow(dead_code)]
 
+use gpsnoise::codes::{Warning, WarningCode as W};
 use gpsnoise::fit::{self, FitOptions, ModelChoice};
+use gpsnoise::model::{AxisModel, ModelKind};
 use gpsnoise::psd::{self, PsdOptions};
-use gpsnoise::sim::{self, AxisModel};
+use gpsnoise::sim;
 
 pub struct Coverage {
     pub n: usize,
@@ -45,7 +47,7 @@ pub fn gm1_recovered_with_honest_errors(seeds: u64) {
             let x = sim::series(m, dt, n, 1000 + seed);
             // Through fit_series: the automatic segment length, lengthened while the plateau
             // below β is hardly seen.
-            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Gm1, white: Some(white > 0.0), ..Default::default() }, ..Default::default() };
+            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(white > 0.0), ..Default::default() }, ..Default::default() };
             let f = gpsnoise::analyze::fit_series(&x, dt, &o).unwrap().fit;
             let g = f.gm1.expect("gm1 fit");
             s.push((g.sigma_m, g.sigma_m_se));
@@ -69,7 +71,7 @@ pub fn gm2_recovered_with_honest_errors(seeds: u64) {
         for seed in 0..seeds {
             let x = sim::series(m, dt, n, 2000 + seed);
             let p = psd::welch(&x, dt, &PsdOptions::default()).unwrap();
-            let f = fit::fit_psd(&p, n as f64 * dt, &FitOptions { model: ModelChoice::Gm2, white: Some(white > 0.0), ..Default::default() });
+            let f = fit::fit_psd(&p, n as f64 * dt, &FitOptions { model: ModelChoice::Only(ModelKind::Gm2), white: Some(white > 0.0), ..Default::default() });
             let g = f.gm2.expect("gm2 fit");
             zs.push((g.zeta, g.zeta_se));
             ws.push((g.omega_n_rad_s, g.omega_n_rad_s_se));
@@ -99,7 +101,7 @@ pub fn simulated_logs_are_identified() {
         let g = f.gm1.as_ref().unwrap();
         assert!((g.beta_per_s - beta_per_s).abs() < 3.0 * g.beta_per_s_se, "{name}: β {} ± {} vs {beta_per_s}", g.beta_per_s, g.beta_per_s_se);
         assert!((g.sigma_m - sigma_m).abs() < 3.0 * g.sigma_m_se, "{name}: σ {} ± {} vs {sigma_m}", g.sigma_m, g.sigma_m_se);
-        assert_eq!(f.selected, Some("gm1"), "{name}: {:?}", f.warnings);
+        assert_eq!(f.selected, Some(ModelKind::Gm1), "{name}: {:?}", f.warnings);
         let s = a.fits[name].simulation.as_ref().unwrap();
         assert!((s.sd_simulated / s.sd_data - 1.0).abs() < 0.5, "{name}: simulated sd {} vs data {}", s.sd_simulated, s.sd_data);
     }
@@ -113,44 +115,44 @@ pub fn simulated_logs_are_identified() {
 
 /// Fits that cannot be trusted say so.
 pub fn untrustworthy_fits_are_flagged() {
-    let has = |w: &[String], s: &str| w.iter().any(|x| x.contains(s));
+    let has = |w: &[Warning], c: W| w.iter().any(|x| x.code == c);
     // A record of a few time constants.
     let x = sim::series(AxisModel::gm1(3.0, 0.002), 1.0, 3000, 9);
     let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(512), ..Default::default() }).unwrap();
     let f = fit::fit_psd(&p, 3000.0, &FitOptions::default());
-    assert!(has(&f.warnings, "exceeds a tenth of the record") || has(&f.warnings, "hardly seen") || has(&f.warnings, "not determined"), "{:?}", f.warnings);
+    assert!(has(&f.warnings, W::RecordTooShort) || has(&f.warnings, W::PlateauNotSeen) || has(&f.warnings, W::BetaNotDetermined), "{:?}", f.warnings);
     // Segments much shorter than the time constant: β rests on the segment length.
     let x = sim::series(AxisModel::gm1(3.0, 0.001), 1.0, 86_400, 13);
     let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(256), ..Default::default() }).unwrap();
     let f = fit::fit_psd(&p, 86_400.0, &FitOptions::default());
-    assert!(has(&f.warnings, "hardly seen") || has(&f.warnings, "not determined"), "{:?}", f.warnings);
+    assert!(has(&f.warnings, W::PlateauNotSeen) || has(&f.warnings, W::BetaNotDetermined), "{:?}", f.warnings);
     // White noise: no correlated component.
     let x = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 1.0 }, 1.0, 20_000, 10);
     let p = psd::welch(&x, 1.0, &PsdOptions::default()).unwrap();
-    let f = fit::fit_psd(&p, 20_000.0, &FitOptions { white: Some(false), model: ModelChoice::Gm1, ..Default::default() });
+    let f = fit::fit_psd(&p, 20_000.0, &FitOptions { white: Some(false), model: ModelChoice::Only(ModelKind::Gm1), ..Default::default() });
     // Flat: β pushed to or past Nyquist (held at the upper bound, or warned as near Nyquist).
-    assert!(has(&f.warnings, "upper bound") || has(&f.warnings, "Nyquist"), "{:?}", f.warnings);
+    assert!(has(&f.warnings, W::BetaAtUpperBound) || has(&f.warnings, W::BetaNearNyquist), "{:?}", f.warnings);
     // Too few bins to fit anything.
     let x = sim::series(AxisModel::gm1(1.0, 0.1), 1.0, 40, 11);
     let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(8), ..Default::default() }).unwrap();
     let f = fit::fit_psd(&p, 40.0, &FitOptions::default());
-    assert!(f.selected.is_none() && has(&f.warnings, "frequency bins"), "{:?}", f.warnings);
+    assert!(f.selected.is_none() && has(&f.warnings, W::TooFewBins), "{:?}", f.warnings);
     // A receiver that holds its position: metre steps every 10 minutes, and a millimetre
     // change at one epoch in ten.
     let jitter = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 0.001 }, 1.0, 20_000, 14);
     let steps = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 3.0 }, 1.0, 40, 15);
     let held: Vec<f64> = (0..20_000).map(|i| steps[i / 600] + jitter[i - i % 10]).collect();
     let f = gpsnoise::analyze::fit_series(&held, 1.0, &Default::default()).unwrap().fit;
-    assert!(has(&f.warnings, "held its position"), "{:?}", f.warnings);
+    assert!(has(&f.warnings, W::PositionHeld), "{:?}", f.warnings);
     // Millimetre jitter without the steps: segments of 64 s see the jitter only, so the model
     // explains almost none of the record's variance, and says so.
     let f = gpsnoise::analyze::fit_series(&held, 1.0, &gpsnoise::analyze::FitSeriesOptions { psd: PsdOptions { nperseg: Some(64), ..Default::default() }, ..Default::default() }).unwrap().fit;
-    assert!(has(&f.warnings, "of the record's"), "{:?}", f.warnings);
+    assert!(has(&f.warnings, W::ModelExplainsLittle), "{:?}", f.warnings);
     // A first-order truth: the second order adds nothing.
     let x = sim::series(AxisModel::gm1(2.0, 0.01), 1.0, 43_200, 12);
     let p = psd::welch(&x, 1.0, &PsdOptions::default()).unwrap();
     let f = fit::fit_psd(&p, 43_200.0, &FitOptions::default());
-    assert_eq!(f.selected, Some("gm1"), "{:?}", f.warnings);
+    assert_eq!(f.selected, Some(ModelKind::Gm1), "{:?}", f.warnings);
 }
 
 /// The sampled spectra the fit uses against the analytic sums: GM1 against the closed form

@@ -375,10 +375,10 @@ pub fn used_model(sigma_m: f64, beta_per_s: f64, dt: f64, q: f64, vel_sigma: Opt
         dt_s: dt,
         psi,
         v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
-        source: "given",
+        source: gpsnoise::kalman::log::ModelSource::Given,
         vel_sigma_mps: vel_sigma,
         d_m2_s2: vel_sigma.map(|s| s * s),
-        vel_source: vel_sigma.map(|_| "given"),
+        vel_source: vel_sigma.map(|_| gpsnoise::kalman::log::ModelSource::Given),
         q_m2_s5: q,
     }
 }

@@ -8,7 +8,8 @@
 use gpsnoise::allan::{self, AcfOptions, AllanOptions};
 use gpsnoise::plan::{self, At, MonteCarloOptions, PlanOptions, Spectrum};
 use gpsnoise::psd::{self, Detrend, PsdOptions, Window};
-use gpsnoise::sim::{self, AxisModel};
+use gpsnoise::model::{self, AxisModel};
+use gpsnoise::sim;
 use serde_json::Value;
 
 pub const REFERENCES: [(&str, &str, &str); 3] = [
@@ -338,7 +339,7 @@ pub fn gm2_simulator_matches_eq_10() {
         let m = AxisModel::Gm2 { a, b, zeta, omega_n_rad_s: wn, white_m: 0.0 };
         let n = 400_000;
         let x = sim::series(m, dt, n, 3);
-        let var_want = sim::Gm2 { a, b, zeta, omega_n_rad_s: wn }.variance();
+        let var_want = model::Gm2 { a, b, zeta, omega_n_rad_s: wn }.variance();
         let mean = x.iter().sum::<f64>() / n as f64;
         let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
         // Correlation time of the slowest pole sets the sampling error of the variance.

@@ -295,7 +295,8 @@ fn pair(name: &str, v: &str) -> Result<(f64, f64), String> {
 }
 
 fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, String> {
-    use gpsnoise::kalman::log::{self, FilterLogOptions, Gm1Model};
+    use gpsnoise::kalman::log::{self, FilterLogOptions};
+    use gpsnoise::model::Gm1;
     let mut p = lexopt::Parser::from_args(args);
     let mut o = FilterLogOptions::default();
     let mut file: Option<OsString> = None;
@@ -323,7 +324,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "no-naive" => o.naive = false,
             n if n.strip_prefix("model-").and_then(axis).is_some() => {
                 let (sigma_m, beta_per_s) = pair(&flag, &value(&mut p, &flag)?)?;
-                let m = Some(Gm1Model { sigma_m, beta_per_s });
+                let m = Some(Gm1 { sigma_m, beta_per_s });
                 match axis(&n[6..]).unwrap() {
                     0 => o.models.north = m,
                     1 => o.models.east = m,
@@ -452,7 +453,7 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
     for name in ["north", "east", "up"] {
         if let Some(a) = f.axes.get(name) {
             for m in &a.warnings {
-                writeln!(w, "warning: {name}: {m}")?;
+                writeln!(w, "warning: {name}: {}", m.message)?;
             }
         }
     }

@@ -295,7 +295,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let num = |p: &mut lexopt::Parser, name: &str| -> Result<Option<f64>, String> { Ok(Some(parse_f64(name, &value(p)?)?)) };
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
-            Long("model") => o.model = value(&mut p)?,
+            Long("model") => o.model = value(&mut p)?.parse()?,
             Long("beta") => o.beta_per_s = num(&mut p, "--beta")?,
             Long("time-constant") => o.time_constant_s = num(&mut p, "--time-constant")?,
             Long("zeta") => o.zeta = num(&mut p, "--zeta")?,
@@ -379,15 +379,10 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
 }
 
 fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
-    use gpsnoise::fit::ModelChoice;
     match name {
         "model" => {
-            o.model = match value(p)?.as_str() {
-                "gm1" => ModelChoice::Gm1,
-                "gm2" => ModelChoice::Gm2,
-                "auto" => ModelChoice::Auto,
-                v => return Err(format!("--model wants gm1, gm2 or auto, got {v:?}")),
-            }
+            let v = value(p)?;
+            o.model = v.parse().map_err(|_| format!("--model wants gm1, gm2 or auto, got {v:?}"))?;
         }
         "white" => {
             o.white = match value(p)?.as_str() {
@@ -419,7 +414,7 @@ fn sig(v: f64) -> String {
 }
 
 fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
-    writeln!(out, "{name}: selected {}", f.selected.unwrap_or("none"))?;
+    writeln!(out, "{name}: selected {}", f.selected.map_or("none", |m| m.code()))?;
     if let Some(g) = &f.gm1 {
         writeln!(
             out,
@@ -451,7 +446,7 @@ fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> st
         writeln!(out, "  this record ({:.0} s) bounds sd(β̂)/β below by {:.1} % (Cramér–Rao)", f.record_s, 100.0 * b)?;
     }
     for w in &f.warnings {
-        writeln!(out, "  warning: {w}")?;
+        writeln!(out, "  warning: {}", w.message)?;
     }
     Ok(())
 }

@@ -1,0 +1,245 @@
+//! The registry of what the core tells besides its numbers: why a line was not used
+//! ([`Reason`]), what is worth noting about a log ([`Note`]), and the warnings of a fit, an
+//! identification or a filter ([`Warning`], its kinds [`WarningCode`]). Every kind has a stable
+//! snake_case code, what JSON and the page match on (never the English text), and a message for
+//! people. Add a kind here, with a doc comment saying when it is raised.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::model::ModelKind;
+
+/// Why a line (or a sentence) was not used. Rejected reasons are errors in the input;
+/// the others are valid input this program has no use for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Reason {
+    Overlong,
+    NoSentence,
+    BadChecksum,
+    NonAscii,
+    BadAddress,
+    Malformed,
+    Comment,
+    UnusedType,
+    BeforeFirstEpoch,
+    DuplicateInEpoch,
+}
+
+impl Reason {
+    pub const ALL: [Reason; 10] = [
+        Reason::Overlong,
+        Reason::NoSentence,
+        Reason::BadChecksum,
+        Reason::NonAscii,
+        Reason::BadAddress,
+        Reason::Malformed,
+        Reason::Comment,
+        Reason::UnusedType,
+        Reason::BeforeFirstEpoch,
+        Reason::DuplicateInEpoch,
+    ];
+
+    /// The stable code: the key of the `rejected` / `not_used` maps and a diagnostic's `reason`.
+    pub fn code(self) -> &'static str {
+        match self {
+            Reason::Overlong => "overlong",
+            Reason::NoSentence => "no_sentence",
+            Reason::BadChecksum => "bad_checksum",
+            Reason::NonAscii => "non_ascii",
+            Reason::BadAddress => "bad_address",
+            Reason::Malformed => "malformed",
+            Reason::Comment => "comment",
+            Reason::UnusedType => "unused_type",
+            Reason::BeforeFirstEpoch => "before_first_epoch",
+            Reason::DuplicateInEpoch => "duplicate_in_epoch",
+        }
+    }
+
+    /// True for input errors, false for valid lines that are not used.
+    pub fn is_rejection(self) -> bool {
+        matches!(
+            self,
+            Reason::Overlong
+                | Reason::NoSentence
+                | Reason::BadChecksum
+                | Reason::NonAscii
+                | Reason::BadAddress
+                | Reason::Malformed
+        )
+    }
+
+    pub fn message(self) -> &'static str {
+        match self {
+            Reason::Overlong => "line longer than 1024 bytes (binary data or lines run together)",
+            Reason::NoSentence => "no '$' in the line: not an NMEA sentence (binary data, garbage or another format)",
+            Reason::BadChecksum => "checksum after '*' missing, not hexadecimal or not matching the sentence",
+            Reason::NonAscii => "sentence contains bytes outside printable ASCII",
+            Reason::BadAddress => "sentence address (talker + type) empty or shorter than 3 characters",
+            Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
+            Reason::Comment => "comment line starting with '#'",
+            Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
+            Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
+            Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
+        }
+    }
+
+    pub(crate) fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.code())
+    }
+}
+
+/// Things worth telling that are not lost lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Note {
+    MissingChecksum,
+    ChecksumIgnored,
+    TimeBackwards,
+    Gap,
+    DateDisagrees,
+    NoHeight,
+}
+
+impl Note {
+    pub const ALL: [Note; 6] =
+        [Note::MissingChecksum, Note::ChecksumIgnored, Note::TimeBackwards, Note::Gap, Note::DateDisagrees, Note::NoHeight];
+    /// The stable code: a diagnostic's `reason`.
+    pub fn code(self) -> &'static str {
+        match self {
+            Note::MissingChecksum => "missing_checksum",
+            Note::ChecksumIgnored => "checksum_ignored",
+            Note::TimeBackwards => "time_backwards",
+            Note::Gap => "gap",
+            Note::DateDisagrees => "date_disagrees",
+            Note::NoHeight => "no_height",
+        }
+    }
+    pub fn message(self) -> &'static str {
+        match self {
+            Note::MissingChecksum => "sentence without checksum: accepted",
+            Note::ChecksumIgnored => "checksum wrong but accepted because checksums are ignored",
+            Note::TimeBackwards => "time went backwards from the previous epoch",
+            Note::Gap => "gap: more than 1.5 sample intervals since the previous epoch",
+            Note::DateDisagrees => "date differs from the log's (receiver default date before a fix, or a date jump): time placed on the log's time line",
+            Note::NoHeight => "fixed epoch without height (RMC/GLL only): not used for the up axis",
+        }
+    }
+}
+
+/// The kinds of warnings, each with its stable code (`code` in JSON). A warning is raised where
+/// a result cannot be trusted as it stands, or where something was substituted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningCode {
+    // The fit of one series (`fit::fit_bins`).
+    /// `dt_model_s` is not a positive number of seconds: the series' interval is used instead.
+    DtModelInvalid,
+    /// Fewer than 6 log bins in the spectrum: nothing is fitted (too short a record, or too few
+    /// samples per segment).
+    TooFewBins,
+    /// The least-squares search of the first- or second-order fit (`model`) did not converge.
+    NoConvergence,
+    /// First order: no fit at all (the search found no finite solution).
+    NoFit,
+    /// First order: β left the band below (under a tenth of the lowest frequency fitted) and
+    /// is held there: the spectrum does not flatten, only 2σ²β is determined.
+    BetaAtLowerBound,
+    /// First order: β left the band above (over ten times Nyquist) and is held there: the
+    /// spectrum is flat, white noise.
+    BetaAtUpperBound,
+    /// First order: β above half the Nyquist frequency: no correlated component is resolved.
+    BetaNearNyquist,
+    /// First order: β below twice the lowest frequency fitted: the flat part of the spectrum
+    /// below β is hardly seen, so β rests on the segment length.
+    PlateauNotSeen,
+    /// First order: the time constant 1/β exceeds a tenth of the record: β is poorly
+    /// determined by a record this short.
+    RecordTooShort,
+    /// First order: β's standard error is not below half of β.
+    BetaNotDetermined,
+    /// First order: the white-noise floor's standard error is not below half its value.
+    WhiteNotDetermined,
+    /// Second order: some parameter's standard error is not below half its value.
+    ParametersNotDetermined,
+    /// Second order: the fast pole lies above twice the Nyquist frequency; it only shapes the
+    /// aliased tail.
+    FastPoleAboveNyquist,
+    /// Automatic choice: the second order lowers AICc by 2 but its parameters are not all
+    /// determined, so the first order is selected.
+    Gm2Rejected,
+    /// Automatic choice: the second order does not lower AICc by 2; the first order is selected.
+    Gm2AddsNothing,
+    /// The selected model's χ²/dof is above 3: its standard errors are inflated by it.
+    PoorChi2,
+    // The identification of one axis (`analyze::analyze_axis`).
+    /// Over half of consecutive epochs repeat the previous position exactly (a static-navigation
+    /// mode): the error is piecewise constant, not a Gauss–Markov process.
+    PositionHeld,
+    /// The selected model's variance is under half the record's: most of the error varies more
+    /// slowly than a segment and is not described.
+    ModelExplainsLittle,
+    // Filtering a log (`kalman::log::filter_log`); an identification warning about the
+    // first-order fit the filter uses is passed on with its own code, its message prefixed
+    // "identification: ".
+    /// Identification selected the second order; the filter uses the first-order fit.
+    Gm2Preferred,
+    /// The first-order fit has a white-noise floor, which the filter's model leaves out.
+    WhiteFloorLeftOut,
+    /// The axis' error model could not be identified (or its fit is flagged): the paper's
+    /// Table 2 model is used.
+    Table2Used,
+    /// The velocity noise's spectrum is not flat; the filter takes it as white.
+    VelocityNotWhite,
+    /// The velocity noise could not be identified: the default σ_v
+    /// ([`crate::model::TABLE2`]`.vel_sigma_mps`) is used.
+    VelocityNotIdentified,
+    /// The log has no velocity for the axis: it is filtered from its positions alone.
+    NoVelocity,
+    /// Epochs off the regular grid were left out.
+    OffGrid,
+    /// The axis is sampled more slowly than the log: it is filtered on its own grid.
+    SlowerAxis,
+}
+
+/// One warning: its kind, the model it is about (for warnings about one fit; their message
+/// then begins with "gm1: " or "gm2: "), and the message.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Warning {
+    pub code: WarningCode,
+    pub message: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelKind>,
+}
+
+impl Warning {
+    /// A warning about no particular model.
+    pub fn new(code: WarningCode, message: impl Into<String>) -> Self {
+        Warning { code, message: message.into(), model: None }
+    }
+    /// A warning about the fit of `model`: the message is "<model>: <text>".
+    pub fn about(model: ModelKind, code: WarningCode, text: impl fmt::Display) -> Self {
+        Warning { code, message: format!("{model}: {text}"), model: Some(model) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_warning_is_code_message_and_model_in_json() {
+        let w = Warning::about(ModelKind::Gm1, WarningCode::PlateauNotSeen, "β rests on the segment length");
+        assert_eq!(
+            serde_json::to_value(&w).unwrap(),
+            serde_json::json!({"code": "plateau_not_seen", "message": "gm1: β rests on the segment length", "model": "gm1"})
+        );
+        let w = Warning::new(WarningCode::PoorChi2, "fits poorly");
+        assert_eq!(serde_json::to_value(&w).unwrap(), serde_json::json!({"code": "poor_chi2", "message": "fits poorly"}));
+    }
+}
