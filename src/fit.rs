@@ -593,12 +593,20 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
 /// Which model to report as selected: `"auto"` (by AICc, see the module docs) or one model's
 /// code (`"gm1"`: the second order is then not fitted; `"gm2"`: selected when it can be fitted).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(into = "&'static str", try_from = "String")]
 pub enum ModelChoice {
     #[default]
     Auto,
-    #[serde(untagged)]
     Only(ModelKind),
+}
+
+impl From<ModelChoice> for &'static str {
+    fn from(c: ModelChoice) -> Self {
+        match c {
+            ModelChoice::Auto => "auto",
+            ModelChoice::Only(m) => m.code(),
+        }
+    }
 }
 
 impl std::str::FromStr for ModelChoice {
@@ -608,6 +616,13 @@ impl std::str::FromStr for ModelChoice {
             "auto" => Ok(ModelChoice::Auto),
             m => m.parse().map(ModelChoice::Only).map_err(|_| format!("model must be gm1, gm2 or auto, not {s:?}")),
         }
+    }
+}
+
+impl TryFrom<String> for ModelChoice {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
     }
 }
 
@@ -931,4 +946,20 @@ pub fn curve(r: &RawFit, dt: f64, omega: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64
         hi.push((c[i] + 1.96 * sd).exp());
     }
     (c.iter().map(|v| v.exp()).collect(), lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn model_choice_is_auto_or_a_model_code() {
+        for (text, c) in [("auto", ModelChoice::Auto), ("gm1", ModelChoice::Only(ModelKind::Gm1)), ("gm2", ModelChoice::Only(ModelKind::Gm2))] {
+            assert_eq!(serde_json::from_value::<ModelChoice>(text.into()).unwrap(), c);
+            assert_eq!(serde_json::to_value(c).unwrap(), text);
+            assert_eq!(text.parse::<ModelChoice>().unwrap(), c);
+        }
+        let e = serde_json::from_str::<FitOptions>(r#"{"model": "gm3"}"#).unwrap_err().to_string();
+        assert!(e.contains("gm1, gm2 or auto"), "{e}");
+    }
 }

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// Which Gauss–Markov model: first order (`gm1`, eq. 11) or second order (`gm2`, eq. 9). The
 /// code is the spelling of JSON, the CLI and the page.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(into = "&'static str", try_from = "String")]
 pub enum ModelKind {
     Gm1,
     Gm2,
@@ -23,6 +23,19 @@ impl ModelKind {
             ModelKind::Gm1 => "gm1",
             ModelKind::Gm2 => "gm2",
         }
+    }
+}
+
+impl From<ModelKind> for &'static str {
+    fn from(m: ModelKind) -> Self {
+        m.code()
+    }
+}
+
+impl TryFrom<String> for ModelKind {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
     }
 }
 

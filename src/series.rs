@@ -209,6 +209,7 @@ pub enum DiagnosticKind {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Diagnostic {
+    /// The code of a [`crate::codes::Reason`] or a [`crate::codes::Note`].
     pub reason: &'static str,
     pub kind: DiagnosticKind,
     pub count: u64,

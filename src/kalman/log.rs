@@ -160,7 +160,7 @@ impl FilterLogOptions {
 
 /// Where a model (or a velocity noise) the filter uses comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(into = "&'static str")]
 pub enum ModelSource {
     /// From the log's identification.
     Identified,
@@ -177,6 +177,12 @@ impl ModelSource {
             ModelSource::Given => "given",
             ModelSource::Table2 => "table2",
         }
+    }
+}
+
+impl From<ModelSource> for &'static str {
+    fn from(s: ModelSource) -> Self {
+        s.code()
     }
 }
 
