@@ -21,6 +21,20 @@ STATIC = os.path.join(ROOT, "..", "shared", "data", "nmea", "static")
 BIN = os.path.join(ROOT, "target", "release", "gpsnoise")
 
 
+# The warning codes (src/codes.rs) the table shows, by the kind it names.
+KINDS = {
+    "beta_at_lower_bound": "bound",
+    "beta_at_upper_bound": "bound",
+    "plateau_not_seen": "plateau not seen",
+    "model_explains_little": "slow part not described",
+    "beta_not_determined": "β undetermined",
+    "too_few_bins": "too few bins",
+    "poor_chi2": "poor χ²",
+    "position_held": "position held",
+    "record_too_short": "1/β > record/10",
+}
+
+
 def run(args):
     return json.loads(subprocess.run([BIN] + args, check=True, capture_output=True, text=True).stdout)
 
@@ -64,17 +78,7 @@ def main():
                 needs, trs = hours(need), hours(tr)
             else:
                 sig = bet = cr = needs = trs = "–"
-            warn = "; ".join(w.split(":")[0] if w.startswith("gm") else w.split(" (")[0] for w in f["warnings"])
-            kinds = sorted({k for k in (
-                "bound" if any("bound" in w for w in f["warnings"]) else None,
-                "plateau not seen" if any("hardly seen" in w for w in f["warnings"]) else None,
-                "slow part not described" if any("model's variance" in w for w in f["warnings"]) else None,
-                "β undetermined" if any("standard error is" in w for w in f["warnings"]) else None,
-                "too few bins" if any("frequency bins" in w for w in f["warnings"]) else None,
-                "poor χ²" if any("fits poorly" in w for w in f["warnings"]) else None,
-                "position held" if any("held its position" in w for w in f["warnings"]) else None,
-                "1/β > record/10" if any("tenth of the record" in w for w in f["warnings"]) else None,
-            ) if k})
+            kinds = sorted({KINDS[w["code"]] for w in f["warnings"] if w["code"] in KINDS})
             print(f"| {name} | {rec} | {runs} | {seg} | {axis} | {sig} | {bet} | {cr} | {needs} | {trs} | {', '.join(kinds) or 'none'} |")
     return 0
 
