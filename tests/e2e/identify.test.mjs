@@ -12,11 +12,12 @@
 //   options: equal to 1e−6 relative (the native and wasm builds differ in the last digits of their
 //   floating point), second-order parameters to 1e−3 where they are determined and not at all where
 //   the core says they are not (the objective is flat there: both builds stop somewhere on it);
-// - the warnings listed against the CLI's, in order, word for word (numbers masked only in
-//   second-order warnings, for the same reason);
+// - the warnings listed against the CLI's, in order, by code and word for word (numbers masked
+//   only in second-order warnings, for the same reason); each shown warning's code is its
+//   data-code, its message its data-value;
 // - the sample against the truth it was simulated from (the paper's Table 2): σ and β within
 //   3 standard errors, or, at the automatic segment length, flagged by the core's own warning that β
-//   rests on the segment length (east of the seed-1 sample is 3.1 se low there);
+//   rests on the segment length (plateau_not_seen; east of the seed-1 sample is 3.1 se low there);
 // - the exports (CSV, JSON) against the displayed full-precision values.
 
 import { test, before, after } from 'node:test';
@@ -71,8 +72,14 @@ after(() => {
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
-// This view's [data-out] values; a failed recomputation quotes the view's first 600 characters.
-const outputs = (page) => viewOutputs(page, 'identify');
+// This view's [data-out] values, a warning's as { code, message } (its data-code and data-value);
+// a failed recomputation quotes the view's first 600 characters.
+async function outputs(page) {
+  const out = await viewOutputs(page, 'identify');
+  const shown = await page.$$eval('#view-identify [data-out][data-code]', (els) => els.map((e) => [e.dataset.out, { code: e.dataset.code, message: e.dataset.value }]));
+  for (const [k, w] of shown) out.set(k, w);
+  return out;
+}
 const recompute = (page, view, action) => recomputeView(page, view, action, { maxText: 600 });
 
 const getPath = (o, p) => p.split('.').reduce((v, k) => (v == null ? undefined : v[k]), o);
@@ -87,30 +94,35 @@ function close(got, want, rel, what) {
 
 const STALE = ' (if the CLI and the page disagree in kind, check that target/release/gpsnoise and pkg/ were built from the same sources: bash scripts/build.sh)';
 const undetermined = (v, se) => !isNum(se) || Math.abs(se) > Math.abs(v);
+/** The warnings shown for an axis, in order, as { code, message }. */
 const warningsShown = (out, axis) => {
   const list = [];
   for (let i = 0; out.has(`fit.${axis}.warnings.${i}`); i++) list.push(out.get(`fit.${axis}.warnings.${i}`));
   return list;
 };
+/** A core result's warnings as the page shows them: code and message (not the `model` field). */
+const codeAndMessage = (list) => list.map(({ code, message }) => ({ code, message }));
 
 /**
- * The warnings shown against the CLI's, in order: word for word, numbers masked only in warnings
- * about the second order. With `loose` (fits on bounds or flat objectives): only the first order's
- * warnings ("gm1: …"), numbers masked, because an undetermined second-order fit can end at another
- * point of its flat objective in the native and the wasm build, and then, say, have a fast pole
- * beyond Nyquist, or lower AICc, in one of them only.
+ * Warnings (`got`: shown, or the wasm core's) against the CLI's (`want`), in order: the same
+ * codes, and the messages word for word, numbers masked only in warnings about the second order
+ * (CLI `model` "gm2"). With `loose` (fits on bounds or flat objectives; `got` must then be the
+ * wasm core's, which carries `model`): only the first order's warnings (`model` "gm1"), numbers
+ * masked, because an undetermined second-order fit can end at another point of its flat objective
+ * in the native and the wasm build, and then, say, have a fast pole beyond Nyquist, or lower AICc,
+ * in one of them only.
  */
 function sameWarnings(got, want, what, { loose = false } = {}) {
   if (loose) {
-    got = got.filter((w) => String(w).startsWith('gm1:'));
-    want = want.filter((w) => w.startsWith('gm1:'));
+    got = got.filter((w) => w.model === 'gm1');
+    want = want.filter((w) => w.model === 'gm1');
   }
-  const masked = loose;
-  assert.equal(got.length, want.length, `${what}: ${got.length} warnings shown ${JSON.stringify(got)}, the CLI has ${want.length}: ${JSON.stringify(want)}${STALE}`);
+  const codes = (list) => list.map((w) => w.code);
+  assert.deepEqual(codes(got), codes(want), `${what}: warnings ${JSON.stringify(got)}, the CLI has ${JSON.stringify(want)}${STALE}`);
   const mask = (s) => String(s).replace(/[-+]?\d+(\.\d+)?(e[-+]?\d+)?/gi, '#');
   want.forEach((w, i) => {
-    if (got[i] === w) return;
-    assert.ok((masked || w.startsWith('gm2:')) && mask(got[i]) === mask(w), `${what}: warning ${i} shown "${got[i]}", the CLI has "${w}"`);
+    if (got[i].message === w.message) return;
+    assert.ok((loose || w.model === 'gm2') && mask(got[i].message) === mask(w.message), `${what}: warning ${i} (${w.code}) shown "${got[i].message}", the CLI has "${w.message}"`);
   });
 }
 
@@ -129,7 +141,7 @@ function checkAgainstCli(out, cliA, what, { strict = false } = {}) {
     }
     const tag = `${what} ${axis}`;
     assert.equal(out.get(`fit.${axis}.selected`), f.selected ?? '', `${tag}: the selected model`);
-    if (strict) assert.deepEqual(warningsShown(out, axis), f.warnings, `${tag}: the warnings`);
+    if (strict) assert.deepEqual(warningsShown(out, axis), codeAndMessage(f.warnings), `${tag}: the warnings`);
     else sameWarnings(warningsShown(out, axis), f.warnings, tag);
     assert.equal(out.get(`fit.${axis}.n_warnings`), f.warnings.length, `${tag}: the warning count`);
     close(out.get(`fit.${axis}.record_s`), f.record_s, 1e-12, `${tag} record_s`);
@@ -211,7 +223,7 @@ test('the Identification view of the sample: fits equal the CLI\'s, σ and β ne
     for (const axis of AXES) {
       assert.ok(['gm1', 'gm2'].includes(out.get(`fit.${axis}.selected`)), `${axis}: a model is selected`);
       const z = zScores(out, axis);
-      const flagged = warningsShown(out, axis).some((w) => /\u03b2 rests on the segment length/.test(w));
+      const flagged = warningsShown(out, axis).some((w) => w.code === 'plateau_not_seen');
       assert.ok((Math.abs(z.sigma) <= 3 && Math.abs(z.beta) <= 3) || flagged,
         `${axis}: σ ${z.sigma.toFixed(2)} se and β ${z.beta.toFixed(2)} se from the truth, and no warning says β is unreliable`);
     }
@@ -269,13 +281,13 @@ test('the Identification view of the sample: fits equal the CLI\'s, σ and β ne
         assert.equal(Number(r[head.indexOf(col)]), out.get(`fit.${axis}.${key}`), `CSV ${axis} ${col}`);
       }
       assert.equal(r[head.indexOf('selected')], out.get(`fit.${axis}.selected`), `CSV ${axis} selected`);
-      assert.equal(r[head.indexOf('warnings')], warningsShown(out, axis).join(' | '), `CSV ${axis} warnings`);
+      assert.equal(r[head.indexOf('warnings')], warningsShown(out, axis).map((w) => w.message).join(' | '), `CSV ${axis} warnings`);
     }
     const json = JSON.parse(await downloadText(page, 'Download JSON'));
     for (const axis of AXES) {
       assert.equal(json.fits[axis].gm1.sigma_m, out.get(`fit.${axis}.gm1.sigma_m`), `JSON ${axis} σ`);
       assert.equal(json.fits[axis].gm1.beta_per_s_se, out.get(`fit.${axis}.gm1.beta_per_s_se`), `JSON ${axis} se(β)`);
-      assert.deepEqual(json.fits[axis].warnings, warningsShown(out, axis), `JSON ${axis} warnings`);
+      assert.deepEqual(codeAndMessage(json.fits[axis].warnings), warningsShown(out, axis), `JSON ${axis} warnings`);
     }
 
     // Longer segments (32 768 samples, 9.1 h): recomputed in the worker; equal to the CLI's with
@@ -361,7 +373,8 @@ test('a real log (u-blox F9K, 29 min at 1 Hz): results and their warnings as the
       // Most of these fits sit on bounds or on flat objectives, where the native and the wasm build
       // stop at different points (and can then choose another model): every number and warning
       // against the page's own core run here; against the CLI, the first-order fit's warnings
-      // (numbers masked; see sameWarnings).
+      // (numbers masked; see sameWarnings), taken from that core run, which equals the page's and
+      // says which fit each warning is about.
       const w = await analyzeWasm(f);
       checkAgainstCli(o, w, name, { strict: true });
       const c = analyzeCli(f);
@@ -369,7 +382,7 @@ test('a real log (u-blox F9K, 29 min at 1 Hz): results and their warnings as the
         if (c.fits[axis]) {
           assert.ok(o.has(`fit.${axis}.selected`), `${name} ${axis}: shown`);
           if (o.get(`fit.${axis}.selected`) === (c.fits[axis].selected ?? '')) {
-            sameWarnings(warningsShown(o, axis), c.fits[axis].warnings, `${name} ${axis}`, { loose: true });
+            sameWarnings(w.fits[axis].warnings, c.fits[axis].warnings, `${name} ${axis}`, { loose: true });
           }
           if (w.fits[axis]?.selected) fitted++;
         } else if (c.errors[axis]) {
