@@ -59,3 +59,14 @@ fn binding_analyze_equals_the_core() {
     let bad = js_sys::JSON::parse(r#"{"psd": {"nperseg": 1024}, "fitt": {}}"#).unwrap();
     assert!(gpsnoise::wasm::analyze(&bytes, bad).is_err(), "a misspelt option is refused");
 }
+
+/// The binding's `table2` against the paper's Table 2 as printed (σ m, β /s per axis).
+#[wasm_bindgen_test]
+fn binding_table2_is_the_papers() {
+    let js = gpsnoise::wasm::table2().unwrap();
+    let t: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&js).unwrap())).unwrap();
+    for (axis, sigma, beta) in [("north", 4.053, 0.0023), ("east", 3.023, 0.0020), ("up", 10.93, 0.0016)] {
+        assert_eq!((t[axis]["sigma_m"].as_f64(), t[axis]["beta_per_s"].as_f64()), (Some(sigma), Some(beta)), "{axis}");
+    }
+    assert_eq!(t["vel_sigma_mps"].as_f64(), Some(0.03));
+}
