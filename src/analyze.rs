@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::fit::{self, Bode, FitOptions, Flatness, SeriesFit};
+use crate::grid::{self, AxisGrid};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
 use crate::sim::{self, AxisModel};
@@ -245,7 +246,7 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         if !s.column(axis).iter().any(|v| v.is_finite()) {
             continue;
         }
-        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| analyze_axis(&x, dt, off, o, o.seed.wrapping_add(i as u64)));
+        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|g| analyze_axis(&g.values, g.dt_s, g.off_grid, o, o.seed.wrapping_add(i as u64)));
         match r {
             Ok(v) => {
                 a.fits.insert(axis.name(), v);
@@ -260,7 +261,7 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         if !s.column(axis).iter().any(|v| v.is_finite()) {
             continue;
         }
-        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| {
+        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|AxisGrid { values: x, dt_s: dt, off_grid: off }| {
             let p = psd::welch(&x, dt, &o.psd).map_err(|e| e.to_string())?;
             let bins = fit::bins_from_psd(&p, &o.fit.bins);
             let fl = fit::flatness(&bins, dt, sd(&x)).ok_or("too few frequency bins for the flatness test")?;

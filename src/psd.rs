@@ -13,10 +13,10 @@
 //!   periodic "DFT-even" Hann w_n = ½ − ½cos(2πn/L) as scipy's `get_window('hann', L)`, or
 //!   rectangular), real FFT X_k = Σ w_n x_n e^{−2πikn/L} (unnormalised, RustFFT's convention),
 //!   then S_k = Δt |X_k|² / Σw_n². The estimate is the plain mean over all segments.
-//! - **Gaps**: NaN samples mark missing epochs (see [`on_grid`]). The series is split into
-//!   contiguous runs; segments lie inside one run and never straddle a gap; nothing is
-//!   interpolated. Runs shorter than one segment and the tail of each run past its last segment
-//!   are counted in `n_samples_unused`.
+//! - **Gaps**: NaN samples mark missing epochs (see [`crate::grid::on_grid`]). The series is
+//!   split into contiguous runs; segments lie inside one run and never straddle a gap; nothing
+//!   is interpolated. Runs shorter than one segment and the tail of each run past its last
+//!   segment are counted in `n_samples_unused`.
 //! - **Confidence**: the mean of K segment periodograms is taken as S·χ²_ν/ν with the
 //!   equivalent degrees of freedom ν of the window and overlap (Percival & Walden 1993,
 //!   eq. 292b, summed over runs): ν = 2K² / (K + 2 Σ_runs Σ_{m=1}^{K_r−1} (K_r − m) ρ(m)²),
@@ -244,63 +244,6 @@ pub fn runs(x: &[f64]) -> Vec<(usize, usize)> {
         out.push((s, x.len() - s));
     }
     out
-}
-
-/// Largest number of grid points [`on_grid`] makes (4·10⁸ samples, 3.2 GB).
-pub const MAX_GRID: f64 = 4e8;
-
-/// Places samples taken at times `t_s` on the regular grid t₀ + kΔt, NaN where no sample
-/// falls. The grid's phase is the most common phase of the times (so that a few epochs at odd
-/// fractions of a second, as some receivers give around their first fix, do not shift it) and
-/// it starts at the earliest sample (so a log whose clock stepped back still has one grid). A
-/// sample more than Δt/4 from its grid point, or a second one on a point already taken, is
-/// left out and counted in the second value (never silently moved).
-pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<(Vec<f64>, usize), PsdError> {
-    if !(dt_s.is_finite() && dt_s > 0.0) {
-        return Err(PsdError::BadInterval(dt_s));
-    }
-    if t_s.len() != x.len() {
-        return Err(PsdError::BadOption(format!("t_s has {} values but x has {}", t_s.len(), x.len())));
-    }
-    let finite = || t_s.iter().zip(x).filter(|(t, v)| t.is_finite() && v.is_finite()).map(|(t, _)| *t);
-    let Some(t_min) = finite().reduce(f64::min) else { return Ok((Vec::new(), 0)) };
-    let t_max = finite().fold(t_min, f64::max);
-    if (t_max - t_min) / dt_s + 1.0 > MAX_GRID {
-        return Err(PsdError::BadOption(format!("times from {t_min} s to {t_max} s at {dt_s} s make more than {MAX_GRID:e} grid points")));
-    }
-    // The most common phase, from a 20-bin histogram of (t − t_min)/Δt mod 1.
-    const BINS: usize = 20;
-    let mut hist = [(0usize, 0.0f64); BINS];
-    for t in finite() {
-        let f = ((t - t_min) / dt_s).rem_euclid(1.0);
-        let b = ((f * BINS as f64) as usize).min(BINS - 1);
-        hist[b].0 += 1;
-        hist[b].1 += f;
-    }
-    let (count, sum) = hist.iter().copied().max_by_key(|h| h.0).unwrap_or((1, 0.0));
-    let t_ref = t_min + sum / count.max(1) as f64 * dt_s;
-    let k_of = |t: f64| ((t - t_ref) / dt_s).round();
-    let on = |t: f64| (t - t_ref - k_of(t) * dt_s).abs() <= 0.25 * dt_s;
-    let k_lo = finite().filter(|&t| on(t)).map(k_of).fold(f64::INFINITY, f64::min);
-    let k_hi = finite().filter(|&t| on(t)).map(k_of).fold(f64::NEG_INFINITY, f64::max);
-    if k_lo > k_hi {
-        return Ok((Vec::new(), finite().count()));
-    }
-    let mut out = vec![f64::NAN; (k_hi - k_lo) as usize + 1];
-    let mut left_out = 0;
-    for (&t, &v) in t_s.iter().zip(x) {
-        if !t.is_finite() || !v.is_finite() {
-            continue;
-        }
-        let k = k_of(t);
-        let i = (k - k_lo) as usize;
-        if (t - t_ref - k * dt_s).abs() > 0.25 * dt_s || !out[i].is_nan() {
-            left_out += 1;
-            continue;
-        }
-        out[i] = v;
-    }
-    Ok((out, left_out))
 }
 
 fn segments_in(len: usize, l: usize, step: usize) -> usize {
@@ -664,21 +607,6 @@ mod tests {
         let n = f64::NAN;
         assert_eq!(runs(&[1.0, 2.0, n, 3.0, n, n, 4.0, 5.0, 6.0]), vec![(0, 2), (3, 1), (6, 3)]);
         assert_eq!(runs(&[n, n]), vec![]);
-    }
-
-    #[test]
-    fn on_grid_places_and_counts() {
-        let (g, left) = on_grid(&[10.0, 11.0, 13.02, 13.4, 14.0, 14.0], &[1.0, 2.0, 3.0, 9.0, 4.0, 5.0], 1.0).unwrap();
-        assert_eq!(left, 2); // 13.4 is off the grid, the second 14.0 a duplicate
-        assert_eq!(g.len(), 5);
-        assert!(g[2].is_nan());
-        assert_eq!((g[0], g[1], g[3], g[4]), (1.0, 2.0, 3.0, 4.0));
-        // A clock step back: the grid starts at the earliest time.
-        let (g, left) = on_grid(&[5.0, 6.0, 4.0, 7.0], &[1.0, 2.0, 0.5, 3.0], 1.0).unwrap();
-        assert_eq!((g, left), (vec![0.5, 1.0, 2.0, 3.0], 0));
-        // An early epoch at an odd fraction does not shift the grid: it is left out, counted.
-        let (g, left) = on_grid(&[9.348, 10.0, 11.0, 12.0, 13.0], &[9.0, 1.0, 2.0, 3.0, 4.0], 1.0).unwrap();
-        assert_eq!((g, left), (vec![1.0, 2.0, 3.0, 4.0], 1));
     }
 
     #[test]

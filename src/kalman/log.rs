@@ -5,7 +5,7 @@
 //! # The model of one axis
 //!
 //! The log's North/East/Up error series ([`crate::series::Series`], on its regular grid by
-//! [`crate::axis_on_grid`]) are measurements of the receiver's true position p (relative to the
+//! [`crate::grid::axis_on_grid`]) are measurements of the receiver's true position p (relative to the
 //! reference) plus a first-order Gauss-Markov error e: z_pos = p + e, with σ, β from
 //! identification ([`crate::analyze::analyze_series`]: `fits[axis].fit.gm1`) or given by hand,
 //! discretised exactly at the log's interval Δt: Ψ = e^{−βΔt}, V = σ²(1−Ψ²) (the driving noise
@@ -60,6 +60,7 @@ use super::core::Gauss;
 use super::{smoother, AxisModel};
 use crate::analyze::{self, AnalyzeOptions};
 use crate::fit::{FitOptions, Gm1Fit};
+use crate::grid::{self, AxisGrid};
 use crate::psd::PsdOptions;
 use crate::series::{Axis, Series, Summary};
 
@@ -367,7 +368,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         }
         // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
         // heights in a 10 Hz log), the velocity on the same grid.
-        let r = crate::axis_on_grid(&out.summary, s, AXES[i]).and_then(|(z, dt_axis, off)| {
+        let r = grid::axis_on_grid(&out.summary, s, AXES[i]).and_then(|AxisGrid { values: z, dt_s: dt_axis, off_grid: off }| {
             if off > 0 {
                 warnings.push(format!("{off} epochs off the regular grid were left out"));
             }
@@ -375,7 +376,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                 warnings.push(format!("{name} is sampled every {dt_axis} s, more slowly than the log ({dt} s): filtered on its own grid"));
             }
             let zv = match vel {
-                Some(_) => crate::psd::on_grid(&s.t_s, s.column(VEL[i]), dt_axis).map_err(|e| e.to_string())?.0,
+                Some(_) => grid::on_grid(&s.t_s, s.column(VEL[i]), dt_axis).map_err(|e| e.to_string())?.0,
                 None => vec![f64::NAN; z.len()],
             };
             let zv = if zv.len() == z.len() { zv } else { vec![f64::NAN; z.len()] };

@@ -1,15 +1,20 @@
-//! Binding of spectra, Allan deviation, autocorrelation and the planner: `onGrid`, `psd`,
-//! `allan`, `acf`, `plan`, `planMonteCarlo`, `planFigure`. Columns come back as
+//! Binding of gridding, spectra, Allan deviation, autocorrelation and the planner: `onGrid`,
+//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planMonteCarlo`, `planFigure`. Columns come back as
 //! `Float64Array`s; everything else is the object `gpsnoise … --json` prints.
 
 use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
 use super::{options, set, to_js};
-use crate::{allan, plan, psd};
+use crate::series::Axis;
+use crate::{allan, grid, plan, psd};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &str = r#"
+/** A column of a log: the CLI's --axis names. */
+export type AxisName = "north" | "east" | "up" | "vel-north" | "vel-east" | "vel-up";
+/** One axis on its regular grid: `values` every `dt_s` (its own interval), NaN at missing epochs. */
+export interface AxisGrid { values: Float64Array; dt_s: number; off_grid: number }
 /** Options of `psd`: give nperseg or n_segments (default: a power of two giving ≥ 8 segments). */
 export interface PsdOptions {
   nperseg?: number; n_segments?: number;
@@ -61,8 +66,21 @@ fn columnar<T: serde::Serialize>(v: &T, cols: &[(&str, &[f64])], nested: Option<
 /// Places samples taken at `t_s` on the grid t₀ + kΔt, NaN where none falls (gaps).
 #[wasm_bindgen(js_name = onGrid)]
 pub fn on_grid(t_s: &[f64], x: &[f64], dt_s: f64) -> Result<Float64Array, JsError> {
-    let (g, _) = psd::on_grid(t_s, x, dt_s).map_err(err)?;
+    let (g, _) = grid::on_grid(t_s, x, dt_s).map_err(err)?;
     Ok(Float64Array::from(g.as_slice()))
+}
+
+/// One column of a read log (`values` at the times `t_s`, as in `LogReader`'s series) on the
+/// regular grid of its own interval, given the log's nominal interval (`summary.interval_s`):
+/// the grid every `gpsnoise` command analyses (an axis sampled more slowly than the log, as 1 Hz
+/// heights in a 10 Hz log, gets its own interval; a time line a date jump stretched is an
+/// error). `axis` names the column in messages.
+#[wasm_bindgen(js_name = axisOnGrid, unchecked_return_type = "AxisGrid")]
+pub fn axis_on_grid(t_s: &[f64], values: &[f64], interval_s: Option<f64>, #[wasm_bindgen(unchecked_param_type = "AxisName")] axis: &str) -> Result<JsValue, JsError> {
+    let axis = Axis::parse(axis).ok_or_else(|| JsError::new(&format!("unknown axis {axis:?}: one of {}", Axis::ALL.map(Axis::name).join(", "))))?;
+    let mut g = grid::column_on_grid(interval_s, t_s, values, axis).map_err(err)?;
+    let values = std::mem::take(&mut g.values);
+    columnar(&g, &[("values", &values)], None)
 }
 
 /// Welch/Bartlett PSD of a series sampled every `dt_s` (NaN = gap): the object of

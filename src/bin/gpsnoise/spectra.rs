@@ -5,7 +5,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use gpsnoise::series::{self, Axis};
-use gpsnoise::{allan, epochs, plan, psd, LogOptions};
+use gpsnoise::{allan, epochs, grid, plan, psd, LogOptions};
 
 use super::{parse_f64, read_input, value};
 
@@ -68,7 +68,7 @@ fn load(src: Source) -> Result<Input, String> {
             if !series::usable(&s) {
                 return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
             }
-            let (x, dt_s, off) = gpsnoise::axis_on_grid(&s, &ser, axis).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
+            let grid::AxisGrid { values: x, dt_s, off_grid: off } = grid::axis_on_grid(&s, &ser, axis).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
             let mut what = format!("{} {} error", file.to_string_lossy(), axis.name());
             if off > 0 {
                 what.push_str(&format!(" ({off} epochs off the {dt_s} s grid left out)"));
