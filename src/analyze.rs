@@ -120,13 +120,78 @@ fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
     }
 }
 
+/// What a simulation reads of one axis' fit: the selected order and each order's model. Made
+/// from a [`SeriesFit`], or read from the object `analyze --json` prints under `fits[axis]`
+/// (its other fields are ignored), so that a caller holding only that object (the page)
+/// simulates through the same [`selected_model`].
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+pub struct FitModels {
+    pub selected: Option<String>,
+    #[serde(default, deserialize_with = "first_order")]
+    pub gm1: Option<AxisModel>,
+    #[serde(default, deserialize_with = "second_order")]
+    pub gm2: Option<AxisModel>,
+}
+
+impl From<&SeriesFit> for FitModels {
+    fn from(f: &SeriesFit) -> Self {
+        FitModels {
+            selected: f.selected.map(str::to_owned),
+            gm1: f.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
+            gm2: f.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
+        }
+    }
+}
+
+/// The parameters of a printed `gm1` fit (its standard errors, forms and statistics ignored).
+fn first_order<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<AxisModel>, D::Error> {
+    #[derive(Deserialize)]
+    struct P {
+        sigma_m: f64,
+        beta_per_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    }
+    let p: Option<P> = Option::deserialize(d)?;
+    Ok(p.map(|P { sigma_m, beta_per_s, white_m }| AxisModel::Gm1 { sigma_m, beta_per_s, white_m }))
+}
+
+/// The parameters of a printed `gm2` fit (its standard errors, forms and statistics ignored).
+fn second_order<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<AxisModel>, D::Error> {
+    #[derive(Deserialize)]
+    struct P {
+        a: f64,
+        b: f64,
+        zeta: f64,
+        omega_n_rad_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    }
+    let p: Option<P> = Option::deserialize(d)?;
+    Ok(p.map(|P { a, b, zeta, omega_n_rad_s, white_m }| AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m }))
+}
+
 /// The model of the selected fit, for simulation.
-pub fn selected_model(f: &SeriesFit) -> Option<AxisModel> {
-    match f.selected {
-        Some("gm1") => f.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
-        Some("gm2") => f.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
+pub fn selected_model(f: &FitModels) -> Option<AxisModel> {
+    match f.selected.as_deref() {
+        Some("gm1") => f.gm1,
+        Some("gm2") => f.gm2,
         _ => None,
     }
+}
+
+/// The simulation beside the data that [`Simulation`] summarises: `model` (the
+/// [`selected_model`]) over as many samples as `grid` has, at the grid's interval `dt_s`, from
+/// `seed`, with the data's gaps (NaN where `grid` is NaN, so that both autocorrelations see the
+/// same pairs).
+pub fn simulate_beside(model: AxisModel, grid: &[f64], dt_s: f64, seed: u64) -> Vec<f64> {
+    let mut s = sim::series(model, dt_s, grid.len(), seed);
+    for (v, d) in s.iter_mut().zip(grid) {
+        if !d.is_finite() {
+            *v = f64::NAN;
+        }
+    }
+    s
 }
 
 fn sd(x: &[f64]) -> f64 {
@@ -207,14 +272,8 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         Some("gm2") => fit::bode(None, f.gm2.as_ref(), w0 / 10.0, nyq, 100),
         _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
     };
-    let simulation = selected_model(&f).map(|m| {
-        // The same gaps as the data, so both ACFs see the same pairs.
-        let mut s = sim::series(m, dt, x.len(), seed);
-        for (v, d) in s.iter_mut().zip(x) {
-            if !d.is_finite() {
-                *v = f64::NAN;
-            }
-        }
+    let simulation = selected_model(&FitModels::from(&f)).map(|m| {
+        let s = simulate_beside(m, x, dt, seed);
         let tc = f.gm1.as_ref().map_or(100.0 * dt, |g| g.time_constant_s);
         let max_lag_s = (5.0 * tc).min(record_s / 4.0);
         let ao = allan::AcfOptions { max_lag_s: Some(max_lag_s) };
@@ -318,4 +377,38 @@ pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport,
         curves: a.curves,
         bode: a.bode,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_models_are_read_back_from_a_printed_fit() {
+        // A fit as `analyze --json` prints it under fits[axis], abridged: the fields a
+        // simulation does not read (null standard errors, forms, bins) are ignored.
+        let printed = r#"{"selected": "gm2", "warnings": ["w"], "bins": {"omega_rad_s": [0.1, 0.2]},
+            "gm1": {"sigma_m": 2.0, "beta_per_s": 0.01, "beta_per_s_se": null, "white_m": 0.1, "discrete": {"psi": 0.99}},
+            "gm2": {"a": 1.0, "b": 0.02, "zeta": 1.5, "omega_n_rad_s": 0.03, "white_m": 0.0, "poles_rad_s": null}}"#;
+        let f: FitModels = serde_json::from_str(printed).unwrap();
+        assert_eq!(selected_model(&f), Some(AxisModel::Gm2 { a: 1.0, b: 0.02, zeta: 1.5, omega_n_rad_s: 0.03, white_m: 0.0 }));
+        let f = FitModels { selected: Some("gm1".into()), ..f };
+        assert_eq!(selected_model(&f), Some(AxisModel::Gm1 { sigma_m: 2.0, beta_per_s: 0.01, white_m: 0.1 }));
+        for nothing in [r#"{"selected": null, "gm1": null, "gm2": null}"#, r#"{"selected": "gm2", "gm1": {"sigma_m": 1, "beta_per_s": 1}}"#, "{}"] {
+            assert_eq!(selected_model(&serde_json::from_str(nothing).unwrap()), None, "{nothing}");
+        }
+        assert!(serde_json::from_str::<FitModels>(r#"{"selected": "gm1", "gm1": {"sigma_m": 1}}"#).is_err(), "a model without β");
+    }
+
+    #[test]
+    fn the_simulation_beside_has_the_gaps_of_the_data() {
+        let m = AxisModel::gm1(2.0, 0.05);
+        let grid: Vec<f64> = (0..1000).map(|k| if (300..350).contains(&k) || k == 999 { f64::NAN } else { 1.0 }).collect();
+        let s = simulate_beside(m, &grid, 0.5, 7);
+        assert_eq!(s.len(), grid.len());
+        assert!(s.iter().zip(&grid).all(|(v, d)| v.is_nan() == d.is_nan()));
+        // Elsewhere the simulator's own draws at the grid's interval, gaps or not.
+        let whole = sim::series(m, 0.5, grid.len(), 7);
+        assert!(s.iter().zip(&whole).all(|(v, w)| v.is_nan() || v == w));
+    }
 }

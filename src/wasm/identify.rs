@@ -1,11 +1,11 @@
-//! Binding of identification: `analyze`, `fit`, `simulateModel`. The results are the objects
-//! `gpsnoise analyze --json` and `gpsnoise fit --json` print (their columns are short: bins,
-//! curves, Bode, thinned autocorrelations); the simulated series is a `Float64Array`.
+//! Binding of identification: `analyze`, `fit`, `simulateModel`, `simulateBeside`. The results
+//! are the objects `gpsnoise analyze --json` and `gpsnoise fit --json` print (their columns are
+//! short: bins, curves, Bode, thinned autocorrelations); simulated series are `Float64Array`s.
 
-use js_sys::Float64Array;
+use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
-use super::{options, to_js};
+use super::{options, set, to_js};
 use crate::analyze::{self, AnalyzeOptions, FitSeriesOptions};
 use crate::sim::{self, AxisModel};
 
@@ -21,6 +21,12 @@ export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | 
 /** An axis error model: first order {sigma_m, beta_per_s} or second order {a, b, zeta, omega_n_rad_s}, each with white_m. */
 export type AxisModel = { sigma_m: number; beta_per_s: number; white_m?: number }
   | { a: number; b: number; zeta: number; omega_n_rad_s: number; white_m?: number };
+/** What `simulateBeside` reads of one axis' fit: `analyze(…).fits[axis]` as it is (other fields ignored). */
+export interface AxisFit {
+  selected: "gm1" | "gm2" | null;
+  gm1?: { sigma_m: number; beta_per_s: number; white_m?: number } | null;
+  gm2?: { a: number; b: number; zeta: number; omega_n_rad_s: number; white_m?: number } | null;
+}
 "#;
 
 /// Summary, spectra and fits of every axis of a log: the object of `gpsnoise analyze --json`.
@@ -44,9 +50,30 @@ pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ p
 pub fn simulate_model(#[wasm_bindgen(unchecked_param_type = "AxisModel")] model_js: JsValue, dt_s: f64, n: usize, seed: u64) -> Result<Float64Array, JsError> {
     let text: String = js_sys::JSON::stringify(&model_js).map_err(|_| JsError::new("bad model"))?.into();
     let m: AxisModel = serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad model: {e}")))?;
+    check_simulation(m, dt_s, n)?;
+    Ok(Float64Array::from(sim::series(m, dt_s, n, seed).as_slice()))
+}
+
+fn check_simulation(m: AxisModel, dt_s: f64, n: usize) -> Result<(), JsError> {
     m.validate().map_err(|e| JsError::new(&e))?;
     if !(dt_s.is_finite() && dt_s > 0.0) || n as f64 > sim::MAX_EPOCHS {
         return Err(JsError::new("dt_s must be positive and n at most 1e7"));
     }
-    Ok(Float64Array::from(sim::series(m, dt_s, n, seed).as_slice()))
+    Ok(())
+}
+
+/// The simulation beside the data of one axis: the model `analyze` selected for it (`fit` is
+/// `analyze(…).fits[axis]`; the core's selection reads its `selected`, `gm1`, `gm2`) over as
+/// many samples as `grid` has (the axis from `axisOnGrid`), every `dt_s` (its `dt_s`), from
+/// `seed` (the analysis' own is `fits[axis].simulation.seed`), NaN where the grid is NaN:
+/// `{model, values}`, or null when no model was selected.
+#[wasm_bindgen(js_name = simulateBeside, unchecked_return_type = "{ model: \"gm1\" | \"gm2\"; values: Float64Array } | null")]
+pub fn simulate_beside(#[wasm_bindgen(unchecked_param_type = "AxisFit")] fit_js: JsValue, grid: &[f64], dt_s: f64, seed: u64) -> Result<JsValue, JsError> {
+    let f: analyze::FitModels = serde_wasm_bindgen::from_value(fit_js).map_err(|e| JsError::new(&format!("bad fit: {e}")))?;
+    let Some(m) = analyze::selected_model(&f) else { return Ok(JsValue::NULL) };
+    check_simulation(m, dt_s, grid.len())?;
+    let o = Object::new();
+    set(&o, "model", &JsValue::from(f.selected));
+    set(&o, "values", &Float64Array::from(analyze::simulate_beside(m, grid, dt_s, seed).as_slice()).into());
+    Ok(o.into())
 }
