@@ -6,8 +6,9 @@
 //! zero-order-hold approximation that is right only at Δt = 1 s; see the paper notes); or
 //! second-order processes (eq. 9, [`Gm2`]) discretised exactly (Van Loan); each optionally
 //! with added white noise of standard deviation `white_m`.
-//! Velocity errors are white, N(0, σ_v²) per axis. The log is written as GGA + RMC and read back
-//! by the same reader as any receiver's log. Randomness comes from a seeded ChaCha8 generator:
+//! Velocity errors are white, N(0, σ_v²) per axis. The log is written as GGA + RMC (GGA, the
+//! sentence with the height, optionally at a lower rate) and read back by the same reader as
+//! any receiver's log. Randomness comes from a seeded ChaCha8 generator:
 //! the same options give the same bytes on every platform.
 
 use std::io::Write;
@@ -198,7 +199,12 @@ pub fn series(m: AxisModel, dt_s: f64, n: usize, seed: u64) -> Vec<f64> {
 #[serde(default, deny_unknown_fields)]
 pub struct SimOptions {
     pub hours: f64,
+    /// Epochs per second: an RMC each.
     pub rate_hz: f64,
+    /// GGA sentences (the only ones with a height) per second: at every epoch when absent;
+    /// lower, dividing `rate_hz`, for a log whose heights come more slowly than its horizontal
+    /// positions, as many receivers write them (10 Hz RMC with 1 Hz GGA).
+    pub gga_rate_hz: Option<f64>,
     pub seed: u64,
     pub north: AxisModel,
     pub east: AxisModel,
@@ -216,6 +222,7 @@ impl Default for SimOptions {
         SimOptions {
             hours: 24.0,
             rate_hz: 1.0,
+            gga_rate_hz: None,
             seed: 1,
             north: AxisModel::gm1(4.053, 0.0023),
             east: AxisModel::gm1(3.023, 0.0020),
@@ -291,6 +298,12 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     if !pos(o.rate_hz) || o.rate_hz > 100.0 {
         return Err(format!("rate_hz must be in (0, 100], not {}", o.rate_hz));
     }
+    if let Some(g) = o.gga_rate_hz {
+        let k = o.rate_hz / g;
+        if !(pos(g) && k >= 1.0 && (k - k.round()).abs() < 1e-9) {
+            return Err(format!("gga_rate_hz must divide rate_hz ({} Hz) a whole number of times, not {g}", o.rate_hz));
+        }
+    }
     if o.hours * 3600.0 * o.rate_hz > MAX_EPOCHS {
         return Err(format!("{} h at {} Hz is more than {MAX_EPOCHS:e} epochs", o.hours, o.rate_hz));
     }
@@ -303,10 +316,12 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes the log; returns the NMEA bytes and the true errors.
+/// Writes the log; returns the NMEA bytes and the true errors (of every epoch, also the heights
+/// of epochs without a GGA).
 pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
     let dt = 1.0 / o.rate_hz;
     let n = (o.hours * 3600.0 * o.rate_hz).round().max(0.0) as usize;
+    let gga_every = o.gga_rate_hz.map_or(1, |g| (o.rate_hz / g).round().max(1.0) as usize);
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let mut gn = AxisProcess::new(o.north, dt, &mut rng);
     let mut ge = AxisProcess::new(o.east, dt, &mut rng);
@@ -337,13 +352,15 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
         let (hh, mm, ss, cc) = (cs / 360_000, cs / 6000 % 60, cs / 100 % 60, cs % 100);
         let (y, mo, d) = nmea::civil_from_days(day);
         // GGA: altitude above the geoid with separation 0, so the height is ellipsoidal.
-        let s = out.len();
-        let _ = write!(out, "$GPGGA,{hh:02}{mm:02}{ss:02}.{cc:02},");
-        push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
-        out.push(b',');
-        push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
-        let _ = write!(out, ",1,10,0.9,{:.3},M,0.0,M,,", g.height_m);
-        finish_sentence(&mut out, s);
+        if k % gga_every == 0 {
+            let s = out.len();
+            let _ = write!(out, "$GPGGA,{hh:02}{mm:02}{ss:02}.{cc:02},");
+            push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
+            out.push(b',');
+            push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
+            let _ = write!(out, ",1,10,0.9,{:.3},M,0.0,M,,", g.height_m);
+            finish_sentence(&mut out, s);
+        }
         let speed_kn = vn.hypot(ve) / KNOT_MPS;
         let mut course = ve.atan2(vn).to_degrees();
         if course < 0.0 {

@@ -71,3 +71,30 @@ fn midnight_crossing_and_high_rate() {
     assert_eq!(s.end_utc.as_deref(), Some("2012-03-01T00:02:59.950Z"));
     assert!(series.t_s.windows(2).all(|w| (w[1] - w[0] - 0.05).abs() < 1e-9));
 }
+
+#[test]
+fn heights_at_a_lower_rate_read_back_on_their_own_epochs() {
+    // 10 Hz RMC with 1 Hz GGA: heights only at whole seconds, horizontal positions everywhere.
+    let o = SimOptions { hours: 0.05, rate_hz: 10.0, gga_rate_hz: Some(1.0), ..SimOptions::default() };
+    let (bytes, truth) = simulate(&o);
+    let (s, series) = gpsnoise::summarize_bytes(&bytes, &Default::default());
+    assert_eq!((s.epochs, s.fixed_epochs, s.used), (1800, 1800, 1980));
+    assert_eq!((s.sentences["RMC"], s.sentences["GGA"]), (1800, 180));
+    assert_eq!(s.interval_s, Some(0.1));
+    let has_height: Vec<bool> = series.up_m.iter().map(|v| v.is_finite()).collect();
+    assert!(has_height.iter().enumerate().all(|(k, h)| *h == (k % 10 == 0)));
+    assert!(series.north_m.iter().chain(&series.east_m).all(|v| v.is_finite()));
+    // The heights read are the true errors of their epochs less their mean, to 1 mm.
+    let sampled: Vec<f64> = truth.up_m.iter().step_by(10).copied().collect();
+    let m = sampled.iter().sum::<f64>() / sampled.len() as f64;
+    let read: Vec<f64> = series.up_m.iter().copied().filter(|v| v.is_finite()).collect();
+    let worst = read.iter().zip(&sampled).map(|(r, t)| (r - (t - m)).abs()).fold(0.0, f64::max);
+    assert!(read.len() == 180 && worst < 2e-3, "{} heights, worst {worst} m", read.len());
+    // A GGA rate equal to the log's is the default: a GGA at every epoch.
+    let (all, _) = simulate(&SimOptions { gga_rate_hz: None, ..o.clone() });
+    let (every, _) = simulate(&SimOptions { gga_rate_hz: Some(10.0), ..o.clone() });
+    assert_eq!(all, every);
+    for bad in [0.0, 3.0, 20.0, f64::NAN] {
+        assert!(gpsnoise::sim::validate(&SimOptions { gga_rate_hz: Some(bad), ..o.clone() }).is_err(), "gga_rate_hz {bad}");
+    }
+}

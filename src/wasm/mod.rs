@@ -65,7 +65,9 @@ export interface Series {
   t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; up_m: Float64Array;
   vel_north_mps: Float64Array; vel_east_mps: Float64Array; vel_up_mps: Float64Array;
 }
-export interface SimOptions { hours?: number; rate_hz?: number; seed?: number; vel_sigma_mps?: number;
+export interface SimOptions { hours?: number; rate_hz?: number;
+  /** GGA (height) sentences per second, dividing rate_hz; default: one per epoch. */
+  gga_rate_hz?: number; seed?: number; vel_sigma_mps?: number;
   north?: { sigma_m: number; beta_per_s: number }; east?: { sigma_m: number; beta_per_s: number };
   up?: { sigma_m: number; beta_per_s: number }; start_unix_s?: number }
 "#;

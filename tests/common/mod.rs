@@ -1,5 +1,5 @@
-//! Shared by the native golden test and the wasm test: the committed real logs and their
-//! expected summaries (written by scripts/reference/summary_ref.py, an independent
+//! Shared by the native golden test and the wasm test: the committed logs (real receivers' and
+//! the simulated mixed-rate one) and their expected summaries (written by scripts/reference/summary_ref.py, an independent
 //! implementation with pynmea2, pyproj and numpy), and the comparison.
 
 #![allow(dead_code)]
@@ -23,6 +23,7 @@ pub const GOLDEN: &[(&str, &[u8], &str)] = &[
     ("gpsd_telit-he910.log", include_bytes!("../data/logs/gpsd_telit-he910.log"), include_str!("../data/expected/gpsd_telit-he910.log.json")),
     ("gpsd_ublox-lea-5h.log", include_bytes!("../data/logs/gpsd_ublox-lea-5h.log"), include_str!("../data/expected/gpsd_ublox-lea-5h.log.json")),
     ("gpsd_ublox-zed-f9p_hpg1.11.log", include_bytes!("../data/logs/gpsd_ublox-zed-f9p_hpg1.11.log"), include_str!("../data/expected/gpsd_ublox-zed-f9p_hpg1.11.log.json")),
+    ("sim_10hz_rmc_1hz_gga.nmea", include_bytes!("../data/logs/sim_10hz_rmc_1hz_gga.nmea"), include_str!("../data/expected/sim_10hz_rmc_1hz_gga.nmea.json")),
 ];
 
 /// Maps whose key sets must be equal, not only contain the expected keys.

@@ -21,9 +21,11 @@ USAGE:
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
-  gpsnoise simulate [--hours H] [--rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
+  gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
-      white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1).
+      white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
+      writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
+      --gga-rate 1), as many receivers do; RMC stays at every epoch.
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -277,6 +279,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         match arg {
             Long("hours") => o.hours = parse_f64("--hours", &value(&mut p)?)?,
             Long("rate") => o.rate_hz = parse_f64("--rate", &value(&mut p)?)?,
+            Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
             _ => return Err(arg.unexpected().to_string()),
