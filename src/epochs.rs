@@ -7,7 +7,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::nmea::{self, Checksum, ChecksumPolicy, Days, Kind, LatLon, Reason, Sentence, TimeOfDayMs, KNOT_MPS};
+use crate::calendar::{self, Days, DAY_MS};
+use crate::nmea::{self, Checksum, ChecksumPolicy, Kind, LatLon, Reason, Sentence, TimeOfDayMs, KNOT_MPS};
 
 /// How many example lines are kept per reason.
 pub const EXAMPLES: usize = 5;
@@ -422,8 +423,6 @@ fn apply(e: &mut Epoch, s: Sentence) {
     }
 }
 
-const DAY_MS: i64 = 86_400_000;
-
 /// Sets `t_ms` of every epoch; returns whether a date anchored the time line.
 fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
     let mut day = 0i64;
@@ -453,7 +452,7 @@ fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
         if let (Some(a), Some(date)) = (anchor, e.date) {
             if date as i64 - d != a {
                 notes[Note::DateDisagrees as usize].add_with(e.line, || {
-                    let (y, m, dd) = nmea::civil_from_days(date as i64);
+                    let (y, m, dd) = calendar::civil_from_days(date as i64);
                     format!("epoch dated {y:04}-{m:02}-{dd:02}")
                 });
             }
@@ -515,7 +514,7 @@ mod tests {
         // RMC (speed 0, no course) outranks VTG.
         assert_eq!(e.vel_ne, Some(([0.0, 0.0], VelSource::Rmc)));
         assert!(log.date_known);
-        assert_eq!(e.t_s(), (nmea::days_from_civil(2024, 1, 1) as f64) * 86400.0 + 43200.0);
+        assert_eq!(e.t_s(), (calendar::days_from_civil(2024, 1, 1) as f64) * 86400.0 + 43200.0);
         assert_eq!(log.sentences["GGA"], 3);
     }
 
@@ -527,7 +526,7 @@ mod tests {
         lines.push(with_checksum("GPGGA,000000.50,3514.04,N,12904.74,E,1,08,0.9,50.0,M,0.0,M,,"));
         let log = read(lines.join("\n").as_bytes(), ReadOptions::default());
         let t: Vec<f64> = log.epochs.iter().map(|e| e.t_s()).collect();
-        let base = nmea::days_from_civil(2024, 1, 1) as f64 * 86400.0;
+        let base = calendar::days_from_civil(2024, 1, 1) as f64 * 86400.0;
         assert_eq!(t, vec![base - 1.0, base - 0.5, base, base + 0.5]);
         assert_eq!(log.note(Note::DateDisagrees), 1);
     }

@@ -11,6 +11,7 @@
 
 pub mod allan;
 pub mod analyze;
+pub mod calendar;
 pub mod epochs;
 pub mod fit;
 pub mod geodesy;

@@ -8,6 +8,8 @@
 
 use std::fmt;
 
+use crate::calendar::{self, Days};
+
 /// Longest line accepted, in bytes. NMEA allows 82 characters; logger prefixes and
 /// high-precision receivers make real lines longer, binary junk makes them much longer.
 pub const MAX_LINE: usize = 1024;
@@ -302,34 +304,6 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
 /// Milliseconds since midnight.
 pub type TimeOfDayMs = u32;
 
-/// Days since 1970-01-01 (proleptic Gregorian).
-pub type Days = i32;
-
-/// Days from a civil date (Howard Hinnant's algorithm).
-pub fn days_from_civil(y: i32, m: u32, d: u32) -> Days {
-    let y = if m <= 2 { y - 1 } else { y };
-    let era = (if y >= 0 { y } else { y - 399 }) / 400;
-    let yoe = (y - era * 400) as u32;
-    let mp = (m + 9) % 12;
-    let doy = (153 * mp + 2) / 5 + d - 1;
-    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-    era * 146_097 + doe as i32 - 719_468
-}
-
-/// Civil date from days since 1970-01-01.
-pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
-    let z = z + 719_468;
-    let era = (if z >= 0 { z } else { z - 146_096 }) / 146_097;
-    let doe = (z - era * 146_097) as u64;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let y = yoe as i64 + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = (if mp < 10 { mp + 3 } else { mp - 9 }) as u32;
-    (if m <= 2 { y + 1 } else { y }, m, d)
-}
-
 /// A position as a receiver reported it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatLon {
@@ -550,18 +524,10 @@ fn opt_latlon(lat: &str, ns: &str, lon: &str, ew: &str) -> R<Option<LatLon>> {
 }
 
 fn date(day: u32, month: u32, year: i32) -> R<Days> {
-    let leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-    let days_in_month = match month {
-        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
-        4 | 6 | 9 | 11 => 30,
-        2 if leap => 29,
-        2 => 28,
-        _ => return Err(Reason::Malformed),
-    };
-    if year < 1 || day < 1 || day > days_in_month {
-        return Err(Reason::Malformed);
+    match calendar::days_in_month(year, month) {
+        Some(n) if year >= 1 && (1..=n).contains(&day) => Ok(calendar::days_from_civil(year, month, day)),
+        _ => Err(Reason::Malformed),
     }
-    Ok(days_from_civil(year, month, day))
 }
 
 fn opt_ddmmyy(s: &str) -> R<Option<Days>> {
@@ -792,14 +758,14 @@ mod tests {
         let Sentence::Rmc { valid, speed_knots, course_deg, date, .. } = s else { panic!() };
         assert!(valid);
         assert_eq!((speed_knots, course_deg), (Some(0.5), Some(54.7)));
-        assert_eq!(date, Some(days_from_civil(1994, 11, 19)));
+        assert_eq!(date, Some(calendar::days_from_civil(1994, 11, 19)));
         let Sentence::Vtg { course_deg, speed_mps } = parse(Kind::Vtg, "054.7,T,034.4,M,005.5,N,010.2,K,A").unwrap() else { panic!() };
         assert_eq!(course_deg, Some(54.7));
         assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);
         let Sentence::Vtg { speed_mps, .. } = parse(Kind::Vtg, "054.7,034.4,005.5,010.2").unwrap() else { panic!() };
         assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);
         let Sentence::Zda { date, .. } = parse(Kind::Zda, "213712.000,12,02,2026,,").unwrap() else { panic!() };
-        assert_eq!(date, Some(days_from_civil(2026, 2, 12)));
+        assert_eq!(date, Some(calendar::days_from_civil(2026, 2, 12)));
         let p = parse(Kind::Pubx00, "081350.00,4717.113210,N,00833.915187,E,546.589,G3,2.1,2.0,0.007,77.52,0.007,,0.92,1.19,0.77,9,0,0").unwrap();
         let Sentence::Pubx00 { fix, height_m, sog_kmh, vvel_down_mps, .. } = p else { panic!() };
         assert!(fix);
@@ -830,15 +796,5 @@ mod tests {
         for s in ["", ".", "+", "1e5", "inf", "NaN", "1.2.3", "1,2", " 1"] {
             assert_eq!(parse_decimal(s), None, "{s}");
         }
-    }
-
-    #[test]
-    fn civil_dates_round_trip() {
-        for z in [-719_468i64, -1, 0, 1, 3652, 10_957, 19_000, 2_932_896] {
-            let (y, m, d) = civil_from_days(z);
-            assert_eq!(days_from_civil(y as i32, m, d) as i64, z);
-        }
-        assert_eq!(days_from_civil(1970, 1, 1), 0);
-        assert_eq!(days_from_civil(2000, 3, 1), 11_017);
     }
 }

@@ -8,9 +8,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::calendar;
 use crate::epochs::{Example, Log, Note};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
-use crate::nmea;
 #[cfg(test)]
 use crate::nmea::Reason;
 
@@ -247,19 +247,6 @@ pub struct Summary {
     pub velocity: VelocityStats,
 }
 
-/// Formats milliseconds on the log's time line as ISO 8601 UTC.
-pub fn format_utc(ms_total: i64, date_known: bool) -> String {
-    let days = ms_total.div_euclid(86_400_000);
-    let ms = ms_total.rem_euclid(86_400_000);
-    let (h, m, s, frac) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
-    if date_known {
-        let (y, mo, d) = nmea::civil_from_days(days);
-        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{m:02}:{s:02}.{frac:03}Z")
-    } else {
-        format!("{h:02}:{m:02}:{s:02}.{frac:03}Z")
-    }
-}
-
 /// Builds the summary and the series of a log.
 pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
     let (reference, series) = neu_series(log, user);
@@ -294,8 +281,8 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         epochs: log.epochs.len() as u64,
         fixed_epochs: series.t_s.len() as u64,
         date_known: log.date_known,
-        start_utc: first.map(|e| format_utc(e.t_ms, log.date_known)),
-        end_utc: last.map(|e| format_utc(e.t_ms, log.date_known)),
+        start_utc: first.map(|e| calendar::format_utc(e.t_ms, log.date_known)),
+        end_utc: last.map(|e| calendar::format_utc(e.t_ms, log.date_known)),
         duration_s: first.zip(last).map(|(a, b)| (b.t_ms - a.t_ms) as f64 / 1000.0),
         rate_hz: log.interval_s.map(|i| 1.0 / i),
         interval_s: log.interval_s,
@@ -335,13 +322,6 @@ mod tests {
         assert!((std.unwrap() - 2f64.sqrt()).abs() < 1e-15);
         assert!((rms - 5f64.sqrt()).abs() < 1e-15);
         assert!(moments(&[f64::NAN]).is_none());
-    }
-
-    #[test]
-    fn utc_formatting() {
-        let t = nmea::days_from_civil(2017, 5, 25) as i64 * 86_400_000 + (6 * 3600 + 22 * 60 + 15) * 1000 + 90;
-        assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
-        assert_eq!(format_utc(86_405_000, false), "00:00:05.000Z");
     }
 
     #[test]

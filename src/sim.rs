@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+use crate::calendar;
 use crate::geodesy::{Geodetic, LocalFrame};
 use crate::nmea::{self, KNOT_MPS};
 
@@ -350,7 +351,7 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
         let day = t_cs.div_euclid(8_640_000);
         let cs = t_cs.rem_euclid(8_640_000);
         let (hh, mm, ss, cc) = (cs / 360_000, cs / 6000 % 60, cs / 100 % 60, cs % 100);
-        let (y, mo, d) = nmea::civil_from_days(day);
+        let (y, mo, d) = calendar::civil_from_days(day);
         // GGA: altitude above the geoid with separation 0, so the height is ellipsoidal.
         if k % gga_every == 0 {
             let s = out.len();

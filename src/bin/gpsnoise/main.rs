@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use gpsnoise::geodesy::Geodetic;
 use gpsnoise::series::{self, Summary};
-use gpsnoise::{epochs, nmea, sim, LogOptions};
+use gpsnoise::{calendar, epochs, sim, LogOptions};
 
 mod kf;
 mod spectra;
@@ -264,10 +264,10 @@ fn parse_start(v: &str) -> Result<f64, String> {
     let (date, time) = v.split_once('T').unwrap_or((v, "00:00:00"));
     let d: Vec<u32> = date.split('-').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
     let t: Vec<f64> = time.split(':').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    if d.len() != 3 || t.len() != 3 || !(1..=12).contains(&d[1]) || !(1..=31).contains(&d[2]) {
+    if d.len() != 3 || t.len() != 3 || !calendar::days_in_month(d[0] as i32, d[1]).is_some_and(|n| (1..=n).contains(&d[2])) {
         return Err(bad());
     }
-    let days = nmea::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
+    let days = calendar::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
     Ok(days * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
 }
 

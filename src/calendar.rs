@@ -1,0 +1,95 @@
+//! Calendar arithmetic, proleptic Gregorian, in UTC without leap seconds (as NMEA writes it):
+//! days since 1970-01-01 from a civil date and back, month lengths, and ISO 8601 text of a time
+//! on a log's time line. Used by the sentence parser (RMC and ZDA dates), the time line, the
+//! summary and the simulator.
+
+/// Days since 1970-01-01.
+pub type Days = i32;
+
+/// Milliseconds in a day.
+pub const DAY_MS: i64 = 86_400_000;
+
+/// Days from a civil date (Howard Hinnant's algorithm); the date is not checked (see
+/// [`days_in_month`]).
+pub fn days_from_civil(y: i32, m: u32, d: u32) -> Days {
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = (if y >= 0 { y } else { y - 399 }) / 400;
+    let yoe = (y - era * 400) as u32;
+    let mp = (m + 9) % 12;
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    era * 146_097 + doe as i32 - 719_468
+}
+
+/// Civil date (year, month, day) from days since 1970-01-01.
+pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = (if z >= 0 { z } else { z - 146_096 }) / 146_097;
+    let doe = (z - era * 146_097) as u64;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe as i64 + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = (if mp < 10 { mp + 3 } else { mp - 9 }) as u32;
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+/// The number of days of month `m` (1–12) of year `y`; None for a month that does not exist.
+pub fn days_in_month(y: i32, m: u32) -> Option<u32> {
+    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    Some(match m {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => return None,
+    })
+}
+
+/// Formats milliseconds on a log's time line as ISO 8601 UTC: the date and time when the log
+/// has a date, else the time of day only.
+pub fn format_utc(ms_total: i64, date_known: bool) -> String {
+    let days = ms_total.div_euclid(DAY_MS);
+    let ms = ms_total.rem_euclid(DAY_MS);
+    let (h, m, s, frac) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
+    if date_known {
+        let (y, mo, d) = civil_from_days(days);
+        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{m:02}:{s:02}.{frac:03}Z")
+    } else {
+        format!("{h:02}:{m:02}:{s:02}.{frac:03}Z")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates_round_trip() {
+        for z in [-719_468i64, -1, 0, 1, 3652, 10_957, 19_000, 2_932_896] {
+            let (y, m, d) = civil_from_days(z);
+            assert_eq!(days_from_civil(y as i32, m, d) as i64, z);
+        }
+        assert_eq!(days_from_civil(1970, 1, 1), 0);
+        assert_eq!(days_from_civil(2000, 3, 1), 11_017);
+    }
+
+    #[test]
+    fn month_lengths_and_leap_years() {
+        assert_eq!([2023, 2024, 1900, 2000].map(|y| days_in_month(y, 2)), [Some(28), Some(29), Some(28), Some(29)]);
+        assert_eq!((1..=12).map(|m| days_in_month(2023, m).unwrap()).sum::<u32>(), 365);
+        assert_eq!((days_in_month(2023, 0), days_in_month(2023, 13)), (None, None));
+        // The last day of every month of a leap year is the day before the next month's first.
+        for m in 1..12 {
+            assert_eq!(days_from_civil(2024, m, days_in_month(2024, m).unwrap()) + 1, days_from_civil(2024, m + 1, 1));
+        }
+    }
+
+    #[test]
+    fn utc_formatting() {
+        let t = days_from_civil(2017, 5, 25) as i64 * DAY_MS + (6 * 3600 + 22 * 60 + 15) * 1000 + 90;
+        assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
+        assert_eq!(format_utc(86_405_000, false), "00:00:05.000Z");
+    }
+}
