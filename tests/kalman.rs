@@ -7,7 +7,7 @@
 
 mod kalman_common;
 
-use gpsnoise::kalman::core::{Form, Gauss};
+use gpsnoise::kalman::step::{Form, Gauss};
 use gpsnoise::kalman::general::{GeneralHybrid, GeneralModel};
 use gpsnoise::kalman::paper::{self, PaperSimOptions};
 use gpsnoise::kalman::{self, smoother, AxisFilter, AxisModel, Hybrid, Method, Prior, Setup};

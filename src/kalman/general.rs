@@ -8,7 +8,7 @@
 //! Augmented x_a = [x; e_c], Φ_a = diag(Φ, Ψ), Q_a = diag(Q, V), C_a = [[I 0 0 I]; [0 I 0 0]].
 //! y(k) = [z_c(k) − Ψ z_c(k−1); z_n(k)] = H x_a(k) + s(k), with A = Ψ N C_a Φ_a⁻¹ computed as
 //! [[Ψ (rows c of Φ⁻¹), I]; [0, 0]] (no Ψ⁻¹), H = C_a − A, R = A Q_a Aᵀ + diag(0, D),
-//! S = Q_a Aᵀ; the update is Simon §7.1 in the same Joseph-like form as [`super::core`].
+//! S = Q_a Aᵀ; the update is Simon §7.1 in the same Joseph-like form as [`super::step`].
 //! Start as in the module docs of [`super`]: e_c(0) ~ N(0, Σ_e) with Σ_e = Ψ Σ_e Ψᵀ + V
 //! (stationary), an ordinary update with z(0), H0 = C_a, R0 = diag(0, D); then differencing.
 

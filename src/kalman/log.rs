@@ -56,7 +56,7 @@ use std::collections::BTreeMap;
 use nalgebra::{Matrix1, Matrix2, Matrix4, SMatrix, Vector1, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::core::Gauss;
+use super::step::Gauss;
 use super::{smoother, AxisModel};
 use crate::analyze::{self, AnalyzeOptions};
 use crate::fit::{FitOptions, Gm1Fit};

@@ -30,7 +30,7 @@
 //!   diag(V, 0) to R and V at (4,1) of S, counting v_c twice ([`Method::HybridPrinted`] keeps
 //!   them, for the lesson). The update is D. Simon, *Optimal State Estimation* (2006), §7.1:
 //!   K = (P⁻Hᵀ + S)(HP⁻Hᵀ + HS + SᵀHᵀ + R)⁻¹, x⁺ = x⁻ + K(y − Hx⁻), P⁺ = P⁻ − K(HP⁻ + Sᵀ),
-//!   symmetrised ([`core::Gauss::update_correlated`]; the Joseph-like alternative is measured
+//!   symmetrised ([`step::Gauss::update_correlated`]; the Joseph-like alternative is measured
 //!   against it in tests/kalman.rs).
 //!   Because z_pos(k) is known exactly once z(0..k) is, p + e has zero posterior variance:
 //!   the hybrid's P⁺ (4×4) is positive *semi*-definite with null vector [1, 0, 0, 1]; its 3×3
@@ -68,21 +68,21 @@
 //! (row-major, rows = states of the filter, columns = [position, velocity] measurement), the
 //! normalised innovation squared and the innovation covariance's condition number.
 //!
-//! Submodules: [`core`] (the fixed-size update and time update, nalgebra `SMatrix`),
+//! Submodules: [`step`] (the fixed-size update and time update, nalgebra `SMatrix`),
 //! [`general`] (the hybrid for the general partition of eq. 19, dynamic sizes), [`smoother`]
 //! (Rauch–Tung–Striebel on the hybrid's forward pass), [`paper`] (the section 4 simulation),
 //! [`log`] (filtering a real log, per axis, with gaps).
 
-pub mod core;
 pub mod general;
 pub mod log;
 pub mod paper;
 pub mod smoother;
+pub mod step;
 
 use nalgebra::{Matrix2, Matrix3, Matrix4, SMatrix, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use self::core::{cond2, Gauss, HybridConsts, Update};
+use self::step::{cond2, Gauss, HybridConsts, Update};
 
 type Mat4x2 = SMatrix<f64, 4, 2>;
 type Mat3x2 = SMatrix<f64, 3, 2>;
@@ -393,11 +393,11 @@ pub struct Hybrid {
     r0: Matrix2<f64>,
     psi: f64,
     dt_s: f64,
-    /// The structure's constants for the fused step ([`core::Gauss::step_hybrid_cwnj`]).
+    /// The structure's constants for the fused step ([`step::Gauss::step_hybrid_cwnj`]).
     consts: HybridConsts,
     z_prev: f64,
     k: usize,
-    /// Use the fused structured step (see [`core::Gauss::step_hybrid_cwnj`]).
+    /// Use the fused structured step (see [`step::Gauss::step_hybrid_cwnj`]).
     sparse: bool,
 }
 
@@ -425,7 +425,7 @@ impl Hybrid {
             sparse: true,
         }
     }
-    /// The same filter with the dense update of [`core::Gauss::update_correlated`] (the
+    /// The same filter with the dense update of [`step::Gauss::update_correlated`] (the
     /// reference for the structured one).
     pub fn dense(mut self) -> Self {
         self.sparse = false;

@@ -12,7 +12,7 @@
 
 use nalgebra::{Matrix3, Matrix4};
 
-use super::core::Gauss;
+use super::step::Gauss;
 use super::{augmented, check_lengths, var3, AxisFilter, Estimates, Hybrid, Method, Setup};
 
 /// Smoothed estimates and the kinematic covariance per step (3×3 block of Pˢ).
