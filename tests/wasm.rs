@@ -50,3 +50,13 @@ fn simulated_log_reads_back_in_wasm() {
     assert_eq!((s.epochs, s.fixed_epochs, s.lines, s.used), (1800, 1800, 3600, 3600));
     assert!(s.rejected.is_empty() && s.not_used.is_empty());
 }
+
+#[wasm_bindgen_test]
+fn simulated_log_with_slower_heights_in_wasm() {
+    let opts = js_sys::JSON::parse(r#"{"hours": 0.05, "rate_hz": 10, "gga_rate_hz": 1}"#).unwrap();
+    let bytes = gpsnoise::wasm::simulate_log(opts).unwrap().to_vec();
+    let (s, _) = gpsnoise::summarize_bytes(&bytes, &Default::default());
+    assert_eq!((s.epochs, s.sentences["RMC"], s.sentences["GGA"]), (1800, 1800, 180));
+    let bad = js_sys::JSON::parse(r#"{"rate_hz": 10, "gga_rate_hz": 4}"#).unwrap();
+    assert!(gpsnoise::wasm::simulate_log(bad).is_err(), "a GGA rate that does not divide the rate");
+}

@@ -56,3 +56,29 @@ fn binding_analyze_equals_the_core() {
     let bad = js_sys::JSON::parse(r#"{"psd": {"nperseg": 1024}, "fitt": {}}"#).unwrap();
     assert!(gpsnoise::wasm::analyze(&bytes, bad).is_err(), "a misspelt option is refused");
 }
+
+#[wasm_bindgen_test]
+fn binding_simulate_beside_equals_the_core_on_the_mixed_rate_log() {
+    use gpsnoise::analyze::{self, FitModels};
+    use js_sys::Reflect;
+    let bytes = include_bytes!("data/logs/sim_10hz_rmc_1hz_gga.nmea");
+    let a_js = gpsnoise::wasm::analyze(bytes, JsValue::UNDEFINED).unwrap();
+    let a = analyze::analyze(bytes, &Default::default());
+    let (summary, series) = gpsnoise::summarize_bytes(bytes, &Default::default());
+    for axis in [gpsnoise::series::Axis::North, gpsnoise::series::Axis::East, gpsnoise::series::Axis::Up] {
+        let name = axis.name();
+        let g = gpsnoise::grid::axis_on_grid(&summary, &series, axis).unwrap();
+        let fit_js = Reflect::get(&Reflect::get(&a_js, &"fits".into()).unwrap(), &name.into()).unwrap();
+        let r = &a.fits[name];
+        let seed = r.simulation.as_ref().unwrap().seed;
+        let js = gpsnoise::wasm::simulate_beside(fit_js, &g.values, g.dt_s, seed).unwrap();
+        assert_eq!(Reflect::get(&js, &"model".into()).unwrap().as_string().as_deref(), r.fit.selected, "{name}");
+        let got = js_sys::Float64Array::new(&Reflect::get(&js, &"values".into()).unwrap()).to_vec();
+        let want = analyze::simulate_beside(analyze::selected_model(&FitModels::from(&r.fit)).unwrap(), &g.values, g.dt_s, seed);
+        assert_eq!(got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), want.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{name}");
+    }
+    let none = js_sys::JSON::parse(r#"{"selected": null, "gm1": null, "gm2": null}"#).unwrap();
+    assert!(gpsnoise::wasm::simulate_beside(none, &[1.0; 10], 1.0, 0).unwrap().is_null(), "no model selected: null");
+    let bad = js_sys::JSON::parse(r#"{"selected": "gm1", "gm1": {"sigma_m": 1, "beta_per_s": -1}}"#).unwrap();
+    assert!(gpsnoise::wasm::simulate_beside(bad, &[1.0; 10], 1.0, 0).is_err(), "a bad model is an error");
+}

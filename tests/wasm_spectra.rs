@@ -74,3 +74,36 @@ fn binding_returns_the_core_objects() {
     let plan = gpsnoise::wasm::plan(js_sys::JSON::parse(r#"{"model":"gm1","beta_per_s":0.0023,"eps_b":0.01,"eps_r":0.2}"#).unwrap()).unwrap();
     assert_eq!(get(&plan, "n_segments").as_f64(), Some(25.0));
 }
+
+#[wasm_bindgen_test]
+fn binding_axis_on_grid_equals_the_core_on_the_mixed_rate_log() {
+    // The page's path: the series from LogReader, each column through axisOnGrid, against the
+    // core's grid of the same log (10 Hz RMC, 1 Hz GGA).
+    use gpsnoise::series::Axis;
+    let bytes = include_bytes!("data/logs/sim_10hz_rmc_1hz_gga.nmea");
+    let (summary, series) = gpsnoise::summarize_bytes(bytes, &Default::default());
+    let mut r = gpsnoise::wasm::LogReader::new(JsValue::UNDEFINED).unwrap();
+    r.feed(bytes).unwrap();
+    let read = get(&r.finish().unwrap(), "series");
+    let t_s = floats(&get(&read, "t_s"));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    for (axis, key, dt_s) in [(Axis::North, "north_m", 0.1), (Axis::East, "east_m", 0.1), (Axis::Up, "up_m", 1.0), (Axis::VelNorth, "vel_north_mps", 0.1), (Axis::VelEast, "vel_east_mps", 0.1), (Axis::VelUp, "vel_up_mps", 0.0)] {
+        let core = gpsnoise::grid::axis_on_grid(&summary, &series, axis);
+        let js = gpsnoise::wasm::axis_on_grid(&t_s, &floats(&get(&read, key)), summary.interval_s, axis.name());
+        match (core, js) {
+            (Ok(c), Ok(j)) => {
+                assert_eq!(c.dt_s, dt_s, "{key}: the axis' own interval");
+                assert_eq!(get(&j, "dt_s").as_f64(), Some(c.dt_s), "{key}");
+                assert_eq!(get(&j, "off_grid").as_f64(), Some(c.off_grid as f64), "{key}");
+                assert_eq!(bits(&floats(&get(&j, "values"))), bits(&c.values), "{key}");
+            }
+            (Err(c), Err(j)) => {
+                let message = js_sys::Error::from(JsValue::from(j)).message();
+                assert_eq!(String::from(message), c, "{key}");
+                assert_eq!(axis, Axis::VelUp, "{key}: {c}");
+            }
+            (c, j) => panic!("{key}: core {:?}, binding {:?}", c.map(|g| g.dt_s), j.map(|_| "a grid").map_err(|_| "an error")),
+        }
+    }
+    assert!(gpsnoise::wasm::axis_on_grid(&t_s, &t_s, summary.interval_s, "height").is_err(), "an unknown axis is refused");
+}
