@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::codes::{Warning, WarningCode};
 use crate::fit::{self, Bode, FitOptions, Flatness, SeriesFit};
-use crate::model::ModelKind;
+use crate::grid::{self, AxisGrid};
+use crate::model::{AxisModel, ModelKind};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
 use crate::{allan, sim, LogOptions};
@@ -120,6 +121,20 @@ fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
     }
 }
 
+/// The simulation beside the data that [`Simulation`] summarises: `model` (the
+/// [`SeriesFit::selected_model`]) over as many samples as `grid` has, at the grid's interval `dt_s`, from
+/// `seed`, with the data's gaps (NaN where `grid` is NaN, so that both autocorrelations see the
+/// same pairs).
+pub fn simulate_beside(model: AxisModel, grid: &[f64], dt_s: f64, seed: u64) -> Vec<f64> {
+    let mut s = sim::series(model, dt_s, grid.len(), seed);
+    for (v, d) in s.iter_mut().zip(grid) {
+        if !d.is_finite() {
+            *v = f64::NAN;
+        }
+    }
+    s
+}
+
 fn sd(x: &[f64]) -> f64 {
     let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
     let n = v.len() as f64;
@@ -199,13 +214,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
     };
     let simulation = f.selected_model().map(|m| {
-        // The same gaps as the data, so both ACFs see the same pairs.
-        let mut s = sim::series(m, dt, x.len(), seed);
-        for (v, d) in s.iter_mut().zip(x) {
-            if !d.is_finite() {
-                *v = f64::NAN;
-            }
-        }
+        let s = simulate_beside(m, x, dt, seed);
         let tc = f.gm1.as_ref().map_or(100.0 * dt, |g| g.time_constant_s);
         let max_lag_s = (5.0 * tc).min(record_s / 4.0);
         let ao = allan::AcfOptions { max_lag_s: Some(max_lag_s) };
@@ -237,7 +246,7 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         if !s.column(axis).iter().any(|v| v.is_finite()) {
             continue;
         }
-        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| analyze_axis(&x, dt, off, o, o.seed.wrapping_add(i as u64)));
+        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|g| analyze_axis(&g.values, g.dt_s, g.off_grid, o, o.seed.wrapping_add(i as u64)));
         match r {
             Ok(v) => {
                 a.fits.insert(axis.name(), v);
@@ -252,7 +261,7 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         if !s.column(axis).iter().any(|v| v.is_finite()) {
             continue;
         }
-        let r = crate::axis_on_grid(&a.summary, s, axis).and_then(|(x, dt, off)| {
+        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|AxisGrid { values: x, dt_s: dt, off_grid: off }| {
             let p = psd::welch(&x, dt, &o.psd).map_err(|e| e.to_string())?;
             let bins = fit::bins_from_psd(&p, &o.fit.bins);
             let fl = fit::flatness(&bins, dt, sd(&x)).ok_or("too few frequency bins for the flatness test")?;
@@ -309,4 +318,21 @@ pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport,
         curves: a.curves,
         bode: a.bode,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_simulation_beside_has_the_gaps_of_the_data() {
+        let m = AxisModel::gm1(2.0, 0.05);
+        let grid: Vec<f64> = (0..1000).map(|k| if (300..350).contains(&k) || k == 999 { f64::NAN } else { 1.0 }).collect();
+        let s = simulate_beside(m, &grid, 0.5, 7);
+        assert_eq!(s.len(), grid.len());
+        assert!(s.iter().zip(&grid).all(|(v, d)| v.is_nan() == d.is_nan()));
+        // Elsewhere the simulator's own draws at the grid's interval, gaps or not.
+        let whole = sim::series(m, 0.5, grid.len(), 7);
+        assert!(s.iter().zip(&whole).all(|(v, w)| v.is_nan() || v == w));
+    }
 }

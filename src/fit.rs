@@ -32,7 +32,7 @@ use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn, Matrix2};
 use serde::{Deserialize, Serialize};
 
 use crate::codes::{Warning, WarningCode as W};
-use crate::model::{AxisModel, ModelKind};
+use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{log_chi2_bias, Psd};
 
 /// ψ'(x), the trigamma function (recurrence to x ≥ 10, then the asymptotic series: relative
@@ -665,9 +665,16 @@ pub struct SeriesFit {
 impl SeriesFit {
     /// The selected fit as an axis model (for simulation).
     pub fn selected_model(&self) -> Option<AxisModel> {
-        match self.selected? {
-            ModelKind::Gm1 => self.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
-            ModelKind::Gm2 => self.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
+        FitModels::from(self).selected_model()
+    }
+}
+
+impl From<&SeriesFit> for FitModels {
+    fn from(f: &SeriesFit) -> Self {
+        FitModels {
+            selected: f.selected,
+            gm1: f.gm1.as_ref().map(|g| AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }),
+            gm2: f.gm2.as_ref().map(|g| AxisModel::Gm2 { a: g.a, b: g.b, zeta: g.zeta, omega_n_rad_s: g.omega_n_rad_s, white_m: g.white_m }),
         }
     }
 }

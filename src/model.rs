@@ -187,9 +187,77 @@ impl From<Gm1> for AxisModel {
     }
 }
 
+/// What a simulation reads of one axis' fit: the selected order and each order's model. Made
+/// from a [`crate::fit::SeriesFit`], or read from the object `analyze --json` prints under
+/// `fits[axis]` (its other fields are ignored), so that a caller holding only that object (the
+/// page) selects through the same [`FitModels::selected_model`].
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+pub struct FitModels {
+    pub selected: Option<ModelKind>,
+    #[serde(default, deserialize_with = "first_order")]
+    pub gm1: Option<AxisModel>,
+    #[serde(default, deserialize_with = "second_order")]
+    pub gm2: Option<AxisModel>,
+}
+
+impl FitModels {
+    /// The model of the selected fit, for simulation.
+    pub fn selected_model(&self) -> Option<AxisModel> {
+        match self.selected? {
+            ModelKind::Gm1 => self.gm1,
+            ModelKind::Gm2 => self.gm2,
+        }
+    }
+}
+
+/// The parameters of a printed `gm1` fit (its standard errors, forms and statistics ignored).
+fn first_order<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<AxisModel>, D::Error> {
+    #[derive(Deserialize)]
+    struct P {
+        sigma_m: f64,
+        beta_per_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    }
+    let p: Option<P> = Option::deserialize(d)?;
+    Ok(p.map(|P { sigma_m, beta_per_s, white_m }| AxisModel::Gm1 { sigma_m, beta_per_s, white_m }))
+}
+
+/// The parameters of a printed `gm2` fit (its standard errors, forms and statistics ignored).
+fn second_order<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<AxisModel>, D::Error> {
+    #[derive(Deserialize)]
+    struct P {
+        a: f64,
+        b: f64,
+        zeta: f64,
+        omega_n_rad_s: f64,
+        #[serde(default)]
+        white_m: f64,
+    }
+    let p: Option<P> = Option::deserialize(d)?;
+    Ok(p.map(|P { a, b, zeta, omega_n_rad_s, white_m }| AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_models_are_read_back_from_a_printed_fit() {
+        // A fit as `analyze --json` prints it under fits[axis], abridged: the fields a
+        // simulation does not read (null standard errors, forms, bins) are ignored.
+        let printed = r#"{"selected": "gm2", "warnings": ["w"], "bins": {"omega_rad_s": [0.1, 0.2]},
+            "gm1": {"sigma_m": 2.0, "beta_per_s": 0.01, "beta_per_s_se": null, "white_m": 0.1, "discrete": {"psi": 0.99}},
+            "gm2": {"a": 1.0, "b": 0.02, "zeta": 1.5, "omega_n_rad_s": 0.03, "white_m": 0.0, "poles_rad_s": null}}"#;
+        let f: FitModels = serde_json::from_str(printed).unwrap();
+        assert_eq!(f.selected_model(), Some(AxisModel::Gm2 { a: 1.0, b: 0.02, zeta: 1.5, omega_n_rad_s: 0.03, white_m: 0.0 }));
+        let f = FitModels { selected: Some(ModelKind::Gm1), ..f };
+        assert_eq!(f.selected_model(), Some(AxisModel::Gm1 { sigma_m: 2.0, beta_per_s: 0.01, white_m: 0.1 }));
+        for nothing in [r#"{"selected": null, "gm1": null, "gm2": null}"#, r#"{"selected": "gm2", "gm1": {"sigma_m": 1, "beta_per_s": 1}}"#, "{}"] {
+            assert_eq!(serde_json::from_str::<FitModels>(nothing).unwrap().selected_model(), None, "{nothing}");
+        }
+        assert!(serde_json::from_str::<FitModels>(r#"{"selected": "gm1", "gm1": {"sigma_m": 1}}"#).is_err(), "a model without β");
+    }
 
     #[test]
     fn axis_model_json_refuses_unknown_and_mixed_fields() {

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use gpsnoise::geodesy::Geodetic;
 use gpsnoise::series::{self, Summary};
-use gpsnoise::{epochs, nmea, sim, LogOptions};
+use gpsnoise::{calendar, epochs, sim, LogOptions};
 
 mod kf;
 mod spectra;
@@ -21,9 +21,11 @@ USAGE:
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
-  gpsnoise simulate [--hours H] [--rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
+  gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
-      white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1).
+      white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
+      writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
+      --gga-rate 1), as many receivers do; RMC stays at every epoch.
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -262,10 +264,10 @@ fn parse_start(v: &str) -> Result<f64, String> {
     let (date, time) = v.split_once('T').unwrap_or((v, "00:00:00"));
     let d: Vec<u32> = date.split('-').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
     let t: Vec<f64> = time.split(':').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    if d.len() != 3 || t.len() != 3 || !(1..=12).contains(&d[1]) || !(1..=31).contains(&d[2]) {
+    if d.len() != 3 || t.len() != 3 || !calendar::days_in_month(d[0] as i32, d[1]).is_some_and(|n| (1..=n).contains(&d[2])) {
         return Err(bad());
     }
-    let days = nmea::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
+    let days = calendar::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
     Ok(days * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
 }
 
@@ -277,6 +279,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         match arg {
             Long("hours") => o.hours = parse_f64("--hours", &value(&mut p)?)?,
             Long("rate") => o.rate_hz = parse_f64("--rate", &value(&mut p)?)?,
+            Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
             _ => return Err(arg.unexpected().to_string()),
