@@ -1,5 +1,6 @@
 //! The mixed-rate fixture, tests/data/logs/sim_10hz_rmc_1hz_gga.nmea (written by `gpsnoise
-//! simulate --hours 0.18 --rate 10 --gga-rate 1`, see tests/data/README.md): RMC at 10 Hz and GGA,
+//! simulate --hours 0.18 --rate 10 --gga-rate 1 --north 1.5,0.3 --east 1.2,0.2 --up 4,0.1`, see
+//! tests/data/README.md): RMC at 10 Hz and GGA,
 //! the only sentence with a height, at 1 Hz, as real receivers write them. Each axis must be
 //! analysed on the grid of its own interval (Up every 1 s, the others every 0.1 s, the rates
 //! the command wrote), and every axis must give spectra, Allan deviations, autocorrelations and
@@ -12,6 +13,8 @@ use gpsnoise::series::Axis;
 use gpsnoise::{allan, psd};
 
 const LOG: &[u8] = include_bytes!("data/logs/sim_10hz_rmc_1hz_gga.nmea");
+/// The first-order models (σ m, β /s) of north, east and up the fixture was simulated with.
+const TRUE_GM1: [(f64, f64); 3] = [(1.5, 0.3), (1.2, 0.2), (4.0, 0.1)];
 /// 0.18 h at 10 Hz.
 const EPOCHS: usize = 6480;
 
@@ -50,6 +53,10 @@ fn every_position_axis_is_identified_at_its_own_interval() {
         assert_eq!(g1.discrete.dt_s, dt_s, "{name}: the model is discretised at the axis' interval");
         assert!((r.fit.record_s - EPOCHS as f64 * 0.1).abs() < 1e-9, "{name}: record {} s", r.fit.record_s);
         assert!(r.fit.selected.is_some(), "{name}: {:?}", r.fit.warnings);
+        // The models the fixture was written with, recovered within three standard errors.
+        let (sigma, beta) = TRUE_GM1[i];
+        assert!((g1.sigma_m - sigma).abs() < 3.0 * g1.sigma_m_se, "{name}: σ {} ± {} against {sigma}", g1.sigma_m, g1.sigma_m_se);
+        assert!((g1.beta_per_s - beta).abs() < 3.0 * g1.beta_per_s_se, "{name}: β {} ± {} against {beta}", g1.beta_per_s, g1.beta_per_s_se);
         // The fit as printed reads back to the same models, and the simulation beside the data
         // over the axis' grid with the analysis' seed is the one its `simulation` block
         // summarises.

@@ -19,6 +19,9 @@ export class Engine {
     this.nextId = 1;
     this.fatal = null;
     this.version = null;
+    /** The core's constants, once it is ready: { version, table2 } (the paper's Table 2 from wasm table2()). */
+    this.ready = new Promise((resolve, reject) => { this.readyFns = { resolve, reject }; });
+    this.ready.catch(() => {}); // a failure is reported through onStatus
     onStatus({ state: 'loading' });
     try {
       this.worker = new Worker(workerUrl, { type: 'module', name: 'gpsnoise' });
@@ -39,6 +42,7 @@ export class Engine {
 
   fail(message) {
     this.fatal = new EngineError(message, { fatal: true });
+    this.readyFns.reject(this.fatal);
     this.rejectAll(this.fatal);
     this.onStatus({ state: 'failed', message });
   }
@@ -52,6 +56,7 @@ export class Engine {
     switch (msg.type) {
       case 'ready':
         this.version = msg.version;
+        this.readyFns.resolve({ version: msg.version, table2: msg.table2 });
         this.onStatus({ state: 'ready', version: msg.version });
         return;
       case 'fatal':

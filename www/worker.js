@@ -14,7 +14,7 @@
 //                 work/kalman.js)
 //               { type: 'identify', id, channel, log_id, options } (Identification view: analyze() on the
 //                 last log's bytes, with the real and simulated series; work/identify.js)
-// Messages out: { type: 'ready', version } | { type: 'fatal', message }
+// Messages out: { type: 'ready', version, table2 } (table2: the core's table2()) | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'reading'|'finishing', loaded, total }
 //               { type: 'result', id, summary, series, meta } (run; meta.log_id = the run's id)
 //               { type: 'result', id, value } (the others; big arrays as transferred Float64Arrays)
@@ -56,7 +56,7 @@ const ready = (async () => {
     const mod = await import('./pkg/gpsnoise.js');
     await mod.default({ module_or_path: new URL('./pkg/gpsnoise_bg.wasm', import.meta.url) });
     wasm = mod;
-    post({ type: 'ready', version: safeVersion(mod) });
+    post({ type: 'ready', version: safeVersion(mod), table2: mod.table2() });
   } catch (e) {
     const message = `The WebAssembly core could not be loaded (${errorText(e)}).`;
     post({ type: 'fatal', message });
@@ -211,6 +211,7 @@ async function perAxis(msg, fn) {
     if (!newest(msg)) return;
     if (last?.logId !== logId) { stale(msg, 'spectra'); return; }
     const g = last.grid(key);
+    if (g.error) { results[key] = { error: g.error }; continue; }
     if (g.finite < MIN_SAMPLES) { results[key] = { empty: true, samples: g.finite }; continue; }
     try {
       results[key] = pack(callCore(fn, g.values, g.dt_s, opts), transfer);

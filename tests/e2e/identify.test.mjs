@@ -40,6 +40,10 @@ const SAMPLE_ARGS = ['simulate', '--hours', '24', '--rate', '1', '--seed', '1'];
 const GM1_KEYS = ['sigma_m', 'sigma_m_se', 'beta_per_s', 'beta_per_s_se', 'time_constant_s', 'white_m', 'psd_numerator', 'psd_beta_sq', 'tf_gain',
   'discrete.psi', 'discrete.gain_m', 'discrete.paper_eq12_gain', 'stats.chi2', 'stats.aicc'];
 const GM2_PARAMS = ['a', 'b', 'zeta', 'omega_n_rad_s'];
+// Determined fits of the wasm and the native build agree to about 1e-8 (measured up to 1.3e-8 on
+// standard errors): their searches end within tolerance of each other on slightly different
+// sin/cos/exp. The data the fits start from (grids, spectra, moments) agree to 1e-9.
+const REL_FIT = 1e-7;
 
 let tmp;
 
@@ -129,10 +133,10 @@ function sameWarnings(got, want, what, { loose = false } = {}) {
 /**
  * The displayed fits of every axis against an analysis of the same log: the CLI's (native: to 1e−6,
  * second-order parameters to 1e−3 where determined), or with `strict` the wasm core's own run in
- * node (the page's binary: equal to 1e−12, everything, warnings word for word).
+ * node (the page's binary: equal to 1e−12, everything, warnings word for word); `rel` tightens the
+ * native comparison.
  */
-function checkAgainstCli(out, cliA, what, { strict = false } = {}) {
-  const rel = strict ? 1e-12 : 1e-6;
+function checkAgainstCli(out, cliA, what, { strict = false, rel = strict ? 1e-12 : 1e-6 } = {}) {
   for (const axis of AXES) {
     const f = cliA.fits[axis];
     if (!f) {
@@ -337,6 +341,41 @@ test('the Identification view before any log invites to load one and computes no
 });
 
 // ------------------------------------------------------------------ real logs
+
+test('a mixed-rate log (10 Hz RMC, 1 Hz GGA heights): each axis identified and simulated at its own interval, equal to gpsnoise analyze --json', { timeout: 300000 }, async () => {
+  const file = path.join(ROOT, 'tests', 'data', 'logs', 'sim_10hz_rmc_1hz_gga.nmea');
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('tab', { name: 'Identification' }).click();
+    await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-identify').dataset.state; });
+    await page.setInputFiles('#file-input', file);
+    assert.equal(await waitForView(page, 'identify'), 'done');
+    const out = await outputs(page);
+    // Everything shown is the page's core's, exactly (its own run in node) ...
+    checkAgainstCli(out, await analyzeWasm(file), 'mixed-rate (the page\'s core)', { strict: true });
+    // ... and the CLI's to the wasm/native tolerance: the fixture's first-order models are
+    // determined (65–200 time constants). Its second-order fits are not (the data are first
+    // order): on their flat objective the native and wasm searches stop at different points, so
+    // they are compared with the page's own core above only.
+    const c = analyzeCli(file);
+    for (const axis of AXES) {
+      const g2 = c.fits[axis]?.gm2;
+      if (g2 && GM2_PARAMS.some((k) => undetermined(g2[k], g2[`${k}_se`]))) delete c.fits[axis].gm2;
+    }
+    checkAgainstCli(out, c, 'mixed-rate', { rel: REL_FIT });
+    for (const axis of AXES) {
+      const p = JSON.parse(cli(['psd', file, '--axis', axis, '--json']));
+      assert.equal(out.get(`sim.${axis}.dt_s`), p.dt_s, `${axis}: simulated at the axis' own interval`);
+      assert.equal(out.get(`sim.${axis}.n`), p.n_samples, `${axis}: over the axis' grid`);
+    }
+    assert.equal(out.get('sim.up.dt_s'), 1, 'the heights every second');
+    assert.equal(out.get('sim.north.dt_s'), 0.1, 'the horizontal positions every 0.1 s');
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
 
 test('a real log (u-blox F9K, 29 min at 1 Hz): results and their warnings as the CLI gives them; every committed log opens without error', { timeout: 400000 }, async () => {
   const dir = path.join(ROOT, 'tests', 'data', 'logs');

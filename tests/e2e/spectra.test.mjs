@@ -19,6 +19,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
 import path from 'node:path';
 import { ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, recompute, outputs, canvasStats, selectIn } from './harness.mjs';
 
@@ -216,6 +217,57 @@ test('every committed log opens in the Spectra view without error; gaps split th
       assert.ok((await canvasStats(page, '#view-spectra .psd-charts')).length >= 1, `${name}: a PSD chart`);
     }
     assert.ok(withGaps >= 3, `logs with gaps were among them (${withGaps})`);
+    assertClean(ctx);
+  } finally {
+    await ctx.context.close();
+  }
+});
+
+// A log whose heights come more slowly than its horizontal positions (10 Hz RMC, 1 Hz GGA: the
+// simulator's --gga-rate), as real receivers write them. Every axis is put on its own grid by the
+// core (the worker calls axisOnGrid, the CLI axis_on_grid): the page's numbers equal the CLI's.
+const MIXED = path.join(ROOT, 'tests', 'data', 'logs', 'sim_10hz_rmc_1hz_gga.nmea');
+const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
+const cliJson = (...args) => {
+  const r = spawnSync(CLI, [...args, '--json'], { encoding: 'utf8', maxBuffer: 1 << 28 });
+  if (r.status !== 0) throw new Error(`gpsnoise ${args.join(' ')} failed (${r.status}): ${r.stderr} (build it: bash scripts/build.sh)`);
+  return JSON.parse(r.stdout);
+};
+// wasm and native agree to about 1e-9 relative (different sin/cos/exp), counts exactly.
+const REL = 1e-9;
+
+test('a mixed-rate log (10 Hz RMC, 1 Hz GGA heights): every axis\' PSD, Allan deviation and autocorrelation on its own grid, equal to gpsnoise psd/allan --json', { timeout: 300000 }, async () => {
+  const ctx = await openPage();
+  const { page } = ctx;
+  try {
+    await page.getByRole('tab', { name: 'Spectra' }).click();
+    await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-spectra').dataset.state; });
+    await page.setInputFiles('#file-input', MIXED);
+    assert.equal(await waitForView(page, 'spectra'), 'done', (await page.locator('#view-spectra').innerText()).slice(0, 400));
+    const out = await outputs(page, 'spectra');
+    const axes = { north_m: 'north', east_m: 'east', up_m: 'up', vel_north_mps: 'vel-north', vel_east_mps: 'vel-east' };
+    for (const [key, axis] of Object.entries(axes)) {
+      const p = cliJson('psd', MIXED, '--axis', axis);
+      const { allan: a, acf: c } = cliJson('allan', MIXED, '--axis', axis, '--acf');
+      const tag = `${axis}`;
+      assert.equal(out.get(`psd.${key}.dt_s`), p.dt_s, `${tag}: the PSD's grid interval`);
+      for (const k of ['n_segments', 'nperseg', 'noverlap', 'n_samples_used', 'n_runs']) assert.equal(out.get(`psd.${key}.${k}`), p[k], `${tag}: psd ${k}`);
+      for (const k of ['dof', 'eps_r', 'integral', 'variance']) close(out.get(`psd.${key}.${k}`), p[k], REL, `${tag}: psd ${k}`);
+      close(out.get(`psd.${key}.first_density`), p.psd[1], REL, `${tag}: S(ω₁)`);
+      assert.equal(out.get(`allan.${key}.dt_s`), a.dt_s, `${tag}: the Allan deviation's grid interval`);
+      assert.equal(out.get(`allan.${key}.n_tau`), a.tau_s.length, `${tag}: Allan τ values`);
+      close(out.get(`allan.${key}.tau_last_s`), a.tau_s.at(-1), REL, `${tag}: longest τ`);
+      close(out.get(`allan.${key}.adev_first`), a.adev[0], REL, `${tag}: σ_A at the shortest τ`);
+      close(out.get(`allan.${key}.adev_last`), a.adev.at(-1), REL, `${tag}: σ_A at the longest τ`);
+      assert.equal(out.get(`acf.${key}.dt_s`), c.dt_s, `${tag}: the autocorrelation's lag step`);
+      assert.equal(out.get(`acf.${key}.n`), c.n, `${tag}: samples in the autocorrelation`);
+      assert.equal(out.get(`acf.${key}.n_lags`), c.lag_s.length, `${tag}: lags`);
+      close(out.get(`acf.${key}.acf_1`), c.acf[1], REL, `${tag}: ρ at the first lag`);
+      close(out.get(`acf.${key}.band95`), c.band95, REL, `${tag}: the white-noise band`);
+    }
+    // The heights come every second, the horizontal positions every 0.1 s.
+    assert.deepEqual(['north_m', 'east_m', 'up_m'].map((k) => out.get(`psd.${k}.dt_s`)), [0.1, 0.1, 1], 'each axis on its own interval');
+    assert.ok(out.get('acf.up_m.acf_1') > 0.5, `the Up error is correlated from one second to the next, not a comb (ρ₁ = ${out.get('acf.up_m.acf_1')})`);
     assertClean(ctx);
   } finally {
     await ctx.context.close();

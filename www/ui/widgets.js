@@ -58,20 +58,13 @@ export function download(name, type, text) {
   setTimeout(() => URL.revokeObjectURL(url), 10000);
 }
 
-/** A warning of the core as { code, message }: code is a stable snake_case name, or null. */
-export function asWarning(w) {
-  if (typeof w === 'string') return { code: null, message: w }; // until the warning registry lands
-  return { code: w?.code ?? null, message: String(w?.message ?? '') };
-}
-
 /**
- * One warning of the core as an <li>: its message (after `prefix: ` when given), data-code, and
+ * One warning of the core ({ code, message }: code a stable snake_case name of the core's
+ * registry, src/codes.rs) as an <li>: its message (after `prefix: ` when given), data-code, and
  * with `out` the test hook data-out/data-value (the message).
  */
-export function warningItem(w, { out, prefix, className } = {}) {
-  const { code, message } = asWarning(w);
-  const dataset = {};
+export function warningItem({ code, message }, { out, prefix, className } = {}) {
+  const dataset = { code };
   if (out) Object.assign(dataset, { out, value: message });
-  if (code != null) dataset.code = code;
   return h('li', { class: className, dataset, text: prefix ? `${prefix}: ${message}` : message });
 }

@@ -11,7 +11,6 @@ import { XYChart } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
-const TABLE2 = [['North', 0.0023], ['East', 0.0020], ['Up', 0.0016]];
 
 export function createPlannerView(panel, ctx) {
   const { engine } = ctx;
@@ -171,9 +170,14 @@ export function createPlannerView(panel, ctx) {
 
   /** The paper's Table 2 plans and Fig. 1. */
   function requestPaper() {
-    const opts = [];
-    for (const at of ['zero', 'peak']) for (const [, beta] of TABLE2) opts.push({ model: 'gm1', beta_per_s: beta, eps_b: 0.01, eps_r: 0.2, at });
-    job.track(engine.request('plan', { options: opts }, { channel: 'planner-paper' }), (v) => renderPaper(v),
+    // The paper's Table 2 is the core's (wasm table2(), handed over when the worker is ready).
+    const table = engine.ready.then(({ table2 }) => [['North', table2.north], ['East', table2.east], ['Up', table2.up]].map(([axis, m]) => [axis, m.beta_per_s]));
+    const ask = table.then((t2) => {
+      const opts = [];
+      for (const at of ['zero', 'peak']) for (const [, beta] of t2) opts.push({ model: 'gm1', beta_per_s: beta, eps_b: 0.01, eps_r: 0.2, at });
+      return Promise.all([t2, engine.request('plan', { options: opts }, { channel: 'planner-paper' })]);
+    });
+    job.track(ask.then(([t2, v]) => (v?.cancelled ? v : { t2, v })), ({ t2, v }) => renderPaper(v, t2),
       (m) => { clear(paperOut); paperOut.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); });
     job.track(engine.request('planFigure', { options: {} }, { channel: 'planner-figure' }), (v) => { figure = v; drawFigure(); },
       (m) => { for (const host of Object.values(figHosts)) { clear(host); host.append(h('p', { class: 'field-error', text: `Could not compute: ${m}` })); } });
@@ -240,12 +244,13 @@ export function createPlannerView(panel, ctx) {
         : 'The Monte Carlo spread is below the bound, beyond its interval: check the runs and the seed (the bound is asymptotic).' }));
   }
 
-  function renderPaper(list) {
+  /** The plans of `list` for Table 2's axes `t2` ([axis, β]), at ω = 0 then at the peak. */
+  function renderPaper(list, t2) {
     clear(paperOut);
     const rows = [];
     list.forEach((r, i) => {
-      const at = i < TABLE2.length ? 'zero' : 'peak';
-      const [axis, beta] = TABLE2[i % TABLE2.length];
+      const at = i < t2.length ? 'zero' : 'peak';
+      const [axis, beta] = t2[i % t2.length];
       const base = `paper.${at}.${axis.toLowerCase()}`;
       if (!r || r.error) { rows.push(h('tr', {}, h('th', { scope: 'row', text: axis }), h('td', { class: 'missing', attrs: { colspan: '5' }, text: r?.error || 'not computed' }))); return; }
       rows.push(h('tr', {},

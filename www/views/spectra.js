@@ -6,7 +6,7 @@
 
 import { h, clear } from '../ui/dom.js';
 import { card, emptyState, selectField } from '../ui/widgets.js';
-import { formatInt, formatSci } from '../ui/format.js';
+import { formatInt, formatSci, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
 import { KINDS, densityLabel, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
@@ -230,7 +230,7 @@ export function createSpectraView(panel, ctx) {
   }
 
   /** The Allan deviation or autocorrelation charts (`part`): one per kind (position, velocity), a trace per axis. */
-  function buildPerKind(part, { title, missing, trace, options }) {
+  function buildPerKind(part, { title, missing, trace, options, numbers }) {
     if (!hosts) return;
     destroyCharts(part);
     clear(hosts[part]);
@@ -247,9 +247,23 @@ export function createSpectraView(panel, ctx) {
       charts[part].push(new XYChart(host, {
         theme, traces: found.map(([a, r]) => trace(a, r, theme)), formatY: (v) => formatSci(v, 3), ...options(KINDS[kind], found),
       }));
+      host.after(numbersTable(part, KINDS[kind], found, numbers));
     }
     applyVisibility(charts[part]);
   }
+
+  /** The numbers behind a chart, per series: `numbers.columns` [[heading, title]], `numbers.cells(r, base, unit)`. */
+  function numbersTable(part, kind, found, numbers) {
+    const col = ([text, title]) => h('th', { scope: 'col', class: 'num', text, title });
+    return h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: 'Series' }), numbers.columns.map(col))),
+      h('tbody', {}, found.map(([a, r]) => h('tr', {},
+        h('th', { scope: 'row' }, h('span', { class: `key key-${a.group}` }), ` ${a.label}`),
+        numbers.cells(r, `${part}.${a.key}`, kind.unit))))));
+  }
+
+  const intervalCell = (r, base) => outCell(`${base}.dt_s`, r.dt_s, `${formatSci(r.dt_s, 4)} s`);
+  const last = (v) => (v?.length ? v[v.length - 1] : null);
 
   const buildAllan = () => buildPerKind('allan', {
     title: (k) => `${k.title}: \u03c3_A(\u03c4), ${k.unit}`,
@@ -262,6 +276,15 @@ export function createSpectraView(panel, ctx) {
       xLabel: '\u03c4 (s)', xName: '\u03c4', yLabel: `\u03c3_A (${k.unit})`, formatX: (v) => `${formatSci(v, 4)} s`, height: 300,
       describe: `Log-log chart of the Allan deviation of the ${k.title.toLowerCase()} against averaging time, with confidence intervals shaded.`,
     }),
+    numbers: {
+      columns: [['\u0394t', 'The series\u2019 own sampling interval'], ['\u03c4 values', 'Averaging times computed'], ['\u03c4 max', 'Longest averaging time'],
+        ['\u03c3_A(\u0394t)', 'Allan deviation at the shortest \u03c4'], ['\u03c3_A(\u03c4 max)', 'Allan deviation at the longest \u03c4']],
+      cells: (r, base, unit) => [intervalCell(r, base),
+        outCell(`${base}.n_tau`, r.tau_s?.length, formatInt(r.tau_s?.length)),
+        outCell(`${base}.tau_last_s`, last(r.tau_s), `${formatSci(last(r.tau_s), 4)} s`),
+        outCell(`${base}.adev_first`, r.adev?.[0], `${formatSci(r.adev?.[0], 4)} ${unit}`),
+        outCell(`${base}.adev_last`, last(r.adev), `${formatSci(last(r.adev), 4)} ${unit}`)],
+    },
   });
 
   const buildAcf = () => buildPerKind('acf', {
@@ -281,6 +304,15 @@ export function createSpectraView(panel, ctx) {
       describe: `Chart of the autocorrelation of the ${k.title.toLowerCase()} against lag, with the \u00b11.96/\u221an band shaded.`,
       note: `Band \u00b1${formatSci(Number(found[found.length - 1][1].band95), 3)} (1.96/\u221an).`,
     }),
+    numbers: {
+      columns: [['\u0394t', 'The series\u2019 own sampling interval (the lag step)'], ['Samples', 'Samples present (n)'], ['Lags', 'Lags computed, from 0'],
+        ['\u03c1(\u0394t)', 'Autocorrelation at the first lag'], ['Band', '\u00b11.96/\u221an: the 95 % band of white noise']],
+      cells: (r, base) => [intervalCell(r, base),
+        outCell(`${base}.n`, r.n, formatInt(r.n)),
+        outCell(`${base}.n_lags`, r.lag_s?.length, formatInt(r.lag_s?.length)),
+        outCell(`${base}.acf_1`, r.acf?.[1], formatSci(r.acf?.[1], 4)),
+        outCell(`${base}.band95`, r.band95, `\u00b1${formatSci(r.band95, 3)}`)],
+    },
   });
 
   function rebuildAll() {

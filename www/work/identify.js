@@ -9,40 +9,17 @@
 // analysis reports. Both are min/max-decimated to at most 2·BUCKETS points: the page never receives
 // the whole day of epochs.
 
-import { f64, decimateColumns } from '../charts/series.js';
+import { decimateColumns } from '../charts/series.js';
 
 const BUCKETS = 3000;
 const POSITION = ['north', 'east', 'up'];
 
-const num = (v) => (v == null ? NaN : Number(v));
-
-// ---------------------------------------------------------------------------------------------
-// STAND-IN for the core's simulateBeside(fit, grid, dt_s, seed) → { model, values } | null: the
-// selected model of `fit` simulated over the grid's epochs (interval dt_s) with the grid's gaps, or
-// null when no model was selected. When the core exports it, the body becomes
-// `return core('simulateBeside', fit, grid, dt_s, BigInt(seed));`.
-function simulateBeside(core, fit, grid, dt_s, seed) {
-  const white_m = (g) => num(g.white_m) || 0;
-  let model;
-  if (fit?.selected === 'gm1' && fit.gm1) {
-    const g = fit.gm1;
-    model = { sigma_m: num(g.sigma_m), beta_per_s: num(g.beta_per_s), white_m: white_m(g) };
-  } else if (fit?.selected === 'gm2' && fit.gm2) {
-    const g = fit.gm2;
-    model = { a: num(g.a), b: num(g.b), zeta: num(g.zeta), omega_n_rad_s: num(g.omega_n_rad_s), white_m: white_m(g) };
-  } else {
-    return null;
-  }
-  const values = f64(core('simulateModel', model, dt_s, grid.length, BigInt(seed)));
-  for (let i = 0; i < grid.length; i++) if (!Number.isFinite(grid[i])) values[i] = NaN; // the data's gaps
-  return { model: fit.selected, values };
-}
-// ---------------------------------------------------------------------------------------------
 
 /** The real and simulated series of one axis on its grid `g`, decimated for drawing. */
 function simulatedSeries(core, fit, g) {
   const seed = fit.simulation?.seed ?? 0;
-  const sim = simulateBeside(core, fit, g.values, g.dt_s, seed);
+  // The core's selection and simulation (analyze's own), with the data's gaps.
+  const sim = core('simulateBeside', fit, g.values, g.dt_s, BigInt(seed));
   if (!sim) return { error: 'no model was selected, so there is nothing to simulate' };
   const n = g.values.length;
   const x = Float64Array.from({ length: n }, (_, i) => i * g.dt_s);
@@ -66,7 +43,7 @@ export function identifyDisplay(core, bytes, options, gridOf) {
     const fit = out.fits[axis];
     if (!fit) continue;
     const g = gridOf(axis);
-    if (!g.values || !(g.dt_s > 0)) { out.series[axis] = { error: 'this axis has no series on a regular grid' }; continue; }
+    if (!g.values || !(g.dt_s > 0)) { out.series[axis] = { error: g.error || 'this axis has no series on a regular grid' }; continue; }
     try {
       out.series[axis] = simulatedSeries(core, fit, g);
     } catch (e) {

@@ -32,41 +32,27 @@ export class LastLog {
     this.grids = new Map();
   }
 
-  /** Axis `key` (a series column) on its grid: { values (NaN where no epoch; null: none), dt_s, off_grid, finite }. */
+  /**
+   * Axis `key` (a series column) on its grid, by the core's axisOnGrid (the grid the CLI uses: the
+   * axis' own interval, so 1 Hz heights in a 10 Hz log get a 1 s grid): { values (NaN where no
+   * epoch; null: none), dt_s, off_grid, finite, error? (the core's reason when it refuses, e.g. a
+   * time line stretched by a date jump) }.
+   */
   grid(key) {
     if (!this.grids.has(key)) {
       const x = this.cols[key], t = this.cols.t_s;
       let g = { values: null, dt_s: this.interval_s, off_grid: 0, finite: 0 };
       if (x && t && this.interval_s && countFinite(x) > 0) {
-        const on = axisOnGrid(this.core, t, x, this.interval_s, AXIS_NAMES[key]);
-        g = { ...on, finite: countFinite(on.values) };
+        try {
+          const on = this.core('axisOnGrid', t, x, this.interval_s, AXIS_NAMES[key]);
+          const values = f64(on.values);
+          g = { values, dt_s: on.dt_s, off_grid: on.off_grid, finite: countFinite(values) };
+        } catch (e) {
+          g = { ...g, error: e?.message || String(e) };
+        }
       }
       this.grids.set(key, g);
     }
     return this.grids.get(key);
   }
 }
-
-// ---------------------------------------------------------------------------------------------
-// STAND-IN for the core's axisOnGrid(t_s, values, interval_s, axis) → { values, dt_s, off_grid },
-// which grids an axis at its own interval (1 Hz heights in a 10 Hz log get a 1 s grid). This one
-// has its result's shape but puts every axis on the log's interval (wrong for such an axis) and
-// does not count what falls off the grid (off_grid null). When the core exports it, the body
-// becomes `return core('axisOnGrid', t_s, values, interval_s, axis);` and inTimeOrder goes (the
-// core's grid starts at the earliest sample itself).
-function axisOnGrid(core, t_s, values, interval_s, axis) {
-  const [t, x] = inTimeOrder(t_s, values);
-  return { values: f64(core('onGrid', t, x, interval_s)), dt_s: interval_s, off_grid: null };
-}
-
-/** The samples in time order (when the log's time went backwards somewhere): reordered, never moved or dropped. */
-function inTimeOrder(t, x) {
-  let ordered = true;
-  for (let i = 1; i < t.length && ordered; i++) if (t[i] < t[i - 1]) ordered = false;
-  if (ordered) return [t, x];
-  const idx = [];
-  for (let i = 0; i < t.length; i++) if (Number.isFinite(t[i])) idx.push(i);
-  idx.sort((a, b) => t[a] - t[b] || a - b);
-  return [Float64Array.from(idx, (i) => t[i]), Float64Array.from(idx, (i) => x[i])];
-}
-// ---------------------------------------------------------------------------------------------

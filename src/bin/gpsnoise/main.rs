@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use gpsnoise::geodesy::Geodetic;
 use gpsnoise::series::{self, Summary};
+use gpsnoise::model::AxisModel;
 use gpsnoise::{calendar, epochs, sim, LogOptions};
 
 mod kf;
@@ -21,11 +22,14 @@ USAGE:
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
-  gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS] > FILE.nmea
+  gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
+                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
-      --gga-rate 1), as many receivers do; RMC stays at every epoch.
+      --gga-rate 1), as many receivers do; RMC stays at every epoch. --north, --east and --up
+      give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
+      standard deviation (m).
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -271,6 +275,18 @@ fn parse_start(v: &str) -> Result<f64, String> {
     Ok(days * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
 }
 
+/// `SIGMA_M,BETA_PER_S[,WHITE_M]`: a first-order error model (plus white noise) of one axis.
+fn parse_gm1(flag: &str, v: &str) -> Result<AxisModel, String> {
+    let x: Vec<f64> = v.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}"))).collect::<Result<_, _>>()?;
+    let m = match x[..] {
+        [sigma_m, beta_per_s] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 },
+        [sigma_m, beta_per_s, white_m] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
+        _ => return Err(format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}")),
+    };
+    m.validate().map_err(|e| format!("{flag}: {e}"))?;
+    Ok(m)
+}
+
 fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
@@ -282,6 +298,9 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
+            Long("north") => o.north = parse_gm1("--north", &value(&mut p)?)?,
+            Long("east") => o.east = parse_gm1("--east", &value(&mut p)?)?,
+            Long("up") => o.up = parse_gm1("--up", &value(&mut p)?)?,
             _ => return Err(arg.unexpected().to_string()),
         }
     }

@@ -107,7 +107,7 @@ export function simulationCharts(root, data, axes) {
       simHost.append(h('p', { class: 'missing', text: `No simulation: ${s?.error || 'nothing to simulate'}.` }));
     } else {
       const prepared = prepareTimeSeries(f64(s.x), [f64(s.real), f64(s.simulated)], Infinity);
-      const note = `${s.decimated ? `${formatInt(s.n)} epochs drawn as ${formatInt(s.shown)} points (minimum and maximum per bucket)` : `All ${formatInt(s.n)} epochs drawn`}; simulated by simulateModel(${s.model}, \u0394t = ${formatSci(s.dt_s, 4)} s, n = ${formatInt(s.n)}, seed ${s.seed}) with the data\u2019s gaps.`;
+      const note = `${s.decimated ? `${formatInt(s.n)} epochs drawn as ${formatInt(s.shown)} points (minimum and maximum per bucket)` : `All ${formatInt(s.n)} epochs drawn`}; the ${s.model} model simulated by the core over the same epochs (\u0394t = ${formatSci(s.dt_s, 4)} s, the axis\u2019 own interval; n = ${formatInt(s.n)}; seed ${s.seed}) with the data\u2019s gaps.`;
       const c = new NotedTimeChart(simHost, {
         theme, prepared, unit: 'm', decimals: 2, yLabel: `${label} error`, interval: s.dt_s, height: 260,
         columns: [{ label: 'real', color: theme[axis] }, { label: 'simulated', color: theme.cep95 }],
@@ -132,7 +132,12 @@ export function simulationCharts(root, data, axes) {
       formatX: (v) => `${formatSci(v, 4)} s`, formatY: (v) => formatSci(v, 3),
       describe: `Chart of the autocorrelation of the ${label.toLowerCase()} error and of its simulated model against lag.`,
     }));
+    const drawn = s && !s.error ? [
+      kv('Grid interval \u0394t', outCell(`sim.${axis}.dt_s`, s.dt_s, `${formatSci(s.dt_s, 4)} s`)),
+      kv('Epochs on the grid', outCell(`sim.${axis}.n`, s.n, formatInt(s.n))),
+    ] : [];
     acfHost.append(kvTable('id-kv', null, [
+      ...drawn,
       kv('Standard deviation, real', outCell(`sim.${axis}.sd_data`, sim.sd_data, `${sci(sim.sd_data)} m`)),
       kv('Standard deviation, simulated', outCell(`sim.${axis}.sd_simulated`, sim.sd_simulated, `${sci(sim.sd_simulated)} m`)),
       kv('Seed', outCell(`sim.${axis}.seed`, sim.seed, String(sim.seed))),

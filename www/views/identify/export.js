@@ -1,6 +1,6 @@
 // The Identification view's exports: the table of fits as CSV (one row per axis) and as JSON.
 
-import { download, asWarning } from '../../ui/widgets.js';
+import { download } from '../../ui/widgets.js';
 
 const CSV_COLUMNS = [
   ['axis', (a) => a.axis],
@@ -21,7 +21,7 @@ const CSV_COLUMNS = [
   ['gm2_chi2', (a) => a.fit?.gm2?.stats?.chi2], ['gm2_aicc', (a) => a.fit?.gm2?.stats?.aicc],
   ['beta_rel_sd_bound', (a) => a.fit?.beta_rel_sd_bound], ['record_s', (a) => a.fit?.record_s],
   ['error', (a) => a.error ?? ''],
-  ['warnings', (a) => (a.fit?.warnings || []).map((w) => asWarning(w).message).join(' | ')],
+  ['warnings', (a) => (a.fit?.warnings || []).map((w) => w.message).join(' | ')],
 ];
 
 function csvCell(v) {

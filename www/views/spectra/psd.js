@@ -52,17 +52,6 @@ export function inConvention(p, oneSided) {
   };
 }
 
-/** ∫ of the PSD over frequency = Σ P(f_k)·Δf (equal to (1/2π)∫S dω over the two-sided axis). */
-export function psdIntegral(p) {
-  const P = f64(p.psd_one_sided_per_hz);
-  const f = p.freq_hz ? f64(p.freq_hz) : f64(p.omega_rad_s).map((w) => w / TWO_PI);
-  if (!P || P.length < 2) return NaN;
-  const df = f[1] - f[0];
-  let s = 0;
-  for (let i = 0; i < P.length; i++) if (Number.isFinite(P[i])) s += P[i];
-  return s * df;
-}
-
 const withHint = (cell, text) => { if (text) cell.append(h('span', { class: 'hint', text })); return cell; };
 
 /** The segments, dof, ε_r and Parseval check of each axis' PSD (`res`: axis key → psd result) in the convention `one`. */
@@ -74,22 +63,22 @@ export function psdTable(axes, res, one) {
     const base = `psd.${a.key}`;
     const th = h('th', { scope: 'row' }, h('span', { class: `key key-${a.group}` }), ` ${a.label} ${a.kind}`);
     if (!p || p.empty || p.error) {
-      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '9' }, text: p?.error ? `Not computed: ${p.error}` : 'Too few samples.' })));
+      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '12' }, text: p?.error ? `Not computed: ${p.error}` : 'Too few samples.' })));
       continue;
     }
     const c = inConvention(p, one);
     const sq = KINDS[a.kind].sq;
-    const integral = psdIntegral(p);
     const segS = p.nperseg * p.dt_s; // the axis' own grid interval
     rows.push(h('tr', {}, th,
       outCell(`${base}.n_segments`, p.n_segments, formatInt(p.n_segments)),
+      outCell(`${base}.dt_s`, p.dt_s, `${formatSci(p.dt_s, 4)} s`, { className: 'muted-num' }),
       outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`),
       outCell(`${base}.noverlap`, p.noverlap, formatInt(p.noverlap), { className: 'muted-num' }),
       withHint(outCell(`${base}.n_samples_used`, p.n_samples_used, formatInt(p.n_samples_used)), p.n_samples_unused ? `${formatInt(p.n_samples_unused)} unused` : null),
       withHint(outCell(`${base}.n_runs`, p.n_runs, formatInt(p.n_runs)), p.n_runs_used != null && p.n_runs_used !== p.n_runs ? `${formatInt(p.n_runs_used)} used` : null),
       outCell(`${base}.dof`, p.dof, formatSci(p.dof, 4)),
       outCell(`${base}.eps_r`, p.eps_r, formatSci(p.eps_r, 3)),
-      outCell(`${base}.integral`, integral, `${formatSci(integral, 4)} ${sq}`),
+      outCell(`${base}.integral`, p.integral, `${formatSci(p.integral, 4)} ${sq}`),
       outCell(`${base}.variance`, p.variance, `${formatSci(p.variance, 4)} ${sq}`, { className: 'muted-num' }),
       outCell(`${base}.first_x`, c.x?.[1], `${formatSci(c.x?.[1], 4)} ${unitX}`, { className: 'muted-num' }),
       outCell(`${base}.first_density`, c.y?.[1], formatSci(c.y?.[1], 4)),
@@ -101,6 +90,7 @@ export function psdTable(axes, res, one) {
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col', text: 'Series' }),
       col('n_d', 'Number of averaged segments'),
+      col('\u0394t', 'The series\u2019 own sampling interval (an axis may be sampled more slowly than the log, e.g. 1 Hz heights in a 10 Hz log)'),
       col('Segment', 'Samples per segment (and its length in time)'),
       col('Overlap', 'Samples shared by neighbouring segments'),
       col('Samples used', 'Samples inside segments; samples of runs too short for a segment, or left at a run\u2019s end, are unused'),
