@@ -181,7 +181,7 @@ async function run({ id, source, options }) {
     const { series, transfer } = packSeries(out.series, SERIES_KEYS);
     post({
       type: 'result', id, summary, series,
-      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id },
+      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids: last.gridFacts() },
     }, transfer);
   } finally {
     // finish() leaves the reader alive (it takes &mut self): always release its wasm memory.
@@ -214,7 +214,7 @@ async function perAxis(msg, fn) {
     if (g.error) { results[key] = { error: g.error }; continue; }
     if (g.finite < MIN_SAMPLES) { results[key] = { empty: true, samples: g.finite }; continue; }
     try {
-      results[key] = pack(callCore(fn, g.values, g.dt_s, opts), transfer);
+      results[key] = { ...pack(callCore(fn, g.values, g.dt_s, opts), transfer), off_grid: g.off_grid };
     } catch (e) {
       results[key] = { error: errorText(e) };
     }

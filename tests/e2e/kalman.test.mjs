@@ -239,6 +239,9 @@ test('the Filter view on the sample: filtered and smoothed estimates with bands,
       shown++;
       same(o3.get(`filter.${axis}.model.sigma_m`), get(get(a, 'model'), 'sigma_m'), `telit ${axis} σ`);
       same(o3.get(`filter.${axis}.rms.filtered_m`), get(get(a, 'rms'), 'filtered_m'), `telit ${axis} filtered RMS`);
+      // The core's warnings, by code and message, in order (never matched by their text).
+      const shownWarnings = await page.$$eval(`#view-filter [data-out^="filter.${axis}.warnings."]`, (els) => els.map((e) => ({ code: e.dataset.code, message: e.dataset.value })));
+      assert.deepEqual(shownWarnings, Array.from(get(a, 'warnings') || [], (w) => ({ code: get(w, 'code'), message: get(w, 'message') })), `telit ${axis}: the warnings shown`);
     }
     assert.ok(shown >= 1, 'the telit log has a filtered axis');
     assertClean(ctx);

@@ -21,16 +21,13 @@ import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
-const SOURCES = {
-  identified: 'identified from this log', given: 'entered here', entered: 'entered here',
-  table2: 'default (the paper\u2019s Table 2)', default: 'default',
-};
+// The core's ModelSource codes (src/kalman/log.rs).
+const SOURCES = { identified: 'identified from this log', given: 'entered here', table2: 'default (the paper\u2019s Table 2)' };
 const RMS_LABELS = {
   mean_m: 'mean of the raw positions', raw_m: 'raw \u2212 mean', filtered_m: 'filtered \u2212 mean', smoothed_m: 'smoothed \u2212 mean', naive_m: 'naive \u2212 mean',
 };
-// The core's names, with the planned ones as fallbacks.
-const modelV = (m) => m.v_m2 ?? m.V;
-const modelD = (m) => m.d_m2_s2 ?? m.D;
+const modelV = (m) => m.v_m2;
+const modelD = (m) => m.d_m2_s2;
 
 const num = (v) => (v == null || v === '' || !Number.isFinite(Number(v)) ? null : Number(v));
 
@@ -153,7 +150,6 @@ export function createFilterView(panel, ctx) {
     if (!els || !data) return;
     destroyCharts();
     clear(els.axes); clear(els.model); clear(els.warnings);
-    for (const w of data.warnings || []) els.warnings.append(warningItem(w, { className: 'field-help' }));
     const present = AXES.filter(([a]) => data.axes?.[a]);
     // The model table.
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
@@ -187,7 +183,7 @@ export function createFilterView(panel, ctx) {
       if (vel) { const none = modelD(m) == null && m.vel_sigma_mps == null; vel.disabled = none; if (none) vel.placeholder = 'no velocity'; }
     }
     for (const [k, v] of Object.entries(data.errors || {})) els.warnings.append(h('li', { class: 'field-error', text: `${k}: ${v}` }));
-    for (const [a, label] of present) for (const w of data.axes[a].warnings || []) els.warnings.append(warningItem(w, { className: 'field-help', prefix: label }));
+    for (const [a, label] of present) (data.axes[a].warnings || []).forEach((w, i) => els.warnings.append(warningItem(w, { className: 'field-help', prefix: label, out: `filter.${a}.warnings.${i}` })));
     if (!present.length) { els.axes.append(h('p', { class: 'missing', text: 'No axis could be filtered.' })); return; }
     const theme = chartTheme();
     const colors = kalmanColors();

@@ -18,7 +18,7 @@ import { Computing } from '../ui/compute.js';
 import { AXES, renderParams, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
-import { segmentLengths } from './spectra/psd.js';
+import { gridsText, segmentLengths } from './spectra/psd.js';
 
 const MIN_SAMPLES = 16;
 
@@ -61,14 +61,16 @@ export function createIdentifyView(panel, ctx) {
       job.idle();
       return;
     }
-    const { nGrid, options: lengths } = segmentLengths(summary, 256);
+    const keyed = axes.map(([k, l]) => [`${k}_m`, l]);
+    const lengths = segmentLengths(result.meta.grids, keyed.map(([k]) => k), 256,
+      'auto (\u2265 8 segments per axis, doubled, down to 4 segments, while the fitted \u03b2 lies below twice the lowest frequency fitted)');
 
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Identification options', novalidate: true } },
         selectField('id-model', 'Model', [['auto', 'auto (AICc)'], ['gm1', 'first order'], ['gm2', 'second order']], 'auto'),
         selectField('id-white', 'White-noise floor', [['auto', 'auto (AICc)'], ['yes', 'yes'], ['no', 'no']], 'auto'),
         selectField('id-nperseg', 'Segment length (samples)', lengths, 'auto'),
-        numberField('id-dtmodel', 'Discrete model \u0394t (s)', null, { placeholder: `${formatSci(dt, 4)} (the log\u2019s)`, min: '0' }),
+        numberField('id-dtmodel', 'Discrete model \u0394t (s)', null, { placeholder: 'each axis\u2019 own', min: '0' }),
         numberField('id-seed', 'Simulation seed', 0, { step: '1', min: '0' }),
         selectField('id-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two')),
       status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
@@ -94,7 +96,7 @@ export function createIdentifyView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         h('h2', { class: 'result-title', text: `Error models of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
-        h('p', { class: 'result-meta', text: `${axes.map(([, l]) => l.toLowerCase()).join(', ')} position \u00b7 sampling interval ${formatSci(dt, 4)} s \u00b7 ${formatInt(nGrid)} grid points \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
+        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, keyed.map(([k, l]) => [k, `${l.toLowerCase()} position`]))} \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
       card('Fit options', 'The spectrum is Welch\u2019s (Hann, 50 % overlap, mean removed per segment); longer segments resolve lower frequencies, which a small \u03b2 needs, at the cost of fewer segments to average.',
         els.form, els.formError, els.status),
       card('Parameters per axis (Table 2 form)', 'First-order model S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2): \u03c3 and \u03b2 with their standard errors. The Cram\u00e9r\u2013Rao bound \u221a(2/(\u03b2T)) is the smallest sd(\u03b2\u0302)/\u03b2 any estimator reaches from a record of length T; a standard error far below it is not to be believed.',

@@ -9,7 +9,7 @@ import { card, emptyState, selectField } from '../ui/widgets.js';
 import { formatInt, formatSci, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
-import { KINDS, densityLabel, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
+import { KINDS, densityLabel, gridsText, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
@@ -61,7 +61,7 @@ export function createSpectraView(panel, ctx) {
       job.idle();
       return;
     }
-    const { nGrid, options: lengths } = segmentLengths(summary, 64);
+    const lengths = segmentLengths(result.meta.grids, axes.map((a) => a.key), 64, 'auto (a power of two giving \u2265 8 segments per series)');
 
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Spectrum options', novalidate: true } }),
@@ -111,7 +111,7 @@ export function createSpectraView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
-        h('p', { class: 'result-meta', text: `${axes.map((a) => `${a.label.toLowerCase()} ${a.kind}`).join(', ')} \u00b7 sampling interval ${formatSci(dt, 4)} s \u00b7 ${formatInt(nGrid)} grid points, gaps kept as gaps (segments never straddle one; nothing is interpolated)` })),
+        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated)` })),
       card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
         els.form, els.status, hosts.stats, hosts.psd),
       card('Allan deviation', 'Overlapping Allan deviation \u03c3_A(\u03c4) at octave-spaced \u03c4, each series taken as rate data, with its confidence interval. White noise falls as \u03c4^\u2212\u00bd; a Gauss\u2013Markov error rises, peaks near its time constant, then falls.', hosts.allan),
@@ -302,7 +302,7 @@ export function createSpectraView(panel, ctx) {
       xLog: false, yLog: false, xLabel: 'Lag (s)', xName: 'lag', yLabel: 'Autocorrelation',
       formatX: (v) => `${formatSci(v, 4)} s`, height: 280, bandLabel: 'shaded: \u00b11.96/\u221an',
       describe: `Chart of the autocorrelation of the ${k.title.toLowerCase()} against lag, with the \u00b11.96/\u221an band shaded.`,
-      note: `Band \u00b1${formatSci(Number(found[found.length - 1][1].band95), 3)} (1.96/\u221an).`,
+      note: 'Shaded: each series\u2019 white-noise band \u00b11.96/\u221an (its value per series in the table below).',
     }),
     numbers: {
       columns: [['\u0394t', 'The series\u2019 own sampling interval (the lag step)'], ['Samples', 'Samples present (n)'], ['Lags', 'Lags computed, from 0'],

@@ -102,5 +102,5 @@ export function filterLogDisplay(core, bytes, options) {
     axes[name] = { ...scalars, n: t.length, series: t.length ? decimateColumns(t, named, BUCKETS) : null };
   }
   const errors = r.errors instanceof Map ? Object.fromEntries(r.errors) : (r.errors || {});
-  return { dt_s: r.dt_s ?? null, warnings: Array.from(r.warnings || []), errors, options: r.options ?? null, axes };
+  return { dt_s: r.dt_s ?? null, errors, options: r.options ?? null, axes };
 }

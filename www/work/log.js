@@ -55,4 +55,15 @@ export class LastLog {
     }
     return this.grids.get(key);
   }
+
+  /** Every axis' grid in brief, for the views' labels: { key: { dt_s, n, off_grid } | { error } } (axes with data only). */
+  gridFacts() {
+    const out = {};
+    for (const key of AXIS_KEYS) {
+      const g = this.grid(key);
+      if (g.error) out[key] = { error: g.error };
+      else if (g.values) out[key] = { dt_s: g.dt_s, n: g.values.length, off_grid: g.off_grid };
+    }
+    return out;
+  }
 }

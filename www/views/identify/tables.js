@@ -60,10 +60,17 @@ export function renderParams(host, data, axes, usedOptions) {
       col('Cram\u00e9r\u2013Rao', 'Smallest possible sd(\u03b2\u0302)/\u03b2 from this record: \u221a(2/(\u03b2T))'),
       col('Warnings', 'Warnings of the fit (listed with each axis below)'))),
     h('tbody', {}, rows))));
-  const dts = axes.map(([a]) => data.fits?.[a]?.gm1?.discrete?.dt_s).find(fin);
+  // The discrete models' Δt per axis (each axis' own grid interval unless one was given).
+  const byDt = new Map();
+  for (const [a, label] of axes) {
+    const dt = data.fits?.[a]?.gm1?.discrete?.dt_s;
+    if (fin(dt)) byDt.set(dt, [...(byDt.get(dt) || []), label.toLowerCase()]);
+  }
+  const dts = byDt.size === 1 ? `${formatSci([...byDt.keys()][0], 4)} s`
+    : byDt.size ? [...byDt].map(([dt, ls]) => `${formatSci(dt, 4)} s (${ls.join(', ')})`).join(', ') : DASH;
   if (usedOptions) {
     const o = usedOptions;
-    host.append(h('p', { class: 'chart-note', text: `Model ${o.fit.model}, white floor ${o.fit.white == null ? 'auto' : o.fit.white ? 'yes' : 'no'}, segment length ${o.psd?.nperseg ? formatInt(o.psd.nperseg) : 'auto'}, discrete \u0394t ${fin(dts) ? `${formatSci(dts, 4)} s` : DASH}, seed ${o.seed}.` }));
+    host.append(h('p', { class: 'chart-note', text: `Model ${o.fit.model}, white floor ${o.fit.white == null ? 'auto' : o.fit.white ? 'yes' : 'no'}, segment length ${o.psd?.nperseg ? formatInt(o.psd.nperseg) : 'auto'}, discrete \u0394t ${dts}, seed ${o.seed}.` }));
   }
 }
 

@@ -16,15 +16,36 @@ export const KINDS = {
 const TWO_PI = 2 * Math.PI;
 
 /**
- * The log's number of grid points and the segment lengths a PSD of it can use, as options of a
- * select: 'auto', then powers of two from `smallest` up to the grid (each with its duration).
+ * The segment lengths a PSD of the series `keys` can use, as options of a select: 'auto', then
+ * powers of two from `smallest` up to the longest of their grids, each with its duration at every
+ * interval among them (an axis may be sampled more slowly than the log: 1 Hz heights in a 10 Hz
+ * log). `grids` is the run's `meta.grids` (the worker's, from the core's axisOnGrid); `autoLabel`
+ * says what the core's automatic length is for the view.
  */
-export function segmentLengths(summary, smallest) {
-  const dt = summary.interval_s;
-  const nGrid = summary.duration_s > 0 ? Math.round(summary.duration_s / dt) + 1 : summary.fixed_epochs;
-  const options = [['auto', 'auto (\u2265 8 segments)']];
-  for (let n = smallest; n <= nGrid; n *= 2) options.push([n, `${formatInt(n)} (${formatSpan(n * dt)})`]);
-  return { nGrid, options };
+export function segmentLengths(grids, keys, smallest, autoLabel) {
+  const own = keys.map((k) => grids?.[k]).filter((g) => g?.n > 0);
+  const nMax = Math.max(0, ...own.map((g) => g.n));
+  const dts = [...new Set(own.map((g) => g.dt_s))].sort((a, b) => a - b);
+  const options = [['auto', autoLabel]];
+  for (let n = smallest; n <= nMax; n *= 2) {
+    const spans = dts.length > 1 ? dts.map((dt) => `${formatSpan(n * dt)} at ${formatSci(dt, 3)} s`).join(', ') : formatSpan(n * dts[0]);
+    options.push([n, `${formatInt(n)} (${spans})`]);
+  }
+  return options;
+}
+
+/** The grids of `axes` ([key, label]) in words: "north, east · sampling interval 1 s · 86,400 grid points", or each interval with its axes. */
+export function gridsText(grids, axes) {
+  const byDt = new Map();
+  for (const [key, label] of axes) {
+    const g = grids?.[key];
+    if (!(g?.n > 0)) continue;
+    if (!byDt.has(g.dt_s)) byDt.set(g.dt_s, { labels: [], n: g.n });
+    byDt.get(g.dt_s).labels.push(label);
+  }
+  const parts = [...byDt].sort(([a], [b]) => a - b);
+  if (parts.length === 1) return `${parts[0][1].labels.join(', ')} \u00b7 sampling interval ${formatSci(parts[0][0], 4)} s \u00b7 ${formatInt(parts[0][1].n)} grid points`;
+  return `each axis on its own grid: ${parts.map(([dt, p]) => `${p.labels.join(', ')} every ${formatSci(dt, 4)} s (${formatInt(p.n)} points)`).join('; ')}`;
 }
 
 /** The density label for a kind and a convention: "S(ω), two-sided, m²·s per rad/s". */
@@ -74,7 +95,8 @@ export function psdTable(axes, res, one) {
       outCell(`${base}.dt_s`, p.dt_s, `${formatSci(p.dt_s, 4)} s`, { className: 'muted-num' }),
       outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`),
       outCell(`${base}.noverlap`, p.noverlap, formatInt(p.noverlap), { className: 'muted-num' }),
-      withHint(outCell(`${base}.n_samples_used`, p.n_samples_used, formatInt(p.n_samples_used)), p.n_samples_unused ? `${formatInt(p.n_samples_unused)} unused` : null),
+      withHint(outCell(`${base}.n_samples_used`, p.n_samples_used, formatInt(p.n_samples_used)),
+        [p.n_samples_unused ? `${formatInt(p.n_samples_unused)} unused` : null, p.off_grid ? `${formatInt(p.off_grid)} epochs off the grid, left out` : null].filter(Boolean).join('; ') || null),
       withHint(outCell(`${base}.n_runs`, p.n_runs, formatInt(p.n_runs)), p.n_runs_used != null && p.n_runs_used !== p.n_runs ? `${formatInt(p.n_runs_used)} used` : null),
       outCell(`${base}.dof`, p.dof, formatSci(p.dof, 4)),
       outCell(`${base}.eps_r`, p.eps_r, formatSci(p.eps_r, 3)),
