@@ -16,8 +16,12 @@ export const sci = (v, d = 4) => formatSci(numOrNaN(v), d);
 /** "+ 4.6 × 10⁻⁶" / "− 0.3": a signed term of a polynomial. */
 const term = (v, d = 4) => (Number(v) < 0 ? ` \u2212 ${sci(-v, d)}` : ` + ${sci(v, d)}`);
 
-/** A parameter whose standard error is missing or above its value is not determined. */
-const undetermined = (v, se) => !fin(se) || Math.abs(Number(se)) > Math.abs(Number(v));
+/**
+ * A parameter whose standard error is missing or above half its value is not determined: the
+ * core's rule (src/fit.rs, the `parameters_not_determined` and `*_not_determined` warnings), so
+ * that what is greyed here is what the warnings say.
+ */
+const undetermined = (v, se) => !fin(se) || Math.abs(Number(se)) > 0.5 * Math.abs(Number(v));
 
 /** The parameters of every axis in the paper's Table 2 form, and the options the fit used, into `host`. */
 export function renderParams(host, data, axes, usedOptions) {
