@@ -207,8 +207,44 @@ pub enum WarningCode {
     SlowerAxis,
 }
 
-/// One warning: its kind, the model it is about (for warnings about one fit; their message
-/// then begins with "gm1: " or "gm2: "), and the message.
+impl WarningCode {
+    /// Every kind, in declaration order (the unit test below checks it against an exhaustive
+    /// match and the codes against the frozen list).
+    pub const ALL: [WarningCode; 26] = [
+        WarningCode::DtModelInvalid,
+        WarningCode::TooFewBins,
+        WarningCode::NoConvergence,
+        WarningCode::NoFit,
+        WarningCode::BetaAtLowerBound,
+        WarningCode::BetaAtUpperBound,
+        WarningCode::BetaNearNyquist,
+        WarningCode::PlateauNotSeen,
+        WarningCode::RecordTooShort,
+        WarningCode::BetaNotDetermined,
+        WarningCode::WhiteNotDetermined,
+        WarningCode::ParametersNotDetermined,
+        WarningCode::FastPoleAboveNyquist,
+        WarningCode::Gm2Rejected,
+        WarningCode::Gm2AddsNothing,
+        WarningCode::PoorChi2,
+        WarningCode::PositionHeld,
+        WarningCode::ModelExplainsLittle,
+        WarningCode::Gm2Preferred,
+        WarningCode::WhiteFloorLeftOut,
+        WarningCode::Table2Used,
+        WarningCode::VelocityNotWhite,
+        WarningCode::VelocityNotIdentified,
+        WarningCode::NoVelocity,
+        WarningCode::OffGrid,
+        WarningCode::SlowerAxis,
+    ];
+}
+
+/// One warning: its kind, the model it is about (`model`: set only for warnings about one fit,
+/// made by [`Warning::about`]), and the message. A fit's own warning (`fit::fit_bins`) begins with
+/// its model, "gm1: " or "gm2: "; where another stage passes one on, it prefixes its own word and
+/// keeps `code` and `model` (the filter of a log: "identification: gm1: …",
+/// `kalman::log::filter_log`). So the model is read from `model`, never from the message.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Warning {
     pub code: WarningCode,
@@ -241,5 +277,88 @@ mod tests {
         );
         let w = Warning::new(WarningCode::PoorChi2, "fits poorly");
         assert_eq!(serde_json::to_value(&w).unwrap(), serde_json::json!({"code": "poor_chi2", "message": "fits poorly"}));
+    }
+
+    /// The codes are a stable JSON contract (the page and scripts match on them): this list is
+    /// frozen, written out here, so renaming or removing a kind fails this test. A new kind is
+    /// added to `WarningCode::ALL`, the match below and the end of this list.
+    #[test]
+    fn warning_codes_are_unique_snake_case_and_frozen() {
+        // Exhaustive: a variant missing from this match does not compile, one missing from ALL
+        // fails the assertion.
+        for (i, &c) in WarningCode::ALL.iter().enumerate() {
+            let at = match c {
+                WarningCode::DtModelInvalid => 0,
+                WarningCode::TooFewBins => 1,
+                WarningCode::NoConvergence => 2,
+                WarningCode::NoFit => 3,
+                WarningCode::BetaAtLowerBound => 4,
+                WarningCode::BetaAtUpperBound => 5,
+                WarningCode::BetaNearNyquist => 6,
+                WarningCode::PlateauNotSeen => 7,
+                WarningCode::RecordTooShort => 8,
+                WarningCode::BetaNotDetermined => 9,
+                WarningCode::WhiteNotDetermined => 10,
+                WarningCode::ParametersNotDetermined => 11,
+                WarningCode::FastPoleAboveNyquist => 12,
+                WarningCode::Gm2Rejected => 13,
+                WarningCode::Gm2AddsNothing => 14,
+                WarningCode::PoorChi2 => 15,
+                WarningCode::PositionHeld => 16,
+                WarningCode::ModelExplainsLittle => 17,
+                WarningCode::Gm2Preferred => 18,
+                WarningCode::WhiteFloorLeftOut => 19,
+                WarningCode::Table2Used => 20,
+                WarningCode::VelocityNotWhite => 21,
+                WarningCode::VelocityNotIdentified => 22,
+                WarningCode::NoVelocity => 23,
+                WarningCode::OffGrid => 24,
+                WarningCode::SlowerAxis => 25,
+            };
+            assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
+        }
+        const FROZEN: [&str; 26] = [
+            "dt_model_invalid",
+            "too_few_bins",
+            "no_convergence",
+            "no_fit",
+            "beta_at_lower_bound",
+            "beta_at_upper_bound",
+            "beta_near_nyquist",
+            "plateau_not_seen",
+            "record_too_short",
+            "beta_not_determined",
+            "white_not_determined",
+            "parameters_not_determined",
+            "fast_pole_above_nyquist",
+            "gm2_rejected",
+            "gm2_adds_nothing",
+            "poor_chi2",
+            "position_held",
+            "model_explains_little",
+            "gm2_preferred",
+            "white_floor_left_out",
+            "table2_used",
+            "velocity_not_white",
+            "velocity_not_identified",
+            "no_velocity",
+            "off_grid",
+            "slower_axis",
+        ];
+        let codes: Vec<String> = WarningCode::ALL
+            .iter()
+            .map(|c| serde_json::to_value(c).unwrap().as_str().expect("a string").to_owned())
+            .collect();
+        assert_eq!(codes, FROZEN);
+        let mut seen = std::collections::BTreeSet::new();
+        for c in &codes {
+            assert!(seen.insert(c.clone()), "code {c} twice");
+            let snake = !c.is_empty()
+                && c.starts_with(|ch: char| ch.is_ascii_lowercase())
+                && c.chars().all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '_')
+                && !c.ends_with('_')
+                && !c.contains("__");
+            assert!(snake, "code {c} is not snake_case");
+        }
     }
 }
