@@ -6,7 +6,7 @@
 use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
-use super::{options, set, to_js};
+use super::{from_json, options, set, to_js};
 use crate::analyze::{self, AnalyzeOptions, FitSeriesOptions};
 use crate::model::{AxisModel, FitModels, TABLE2};
 use crate::sim;
@@ -60,8 +60,7 @@ pub fn table2() -> Result<JsValue, JsError> {
 /// simulation beside the data).
 #[wasm_bindgen(js_name = simulateModel)]
 pub fn simulate_model(#[wasm_bindgen(unchecked_param_type = "AxisModel")] model_js: JsValue, dt_s: f64, n: usize, seed: u64) -> Result<Float64Array, JsError> {
-    let text: String = js_sys::JSON::stringify(&model_js).map_err(|_| JsError::new("bad model"))?.into();
-    let m: AxisModel = serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad model: {e}")))?;
+    let m: AxisModel = from_json(model_js, "model")?;
     check_simulation(m, dt_s, n)?;
     Ok(Float64Array::from(sim::series(m, dt_s, n, seed).as_slice()))
 }
@@ -81,7 +80,7 @@ fn check_simulation(m: AxisModel, dt_s: f64, n: usize) -> Result<(), JsError> {
 /// `{model, values}`, or null when no model was selected.
 #[wasm_bindgen(js_name = simulateBeside, unchecked_return_type = "{ model: \"gm1\" | \"gm2\"; values: Float64Array } | null")]
 pub fn simulate_beside(#[wasm_bindgen(unchecked_param_type = "AxisFit")] fit_js: JsValue, grid: &[f64], dt_s: f64, seed: u64) -> Result<JsValue, JsError> {
-    let f: FitModels = serde_wasm_bindgen::from_value(fit_js).map_err(|e| JsError::new(&format!("bad fit: {e}")))?;
+    let f: FitModels = from_json(fit_js, "fit")?;
     let Some(m) = f.selected_model() else { return Ok(JsValue::NULL) };
     check_simulation(m, dt_s, grid.len())?;
     let o = Object::new();

@@ -28,8 +28,16 @@ pub(crate) fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> R
     if v.is_undefined() || v.is_null() {
         return Ok(T::default());
     }
-    let text: String = js_sys::JSON::stringify(&v).map_err(|_| JsError::new("bad options: not a JSON object"))?.into();
-    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad options: {e}")))
+    from_json(v, "options")
+}
+
+/// Reads an object through JSON (`JSON.stringify` + serde_json), as every object the binding
+/// takes is read: it is then read exactly as the CLI's JSON would be (a NaN that JSON prints as
+/// null is null, a misspelt field under `deny_unknown_fields` is an error). `what` names the
+/// argument in the error ("bad <what>: …").
+pub(crate) fn from_json<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
+    let text: String = js_sys::JSON::stringify(&v).map_err(|_| JsError::new(&format!("bad {what}: not a JSON object")))?.into();
+    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad {what}: {e}")))
 }
 
 #[wasm_bindgen(typescript_custom_section)]
