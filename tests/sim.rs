@@ -98,3 +98,40 @@ fn heights_at_a_lower_rate_read_back_on_their_own_epochs() {
         assert!(gpsnoise::sim::validate(&SimOptions { gga_rate_hz: Some(bad), ..o.clone() }).is_err(), "gga_rate_hz {bad}");
     }
 }
+
+/// `gpsnoise simulate --start` refuses what the log cannot carry or what would roll over: a year
+/// outside 1980–2079 (RMC's two-digit year, read back in that window), a time of day out of
+/// range, a date that does not exist. Exit 2, one line on stderr naming the flag, nothing on
+/// stdout. In range, the log starts where asked.
+#[test]
+fn simulate_refuses_a_start_out_of_range() {
+    use std::process::Command;
+    let run = |start: &str| Command::new(env!("CARGO_BIN_EXE_gpsnoise")).args(["simulate", "--hours", "0.001", "--start", start]).output().unwrap();
+    for start in [
+        "4294967295-01-01",
+        "2080-01-01T00:00:00",
+        "1979-12-31T23:59:59",
+        "2023-01-01T99:99:99",
+        "2023-01-01T24:00:00",
+        "2023-01-01T23:60:00",
+        "2023-01-01T23:59:60",
+        "2023-01-01T12:00:-1",
+        "2023-01-01T12:00:NaN",
+        "2023-02-29T00:00:00",
+        "2023-01-01T12:00",
+    ] {
+        let o = run(start);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{start}: {err}");
+        assert!(o.stdout.is_empty(), "{start}: wrote to stdout");
+        assert_eq!(err.lines().count(), 1, "{start}: {err}");
+        assert!(err.contains("--start wants"), "{start}: {err}");
+    }
+    for (start, want) in [("1980-01-01", "010180"), ("2079-12-31T23:59:59.5Z", "311279"), ("2024-02-29T12:34:56", "290224")] {
+        let o = run(start);
+        assert_eq!(o.status.code(), Some(0), "{start}: {}", String::from_utf8_lossy(&o.stderr));
+        let log = String::from_utf8(o.stdout).unwrap();
+        let rmc = log.lines().find(|l| l.contains("RMC,")).expect("an RMC sentence");
+        assert_eq!(rmc.split(',').nth(9), Some(want), "{start}: {rmc}");
+    }
+}

@@ -261,18 +261,40 @@ fn text(s: &Summary) -> String {
     o
 }
 
-/// `YYYY-MM-DDTHH:MM:SS` (UTC, optional trailing Z) to seconds since 1970.
+/// The years `--start` accepts: RMC writes a two-digit year, which the reader (`nmea`) takes as
+/// 1980–2079, so a start outside these would be written as a different year (or, past 2^31, a
+/// garbled date) and read back wrongly.
+const START_YEARS: std::ops::RangeInclusive<u32> = 1980..=2079;
+
+/// `YYYY-MM-DD[THH:MM:SS]` (UTC, optional trailing Z; the seconds may have a fraction) to seconds
+/// since 1970. The year is in [`START_YEARS`] and the time of day in range (hours under 24,
+/// minutes under 60, 0 ≤ seconds < 60: no leap second, nothing rolls over into the next day).
 fn parse_start(v: &str) -> Result<f64, String> {
     let bad = || format!("--start wants YYYY-MM-DDTHH:MM:SS, got {v:?}");
-    let v = v.trim_end_matches('Z');
-    let (date, time) = v.split_once('T').unwrap_or((v, "00:00:00"));
+    let s = v.trim_end_matches('Z');
+    let (date, time) = s.split_once('T').unwrap_or((s, "00:00:00"));
     let d: Vec<u32> = date.split('-').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    let t: Vec<f64> = time.split(':').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    if d.len() != 3 || t.len() != 3 || !calendar::days_in_month(d[0] as i32, d[1]).is_some_and(|n| (1..=n).contains(&d[2])) {
-        return Err(bad());
+    let t: Vec<&str> = time.split(':').collect();
+    let [y, mo, day] = d[..] else { return Err(bad()) };
+    let [h, mi, sec] = t[..] else { return Err(bad()) };
+    let (h, mi): (u32, u32) = (h.parse().map_err(|_| bad())?, mi.parse().map_err(|_| bad())?);
+    let sec: f64 = sec.parse().map_err(|_| bad())?;
+    if !START_YEARS.contains(&y) {
+        return Err(format!(
+            "--start wants a year from {} to {} (RMC writes two digits, read back as {0}–{1}), got {v:?}",
+            START_YEARS.start(),
+            START_YEARS.end()
+        ));
     }
-    let days = calendar::days_from_civil(d[0] as i32, d[1], d[2]) as f64;
-    Ok(days * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
+    let y = y as i32; // in START_YEARS: fits
+    if !calendar::days_in_month(y, mo).is_some_and(|n| (1..=n).contains(&day)) {
+        return Err(format!("--start wants a date that exists (month 1–12, day within the month), got {v:?}"));
+    }
+    if !(h < 24 && mi < 60 && (0.0..60.0).contains(&sec)) {
+        return Err(format!("--start wants a time of day with hours 0–23, minutes 0–59 and seconds 0 to under 60, got {v:?}"));
+    }
+    let days = calendar::days_from_civil(y, mo, day) as f64;
+    Ok(days * 86400.0 + f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + sec)
 }
 
 /// `SIGMA_M,BETA_PER_S[,WHITE_M]`: a first-order error model (plus white noise) of one axis.
