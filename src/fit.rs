@@ -706,6 +706,8 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
     let n = bins.y.len();
     let mut out = SeriesFit { gm1: None, gm2: None, selected: None, warnings: vec![], bins, record_s, beta_rel_sd_bound: None, raw: vec![] };
     if n < 6 {
+        // The warnings so far (a `dt_model_invalid` above) are kept beside `too_few_bins`: both
+        // are true of this call. (Before, this path returned `too_few_bins` alone.)
         warnings.push(Warning::new(W::TooFewBins, format!("only {n} frequency bins: too short a record or too few samples per segment to fit a model")));
         out.warnings = warnings;
         return out;

@@ -6,9 +6,8 @@
 //! fields of the sentences we use into [`Sentence`] values. Nothing here aborts: every line ends
 //! as a [`Sentence`] or as a [`Reason`] it was not used for.
 
-use crate::codes::Reason;
-
 use crate::calendar::{self, Days};
+use crate::codes::Reason;
 
 /// Longest line accepted, in bytes. NMEA allows 82 characters; logger prefixes and
 /// high-precision receivers make real lines longer, binary junk makes them much longer.

@@ -8,7 +8,8 @@
 //! [`crate::grid::axis_on_grid`]) are measurements of the receiver's true position p (relative to the
 //! reference) plus a first-order Gauss-Markov error e: z_pos = p + e, with σ, β from
 //! identification ([`crate::analyze::analyze_series`]: `fits[axis].fit.gm1`) or given by hand,
-//! discretised exactly at the log's interval Δt: Ψ = e^{−βΔt}, V = σ²(1−Ψ²) (the driving noise
+//! discretised exactly at the axis' own grid interval Δt (longer than the log's for heights
+//! written more slowly than the positions): Ψ = e^{−βΔt}, V = σ²(1−Ψ²) (the driving noise
 //! variance; e's stationary variance is σ²). The velocity, where the log has it (north/east from
 //! RMC/VTG, up from PUBX,00), measures v with white noise of variance D = σ_v² (σ_v from the
 //! identified velocity noise, `velocity_noise[axis].flatness.sigma`, or by hand). Process model:
