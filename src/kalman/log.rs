@@ -320,13 +320,18 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
     for &i in &present {
         let name = AXES[i].name();
         let mut warnings = Vec::new();
+        // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
+        // heights in a 10 Hz log): its interval sets the Nyquist limit an identified β is held
+        // to, and the filter's step.
+        let on_grid = grid::axis_on_grid(&out.summary, s, AXES[i]);
+        let dt_own = on_grid.as_ref().map_or(dt, |g| g.dt_s);
         let (sigma_m, beta_per_s, source) = match o.models.get(i) {
             Some(m) => (m.sigma_m, m.beta_per_s, ModelSource::Given),
             None => {
                 let a = analysis.as_ref().expect("identified");
                 let why = match (a.fits.get(name), a.errors.get(name)) {
                     (Some(f), _) => match &f.fit.gm1 {
-                        Some(g) => match flagged(g, dt) {
+                        Some(g) => match flagged(g, dt_own) {
                             None => {
                                 if f.fit.selected == Some(ModelKind::Gm2) {
                                     warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
@@ -399,9 +404,8 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                 format!("the log has no {} velocity: {name} is filtered from its positions alone", if i == 2 { "vertical (PUBX,00)" } else { "horizontal (RMC/VTG)" }),
             ));
         }
-        // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
-        // heights in a 10 Hz log), the velocity on the same grid.
-        let r = grid::axis_on_grid(&out.summary, s, AXES[i]).and_then(|AxisGrid { values: z, dt_s: dt_axis, off_grid: off }| {
+        // The axis on its own grid, the velocity on the same grid.
+        let r = on_grid.and_then(|AxisGrid { values: z, dt_s: dt_axis, off_grid: off }| {
             if off > 0 {
                 warnings.push(Warning::new(W::OffGrid, format!("{off} epochs off the regular grid were left out")));
             }
