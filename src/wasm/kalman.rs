@@ -2,7 +2,7 @@
 //! logic is in `crate::kalman`.
 
 #[allow(unused_imports)]
-use super::{options, set, to_js};
+use super::{from_json, options, set, to_js};
 
 use js_sys::{Array, Float64Array, Object};
 use serde::Deserialize;
@@ -98,7 +98,7 @@ pub fn kalman(
     z_vel: &[f64],
 ) -> Result<Object, JsError> {
     let method = Method::parse(method).map_err(|e| JsError::new(&e))?;
-    let p: Params = serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("bad params: {e}")))?;
+    let p: Params = from_json(params, "params")?;
     let defaults = Prior::default();
     let setup = Setup {
         model: AxisModel { dt_s: p.dt_s, q: p.q, d: p.d, v: p.v, psi: p.psi },
