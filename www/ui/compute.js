@@ -55,9 +55,18 @@ export class Computing {
     this.timer = setTimeout(() => { this.timer = 0; this.compute(); }, DEBOUNCE_MS);
   }
 
-  /** The view's tab was selected (true) or left (false). */
+  /**
+   * The view's tab was selected (true) or left (false). Leaving it drops a computation still
+   * waiting for its debounce (its parts stay dirty, computed when the view is shown again), so
+   * a hidden view never computes.
+   */
   visible(on) {
     this.shown = on;
+    if (!on && this.timer) {
+      clearTimeout(this.timer);
+      this.timer = 0;
+      if (!this.pending) this.settle();
+    }
     if (on && this.dirty.size) {
       this.work.start();
       this.compute();
