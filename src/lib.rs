@@ -15,6 +15,7 @@ pub mod epochs;
 pub mod fit;
 pub mod geodesy;
 pub mod kalman;
+pub mod ml;
 pub mod nmea;
 pub mod plan;
 pub mod psd;

@@ -1,0 +1,228 @@
+//! The Kalman filter's innovations over a gap-riddled record: the restricted log-likelihood
+//! (mean by de Jong's augmented filter) and the expected −ln L of a model under another one
+//! (the Fisher information's source). Fixed-size nalgebra, no allocation per step.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::model::{FromTheta, StateSpace};
+use crate::fit::Kind;
+
+/// A record on its grid, centred (the restricted likelihood is invariant under y → y − c; the
+/// centre only keeps S_yy − S_1y²/S_11 free of cancellation), trimmed to its first and last
+/// sample, with its run pattern.
+pub(crate) struct Data {
+    /// NaN where missing.
+    pub y: Vec<f64>,
+    pub centre: f64,
+    /// (observed, length) runs, starting and ending observed.
+    pub runs: Vec<(bool, usize)>,
+    pub n_used: usize,
+    pub dt: f64,
+}
+
+impl Data {
+    pub fn new(x: &[f64], dt: f64) -> Data {
+        let first = x.iter().position(|v| v.is_finite());
+        let last = x.iter().rposition(|v| v.is_finite());
+        let x = match (first, last) {
+            (Some(a), Some(b)) => &x[a..=b],
+            _ => &[][..],
+        };
+        let n_used = x.iter().filter(|v| v.is_finite()).count();
+        let centre = x.iter().filter(|v| v.is_finite()).sum::<f64>() / n_used.max(1) as f64;
+        let y: Vec<f64> = x.iter().map(|v| if v.is_finite() { v - centre } else { f64::NAN }).collect();
+        let mut runs: Vec<(bool, usize)> = Vec::new();
+        for v in &y {
+            let o = !v.is_nan();
+            match runs.last_mut() {
+                Some((p, n)) if *p == o => *n += 1,
+                _ => runs.push((o, 1)),
+            }
+        }
+        Data { y, centre, runs, n_used, dt }
+    }
+    /// Runs of missing samples and their samples.
+    pub fn gaps(&self) -> (usize, usize) {
+        let missing = self.runs.iter().filter(|r| !r.0);
+        (missing.clone().count(), missing.map(|r| r.1).sum())
+    }
+    /// From the first to the last sample, s.
+    pub fn span_s(&self) -> f64 {
+        self.y.len() as f64 * self.dt
+    }
+}
+
+/// The recursion has reached its floating-point fixed point: no entry moved by more than a
+/// few units of rounding of the largest.
+fn settled<const R: usize, const C: usize>(new: &SMatrix<f64, R, C>, old: &SMatrix<f64, R, C>) -> bool {
+    (new - old).amax() <= 8.0 * f64::EPSILON * new.amax()
+}
+
+/// The data-free side of the filter: the predicted covariance P, and at an observed sample the
+/// innovation variance F = cᵀPc + r, the gain k = Pc/F and the maps of the next prediction
+/// x⁻(k+1) = A x⁻(k) + g y(k), A = Φ(I − kcᵀ), g = Φk. Once P stops moving within a run of
+/// observed samples the gain is kept until the next missing sample (`steady`).
+struct Gain<const M: usize> {
+    p: SMatrix<f64, M, M>,
+    steady: bool,
+    k: SVector<f64, M>,
+    f: f64,
+    ln_f: f64,
+    a: SMatrix<f64, M, M>,
+    g: SVector<f64, M>,
+}
+
+impl<const M: usize> Gain<M> {
+    /// The stationary start: P = I.
+    fn new() -> Self {
+        Gain { p: SMatrix::identity(), steady: false, k: SVector::zeros(), f: f64::NAN, ln_f: f64::NAN, a: SMatrix::zeros(), g: SVector::zeros() }
+    }
+    fn observe(&mut self, m: &StateSpace<M>) {
+        if self.steady {
+            return;
+        }
+        let pc = self.p * m.c;
+        let f = m.c.dot(&pc) + m.r;
+        let k = pc / f;
+        let pu = self.p - k * pc.transpose();
+        let pn = m.phi * ((pu + pu.transpose()) * 0.5) * m.phi.transpose() + m.q;
+        self.steady = settled(&pn, &self.p);
+        self.p = pn;
+        self.k = k;
+        self.f = f;
+        self.ln_f = f.ln();
+        self.a = m.phi - m.phi * k * m.c.transpose();
+        self.g = m.phi * k;
+    }
+    /// A missing sample: prediction only.
+    fn skip(&mut self, m: &StateSpace<M>) {
+        self.steady = false;
+        self.p = m.phi * self.p * m.phi.transpose() + m.q;
+    }
+}
+
+/// The innovation sums of one pass of the augmented filter: the data channel y and the mean's
+/// regressor channel 1 share the gain; e_y, e_1 their innovations.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Sums {
+    pub n: usize,
+    /// Σ ln F
+    pub sum_ln_f: f64,
+    /// Σ e_1²/F, Σ e_1 e_y/F, Σ e_y²/F
+    pub s11: f64,
+    pub s1y: f64,
+    pub syy: f64,
+}
+
+const LN_2PI: f64 = 1.837_877_066_409_345_5;
+
+impl Sums {
+    /// The GLS mean (of the centred record).
+    pub fn mean(&self) -> f64 {
+        self.s1y / self.s11
+    }
+    fn quadratic(&self) -> f64 {
+        self.syy - self.s1y * self.s1y / self.s11
+    }
+    /// −ln L_R = ½[(n − 1) ln 2π + Σ ln F + ln S_11 + S_yy − S_1y²/S_11]; NaN if undefined.
+    pub fn neg_log_lik(&self) -> f64 {
+        0.5 * ((self.n as f64 - 1.0) * LN_2PI + self.sum_ln_f + self.s11.ln() + self.quadratic())
+    }
+    /// With every variance of the model multiplied by s² and s² at its maximum
+    /// ŝ² = (S_yy − S_1y²/S_11)/(n − 1): (ŝ², −ln L_R(ŝ²)).
+    pub fn profiled(&self) -> (f64, f64) {
+        let m = self.n as f64 - 1.0;
+        let s2 = self.quadratic() / m;
+        (s2, 0.5 * (m * (LN_2PI + s2.ln() + 1.0) + self.sum_ln_f + self.s11.ln()))
+    }
+}
+
+fn sums<const M: usize>(m: &StateSpace<M>, y: &[f64]) -> Sums {
+    let mut g = Gain::<M>::new();
+    let (mut xy, mut x1) = (SVector::<f64, M>::zeros(), SVector::<f64, M>::zeros());
+    let mut s = Sums::default();
+    for &v in y {
+        if v.is_nan() {
+            g.skip(m);
+            xy = m.phi * xy;
+            x1 = m.phi * x1;
+            continue;
+        }
+        g.observe(m);
+        let (ey, e1) = (v - m.c.dot(&xy), 1.0 - m.c.dot(&x1));
+        let w = 1.0 / g.f;
+        s.n += 1;
+        s.sum_ln_f += g.ln_f;
+        s.s11 += e1 * e1 * w;
+        s.s1y += e1 * ey * w;
+        s.syy += ey * ey * w;
+        xy = g.a * xy + g.g * v;
+        x1 = g.a * x1 + g.g;
+    }
+    s
+}
+
+/// The sums of the model θ of `kind` on the record.
+pub(crate) fn sums_of(kind: Kind, theta: &[f64], d: &Data) -> Sums {
+    if kind.second_order() {
+        sums(&StateSpace::<2>::from_theta(theta, kind.white(), d.dt), &d.y)
+    } else {
+        sums(&StateSpace::<1>::from_theta(theta, kind.white(), d.dt), &d.y)
+    }
+}
+
+/// E_truth[−ln L(m)] with the mean known: ½ Σ_observed [ln 2πF_k + E(e_k²)/F_k], where e_k is
+/// the innovation of the filter of `m` on data drawn from `truth`. The joint second moments
+/// C_sx = E[s x⁻ᵀ] (s the true state, E[ssᵀ] = I) and C_xx = E[x⁻x⁻ᵀ] follow the filter:
+/// with u = c₀ᵀs + v (E u² = v₀ = c₀ᵀc₀ + r₀), h = C_sxᵀc₀ and L = I − kcᵀ,
+/// E e² = v₀ − 2cᵀh + cᵀC_xx c; after the update C_sx ← C_sx Lᵀ + c₀kᵀ,
+/// C_xx ← L C_xx Lᵀ + L h kᵀ + k hᵀLᵀ + v₀kkᵀ; the prediction C_sx ← Φ₀C_sxΦᵀ,
+/// C_xx ← ΦC_xxΦᵀ. When the gain and both moments have settled within a run, its remaining
+/// terms are equal and are added at once.
+fn expected_neg_log_lik<const M: usize>(m: &StateSpace<M>, truth: &StateSpace<M>, runs: &[(bool, usize)]) -> f64 {
+    let mut g = Gain::<M>::new();
+    let (mut csx, mut cxx) = (SMatrix::<f64, M, M>::zeros(), SMatrix::<f64, M, M>::zeros());
+    let v0 = truth.c.norm_squared() + truth.r;
+    let mut total = 0.0;
+    for &(observed, len) in runs {
+        if !observed {
+            for _ in 0..len {
+                g.skip(m);
+                csx = truth.phi * csx * m.phi.transpose();
+                cxx = m.phi * cxx * m.phi.transpose();
+            }
+            continue;
+        }
+        for i in 0..len {
+            g.observe(m);
+            let h = csx.transpose() * truth.c;
+            let ee = v0 - 2.0 * m.c.dot(&h) + m.c.dot(&(cxx * m.c));
+            let term = 0.5 * (LN_2PI + g.ln_f + ee / g.f);
+            let l = SMatrix::<f64, M, M>::identity() - g.k * m.c.transpose();
+            let lh = l * h;
+            let su = csx * l.transpose() + truth.c * g.k.transpose();
+            let xu = l * cxx * l.transpose() + lh * g.k.transpose() + g.k * lh.transpose() + g.k * g.k.transpose() * v0;
+            let (csx_n, cxx_n) = (truth.phi * su * m.phi.transpose(), m.phi * xu * m.phi.transpose());
+            let still = g.steady && settled(&csx_n, &csx) && settled(&cxx_n, &cxx);
+            csx = csx_n;
+            cxx = cxx_n;
+            total += term;
+            if still {
+                total += term * (len - i - 1) as f64;
+                break;
+            }
+        }
+    }
+    total
+}
+
+/// E_θ₀[−ln L(θ)] on the record's pattern, for θ and θ₀ of the same `kind`.
+pub(crate) fn expected_of(kind: Kind, theta: &[f64], theta0: &[f64], d: &Data) -> f64 {
+    if kind.second_order() {
+        let f = |t: &[f64]| StateSpace::<2>::from_theta(t, kind.white(), d.dt);
+        expected_neg_log_lik(&f(theta), &f(theta0), &d.runs)
+    } else {
+        let f = |t: &[f64]| StateSpace::<1>::from_theta(t, kind.white(), d.dt);
+        expected_neg_log_lik(&f(theta), &f(theta0), &d.runs)
+    }
+}
