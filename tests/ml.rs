@@ -58,3 +58,131 @@ fn log_likelihood_and_information_equal_the_dense_reference() {
         }
     }
 }
+
+#[test]
+fn tau_e_is_where_the_analytic_autocorrelation_falls_to_one_over_e() {
+    assert!(rel(ml::tau_e_s(&AxisModel::gm1(3.0, 0.004)).unwrap(), 250.0) < 1e-12);
+    // GM2 with real poles: R(τ) = A₁e^{−p₁τ}/(2p₁) + A₂e^{−p₂τ}/(2p₂) by partial fractions of
+    // S(ω) = (a²ω² + b²)/((ω² + p₁²)(ω² + p₂²)).
+    for (a, b, p1, p2) in [(0.3, 0.02, 0.02, 0.5), (1.0, 0.001, 0.0013, 0.14), (0.0, 1.0, 0.01, 0.011), (2.0, 0.01, 0.001, 1.0)] {
+        let wn = f64::sqrt(p1 * p2);
+        let zeta = (p1 + p2) / (2.0 * wn);
+        let (a1, a2) = ((b * b - a * a * p1 * p1) / (p2 * p2 - p1 * p1), (a * a * p2 * p2 - b * b) / (p2 * p2 - p1 * p1));
+        let r = |t: f64| a1 * (-p1 * t).exp() / (2.0 * p1) + a2 * (-p2 * t).exp() / (2.0 * p2);
+        let m = AxisModel::Gm2 { a: if a == 0.0 { 1e-12 } else { a }, b, zeta, omega_n_rad_s: wn, white_m: 0.0 };
+        let tau = ml::tau_e_s(&m).unwrap();
+        assert!((r(tau) / r(0.0) - (-1.0f64).exp()).abs() < 1e-9, "{m:?}: ρ(τ_e = {tau}) = {}", r(tau) / r(0.0));
+        // The first crossing: above 1/e just before.
+        assert!(r(0.999 * tau) / r(0.0) > (-1.0f64).exp());
+    }
+}
+
+/// `hours` of 1 Hz samples of `m` from `seed` with `short` gaps of 2–6 s and `long` gaps of
+/// 60–300 s at random places (their own seeded generator).
+fn gappy(m: AxisModel, hours: f64, short: usize, long: usize, seed: u64) -> Vec<f64> {
+    let n = (hours * 3600.0) as usize;
+    let mut x = sim::series(m, 1.0, n, seed);
+    let mut r = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
+    for i in 0..short + long {
+        let len = if i < short { 2 + r.next_u64() % 5 } else { 60 + r.next_u64() % 241 } as usize;
+        let at = 1 + (r.next_u64() % (n - len - 2) as u64) as usize;
+        x[at..at + len].fill(f64::NAN);
+    }
+    x
+}
+
+fn fit(x: &[f64], model: ModelChoice, white: Option<bool>) -> MlFit {
+    ml::fit_ml(x, 1.0, &MlOptions { model, white, starts: vec![] })
+}
+
+/// Estimates of one quantity over seeds: coverage of ±1 se within the binomial 99.7 % limits,
+/// at most one estimate beyond 3 se, and mean(se)/sd(estimates) near 1 (the sd of 40
+/// estimates is itself uncertain by about 11 %).
+fn check_coverage(name: &str, truth: f64, est: &[f64], se: &[f64]) {
+    use statrs::distribution::{Binomial, DiscreteCDF};
+    let n = est.len();
+    let z: Vec<f64> = est.iter().zip(se).map(|(e, s)| (e - truth) / s).collect();
+    let inside = z.iter().filter(|z| z.abs() <= 1.0).count() as u64;
+    let b = Binomial::new(0.6827, n as u64).unwrap();
+    let (lo, hi) = (b.inverse_cdf(0.0015), b.inverse_cdf(0.9985));
+    let mean = est.iter().sum::<f64>() / n as f64;
+    let sd = (est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+    let ratio = se.iter().sum::<f64>() / n as f64 / sd;
+    let far = z.iter().filter(|z| z.abs() > 3.0).count();
+    println!("{name}: truth {truth:.5}, mean {mean:.5}, ±1 se coverage {inside}/{n} (limits {lo}–{hi}), beyond 3 se {far}, mean se / sd {ratio:.3}");
+    assert!(se.iter().all(|s| s.is_finite() && *s > 0.0), "{name}: standard errors {se:?}");
+    assert!((lo..=hi).contains(&inside), "{name}: coverage {inside}/{n} outside {lo}–{hi}");
+    assert!(far <= 1, "{name}: {far} estimates beyond 3 se: {z:?}");
+    assert!((0.7..1.4).contains(&ratio), "{name}: mean se / sd = {ratio}");
+}
+
+fn gm1_beta(m: &MlModel) -> (f64, f64) {
+    match m.order {
+        Order::Gm1 { beta_per_s, beta_per_s_se } => (beta_per_s, beta_per_s_se),
+        Order::Gm2 { .. } => panic!("not first order"),
+    }
+}
+
+const SEEDS: u64 = 40;
+
+#[test]
+fn gm1_with_white_floor_and_gaps_recovered_with_honest_errors() {
+    // τ = 100 s, a white floor a quarter of σ, 4 h with 48 short and 3 long gaps.
+    let (sigma, beta, white) = (4.0, 0.01, 1.0);
+    let truth = AxisModel::Gm1 { sigma_m: sigma, beta_per_s: beta, white_m: white };
+    let (mut b, mut s, mut w, mut crb, mut ar1) = (vec![], vec![], vec![], vec![], vec![]);
+    for seed in 0..SEEDS {
+        let x = gappy(truth, 4.0, 48, 3, 100 + seed);
+        let f = fit(&x, ModelChoice::Gm1, Some(true));
+        let m = f.model(Kind::Gm1White).unwrap();
+        assert!(m.converged && m.warnings.is_empty(), "seed {seed}: {:?}", m.warnings);
+        b.push(gm1_beta(m));
+        s.push((m.sigma_m, m.sigma_m_se));
+        w.push((m.white_m, m.white_m_se));
+        crb.push(m.cramer_rao.tau_e_rel_sd);
+        ar1.push(m.cramer_rao.tau_e_rel_sd_ar1);
+    }
+    let col = |v: &[(f64, f64)], i: usize| v.iter().map(|p| if i == 0 { p.0 } else { p.1 }).collect::<Vec<f64>>();
+    check_coverage("gm1+white beta_per_s", beta, &col(&b, 0), &col(&b, 1));
+    check_coverage("gm1+white sigma_m", sigma, &col(&s, 0), &col(&s, 1));
+    check_coverage("gm1+white white_m", white, &col(&w, 0), &col(&w, 1));
+    // The Cramér–Rao bound of the likelihood's own information matches the spread of β̂ (for
+    // GM1 the relative bounds of τ_e and β are equal); the AR(1) form, which knows no white
+    // floor, is below it (by a few per cent here: β rests on frequencies near β, where the
+    // floor is far below the correlated part).
+    let est = col(&b, 0);
+    let mean = est.iter().sum::<f64>() / est.len() as f64;
+    let rel_sd = (est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (est.len() - 1) as f64).sqrt() / beta;
+    let (crb, ar1) = (crb.iter().sum::<f64>() / crb.len() as f64, ar1.iter().sum::<f64>() / ar1.len() as f64);
+    println!("sd(β̂)/β {rel_sd:.4}, Cramér–Rao {crb:.4}, AR(1) form {ar1:.4}");
+    assert!((0.7..1.4).contains(&(crb / rel_sd)), "bound {crb} vs spread {rel_sd}");
+    assert!(ar1 < crb, "AR(1) form {ar1} vs the bound {crb}");
+}
+
+#[test]
+fn gm2_with_white_floor_and_gaps_recovered_with_honest_errors() {
+    // Poles 0.005 and 0.1 rad/s, zero b/a = 0.5 rad/s, σ = 3 m, white 0.5 m; 4 h, 48 short and
+    // 3 long gaps.
+    let (p1, p2, zero, sigma, white) = (0.005, 0.1, 0.5, 3.0, 0.5);
+    let wn = f64::sqrt(p1 * p2);
+    let zeta = (p1 + p2) / (2.0 * wn);
+    let unit = sim::Gm2 { a: 1.0 / zero, b: 1.0, zeta, omega_n_rad_s: wn }.variance();
+    let b = sigma / unit.sqrt();
+    let truth = AxisModel::Gm2 { a: b / zero, b, zeta, omega_n_rad_s: wn, white_m: white };
+    let tau = ml::tau_e_s(&truth).unwrap();
+    let mut q: Vec<Vec<(f64, f64)>> = vec![vec![]; 5];
+    for seed in 0..SEEDS {
+        let x = gappy(truth, 4.0, 48, 3, 200 + seed);
+        let f = fit(&x, ModelChoice::Gm2, Some(true));
+        let m = f.model(Kind::Gm2White).unwrap();
+        assert!(m.converged, "seed {seed}: {:?}", m.warnings);
+        let Order::Gm2 { poles_rad_s: Some(p), poles_rad_s_se: Some(pse), .. } = m.order else { panic!("seed {seed}: {:?}", m.order) };
+        for (i, v) in [(m.sigma_m, m.sigma_m_se), (m.tau_e_s, m.tau_e_s_se), (p[0], pse[0]), (p[1], pse[1]), (m.white_m, m.white_m_se)].into_iter().enumerate() {
+            q[i].push(v);
+        }
+    }
+    for (i, (name, t)) in [("sigma_m", sigma), ("tau_e_s", tau), ("slow pole", p1), ("fast pole", p2), ("white_m", white)].into_iter().enumerate() {
+        let (e, s): (Vec<f64>, Vec<f64>) = q[i].iter().copied().unzip();
+        check_coverage(&format!("gm2+white {name}"), t, &e, &s);
+    }
+}

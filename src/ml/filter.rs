@@ -61,7 +61,8 @@ fn settled<const R: usize, const C: usize>(new: &SMatrix<f64, R, C>, old: &SMatr
 /// The data-free side of the filter: the predicted covariance P, and at an observed sample the
 /// innovation variance F = cᵀPc + r, the gain k = Pc/F and the maps of the next prediction
 /// x⁻(k+1) = A x⁻(k) + g y(k), A = Φ(I − kcᵀ), g = Φk. Once P stops moving within a run of
-/// observed samples the gain is kept until the next missing sample (`steady`).
+/// observed samples the gain is kept until the next missing sample (`steady`): rounding is then
+/// all that changes, and the remaining samples of the run need two state updates each.
 struct Gain<const M: usize> {
     p: SMatrix<f64, M, M>,
     steady: bool,
@@ -137,37 +138,62 @@ impl Sums {
     }
 }
 
-fn sums<const M: usize>(m: &StateSpace<M>, y: &[f64]) -> Sums {
+fn sums<const M: usize>(m: &StateSpace<M>, d: &Data) -> Sums {
     let mut g = Gain::<M>::new();
     let (mut xy, mut x1) = (SVector::<f64, M>::zeros(), SVector::<f64, M>::zeros());
     let mut s = Sums::default();
-    for &v in y {
-        if v.is_nan() {
-            g.skip(m);
-            xy = m.phi * xy;
-            x1 = m.phi * x1;
+    let mut at = 0;
+    for &(observed, len) in &d.runs {
+        let run = &d.y[at..at + len];
+        at += len;
+        if !observed {
+            for _ in run {
+                g.skip(m);
+                xy = m.phi * xy;
+                x1 = m.phi * x1;
+            }
             continue;
         }
-        g.observe(m);
-        let (ey, e1) = (v - m.c.dot(&xy), 1.0 - m.c.dot(&x1));
+        let mut i = 0;
+        while i < len && !g.steady {
+            g.observe(m);
+            let (ey, e1) = (run[i] - m.c.dot(&xy), 1.0 - m.c.dot(&x1));
+            let w = 1.0 / g.f;
+            s.sum_ln_f += g.ln_f;
+            s.s11 += e1 * e1 * w;
+            s.s1y += e1 * ey * w;
+            s.syy += ey * ey * w;
+            xy = g.a * xy + g.g * run[i];
+            x1 = g.a * x1 + g.g;
+            i += 1;
+        }
+        // The settled gain: the same F for the rest of the run.
+        let (a, gg, c) = (g.a, g.g, m.c);
+        let (mut s11, mut s1y, mut syy) = (0.0, 0.0, 0.0);
+        for &v in &run[i..] {
+            let (ey, e1) = (v - c.dot(&xy), 1.0 - c.dot(&x1));
+            s11 += e1 * e1;
+            s1y += e1 * ey;
+            syy += ey * ey;
+            xy = a * xy + gg * v;
+            x1 = a * x1 + gg;
+        }
         let w = 1.0 / g.f;
-        s.n += 1;
-        s.sum_ln_f += g.ln_f;
-        s.s11 += e1 * e1 * w;
-        s.s1y += e1 * ey * w;
-        s.syy += ey * ey * w;
-        xy = g.a * xy + g.g * v;
-        x1 = g.a * x1 + g.g;
+        s.sum_ln_f += (len - i) as f64 * g.ln_f;
+        s.s11 += s11 * w;
+        s.s1y += s1y * w;
+        s.syy += syy * w;
     }
+    s.n = d.n_used;
     s
 }
 
 /// The sums of the model θ of `kind` on the record.
 pub(crate) fn sums_of(kind: Kind, theta: &[f64], d: &Data) -> Sums {
     if kind.second_order() {
-        sums(&StateSpace::<2>::from_theta(theta, kind.white(), d.dt), &d.y)
+        sums(&StateSpace::<2>::from_theta(theta, kind.white(), d.dt), d)
     } else {
-        sums(&StateSpace::<1>::from_theta(theta, kind.white(), d.dt), &d.y)
+        sums(&StateSpace::<1>::from_theta(theta, kind.white(), d.dt), d)
     }
 }
 

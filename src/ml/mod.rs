@@ -70,7 +70,11 @@
 //! ([`MlOptions::starts`], e.g. the PSD fit's).
 //!
 //! # Standard errors (observed information)
-//! Cov θ̂ = H⁻¹, H the central-difference Hessian (step 10⁻³) of −ln L_R in θ. At the maximum the
+//! Cov θ̂ = H⁻¹, H the central-difference Hessian (step 10⁻³) of −ln L_R in θ. A parameter whose
+//! information H_ii is below 10⁻² (a factor e in it moves ln L by less than 0.005: a white floor
+//! or a GM2 zero negligible at its estimate, where ∂Σ/∂θ_i → 0) is held at its estimate: its
+//! row and column are left out of the inversion and are zero in Cov θ̂, it has no standard
+//! error (`parameter_flat`), and the others' are conditional on it. At the maximum the
 //! gradient vanishes, so the inverse Hessian in the natural parameters is D H⁻¹ D with
 //! D = diag(e^θ): se(β) = β se(ln β) and so on. Derived quantities (σ of GM2, τ_e, the poles)
 //! take the delta method, gᵀ Cov θ̂ g with g their central-difference gradient in θ. The mean's
@@ -112,7 +116,7 @@ use crate::fit::{Kind, ModelChoice};
 use crate::sim::AxisModel;
 use filter::{expected_of, sums_of, Data};
 use model::{poles, theta_of, theta_of_model};
-use optim::{delta_sd, gradient, hessian, inverse_spd};
+use optim::{covariance, delta_sd, gradient, hessian, Covariance};
 use search::{profile, search, Found, Region, Wanted};
 
 /// Options of [`fit_ml`].
@@ -145,6 +149,9 @@ pub enum WarningCode {
     NotDetermined,
     /// The observed information is not positive definite: no standard errors.
     InformationSingular,
+    /// The likelihood does not see a parameter (e.g. a white floor or a GM2 zero that is
+    /// negligible at its estimate): it is held, without a standard error.
+    ParameterFlat,
     /// No model has a positive-definite information: the lowest AICc is selected anyway.
     NoDeterminedModel,
 }
@@ -224,7 +231,8 @@ pub struct MlModel {
     pub converged: bool,
     pub evaluations: usize,
     pub warnings: Vec<Warning>,
-    /// θ (module docs) and Cov θ̂ (row-major; NaN when the information is singular).
+    /// θ (module docs) and Cov θ̂ (row-major; NaN when the information is singular, zero rows
+    /// and columns for a parameter the likelihood does not see).
     #[serde(skip)]
     pub theta: Vec<f64>,
     #[serde(skip)]
@@ -349,35 +357,38 @@ fn kind_of(m: &AxisModel) -> Kind {
 /// The estimates, standard errors, bounds and warnings of a search's result.
 fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
     let kind = f.kind;
-    let (s2, _) = profile(kind, &f.psi, d, region);
+    let (_, s2) = profile(kind, &f.psi, d, region);
     let theta = theta_of(kind, &f.psi, 0.5 * s2.ln());
     let p = theta.len();
     let s = sums_of(kind, &theta, d);
-    let cov = inverse_spd(&hessian(&mut |t| sums_of(kind, t, d).neg_log_lik(), &theta, 1e-3), p);
-    let crb = inverse_spd(&hessian(&mut |t| expected_of(kind, t, &theta, d), &theta, 1e-3), p);
-    let sd = |c: &Option<Vec<f64>>, g: &dyn Fn(&[f64]) -> f64| c.as_ref().map_or(f64::NAN, |c| delta_sd(&gradient(g, &theta, 1e-5), c));
+    let cov = covariance(&hessian(&mut |t| sums_of(kind, t, d).neg_log_lik(), &theta, 1e-3), p);
+    let crb = covariance(&hessian(&mut |t| expected_of(kind, t, &theta, d), &theta, 1e-3), p);
+    let sd = |c: &Option<Covariance>, g: &dyn Fn(&[f64]) -> f64| c.as_ref().map_or(f64::NAN, |c| delta_sd(&gradient(g, &theta, 1e-5), &c.matrix));
     let se = |g: &dyn Fn(&[f64]) -> f64| sd(&cov, g);
+    let pinned = |i: usize| cov.as_ref().is_some_and(|c| c.pinned[i]);
+    // A parameter's own standard error; none for one the likelihood does not see.
+    let se_of = |i: usize| if pinned(i) { f64::NAN } else { se(&|t: &[f64]| t[i].exp()) };
     let e = |i: usize| theta[i].exp();
     let sigma = |t: &[f64]| model::ln_sigma(kind, t).exp();
     let tau = |t: &[f64]| model::tau_e(kind, t);
-    let (white_m, white_m_se) = if kind.white() { (e(p - 1), se(&|t| t[p - 1].exp())) } else { (0.0, 0.0) };
+    let (white_m, white_m_se) = if kind.white() { (e(p - 1), se_of(p - 1)) } else { (0.0, 0.0) };
     let order = if kind.second_order() {
         let pole = |i: usize| move |t: &[f64]| poles(t[3].exp(), t[2].exp()).map_or(f64::NAN, |q| q[i]);
         let poles_rad_s = poles(e(3), e(2));
         Order::Gm2 {
             a: e(0),
-            a_se: se(&|t| t[0].exp()),
+            a_se: se_of(0),
             b: e(1),
-            b_se: se(&|t| t[1].exp()),
+            b_se: se_of(1),
             zeta: e(3),
-            zeta_se: se(&|t| t[3].exp()),
+            zeta_se: se_of(3),
             omega_n_rad_s: e(2),
-            omega_n_rad_s_se: se(&|t| t[2].exp()),
+            omega_n_rad_s_se: se_of(2),
             poles_rad_s,
             poles_rad_s_se: poles_rad_s.map(|_| [se(&pole(0)), se(&pole(1))]),
         }
     } else {
-        Order::Gm1 { beta_per_s: e(1), beta_per_s_se: se(&|t| t[1].exp()) }
+        Order::Gm1 { beta_per_s: e(1), beta_per_s_se: se_of(1) }
     };
     let (sigma_m, tau_e_s) = (sigma(&theta), tau(&theta));
     let n = s.n as f64;
@@ -403,12 +414,21 @@ fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
             format!("{kind:?}: {} at the limit of the region searched (rates from 1e-3 of the inverse span to ten times Nyquist, w/σ from 1e-6): the data do not bound it", limits.join(", ")),
         ));
     }
+    let names = model::theta_names(kind);
+    let name = |i: usize| names[i].trim_start_matches("ln_");
     match &cov {
         None => warnings.push(warning(WarningCode::InformationSingular, format!("{kind:?}: the observed information is not positive definite: no standard errors"))),
         Some(c) => {
-            let loose: Vec<&str> = model::theta_names(kind).iter().enumerate().filter(|(i, _)| !(c[i * p + i].sqrt() < 0.5)).map(|(_, n)| *n).collect();
+            let flat: Vec<&str> = (0..p).filter(|&i| c.pinned[i]).map(name).collect();
+            if !flat.is_empty() {
+                warnings.push(warning(
+                    WarningCode::ParameterFlat,
+                    format!("{kind:?}: the likelihood does not see {} (negligible at its estimate): held there without a standard error, the others' errors are conditional on it", flat.join(", ")),
+                ));
+            }
+            let loose: Vec<&str> = (0..p).filter(|&i| !c.pinned[i] && !(c.matrix[i * p + i].sqrt() < 0.5)).map(name).collect();
             if !loose.is_empty() {
-                warnings.push(warning(WarningCode::NotDetermined, format!("{kind:?}: not determined (standard error above half the value): {}", loose.join(", ").replace("ln_", ""))));
+                warnings.push(warning(WarningCode::NotDetermined, format!("{kind:?}: not determined (standard error above half the value): {}", loose.join(", "))));
             }
         }
     }
@@ -433,6 +453,6 @@ fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
         evaluations: f.evaluations,
         warnings,
         theta,
-        cov: cov.unwrap_or_else(|| vec![f64::NAN; p * p]),
+        cov: cov.map_or_else(|| vec![f64::NAN; p * p], |c| c.matrix),
     }
 }

@@ -17,8 +17,8 @@ pub(crate) struct Minimum {
 /// simplex differ by at most `F_TOL` and its vertices by at most `X_TOL` in every coordinate,
 /// or after `max_evals` evaluations (not converged).
 pub(crate) fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], step: f64, max_evals: usize) -> Minimum {
-    const F_TOL: f64 = 1e-8;
-    const X_TOL: f64 = 1e-7;
+    const F_TOL: f64 = 1e-7;
+    const X_TOL: f64 = 1e-6;
     let n = x0.len();
     let evaluations = std::cell::Cell::new(0);
     let mut eval = |x: &[f64]| {
@@ -141,14 +141,36 @@ pub(crate) fn gradient(g: &dyn Fn(&[f64]) -> f64, x: &[f64], h: f64) -> Vec<f64>
         .collect()
 }
 
-/// The inverse of a symmetric positive-definite p×p matrix (row-major); None when it is not
-/// positive definite or not finite.
-pub(crate) fn inverse_spd(m: &[f64], p: usize) -> Option<Vec<f64>> {
-    if !m.iter().all(|v| v.is_finite()) {
+/// A covariance from an information matrix, with the parameters on which the information is
+/// flat held fixed (their rows and columns zero).
+#[derive(Clone, Debug)]
+pub(crate) struct Covariance {
+    /// Row-major p×p.
+    pub matrix: Vec<f64>,
+    pub pinned: Vec<bool>,
+}
+
+/// Information below this (per unit of a log-parameter: a factor e changes ln L by less than
+/// 0.005) means the likelihood does not see the parameter.
+const FLAT: f64 = 1e-2;
+
+/// The inverse of the information `h` (p×p row-major, in log-parameters) over the parameters
+/// it sees (diagonal ≥ [`FLAT`]); None when that block is not positive definite.
+pub(crate) fn covariance(h: &[f64], p: usize) -> Option<Covariance> {
+    if !h.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let inv = DMatrix::from_row_slice(p, p, m).cholesky()?.inverse();
-    Some(inv.transpose().as_slice().to_vec())
+    let pinned: Vec<bool> = (0..p).map(|i| h[i * p + i] < FLAT).collect();
+    let keep: Vec<usize> = (0..p).filter(|&i| !pinned[i]).collect();
+    let q = keep.len();
+    let inv = DMatrix::from_fn(q, q, |r, c| h[keep[r] * p + keep[c]]).cholesky()?.inverse();
+    let mut matrix = vec![0.0; p * p];
+    for (r, &i) in keep.iter().enumerate() {
+        for (c, &j) in keep.iter().enumerate() {
+            matrix[i * p + j] = inv[(r, c)];
+        }
+    }
+    Some(Covariance { matrix, pinned })
 }
 
 /// √(gᵀCg): the delta-method standard deviation of a quantity of gradient `g` (NaN when C is).

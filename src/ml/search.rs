@@ -201,3 +201,4 @@ pub(crate) fn search(d: &Data, region: &Region, starts: &[AxisModel], w: Wanted)
     out.extend(g2w);
     out
 }
+
