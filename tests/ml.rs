@@ -3,11 +3,12 @@
 //! simulator's true parameters (recovery, coverage over seeds), the AR(1) Cramér–Rao bound, the
 //! issue's held-back case and the PSD fit on a record without gaps.
 
+mod ml_common;
+
 use gpsnoise::fit::{Kind, ModelChoice};
 use gpsnoise::ml::{self, MlFit, MlModel, MlOptions, Order};
 use gpsnoise::sim::{self, AxisModel};
-use rand_chacha::rand_core::{RngCore, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use ml_common::{gappy, gm2_model};
 use serde_json::Value;
 
 const CASES: [(&str, &str); 5] = [
@@ -77,20 +78,6 @@ fn tau_e_is_where_the_analytic_autocorrelation_falls_to_one_over_e() {
     }
 }
 
-/// `hours` of 1 Hz samples of `m` from `seed` with `short` gaps of 2–6 s and `long` gaps of
-/// 60–300 s at random places (their own seeded generator).
-fn gappy(m: AxisModel, hours: f64, short: usize, long: usize, seed: u64) -> Vec<f64> {
-    let n = (hours * 3600.0) as usize;
-    let mut x = sim::series(m, 1.0, n, seed);
-    let mut r = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
-    for i in 0..short + long {
-        let len = if i < short { 2 + r.next_u64() % 5 } else { 60 + r.next_u64() % 241 } as usize;
-        let at = 1 + (r.next_u64() % (n - len - 2) as u64) as usize;
-        x[at..at + len].fill(f64::NAN);
-    }
-    x
-}
-
 fn fit(x: &[f64], model: ModelChoice, white: Option<bool>) -> MlFit {
     ml::fit_ml(x, 1.0, &MlOptions { model, white, starts: vec![] })
 }
@@ -141,6 +128,11 @@ fn gm1_with_white_floor_and_gaps_recovered_with_honest_errors() {
         w.push((m.white_m, m.white_m_se));
         crb.push(m.cramer_rao.tau_e_rel_sd);
         ar1.push(m.cramer_rao.tau_e_rel_sd_ar1);
+        if seed < 5 {
+            // Given all four models, the choice is the true one.
+            let all = fit(&x, ModelChoice::Auto, None);
+            assert_eq!(all.selected, Some(Kind::Gm1White), "seed {seed}: {:?}", all.models.iter().map(|m| (m.kind, m.aicc)).collect::<Vec<_>>());
+        }
     }
     let col = |v: &[(f64, f64)], i: usize| v.iter().map(|p| if i == 0 { p.0 } else { p.1 }).collect::<Vec<f64>>();
     check_coverage("gm1+white beta_per_s", beta, &col(&b, 0), &col(&b, 1));
@@ -164,11 +156,7 @@ fn gm2_with_white_floor_and_gaps_recovered_with_honest_errors() {
     // Poles 0.005 and 0.1 rad/s, zero b/a = 0.5 rad/s, σ = 3 m, white 0.5 m; 4 h, 48 short and
     // 3 long gaps.
     let (p1, p2, zero, sigma, white) = (0.005, 0.1, 0.5, 3.0, 0.5);
-    let wn = f64::sqrt(p1 * p2);
-    let zeta = (p1 + p2) / (2.0 * wn);
-    let unit = sim::Gm2 { a: 1.0 / zero, b: 1.0, zeta, omega_n_rad_s: wn }.variance();
-    let b = sigma / unit.sqrt();
-    let truth = AxisModel::Gm2 { a: b / zero, b, zeta, omega_n_rad_s: wn, white_m: white };
+    let truth = gm2_model(p1, p2, zero, sigma, white);
     let tau = ml::tau_e_s(&truth).unwrap();
     let mut q: Vec<Vec<(f64, f64)>> = vec![vec![]; 5];
     for seed in 0..SEEDS {
@@ -185,4 +173,86 @@ fn gm2_with_white_floor_and_gaps_recovered_with_honest_errors() {
         let (e, s): (Vec<f64>, Vec<f64>) = q[i].iter().copied().unzip();
         check_coverage(&format!("gm2+white {name}"), t, &e, &s);
     }
+}
+
+/// sd(β̂)/β at the Cramér–Rao bound: √(I⁻¹)_ββ of the information in (ln σ, ln β[, ln w]).
+fn beta_rel_bound(kind: Kind, m: &AxisModel, x: &[f64]) -> f64 {
+    let info = ml::fisher_information(kind, m, x, 1.0).unwrap();
+    let p = info.params.len();
+    let inv = nalgebra::DMatrix::from_row_slice(p, p, &info.matrix).try_inverse().unwrap();
+    inv[(1, 1)].sqrt()
+}
+
+#[test]
+fn cramer_rao_bound_against_the_ar1_form_with_gaps_and_a_white_floor() {
+    let (sigma, beta) = (4.0, 0.01);
+    let n = 8 * 3600;
+    let ar1 = gpsnoise::plan::beta_bound(beta, n as f64, 1.0);
+    let full = vec![0.0; n];
+    let exact = beta_rel_bound(Kind::Gm1, &AxisModel::gm1(sigma, beta), &full);
+    println!("gap-free first order: bound {exact:.5}, AR(1) form {ar1:.5}");
+    assert!(rel(exact, ar1) < 0.01, "bound {exact} vs AR(1) form {ar1}");
+    // Gaps of 6 s every 100 s (6 % of the samples) cost β next to nothing when they are short
+    // against 1/β: the bound stays that of the full record, and the AR(1) form for the samples
+    // present is pessimistic.
+    let mut gaps = full.clone();
+    for k in (0..n).step_by(100) {
+        gaps[k..(k + 6).min(n)].fill(f64::NAN);
+    }
+    let present = gaps.iter().filter(|v| !v.is_nan()).count();
+    let (with_gaps, ar1_present) = (beta_rel_bound(Kind::Gm1, &AxisModel::gm1(sigma, beta), &gaps), gpsnoise::plan::beta_bound(beta, present as f64, 1.0));
+    println!("gaps: bound {with_gaps:.5}, AR(1) form for the samples present {ar1_present:.5}");
+    assert!(rel(with_gaps, exact) < 0.005 && with_gaps < ar1_present);
+    // A white floor as large as σ.
+    let white = beta_rel_bound(Kind::Gm1White, &AxisModel::Gm1 { sigma_m: sigma, beta_per_s: beta, white_m: sigma }, &full);
+    println!("white floor: bound {white:.5}, AR(1) form {ar1:.5}");
+    assert!(white > 1.05 * ar1);
+}
+
+#[test]
+fn issue_held_back_case_second_order_recovered_where_the_psd_fit_loses_beta() {
+    // The issue's SA-era static record, reproduced: GM2 σ = 30 m with poles 0.0013 and
+    // 0.14 rad/s (zero at 1 rad/s), a 0.5 m white floor, 1 Hz, 6 h, 48 gaps of 2–6 s.
+    let (p1, p2, sigma) = (0.0013, 0.14, 30.0);
+    let truth = gm2_model(p1, p2, 1.0, sigma, 0.5);
+    let tau = ml::tau_e_s(&truth).unwrap();
+    let x = gappy(truth, 6.0, 48, 0, 11);
+    let f = fit(&x, ModelChoice::Auto, None);
+    assert!(f.n_gaps > 40 && f.n_gaps <= 48, "{} gaps", f.n_gaps);
+    let m = f.selected_model().unwrap();
+    assert!(m.kind.second_order(), "selected {:?}", m.kind);
+    for k in [Kind::Gm1, Kind::Gm1White] {
+        assert!(f.model(k).unwrap().aicc > m.aicc + 100.0, "{k:?} against {:?}", m.kind);
+    }
+    let Order::Gm2 { poles_rad_s: Some(p), poles_rad_s_se: Some(pse), .. } = m.order else { panic!("{:?}", m.order) };
+    println!("{:?}: σ {:.1} ± {:.1} m, τ_e {:.0} ± {:.0} s (true {tau:.0}), poles {:.5} ± {:.5}, {:.4} ± {:.4} rad/s, white {:.3} m", m.kind, m.sigma_m, m.sigma_m_se, m.tau_e_s, m.tau_e_s_se, p[0], pse[0], p[1], pse[1], m.white_m);
+    for (name, est, se, t) in [("sigma_m", m.sigma_m, m.sigma_m_se, sigma), ("tau_e_s", m.tau_e_s, m.tau_e_s_se, tau), ("slow pole", p[0], pse[0], p1), ("fast pole", p[1], pse[1], p2)] {
+        assert!((est - t).abs() < 3.0 * se, "{name}: {est} ± {se} vs {t}");
+    }
+    // Why ML is needed: the PSD fit of the same record, whose segments may not straddle a gap,
+    // does not see the plateau below β and puts β at (or, when its held refit fails, below) the
+    // lower bound of its band.
+    let r = gpsnoise::analyze::fit_series(&x, 1.0, &Default::default()).unwrap();
+    let g = r.fit.gm1.as_ref().unwrap();
+    let (lo, _) = gpsnoise::fit::gm1_beta_bounds(&r.fit.bins, 1.0);
+    println!("PSD fit: gm1 σ {:.1} m, β {:.2e} /s (band from {lo:.2e}), at bound {}, plateau seen {}", g.sigma_m, g.beta_per_s, g.beta_at_bound, g.plateau_seen);
+    assert!((g.beta_at_bound || g.beta_per_s < lo) && !g.plateau_seen);
+}
+
+#[test]
+fn without_gaps_ml_and_psd_first_order_estimates_agree() {
+    let (sigma, beta) = (4.0, 0.01);
+    let x = sim::series(AxisModel::gm1(sigma, beta), 1.0, 8 * 3600, 7);
+    let f = fit(&x, ModelChoice::Gm1, Some(false));
+    let m = f.model(Kind::Gm1).unwrap();
+    let (b_ml, b_ml_se) = gm1_beta(m);
+    let o = gpsnoise::analyze::FitSeriesOptions { fit: gpsnoise::fit::FitOptions { model: ModelChoice::Gm1, white: Some(false), ..Default::default() }, ..Default::default() };
+    let r = gpsnoise::analyze::fit_series(&x, 1.0, &o).unwrap();
+    let g = r.fit.gm1.as_ref().unwrap();
+    println!("ML σ {:.3} ± {:.3}, β {:.5} ± {:.5}; PSD σ {:.3} ± {:.3}, β {:.5} ± {:.5}", m.sigma_m, m.sigma_m_se, b_ml, b_ml_se, g.sigma_m, g.sigma_m_se, g.beta_per_s, g.beta_per_s_se);
+    assert!(!g.beta_at_bound && g.plateau_seen, "{:?}", r.fit.warnings);
+    assert!((b_ml - g.beta_per_s).abs() < 3.0 * b_ml_se.hypot(g.beta_per_s_se));
+    assert!((m.sigma_m - g.sigma_m).abs() < 3.0 * m.sigma_m_se.hypot(g.sigma_m_se));
+    // Both against the truth too.
+    assert!((b_ml - beta).abs() < 3.0 * b_ml_se && (m.sigma_m - sigma).abs() < 3.0 * m.sigma_m_se);
 }

@@ -59,24 +59,24 @@ fn settled<const R: usize, const C: usize>(new: &SMatrix<f64, R, C>, old: &SMatr
 }
 
 /// The data-free side of the filter: the predicted covariance P, and at an observed sample the
-/// innovation variance F = cᵀPc + r, the gain k = Pc/F and the maps of the next prediction
-/// x⁻(k+1) = A x⁻(k) + g y(k), A = Φ(I − kcᵀ), g = Φk. Once P stops moving within a run of
+/// innovation variance F = cᵀPc + r, the gain k = Pc/F and g = Φk of the next prediction
+/// x⁻(k+1) = Φx⁻(k) + g e(k). Once P stops moving within a run of
 /// observed samples the gain is kept until the next missing sample (`steady`): rounding is then
 /// all that changes, and the remaining samples of the run need two state updates each.
+#[derive(Clone, Copy)]
 struct Gain<const M: usize> {
     p: SMatrix<f64, M, M>,
     steady: bool,
     k: SVector<f64, M>,
     f: f64,
     ln_f: f64,
-    a: SMatrix<f64, M, M>,
     g: SVector<f64, M>,
 }
 
 impl<const M: usize> Gain<M> {
     /// The stationary start: P = I.
     fn new() -> Self {
-        Gain { p: SMatrix::identity(), steady: false, k: SVector::zeros(), f: f64::NAN, ln_f: f64::NAN, a: SMatrix::zeros(), g: SVector::zeros() }
+        Gain { p: SMatrix::identity(), steady: false, k: SVector::zeros(), f: f64::NAN, ln_f: f64::NAN, g: SVector::zeros() }
     }
     fn observe(&mut self, m: &StateSpace<M>) {
         if self.steady {
@@ -92,7 +92,6 @@ impl<const M: usize> Gain<M> {
         self.k = k;
         self.f = f;
         self.ln_f = f.ln();
-        self.a = m.phi - m.phi * k * m.c.transpose();
         self.g = m.phi * k;
     }
     /// A missing sample: prediction only.
@@ -138,53 +137,115 @@ impl Sums {
     }
 }
 
+/// One observed sample through the gain `gs`: the innovations' sums and the next predictions.
+#[inline(always)]
+fn update<const M: usize>(gs: &Gain<M>, m: &StateSpace<M>, v: f64, xy: &mut SVector<f64, M>, x1: &mut SVector<f64, M>, s: &mut Sums) {
+    let (ey, e1) = (v - m.c.dot(xy), 1.0 - m.c.dot(x1));
+    let w = 1.0 / gs.f;
+    s.sum_ln_f += gs.ln_f;
+    s.s11 += e1 * e1 * w;
+    s.s1y += e1 * ey * w;
+    s.syy += ey * ey * w;
+    *xy = m.phi * *xy + gs.g * ey;
+    *x1 = m.phi * *x1 + gs.g * e1;
+}
+
+/// The augmented filter over the record. The gain depends on the pattern only: after a gap of
+/// length l that follows a settled gain, the gains until they settle again are the same for
+/// every such gap, so they are computed once per gap length (`after`) and reused.
 fn sums<const M: usize>(m: &StateSpace<M>, d: &Data) -> Sums {
-    let mut g = Gain::<M>::new();
+    let mut s = Sums { n: d.n_used, ..Sums::default() };
     let (mut xy, mut x1) = (SVector::<f64, M>::zeros(), SVector::<f64, M>::zeros());
-    let mut s = Sums::default();
+    let mut g = Gain::<M>::new();
+    let mut base_gain: Option<Gain<M>> = None;
+    let mut after: Vec<(usize, Vec<Gain<M>>)> = Vec::new();
+    let mut gap = None;
     let mut at = 0;
     for &(observed, len) in &d.runs {
         let run = &d.y[at..at + len];
         at += len;
         if !observed {
-            for _ in run {
-                g.skip(m);
+            for _ in 0..len {
                 xy = m.phi * xy;
                 x1 = m.phi * x1;
+            }
+            gap = g.steady.then_some(len);
+            if gap.is_none() {
+                for _ in 0..len {
+                    g.skip(m);
+                }
             }
             continue;
         }
         let mut i = 0;
-        while i < len && !g.steady {
-            g.observe(m);
-            let (ey, e1) = (run[i] - m.c.dot(&xy), 1.0 - m.c.dot(&x1));
-            let w = 1.0 / g.f;
-            s.sum_ln_f += g.ln_f;
-            s.s11 += e1 * e1 * w;
-            s.s1y += e1 * ey * w;
-            s.syy += ey * ey * w;
-            xy = g.a * xy + g.g * run[i];
-            x1 = g.a * x1 + g.g;
-            i += 1;
+        if let Some(l) = gap.take() {
+            let base = *base_gain.get_or_insert(g);
+            let k = after.iter().position(|e| e.0 == l).unwrap_or_else(|| {
+                after.push((l, Vec::new()));
+                after.len() - 1
+            });
+            let gains = &mut after[k].1;
+            while i < len {
+                if i == gains.len() {
+                    let mut next = gains.last().copied().unwrap_or_else(|| {
+                        let mut h = base;
+                        for _ in 0..l {
+                            h.skip(m);
+                        }
+                        h
+                    });
+                    next.observe(m);
+                    gains.push(next);
+                }
+                g = gains[i];
+                update(&g, m, run[i], &mut xy, &mut x1, &mut s);
+                i += 1;
+                if g.steady {
+                    break;
+                }
+            }
+        } else {
+            while i < len && !g.steady {
+                g.observe(m);
+                update(&g, m, run[i], &mut xy, &mut x1, &mut s);
+                i += 1;
+            }
         }
-        // The settled gain: the same F for the rest of the run.
-        let (a, gg, c) = (g.a, g.g, m.c);
+        // The settled gain: the same F for the rest of the run. Once the regressor's prediction
+        // has settled too, its innovation e₁ is constant.
+        let (phi, gg, c) = (m.phi, g.g, m.c);
         let (mut s11, mut s1y, mut syy) = (0.0, 0.0, 0.0);
-        for &v in &run[i..] {
+        let mut rest = &run[i..];
+        while let Some((&v, tail)) = rest.split_first() {
             let (ey, e1) = (v - c.dot(&xy), 1.0 - c.dot(&x1));
             s11 += e1 * e1;
             s1y += e1 * ey;
             syy += ey * ey;
-            xy = a * xy + gg * v;
-            x1 = a * x1 + gg;
+            xy = phi * xy + gg * ey;
+            let x1n = phi * x1 + gg * e1;
+            let still = settled(&x1n, &x1);
+            x1 = x1n;
+            rest = tail;
+            if still {
+                break;
+            }
         }
+        let e1 = 1.0 - c.dot(&x1);
+        let mut sy = 0.0;
+        for &v in rest {
+            let ey = v - c.dot(&xy);
+            sy += ey;
+            syy += ey * ey;
+            xy = phi * xy + gg * ey;
+        }
+        s11 += rest.len() as f64 * e1 * e1;
+        s1y += e1 * sy;
         let w = 1.0 / g.f;
         s.sum_ln_f += (len - i) as f64 * g.ln_f;
         s.s11 += s11 * w;
         s.s1y += s1y * w;
         s.syy += syy * w;
     }
-    s.n = d.n_used;
     s
 }
 

@@ -92,8 +92,12 @@
 //!
 //! # Choice
 //! AICc = −2 ln L_R + 2k + 2k(k + 1)/(n − k − 1) with k the model's parameters plus the mean
-//! (every model has the same mean, so the restricted likelihoods compare). The selected model
-//! has the lowest AICc among those whose information is positive definite.
+//! (every model has the same mean, so the restricted likelihoods compare). Among the models
+//! whose information is positive definite and whose σ and τ_e are determined (standard error
+//! below half the value; failing that, among all with a positive-definite information, then
+//! all, with `no_determined_model`), the one selected has the fewest parameters within 2 of the
+//! lowest AICc (a difference below 2 is no evidence; the PSD fit asks the same of its second
+//! order).
 //!
 //! # Correlation time
 //! τ_e is the first lag where the correlated part's autocorrelation falls to 1/e: 1/β for
@@ -152,7 +156,8 @@ pub enum WarningCode {
     /// The likelihood does not see a parameter (e.g. a white floor or a GM2 zero that is
     /// negligible at its estimate): it is held, without a standard error.
     ParameterFlat,
-    /// No model has a positive-definite information: the lowest AICc is selected anyway.
+    /// No model has σ and τ_e determined (standard error below half the value) with a
+    /// positive-definite information: the selection is made among the others.
     NoDeterminedModel,
 }
 
@@ -291,15 +296,26 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
             out.models.push(report(&f, &d, &region));
         }
     }
-    let lowest = |determined: bool| {
-        out.models.iter().filter(|m| !determined || m.cov.iter().all(|v| v.is_finite())).min_by(|a, b| a.aicc.total_cmp(&b.aicc)).map(|m| m.kind)
-    };
-    out.selected = lowest(true);
-    if out.selected.is_none() && !out.models.is_empty() {
-        out.selected = lowest(false);
-        out.warnings.push(warning(WarningCode::NoDeterminedModel, "no model has a positive-definite information: the one of lowest AICc is selected, without standard errors".into()));
+    // Tiers: information positive definite with σ and τ_e determined; positive definite; any.
+    let tiers: [&dyn Fn(&MlModel) -> bool; 3] = [&|m| has_errors(m) && m.sigma_m_se < 0.5 * m.sigma_m && m.tau_e_s_se < 0.5 * m.tau_e_s, &has_errors, &|_| true];
+    for (t, ok) in tiers.iter().enumerate() {
+        let pool: Vec<&MlModel> = out.models.iter().filter(|m| ok(m)).collect();
+        let Some(best) = pool.iter().map(|m| m.aicc).min_by(f64::total_cmp) else { continue };
+        // The fewest parameters within 2 of the lowest AICc.
+        out.selected = pool.iter().filter(|m| m.aicc <= best + 2.0).min_by(|a, b| a.n_params.cmp(&b.n_params).then(a.aicc.total_cmp(&b.aicc))).map(|m| m.kind);
+        if t > 0 {
+            out.warnings.push(warning(
+                WarningCode::NoDeterminedModel,
+                format!("no model has σ and τ_e determined{}: the selection is {:?} anyway", if t == 2 { " nor a positive-definite information" } else { "" }, out.selected),
+            ));
+        }
+        break;
     }
     out
+}
+
+fn has_errors(m: &MlModel) -> bool {
+    m.cov.iter().all(|v| v.is_finite())
 }
 
 /// The restricted log-likelihood of one model at given parameters.

@@ -17,8 +17,8 @@ pub(crate) struct Minimum {
 /// simplex differ by at most `F_TOL` and its vertices by at most `X_TOL` in every coordinate,
 /// or after `max_evals` evaluations (not converged).
 pub(crate) fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], step: f64, max_evals: usize) -> Minimum {
-    const F_TOL: f64 = 1e-7;
-    const X_TOL: f64 = 1e-6;
+    const F_TOL: f64 = 1e-6;
+    const X_TOL: f64 = 1e-5;
     let n = x0.len();
     let evaluations = std::cell::Cell::new(0);
     let mut eval = |x: &[f64]| {

@@ -75,8 +75,8 @@ pub(crate) struct Found {
     pub converged: bool,
 }
 
-/// Evaluates every start, then runs Nelder–Mead (and once more from its end, which a collapsed
-/// simplex needs) from the best `keep`; the best end wins.
+/// Evaluates every start, runs Nelder–Mead from the best `keep`, and once more from the best
+/// end (which a collapsed simplex needs).
 fn minimise(kind: Kind, starts: Vec<Vec<f64>>, keep: usize, d: &Data, region: &Region) -> Option<Found> {
     let mut obj = |psi: &[f64]| profile(kind, psi, d, region).0;
     let mut evaluations = starts.len();
@@ -84,16 +84,16 @@ fn minimise(kind: Kind, starts: Vec<Vec<f64>>, keep: usize, d: &Data, region: &R
     scored.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<Minimum> = None;
     for (_, s) in scored.into_iter().take(keep) {
-        let first = nelder_mead(&mut obj, &s, 0.5, 1500);
-        let again = nelder_mead(&mut obj, &first.x, 0.05, 1500);
-        evaluations += first.evaluations + again.evaluations;
-        let m = Minimum { converged: first.converged && again.converged, ..again };
+        let m = nelder_mead(&mut obj, &s, 0.5, 1500);
+        evaluations += m.evaluations;
         if best.as_ref().is_none_or(|b| m.f < b.f) {
             best = Some(m);
         }
     }
-    let m = best?;
-    Some(Found { kind, psi: m.x, evaluations, converged: m.converged })
+    let first = best?;
+    let again = nelder_mead(&mut obj, &first.x, 0.05, 1500);
+    evaluations += again.evaluations;
+    Some(Found { kind, psi: again.x, evaluations, converged: first.converged && again.converged })
 }
 
 /// ψ of a second-order model with poles p₁ ≤ p₂ and zero b/a = z.
@@ -180,7 +180,7 @@ pub(crate) fn search(d: &Data, region: &Region, starts: &[AxisModel], w: Wanted)
         for b in [beta1, g1w.as_ref().map(|f| f.psi[0])].into_iter().flatten() {
             s.extend(gm2_starts(b.exp(), region));
         }
-        g2 = minimise(Kind::Gm2, s, 2, d, region);
+        g2 = minimise(Kind::Gm2, s, 1, d, region);
     }
     let mut g2w = None;
     if w.second_order && w.with_white {
@@ -193,7 +193,7 @@ pub(crate) fn search(d: &Data, region: &Region, starts: &[AxisModel], w: Wanted)
             s.push(with_lambda(f.psi.clone(), l1));
             s.push(with_lambda(f.psi.clone(), 1e-3f64.ln()));
         }
-        g2w = minimise(Kind::Gm2White, s, 2, d, region);
+        g2w = minimise(Kind::Gm2White, s, 1, d, region);
     }
     out.extend(g1);
     out.extend(g1w);
