@@ -84,9 +84,10 @@ impl<const M: usize> Gain<M> {
         }
         let pc = self.p * m.c;
         let f = m.c.dot(&pc) + m.r;
-        let k = pc / f;
-        let pu = self.p - k * pc.transpose();
-        let pn = m.phi * ((pu + pu.transpose()) * 0.5) * m.phi.transpose() + m.q;
+        let k = pc * (1.0 / f);
+        let t = m.phi * (self.p - pc * k.transpose());
+        let pn = t * m.phi.transpose() + m.q;
+        let pn = (pn + pn.transpose()) * 0.5;
         self.steady = settled(&pn, &self.p);
         self.p = pn;
         self.k = k;

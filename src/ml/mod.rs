@@ -60,7 +60,8 @@
 //! ŝ² = (S_yy − S_1y²/S_11)/(n − 1) and
 //! −ln L_R(ψ) = ½[(n − 1)(ln 2π + ln ŝ² + 1) + Σ ln F + ln S_11] for the model of unit σ.
 //! GM1 ψ = (ln β[, ln w/σ]) and GM2 ψ = (ln ω_n, ln ζ, ln a/b[, ln w/σ]): one dimension fewer.
-//! Nelder–Mead (restarted once from its end) runs within a region (`search::Region`: rates
+//! Nelder–Mead (from the best one or two starts, to 10⁻⁶ in −ln L and 10⁻⁴ in ψ, far inside
+//! any standard error) runs within a region (`search::Region`: rates
 //! and poles from 10⁻³ of the inverse span to ten times Nyquist, ζ in [0.02, 10⁴], w/σ in
 //! [10⁻⁶, 10³]); a model ending within 10⁻³ of a limit says so (`at_limit`). Starts: GM1 from a
 //! grid of four rates per decade; GM1 + white from GM1's β and three ratios w/σ; GM2 from

@@ -18,7 +18,7 @@ pub(crate) struct Minimum {
 /// or after `max_evals` evaluations (not converged).
 pub(crate) fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], step: f64, max_evals: usize) -> Minimum {
     const F_TOL: f64 = 1e-6;
-    const X_TOL: f64 = 1e-5;
+    const X_TOL: f64 = 1e-4;
     let n = x0.len();
     let evaluations = std::cell::Cell::new(0);
     let mut eval = |x: &[f64]| {

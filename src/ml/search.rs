@@ -75,8 +75,7 @@ pub(crate) struct Found {
     pub converged: bool,
 }
 
-/// Evaluates every start, runs Nelder–Mead from the best `keep`, and once more from the best
-/// end (which a collapsed simplex needs).
+/// Evaluates every start and runs Nelder–Mead from the best `keep`; the best end wins.
 fn minimise(kind: Kind, starts: Vec<Vec<f64>>, keep: usize, d: &Data, region: &Region) -> Option<Found> {
     let mut obj = |psi: &[f64]| profile(kind, psi, d, region).0;
     let mut evaluations = starts.len();
@@ -91,9 +90,7 @@ fn minimise(kind: Kind, starts: Vec<Vec<f64>>, keep: usize, d: &Data, region: &R
         }
     }
     let first = best?;
-    let again = nelder_mead(&mut obj, &first.x, 0.05, 1500);
-    evaluations += again.evaluations;
-    Some(Found { kind, psi: again.x, evaluations, converged: first.converged && again.converged })
+    Some(Found { kind, psi: first.x, evaluations, converged: first.converged })
 }
 
 /// ψ of a second-order model with poles p₁ ≤ p₂ and zero b/a = z.
