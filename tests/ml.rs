@@ -226,6 +226,9 @@ fn issue_held_back_case_second_order_recovered_where_the_psd_fit_loses_beta() {
     }
     let Order::Gm2 { poles_rad_s: Some(p), poles_rad_s_se: Some(pse), .. } = m.order else { panic!("{:?}", m.order) };
     println!("{:?}: σ {:.1} ± {:.1} m, τ_e {:.0} ± {:.0} s (true {tau:.0}), poles {:.5} ± {:.5}, {:.4} ± {:.4} rad/s, white {:.3} m", m.kind, m.sigma_m, m.sigma_m_se, m.tau_e_s, m.tau_e_s_se, p[0], pse[0], p[1], pse[1], m.white_m);
+    for o in &f.models {
+        println!("  {:?}: ln L {:.1}, AICc {:.1}, σ {:.1} m, τ_e {:.0} s, Cramér–Rao sd(τ_e)/τ_e {:.3} (AR(1) form {:.3})", o.kind, o.log_likelihood, o.aicc, o.sigma_m, o.tau_e_s, o.cramer_rao.tau_e_rel_sd, o.cramer_rao.tau_e_rel_sd_ar1);
+    }
     for (name, est, se, t) in [("sigma_m", m.sigma_m, m.sigma_m_se, sigma), ("tau_e_s", m.tau_e_s, m.tau_e_s_se, tau), ("slow pole", p[0], pse[0], p1), ("fast pole", p[1], pse[1], p2)] {
         assert!((est - t).abs() < 3.0 * se, "{name}: {est} ± {se} vs {t}");
     }
@@ -237,6 +240,17 @@ fn issue_held_back_case_second_order_recovered_where_the_psd_fit_loses_beta() {
     let (lo, _) = gpsnoise::fit::gm1_beta_bounds(&r.fit.bins, 1.0);
     println!("PSD fit: gm1 σ {:.1} m, β {:.2e} /s (band from {lo:.2e}), at bound {}, plateau seen {}", g.sigma_m, g.beta_per_s, g.beta_at_bound, g.plateau_seen);
     assert!((g.beta_at_bound || g.beta_per_s < lo) && !g.plateau_seen);
+    // The PSD fit's models (and the truth) as starting points change nothing: the automatic
+    // starts found the maximum.
+    let g2 = r.fit.gm2.as_ref().unwrap();
+    let starts = vec![
+        AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m },
+        AxisModel::Gm2 { a: g2.a, b: g2.b, zeta: g2.zeta, omega_n_rad_s: g2.omega_n_rad_s, white_m: g2.white_m },
+        truth,
+    ];
+    let again = ml::fit_ml(&x, 1.0, &MlOptions { starts, ..Default::default() });
+    let l = again.model(m.kind).unwrap().log_likelihood;
+    assert!((l - m.log_likelihood).abs() < 0.01, "ln L {l} from the given starts, {} without", m.log_likelihood);
 }
 
 #[test]

@@ -443,7 +443,7 @@ fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
                     format!("{kind:?}: the likelihood does not see {} (negligible at its estimate): held there without a standard error, the others' errors are conditional on it", flat.join(", ")),
                 ));
             }
-            let loose: Vec<&str> = (0..p).filter(|&i| !c.pinned[i] && !(c.matrix[i * p + i].sqrt() < 0.5)).map(name).collect();
+            let loose: Vec<&str> = (0..p).filter(|&i| !c.pinned[i] && c.matrix[i * p + i].sqrt() >= 0.5).map(name).collect();
             if !loose.is_empty() {
                 warnings.push(warning(WarningCode::NotDetermined, format!("{kind:?}: not determined (standard error above half the value): {}", loose.join(", "))));
             }

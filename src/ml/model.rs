@@ -84,7 +84,7 @@ pub(crate) fn theta_of_model(kind: Kind, m: &AxisModel) -> Result<Vec<f64>, Stri
         _ => return Err(format!("the model does not fit {kind:?} (or has a zero sigma_m, a or b)")),
     };
     if kind.white() {
-        if !(m.white_m() > 0.0) {
+        if m.white_m() <= 0.0 {
             return Err("a model with a white floor needs white_m > 0".into());
         }
         t.push(m.white_m().ln());
