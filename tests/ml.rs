@@ -164,6 +164,9 @@ fn gm2_with_white_floor_and_gaps_recovered_with_honest_errors() {
         let f = fit(&x, ModelChoice::Gm2, Some(true));
         let m = f.model(Kind::Gm2White).unwrap();
         assert!(m.converged, "seed {seed}: {:?}", m.warnings);
+        if m.warnings.iter().any(|w| w.code == ml::WarningCode::ParameterFlat) {
+            println!("seed {seed}: {}", m.warnings.iter().map(|w| w.message.as_str()).collect::<Vec<_>>().join("; "));
+        }
         let Order::Gm2 { poles_rad_s: Some(p), poles_rad_s_se: Some(pse), .. } = m.order else { panic!("seed {seed}: {:?}", m.order) };
         for (i, v) in [(m.sigma_m, m.sigma_m_se), (m.tau_e_s, m.tau_e_s_se), (p[0], pse[0]), (p[1], pse[1]), (m.white_m, m.white_m_se)].into_iter().enumerate() {
             q[i].push(v);
