@@ -273,3 +273,16 @@ fn without_gaps_ml_and_psd_first_order_estimates_agree() {
     // Both against the truth too.
     assert!((b_ml - beta).abs() < 3.0 * b_ml_se && (m.sigma_m - sigma).abs() < 3.0 * m.sigma_m_se);
 }
+
+#[test]
+fn unusable_records_give_warnings_not_models() {
+    let codes = |f: MlFit| {
+        assert!(f.models.is_empty() && f.selected.is_none());
+        f.warnings.iter().map(|w| w.code).collect::<Vec<_>>()
+    };
+    assert_eq!(codes(fit(&[0.1; 500], ModelChoice::Auto, None)), [ml::WarningCode::ConstantRecord]);
+    assert_eq!(codes(fit(&[f64::NAN; 500], ModelChoice::Auto, None)), [ml::WarningCode::TooFewSamples]);
+    let x = sim::series(AxisModel::gm1(1.0, 0.1), 1.0, 500, 1);
+    assert_eq!(codes(fit(&x[..20], ModelChoice::Auto, None)), [ml::WarningCode::TooFewSamples]);
+    assert_eq!(codes(ml::fit_ml(&x, 0.0, &MlOptions::default())), [ml::WarningCode::BadInterval]);
+}

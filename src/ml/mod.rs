@@ -60,14 +60,15 @@
 //! ŝ² = (S_yy − S_1y²/S_11)/(n − 1) and
 //! −ln L_R(ψ) = ½[(n − 1)(ln 2π + ln ŝ² + 1) + Σ ln F + ln S_11] for the model of unit σ.
 //! GM1 ψ = (ln β[, ln w/σ]) and GM2 ψ = (ln ω_n, ln ζ, ln a/b[, ln w/σ]): one dimension fewer.
-//! Nelder–Mead (from the best one or two starts, to 10⁻⁶ in −ln L and 10⁻⁴ in ψ, far inside
-//! any standard error) runs within a region (`search::Region`: rates
-//! and poles from 10⁻³ of the inverse span to ten times Nyquist, ζ in [0.02, 10⁴], w/σ in
-//! [10⁻⁶, 10³]); a model ending within 10⁻³ of a limit says so (`at_limit`). Starts: GM1 from a
-//! grid of four rates per decade; GM1 + white from GM1's β and three ratios w/σ; GM2 from
-//! GM1's and GM1 + white's β as slow pole with fast poles 10, 100, 1000 β and the zero at or
-//! above the fast pole (the zero at the fast pole cancels it: GM1 itself, so GM2 is never worse);
-//! GM2 + white from GM1 + white's poles and from GM2; each also from the given models
+//! Nelder–Mead (from the best start, the best two for GM1 + white; to 10⁻⁶ in −ln L and 10⁻⁴ in
+//! ψ, far inside any standard error) runs within a region (`search::Region`: rates and poles
+//! from 10⁻³ of the inverse span to ten times Nyquist, ζ in [0.02, 10⁴], the zero b/a within
+//! 100 times that, w/σ in [10⁻⁶, 10³]); a model ending within 10⁻³ of a limit says so
+//! (`at_limit`). Starts: GM1 from a grid of four rates per decade; GM1 + white from GM1's β with
+//! w/σ = 10⁻³, 0.1, 0.5 and from 3β with 0.5; GM2 from GM1's and GM1 + white's β as slow pole
+//! with fast poles 10, 100, 1000 β and the zero at or above the fast pole (the zero at the fast
+//! pole cancels it: GM1 itself, so GM2 is never worse); GM2 + white from GM1 + white's poles and
+//! from GM2; each also from the given models
 //! ([`MlOptions::starts`], e.g. the PSD fit's).
 //!
 //! # Standard errors (observed information)
@@ -88,8 +89,10 @@
 //! second moments of the true state and the θ'-filter's prediction (`filter`); it leaves the
 //! mean out, which is exact for the bound because the mean's information block is decoupled
 //! (∂Σ/∂μ = 0). `cramer_rao` holds the bounds on σ and τ_e (delta method on I(θ̂)⁻¹) beside the
-//! AR(1) form of [`crate::plan::beta_bound`] with β = 1/τ_e and the n samples present: that form
-//! knows no white floor and no second order, and is optimistic with either.
+//! AR(1) form of [`crate::plan::beta_bound`] with β = 1/τ_e and the n samples present. That form
+//! knows no white floor, no second order and no gaps: it is optimistic with a white floor (by a
+//! few per cent for realistic floors, 15 % for one as large as σ), pessimistic with short gaps
+//! (which cost β almost nothing), and either with a second order (docs/ml.md).
 //!
 //! # Choice
 //! AICc = −2 ln L_R + 2k + 2k(k + 1)/(n − k − 1) with k the model's parameters plus the mean
@@ -108,7 +111,11 @@
 //! # Cost
 //! One evaluation is one pass, O(n), fixed-size nalgebra (1×1 or 2×2), no allocation per step.
 //! Within a run of samples the gain settles to its floating-point fixed point (`filter`): it is
-//! then kept until the next gap, which leaves two state updates per sample.
+//! then kept until the next gap, which leaves two state updates per sample (one once the mean's
+//! regressor has settled too); the gains after a gap that follows a settled gain depend only on
+//! the gap's length and are computed once per length. A model near a pole–zero cancellation
+//! (a second order fitted to a first-order process) has a slowly converging Riccati recursion
+//! whose gain may never settle within a run: such evaluations cost a covariance step per sample.
 
 mod filter;
 mod model;
@@ -283,7 +290,9 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
         out.warnings.push(warning(WarningCode::TooFewSamples, format!("{} samples: at least {MIN_SAMPLES} are needed", d.n_used)));
         return out;
     }
-    if d.y.iter().all(|v| v.is_nan() || *v == 0.0) {
+    let mut present = x.iter().filter(|v| v.is_finite());
+    let first = present.next();
+    if present.all(|v| Some(v) == first) {
         out.warnings.push(warning(WarningCode::ConstantRecord, "every sample has the same value: no error to model".into()));
         return out;
     }
@@ -307,7 +316,7 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
         if t > 0 {
             out.warnings.push(warning(
                 WarningCode::NoDeterminedModel,
-                format!("no model has σ and τ_e determined{}: the selection is {:?} anyway", if t == 2 { " nor a positive-definite information" } else { "" }, out.selected),
+                format!("no model has σ and τ_e determined{}: {} is selected anyway", if t == 2 { " nor a positive-definite information" } else { "" }, out.selected.map_or("none".into(), |k| format!("{k:?}"))),
             ));
         }
         break;
@@ -349,6 +358,7 @@ pub struct Information {
     pub matrix: Vec<f64>,
 }
 
+/// The Fisher information of `m` (of `kind`'s order and white floor) for the pattern of `x`.
 pub fn fisher_information(kind: Kind, m: &AxisModel, x: &[f64], dt_s: f64) -> Result<Information, String> {
     let theta = theta_of_model(kind, m)?;
     let d = Data::new(x, dt_s);

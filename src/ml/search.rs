@@ -153,7 +153,6 @@ pub(crate) struct Wanted {
 /// contains); GM1 (and GM1 + white for GM2 + white) are searched when not wanted too, as
 /// starting points.
 pub(crate) fn search(d: &Data, region: &Region, starts: &[AxisModel], w: Wanted) -> Vec<Found> {
-    let mut out = Vec::new();
     // GM1: a grid of four rates per decade over the whole region.
     let (lo, hi) = region.rate;
     let grid = (0..).map(|i| lo + i as f64 * std::f64::consts::LN_10 / 4.0).take_while(|v| *v <= hi).map(|v| vec![v]);
@@ -192,10 +191,6 @@ pub(crate) fn search(d: &Data, region: &Region, starts: &[AxisModel], w: Wanted)
         }
         g2w = minimise(Kind::Gm2White, s, 1, d, region);
     }
-    out.extend(g1);
-    out.extend(g1w);
-    out.extend(g2);
-    out.extend(g2w);
-    out
+    [g1, g1w, g2, g2w].into_iter().flatten().collect()
 }
 
