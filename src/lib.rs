@@ -18,6 +18,7 @@ pub mod fit;
 pub mod geodesy;
 pub mod grid;
 pub mod kalman;
+pub mod ml;
 pub mod model;
 pub mod nmea;
 pub mod plan;
