@@ -205,12 +205,31 @@ pub enum WarningCode {
     OffGrid,
     /// The axis is sampled more slowly than the log: it is filtered on its own grid.
     SlowerAxis,
+    // Exact maximum likelihood of one series (`ml::fit_ml`); it also raises `no_convergence`
+    // (the search stopped at its evaluation limit) and `parameters_not_determined` (a
+    // parameter's standard error above half its value).
+    /// The series' interval is not a positive number of seconds.
+    IntervalInvalid,
+    /// Fewer samples present than the likelihood needs (`ml::MIN_SAMPLES`).
+    TooFewSamples,
+    /// Every sample has the same value: no error to model.
+    ConstantRecord,
+    /// The estimate lies at a limit of the region searched.
+    AtSearchLimit,
+    /// The observed information is not positive definite: no standard errors.
+    InformationSingular,
+    /// The likelihood does not see a parameter (a white floor or a GM2 zero negligible at its
+    /// estimate): it is held there, without a standard error.
+    ParameterFlat,
+    /// No model has σ and τ_e determined with a positive-definite information: the selection
+    /// is made among the others.
+    NoDeterminedModel,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 26] = [
+    pub const ALL: [WarningCode; 33] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -237,6 +256,13 @@ impl WarningCode {
         WarningCode::NoVelocity,
         WarningCode::OffGrid,
         WarningCode::SlowerAxis,
+        WarningCode::IntervalInvalid,
+        WarningCode::TooFewSamples,
+        WarningCode::ConstantRecord,
+        WarningCode::AtSearchLimit,
+        WarningCode::InformationSingular,
+        WarningCode::ParameterFlat,
+        WarningCode::NoDeterminedModel,
     ];
 }
 
@@ -314,10 +340,17 @@ mod tests {
                 WarningCode::NoVelocity => 23,
                 WarningCode::OffGrid => 24,
                 WarningCode::SlowerAxis => 25,
+                WarningCode::IntervalInvalid => 26,
+                WarningCode::TooFewSamples => 27,
+                WarningCode::ConstantRecord => 28,
+                WarningCode::AtSearchLimit => 29,
+                WarningCode::InformationSingular => 30,
+                WarningCode::ParameterFlat => 31,
+                WarningCode::NoDeterminedModel => 32,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 26] = [
+        const FROZEN: [&str; 33] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -344,6 +377,13 @@ mod tests {
             "no_velocity",
             "off_grid",
             "slower_axis",
+            "interval_invalid",
+            "too_few_samples",
+            "constant_record",
+            "at_search_limit",
+            "information_singular",
+            "parameter_flat",
+            "no_determined_model",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

@@ -7,6 +7,7 @@ mod ml_common;
 
 use gpsnoise::fit::{Kind, ModelChoice};
 use gpsnoise::ml::{self, MlFit, MlModel, MlOptions, Order};
+use gpsnoise::codes::WarningCode;
 use gpsnoise::model::{AxisModel, ModelKind};
 use gpsnoise::sim;
 use ml_common::{gappy, gm2_model};
@@ -165,7 +166,7 @@ fn gm2_with_white_floor_and_gaps_recovered_with_honest_errors() {
         let f = fit(&x, ModelChoice::Only(ModelKind::Gm2), Some(true));
         let m = f.model(Kind::Gm2White).unwrap();
         assert!(m.converged, "seed {seed}: {:?}", m.warnings);
-        if m.warnings.iter().any(|w| w.code == ml::WarningCode::ParameterFlat) {
+        if m.warnings.iter().any(|w| w.code == WarningCode::ParameterFlat) {
             println!("seed {seed}: {}", m.warnings.iter().map(|w| w.message.as_str()).collect::<Vec<_>>().join("; "));
         }
         let Order::Gm2 { poles_rad_s: Some(p), poles_rad_s_se: Some(pse), .. } = m.order else { panic!("seed {seed}: {:?}", m.order) };
@@ -281,9 +282,9 @@ fn unusable_records_give_warnings_not_models() {
         assert!(f.models.is_empty() && f.selected.is_none());
         f.warnings.iter().map(|w| w.code).collect::<Vec<_>>()
     };
-    assert_eq!(codes(fit(&[0.1; 500], ModelChoice::Auto, None)), [ml::WarningCode::ConstantRecord]);
-    assert_eq!(codes(fit(&[f64::NAN; 500], ModelChoice::Auto, None)), [ml::WarningCode::TooFewSamples]);
+    assert_eq!(codes(fit(&[0.1; 500], ModelChoice::Auto, None)), [WarningCode::ConstantRecord]);
+    assert_eq!(codes(fit(&[f64::NAN; 500], ModelChoice::Auto, None)), [WarningCode::TooFewSamples]);
     let x = sim::series(AxisModel::gm1(1.0, 0.1), 1.0, 500, 1);
-    assert_eq!(codes(fit(&x[..20], ModelChoice::Auto, None)), [ml::WarningCode::TooFewSamples]);
-    assert_eq!(codes(ml::fit_ml(&x, 0.0, &MlOptions::default())), [ml::WarningCode::BadInterval]);
+    assert_eq!(codes(fit(&x[..20], ModelChoice::Auto, None)), [WarningCode::TooFewSamples]);
+    assert_eq!(codes(ml::fit_ml(&x, 0.0, &MlOptions::default())), [WarningCode::IntervalInvalid]);
 }

@@ -122,6 +122,7 @@ mod model;
 mod optim;
 mod search;
 
+use crate::codes::{Warning, WarningCode};
 use crate::model::ModelKind;
 use serde::{Deserialize, Serialize};
 
@@ -142,42 +143,6 @@ pub struct MlOptions {
     pub white: Option<bool>,
     /// Starting models (e.g. the PSD fit's), each used for the models of its order.
     pub starts: Vec<AxisModel>,
-}
-
-/// What a warning is about; the code is stable, the message explains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WarningCode {
-    /// The interval is not a positive number of seconds.
-    BadInterval,
-    /// Fewer samples than [`MIN_SAMPLES`].
-    TooFewSamples,
-    /// Every sample has the same value.
-    ConstantRecord,
-    /// The search stopped at its evaluation limit.
-    NotConverged,
-    /// The estimate lies at a limit of the region searched.
-    AtLimit,
-    /// A parameter's standard error exceeds half its value.
-    NotDetermined,
-    /// The observed information is not positive definite: no standard errors.
-    InformationSingular,
-    /// The likelihood does not see a parameter (e.g. a white floor or a GM2 zero that is
-    /// negligible at its estimate): it is held, without a standard error.
-    ParameterFlat,
-    /// No model has σ and τ_e determined (standard error below half the value) with a
-    /// positive-definite information: the selection is made among the others.
-    NoDeterminedModel,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Warning {
-    pub code: WarningCode,
-    pub message: String,
-}
-
-fn warning(code: WarningCode, message: String) -> Warning {
-    Warning { code, message }
 }
 
 /// The order-specific parameters, with standard errors.
@@ -284,17 +249,17 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
     let (n_gaps, n_missing) = d.gaps();
     let mut out = MlFit { dt_s, n_used: d.n_used, n_gaps, n_missing, models: vec![], selected: None, warnings: vec![] };
     if !(dt_s.is_finite() && dt_s > 0.0) {
-        out.warnings.push(warning(WarningCode::BadInterval, format!("the interval {dt_s} s is not a positive number of seconds")));
+        out.warnings.push(Warning::new(WarningCode::IntervalInvalid, format!("the interval {dt_s} s is not a positive number of seconds")));
         return out;
     }
     if d.n_used < MIN_SAMPLES {
-        out.warnings.push(warning(WarningCode::TooFewSamples, format!("{} samples: at least {MIN_SAMPLES} are needed", d.n_used)));
+        out.warnings.push(Warning::new(WarningCode::TooFewSamples, format!("{} samples: at least {MIN_SAMPLES} are needed", d.n_used)));
         return out;
     }
     let mut present = x.iter().filter(|v| v.is_finite());
     let first = present.next();
     if present.all(|v| Some(v) == first) {
-        out.warnings.push(warning(WarningCode::ConstantRecord, "every sample has the same value: no error to model".into()));
+        out.warnings.push(Warning::new(WarningCode::ConstantRecord, "every sample has the same value: no error to model"));
         return out;
     }
     let region = Region::new(d.span_s(), dt_s);
@@ -315,7 +280,7 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
         // The fewest parameters within 2 of the lowest AICc.
         out.selected = pool.iter().filter(|m| m.aicc <= best + 2.0).min_by(|a, b| a.n_params.cmp(&b.n_params).then(a.aicc.total_cmp(&b.aicc))).map(|m| m.kind);
         if t > 0 {
-            out.warnings.push(warning(
+            out.warnings.push(Warning::new(
                 WarningCode::NoDeterminedModel,
                 format!("no model has σ and τ_e determined{}: {} is selected anyway", if t == 2 { " nor a positive-definite information" } else { "" }, out.selected.map_or("none".into(), |k| format!("{k:?}"))),
             ));
@@ -433,30 +398,30 @@ fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
     };
     let mut warnings = Vec::new();
     if !f.converged {
-        warnings.push(warning(WarningCode::NotConverged, format!("{kind:?}: the search stopped after {} evaluations without converging", f.evaluations)));
+        warnings.push(Warning::new(WarningCode::NoConvergence, format!("{kind:?}: the search stopped after {} evaluations without converging", f.evaluations)));
     }
     let limits = region.at_limits(kind, &f.psi);
     if !limits.is_empty() {
-        warnings.push(warning(
-            WarningCode::AtLimit,
+        warnings.push(Warning::new(
+            WarningCode::AtSearchLimit,
             format!("{kind:?}: {} at the limit of the region searched (rates from 1e-3 of the inverse span to ten times Nyquist, w/σ from 1e-6): the data do not bound it", limits.join(", ")),
         ));
     }
     let names = model::theta_names(kind);
     let name = |i: usize| names[i].trim_start_matches("ln_");
     match &cov {
-        None => warnings.push(warning(WarningCode::InformationSingular, format!("{kind:?}: the observed information is not positive definite: no standard errors"))),
+        None => warnings.push(Warning::new(WarningCode::InformationSingular, format!("{kind:?}: the observed information is not positive definite: no standard errors"))),
         Some(c) => {
             let flat: Vec<&str> = (0..p).filter(|&i| c.pinned[i]).map(name).collect();
             if !flat.is_empty() {
-                warnings.push(warning(
+                warnings.push(Warning::new(
                     WarningCode::ParameterFlat,
                     format!("{kind:?}: the likelihood does not see {} (negligible at its estimate): held there without a standard error, the others' errors are conditional on it", flat.join(", ")),
                 ));
             }
             let loose: Vec<&str> = (0..p).filter(|&i| !c.pinned[i] && c.matrix[i * p + i].sqrt() >= 0.5).map(name).collect();
             if !loose.is_empty() {
-                warnings.push(warning(WarningCode::NotDetermined, format!("{kind:?}: not determined (standard error above half the value): {}", loose.join(", "))));
+                warnings.push(Warning::new(WarningCode::ParametersNotDetermined, format!("{kind:?}: not determined (standard error above half the value): {}", loose.join(", "))));
             }
         }
     }
