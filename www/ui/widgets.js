@@ -1,5 +1,5 @@
 // The page's recurring pieces, built once: a card, a view's empty state, form fields (select,
-// number), key-value tables, a file download, and one warning of the core as a list item.
+// number), key-value and data tables, a file download, and one warning of the core as a list item.
 // Labels and help texts may be strings or nodes (e.g. from math() for sub- and superscripts).
 
 import { h, uniqueId } from './dom.js';
@@ -47,6 +47,21 @@ export const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, l
 /** A key-value table (class "data kv" and `className`) of kv() rows, with a caption unless it is null. */
 export const kvTable = (className, caption, rows) => h('table', { class: ['data kv', className] },
   caption == null ? null : h('caption', {}, caption), h('tbody', {}, rows));
+
+/** A column heading of a data table: its text (or nodes), what it means (the tooltip), its class. */
+export const colHead = (text, title, className = 'num') => h('th', { scope: 'col', class: className || null, title }, text);
+
+/**
+ * A data table in its horizontal scroller (so that a wide table scrolls inside its card): the
+ * table's classes after `data`, an optional caption (text or nodes), the heading of the row-label
+ * column `first`, the other column headings `cols` (colHead) and the body rows.
+ */
+export function dataTable({ className, caption, first, cols, rows }) {
+  return h('div', { class: 'table-scroll' }, h('table', { class: ['data', className] },
+    caption == null ? null : h('caption', {}, caption),
+    h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: first }), cols)),
+    h('tbody', {}, rows)));
+}
 
 /** Offer `text` as a file download. */
 export function download(name, type, text) {

@@ -5,7 +5,7 @@
 // The PSD's conventions (S(ω) two-sided per rad/s, P(f) one-sided per Hz) and its table: spectra/psd.js.
 
 import { h, clear } from '../ui/dom.js';
-import { card, emptyState, selectField } from '../ui/widgets.js';
+import { card, colHead, dataTable, emptyState, selectField } from '../ui/widgets.js';
 import { formatInt, formatSci, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
@@ -254,12 +254,12 @@ export function createSpectraView(panel, ctx) {
 
   /** The numbers behind a chart, per series: `numbers.columns` [[heading, title]], `numbers.cells(r, base, unit)`. */
   function numbersTable(part, kind, found, numbers) {
-    const col = ([text, title]) => h('th', { scope: 'col', class: 'num', text, title });
-    return h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
-      h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: 'Series' }), numbers.columns.map(col))),
-      h('tbody', {}, found.map(([a, r]) => h('tr', {},
+    return dataTable({
+      className: 'spectra-table', first: 'Series', cols: numbers.columns.map(([text, title]) => colHead(text, title)),
+      rows: found.map(([a, r]) => h('tr', {},
         h('th', { scope: 'row' }, h('span', { class: `key key-${a.group}` }), ` ${a.label}`),
-        numbers.cells(r, `${part}.${a.key}`, kind.unit))))));
+        numbers.cells(r, `${part}.${a.key}`, kind.unit))),
+    });
   }
 
   const intervalCell = (r, base) => outCell(`${base}.dt_s`, r.dt_s, `${formatSci(r.dt_s, 4)} s`);

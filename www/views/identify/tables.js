@@ -3,7 +3,7 @@
 // noise. Every computed value carries data-out/data-value (README: test hooks).
 
 import { h, uniqueId } from '../../ui/dom.js';
-import { kv, kvTable, warningItem } from '../../ui/widgets.js';
+import { colHead, dataTable, kv, kvTable, warningItem } from '../../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell, DASH } from '../../ui/format.js';
 
 export const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
@@ -50,11 +50,9 @@ export function renderParams(host, data, axes, usedOptions) {
       outCell(`fit.${axis}.beta_rel_sd_bound`, f.beta_rel_sd_bound, fin(f.beta_rel_sd_bound) ? `${sci(100 * f.beta_rel_sd_bound, 3)} %` : DASH),
       outCell(`fit.${axis}.n_warnings`, nWarn, nWarn ? `\u26a0 ${nWarn}` : 'none', { className: nWarn ? 'id-warn-count' : 'muted-num' })));
   }
-  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
-  host.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table id-params' },
-    h('caption', { text: 'First-order Gauss\u2013Markov fits (the paper\u2019s Table 2), with the selected model' }),
-    h('thead', {}, h('tr', {},
-      h('th', { scope: 'col', text: 'Axis' }),
+  const col = colHead;
+  host.append(dataTable({
+    className: 'spectra-table id-params', caption: 'First-order Gauss\u2013Markov fits (the paper\u2019s Table 2), with the selected model', first: 'Axis', cols: [
       col('Selected', 'The model AICc prefers (or the one asked for), when its parameters are determined'),
       col('\u03c3 (m)', 'Standard deviation of the first-order process'), col('se', 'Standard error of \u03c3'),
       col('\u03b2 (1/s)', 'Inverse time constant'), col('se', 'Standard error of \u03b2'),
@@ -62,8 +60,8 @@ export function renderParams(host, data, axes, usedOptions) {
       col('White floor (m)', 'Standard deviation of the white-noise floor fitted with the first-order model'),
       col('se(\u03b2)/\u03b2', 'Relative standard error of \u03b2'),
       col('Cram\u00e9r\u2013Rao', 'Smallest possible sd(\u03b2\u0302)/\u03b2 from this record: \u221a(2/(\u03b2T))'),
-      col('Warnings', 'Warnings of the fit (listed with each axis below)'))),
-    h('tbody', {}, rows))));
+      col('Warnings', 'Warnings of the fit (listed with each axis below)')],
+    rows }));
   // The discrete models' Δt per axis (each axis' own grid interval unless one was given).
   const byDt = new Map();
   for (const [a, label] of axes) {
@@ -198,16 +196,14 @@ export function renderVelocity(host, data) {
       outCell(`${b}.n_bins`, v.n_bins, formatInt(v.n_bins), { className: 'muted-num' })));
   }
   if (!rows.length) { host.append(h('p', { class: 'missing', text: 'This log has no velocity errors.' })); return; }
-  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
-  host.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
-    h('caption', { text: 'Velocity error per axis' }),
-    h('thead', {}, h('tr', {},
-      h('th', { scope: 'col', text: 'Axis' }),
+  const col = colHead;
+  host.append(dataTable({
+    className: 'spectra-table', caption: 'Velocity error per axis', first: 'Axis', cols: [
       col('\u03c3', 'Standard deviation of the velocity error series'),
       col('\u03c3 from the level', '\u221a(S/\u0394t) from the mean level S of the PSD: equal to \u03c3 for white noise'),
       col('PSD slope', 'Weighted slope of 10 log\u2081\u2080 S against log\u2081\u2080 \u03c9'),
       col('se', 'Standard error of the slope (inflated by the residual scatter)'),
       col('Flat?', '|slope| below 3 standard errors or 1 dB/decade'),
-      col('Bins', 'Log-spaced frequency bins'))),
-    h('tbody', {}, rows))));
+      col('Bins', 'Log-spaced frequency bins')],
+    rows }));
 }

@@ -7,6 +7,7 @@
 import { h } from '../../ui/dom.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../../ui/format.js';
 import { f64 } from '../../charts/series.js';
+import { colHead, dataTable } from '../../ui/widgets.js';
 
 export const KINDS = {
   position: { title: 'Position error', unit: 'm', sq: 'm\u00b2', sqTwo: 'm\u00b2\u00b7s per rad/s', sqOne: 'm\u00b2/Hz' },
@@ -106,11 +107,9 @@ export function psdTable(axes, res, one) {
       outCell(`${base}.first_density`, c.y?.[1], formatSci(c.y?.[1], 4)),
     ));
   }
-  const col = (text, title) => h('th', { scope: 'col', class: 'num', text, title });
-  return h('div', { class: 'table-scroll' }, h('table', { class: 'data spectra-table' },
-    h('caption', { text: `Segments and checks (${one ? 'P(f) one-sided per Hz' : 'S(\u03c9) two-sided per rad/s'})` }),
-    h('thead', {}, h('tr', {},
-      h('th', { scope: 'col', text: 'Series' }),
+  const col = colHead;
+  return dataTable({
+    className: 'spectra-table', caption: `Segments and checks (${one ? 'P(f) one-sided per Hz' : 'S(\u03c9) two-sided per rad/s'})`, first: 'Series', cols: [
       col('n_d', 'Number of averaged segments'),
       col('\u0394t', 'The series\u2019 own sampling interval (an axis may be sampled more slowly than the log, e.g. 1 Hz heights in a 10 Hz log)'),
       col('Segment', 'Samples per segment (and its length in time)'),
@@ -122,6 +121,6 @@ export function psdTable(axes, res, one) {
       col('\u222b PSD', 'The density integrated over frequency: (1/2\u03c0)\u222bS(\u03c9)d\u03c9 = \u222bP(f)df. Parseval: equals the mean square of the windowed, detrended segments'),
       col('Variance', 'Variance reported by the core'),
       col(one ? 'f\u2081' : '\u03c9\u2081', 'Lowest non-zero frequency (the resolution)'),
-      col(one ? 'P(f\u2081)' : 'S(\u03c9\u2081)', 'Density at the lowest non-zero frequency (for a GM1 error about 2\u03c3\u00b2/\u03b2 two-sided)'))),
-    h('tbody', {}, rows)));
+      col(one ? 'P(f\u2081)' : 'S(\u03c9\u2081)', 'Density at the lowest non-zero frequency (for a GM1 error about 2\u03c3\u00b2/\u03b2 two-sided)')],
+    rows });
 }

@@ -5,6 +5,7 @@
 import { h, clear } from '../../ui/dom.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../../ui/format.js';
 import { math } from '../../ui/math.js';
+import { colHead, dataTable } from '../../ui/widgets.js';
 import { METHOD, chi2MeanBand } from './methods.js';
 
 /** The filters side by side (RMS, claimed σ, NEES/NIS and their χ² verdicts) into `host`. */
@@ -34,18 +35,19 @@ export function renderTable(host, sim) {
       outCell(`${base}.dev_p_sigma`, dev, formatSci(dev, 2)),
       outCell(`${base}.max_cond_innov`, r.max_cond_innov, formatSci(r.max_cond_innov, 3)));
   });
-  const col = (text, title, cls = 'num') => h('th', { scope: 'col', class: cls, attrs: { title } }, math(text));
-  host.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data tv-compare' },
-    h('caption', {},
+  const col = (text, title, cls = 'num') => colHead(math(text), title, cls);
+  host.append(dataTable({
+    className: 'tv-compare',
+    caption: [
       `${formatInt(sim.steps)} steps of ${formatSci(sim.dt_s, 3)} s, seed ${sim.options.seed}. NEES band (χ²(${sim.nees_dof}), 95 %, per step): `,
       h('span', { class: 'num', dataset: { out: 'kf.nees_band95.low', value: String(band[0]) }, text: f4(band[0]) }), ' \u2013 ',
       h('span', { class: 'num', dataset: { out: 'kf.nees_band95.high', value: String(band[1]) }, text: f4(band[1]) }),
       `; band of the mean NIS (χ²(${2 * sim.steps})/${sim.steps}, 95 %): `,
       h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.low', value: String(nisBand[0]) }, text: f4(nisBand[0]) }), ' \u2013 ',
       h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.high', value: String(nisBand[1]) }, text: f4(nisBand[1]) }),
-      h('span', { class: 'visually-hidden', dataset: { out: 'kf.options', value: JSON.stringify(sim.options) } })),
-    h('thead', {}, h('tr', {},
-      h('th', { scope: 'col', text: 'Filter' }),
+      h('span', { class: 'visually-hidden', dataset: { out: 'kf.options', value: JSON.stringify(sim.options) } })],
+    first: 'Filter',
+    cols: [
       col('RMS p (m)', 'Root mean square of the position estimate\u2019s error'),
       col('RMS v (m/s)', 'Root mean square of the velocity estimate\u2019s error'),
       col('RMS a (m/s²)', 'Root mean square of the acceleration estimate\u2019s error'),
@@ -56,8 +58,9 @@ export function renderTable(host, sim) {
       col('mean NIS', 'Mean normalised innovation squared (2 for an exact filter)'),
       col('in band?', 'Mean NIS inside the 95 % band of its mean over N steps', ''),
       col('max |p\u0302 − p\u0302_{hybrid}| / σ', 'Largest difference from the hybrid\u2019s position estimate, in units of the hybrid\u2019s σ_p'),
-      col('max cond S_{innov}', 'Largest condition number of the innovation covariance (the augmented filter\u2019s perfect measurement makes it large)'))),
-    h('tbody', {}, rows))));
+      col('max cond S_{innov}', 'Largest condition number of the innovation covariance (the augmented filter\u2019s perfect measurement makes it large)')],
+    rows,
+  }));
 }
 
 /** What the run shows, in sentences with its numbers, into the list `host`. */
