@@ -119,6 +119,17 @@ export async function waitForView(page, view, timeout = 120000) {
 }
 
 /**
+ * Open `file` through the file input while `view` is shown, and wait until the view has finished
+ * computing on it (its old state cleared first, so that the wait is for this log); return the
+ * view's state.
+ */
+export async function openLogIn(page, view, file, timeout) {
+  await page.evaluate((v) => { delete document.body.dataset.state; delete document.querySelector(`#view-${v}`).dataset.state; }, view);
+  await page.setInputFiles('#file-input', file);
+  return waitForView(page, view, timeout);
+}
+
+/**
  * Do something that makes a view recompute; check body[data-state] went running → done. When the
  * view ends in another state, the failure quotes the view's text (its first `maxText` characters).
  */

@@ -28,7 +28,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 import {
-  ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, recompute as recomputeView, outputs as viewOutputs, canvasStats, selectIn,
+  ROOT, startSiteAndBrowser, openPage, openLogIn, assertClean, waitForView, recompute as recomputeView, outputs as viewOutputs, canvasStats, selectIn,
 } from './harness.mjs';
 
 const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
@@ -348,9 +348,7 @@ test('a mixed-rate log (10 Hz RMC, 1 Hz GGA heights): each axis identified and s
   const { page } = ctx;
   try {
     await page.getByRole('tab', { name: 'Identification' }).click();
-    await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-identify').dataset.state; });
-    await page.setInputFiles('#file-input', file);
-    assert.equal(await waitForView(page, 'identify'), 'done');
+    assert.equal(await openLogIn(page, 'identify', file), 'done');
     const out = await outputs(page);
     // Everything shown is the page's core's, exactly (its own run in node) ...
     checkAgainstCli(out, await analyzeWasm(file), 'mixed-rate (the page\'s core)', { strict: true });
@@ -384,9 +382,7 @@ test('a real log (u-blox F9K, 29 min at 1 Hz): results and their warnings as the
   try {
     await page.getByRole('tab', { name: 'Identification' }).click();
     const real = path.join(dir, 'google_MTV_ublox-F9K_20200206.nmea');
-    await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-identify').dataset.state; });
-    await page.setInputFiles('#file-input', real);
-    assert.equal(await waitForView(page, 'identify'), 'done');
+    assert.equal(await openLogIn(page, 'identify', real), 'done');
     const out = await outputs(page);
     const cliReal = analyzeCli(real);
     checkAgainstCli(out, cliReal, 'F9K');
@@ -402,9 +398,7 @@ test('a real log (u-blox F9K, 29 min at 1 Hz): results and their warnings as the
     let fitted = 0;
     for (const name of readdirSync(dir).sort()) {
       const f = path.join(dir, name);
-      await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-identify').dataset.state; });
-      await page.setInputFiles('#file-input', f);
-      const state = await waitForView(page, 'identify');
+      const state = await openLogIn(page, 'identify', f);
       const text = await page.locator('#view-identify').innerText();
       assert.equal(state, 'done', `${name}: ${text.slice(0, 400)}`);
       if (/Nothing to identify/.test(text)) continue;

@@ -21,7 +21,7 @@ import assert from 'node:assert/strict';
 import { readdirSync } from 'node:fs';
 import { spawnSync } from 'node:child_process';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, recompute, outputs, canvasStats, selectIn } from './harness.mjs';
+import { ROOT, startSiteAndBrowser, openPage, openLogIn, assertClean, waitForView, recompute, outputs, canvasStats, selectIn } from './harness.mjs';
 
 const N_SAMPLE = 86400; // the sample: 24 h at 1 Hz, no gaps
 const POSITION = ['north_m', 'east_m', 'up_m'];
@@ -204,9 +204,7 @@ test('every committed log opens in the Spectra view without error; gaps split th
     await page.getByRole('tab', { name: 'Spectra' }).click();
     let withGaps = 0;
     for (const name of readdirSync(dir).sort()) {
-      await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-spectra').dataset.state; });
-      await page.setInputFiles('#file-input', path.join(dir, name));
-      const state = await waitForView(page, 'spectra');
+      const state = await openLogIn(page, 'spectra', path.join(dir, name));
       const text = await page.locator('#view-spectra').innerText();
       assert.equal(state, 'done', `${name}: ${text.slice(0, 400)}`);
       if (/Nothing to analyse/.test(text)) continue; // a few epochs only: said so, nothing drawn
@@ -241,9 +239,7 @@ test('a mixed-rate log (10 Hz RMC, 1 Hz GGA heights): every axis\' PSD, Allan de
   const { page } = ctx;
   try {
     await page.getByRole('tab', { name: 'Spectra' }).click();
-    await page.evaluate(() => { delete document.body.dataset.state; delete document.querySelector('#view-spectra').dataset.state; });
-    await page.setInputFiles('#file-input', MIXED);
-    assert.equal(await waitForView(page, 'spectra'), 'done', (await page.locator('#view-spectra').innerText()).slice(0, 400));
+    assert.equal(await openLogIn(page, 'spectra', MIXED), 'done', (await page.locator('#view-spectra').innerText()).slice(0, 400));
     const out = await outputs(page, 'spectra');
     const axes = { north_m: 'north', east_m: 'east', up_m: 'up', vel_north_mps: 'vel-north', vel_east_mps: 'vel-east' };
     for (const [key, axis] of Object.entries(axes)) {
