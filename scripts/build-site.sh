@@ -4,6 +4,8 @@
 #   site/vendor/             uPlot.esm.js and uPlot.min.css from node_modules/uplot/dist/
 #   site/pkg/                the wasm-pack output (wasm-pack build --target web), copied from pkg/
 #   site/_headers            Netlify / Cloudflare Pages headers, generated from pkg-config/headers.json
+#   site/sw.js               the service worker (www/sw.js) with the list of every file above and
+#                            a version hashed from them (scripts/sw-manifest.mjs): offline use
 # The wasm package is built separately; this script only copies it.
 # Environment: PKG_DIR overrides the package directory (default: pkg/).
 set -euo pipefail
@@ -42,7 +44,8 @@ cp "$UPLOT/uPlot.esm.js" "$UPLOT/uPlot.min.css" "$SITE/vendor/"
 find "$PKG_DIR" -maxdepth 1 -type f \( -name '*.js' -o -name '*.wasm' -o -name '*.d.ts' -o -name 'package.json' \) -exec cp {} "$SITE/pkg/" \;
 
 node "$ROOT/scripts/headers.mjs" > "$SITE/_headers"
+version=$(node "$ROOT/scripts/sw-manifest.mjs" "$SITE")
 
 n=$(find "$SITE" -type f | wc -l)
 size=$(du -sh "$SITE" | cut -f1)
-echo "build-site: wrote $n files ($size) to $SITE"
+echo "build-site: wrote $n files ($size) to $SITE (offline cache version $version)"

@@ -53,6 +53,16 @@ const engine = new Engine(new URL('./worker.js', import.meta.url), (status) => {
   }
 });
 
+// Offline: sw.js caches the site, so that after one visit it works with no network. A new build
+// takes over during the visit that finds it; the page then says that a reload runs it.
+if ('serviceWorker' in navigator) {
+  const hadWorker = Boolean(navigator.serviceWorker.controller);
+  navigator.serviceWorker.addEventListener('controllerchange', () => {
+    if (hadWorker) alerts.show({ kind: 'info', id: 'update', title: 'A new version of GPS Noise Lab is ready', message: 'Reload the page to use it (it works offline too).' });
+  });
+  navigator.serviceWorker.register(new URL('./sw.js', import.meta.url)).catch((e) => console.warn(`No offline use: ${e.message}`));
+}
+
 // Views that compute (Spectra, Planner) ask the engine themselves.
 const views = mountViews(els.tabs, els.views, { engine, alerts, loadSample: () => els.sampleBtn.click() });
 onThemeChange(() => views.refresh());

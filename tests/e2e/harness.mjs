@@ -9,7 +9,7 @@
 import { before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { cpSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -29,9 +29,9 @@ function findChromium() {
   return found;
 }
 
-function startServer() {
+function startServer(root) {
   return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs'), '--port', '0', ...(root ? ['--root', root] : [])], { stdio: ['ignore', 'pipe', 'pipe'] });
     let out = '', err = '';
     const timer = setTimeout(() => reject(new Error(`serve.mjs did not report its URL within 10 s.\nstdout: ${out}\nstderr: ${err}`)), 10000);
     child.stdout.on('data', (d) => {
@@ -47,16 +47,18 @@ function startServer() {
 /**
  * Register the file's `before` and `after` hooks: (re)build site/ unless SKIP_BUILD, serve it on a
  * free port, launch Chromium; then close the browser and stop the server. A test file calls this
- * once, at its top level, before registering hooks of its own.
+ * once, at its top level, before registering hooks of its own. With `root`, a copy of site/ made
+ * there is served instead (for a test that changes the site it is served).
  */
-export function startSiteAndBrowser() {
+export function startSiteAndBrowser({ root } = {}) {
   before(async () => {
     if (!process.env.SKIP_BUILD) {
       const r = spawnSync('bash', [path.join(ROOT, 'scripts', 'build-site.sh')], { encoding: 'utf8' });
       if (r.status !== 0) throw new Error(`scripts/build-site.sh failed:\n${r.stderr}${r.stdout}`);
     }
     if (!existsSync(path.join(ROOT, 'site', 'index.html'))) throw new Error('site/ is missing: run scripts/build-site.sh');
-    const s = await startServer();
+    if (root) cpSync(path.join(ROOT, 'site'), root, { recursive: true });
+    const s = await startServer(root);
     server = s.child;
     baseUrl = s.url;
     browser = await chromium.launch({
