@@ -9,6 +9,6 @@ say "wasm-pack build (pkg/)"
 # wasm-opt is npm's binaryen 132 on PATH (node_modules/.bin), never Debian's.
 wasm-pack --quiet build --target web --release --out-dir pkg --no-pack
 cp pkg-config/package.json pkg/package.json
-cp README.md pkg/README.md
+cp pkg-config/README.md pkg/README.md
 say "site/"
 bash scripts/build-site.sh

@@ -21,7 +21,7 @@ if [ "$(wasm-pack --version 2>/dev/null | awk '{print $2}')" != "$WASM_PACK_VERS
   say "cargo install wasm-pack $WASM_PACK_VERSION (about 6 min, once)"
   cargo install wasm-pack --version "$WASM_PACK_VERSION" --force
 fi
-# npm: uPlot (vendored into the site), binaryen's wasm-opt 132, playwright-core.
+# npm: uPlot (vendored into the site), binaryen's wasm-opt 132, playwright-core, typescript (tsc).
 if [ ! -f node_modules/.package-lock.json ] || ! cmp -s package-lock.json node_modules/.gpsnoise-lock; then
   say "npm ci"
   npm ci --no-audit --no-fund

@@ -32,19 +32,56 @@ export interface AxisFit {
   gm1?: { sigma_m: number; beta_per_s: number; white_m?: number } | null;
   gm2?: { a: number; b: number; zeta: number; omega_n_rad_s: number; white_m?: number } | null;
 }
+/** The spectrum a fit was made on (the `psd` facts without its columns). */
+export interface SpectrumFacts { convention: string; nperseg: number; noverlap: number; window: "hann" | "rect";
+  n_segments: number; n_runs: number; n_samples_used: number; dof: number; eps_r: number; resolution_rad_s: number;
+  variance: number; off_grid: number }
+export interface FitStats { chi2: number; n_bins: number; n_params: number; aicc: number; converged: boolean }
+/** A fitted first-order model; `_se` standard errors (NaN when not determined). */
+export interface Gm1Fit { sigma_m: number; beta_per_s: number; sigma_m_se: number; beta_per_s_se: number;
+  white_m: number; white_m_se: number; with_white: boolean; beta_at_bound: boolean; plateau_seen: boolean;
+  time_constant_s: number; psd_numerator: number; psd_beta_sq: number; tf_gain: number;
+  discrete: { dt_s: number; psi: number; gain_m: number; paper_eq12_gain: number }; stats: FitStats }
+/** A fitted second-order model (b s + a)/(s² + 2ζω_n s + ω_n²); `poles_rad_s` null when complex. */
+export interface Gm2Fit { a: number; b: number; zeta: number; omega_n_rad_s: number; a_se: number; b_se: number;
+  zeta_se: number; omega_n_rad_s_se: number; white_m: number; white_m_se: number; with_white: boolean;
+  poles_rad_s: [number, number] | null; sigma_m: number;
+  psd_coefficients: [number, number, number, number]; tf_coefficients: [number, number, number, number]; stats: FitStats }
+/** Both fits of one series, the selection (AICc) and why a fit cannot be trusted. */
+export interface SeriesFit { gm1: Gm1Fit | null; gm2: Gm2Fit | null; selected: ModelKind | null; warnings: Warning[];
+  bins: { omega_rad_s: number[]; y: number[]; s: number[]; dof: number[] }; record_s: number;
+  beta_rel_sd_bound: number | null }
+export interface FitCurves { omega_rad_s: number[]; gm1: number[]; gm1_low: number[]; gm1_high: number[];
+  gm2: number[]; gm2_low: number[]; gm2_high: number[] }
+export interface Bode { omega_rad_s: number[]; magnitude_db: number[]; phase_deg: number[] }
+/** The object `gpsnoise fit --json` prints. */
+export interface FitReport { dt_s: number; n_samples: number; record_s: number; spectrum: SpectrumFacts; fit: SeriesFit;
+  curves: FitCurves; bode: Bode }
+/** One axis of `analyze`: its fits, curves, Bode and the seeded simulation of the selected model. */
+export interface AxisAnalysis extends SeriesFit { spectrum: SpectrumFacts; curves: FitCurves; bode: Bode;
+  simulation: { model: ModelKind; seed: number; lag_s: number[]; acf_data: number[]; acf_simulated: number[];
+    sd_data: number; sd_simulated: number } | null }
+/** Is a velocity axis white (flat spectrum)? Its slope, level and σ. */
+export interface VelocityNoise { spectrum: SpectrumFacts; slope_db_per_decade: number; slope_db_per_decade_se: number;
+  flat: boolean; level: number; sigma_from_level: number; sigma: number; n_bins: number }
+/** The object `gpsnoise analyze --json` prints; `errors` says why an axis is missing. */
+export interface Analysis { summary: Summary; dt_s: number | null;
+  fits: { north?: AxisAnalysis; east?: AxisAnalysis; up?: AxisAnalysis };
+  velocity_noise: { north?: VelocityNoise; east?: VelocityNoise; up?: VelocityNoise };
+  errors: Record<string, string> }
 "#;
 
 /// Summary, spectra and fits of every axis of a log: the object of `gpsnoise analyze --json`.
-#[wasm_bindgen]
-pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "AnalyzeOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(unchecked_return_type = "Analysis")]
+pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "AnalyzeOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: AnalyzeOptions = options(options_js)?;
     to_js(&analyze::analyze(bytes, &o))
 }
 
 /// PSD and model fits of one series sampled every `dt_s` (NaN = gap): the object of
 /// `gpsnoise fit --json`. Options: `{psd: PsdOptions, fit: FitOptions}`.
-#[wasm_bindgen]
-pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ psd?: PsdOptions; fit?: FitOptions } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(unchecked_return_type = "FitReport")]
+pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "{ psd?: PsdOptions; fit?: FitOptions }")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: FitSeriesOptions = options(options_js)?;
     to_js(&analyze::fit_series(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
 }

@@ -42,7 +42,7 @@ type PerAxis<T> = { north?: T; east?: T; up?: T };
  *  p, v, a (default [1e4, 1, 0.01]), and the identification's psd/fit options. */
 export interface FilterLogOptions extends LogOptions {
   models?: PerAxis<{ sigma_m: number; beta_per_s: number }>; vel_sigma_mps?: PerAxis<number>;
-  q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: object; seed?: number;
+  q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: FitOptions; seed?: number;
   smoother?: boolean; naive?: boolean }
 export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number;
   source: "identified" | "given" | "table2"; vel_sigma_mps: number | null; d_m2_s2: number | null;
@@ -114,7 +114,7 @@ pub fn kalman(
 /// The paper's section 4 simulation with every requested filter (defaults: the paper's
 /// parameters, seed 1, 20 000 steps, all filters and the smoother).
 #[wasm_bindgen(js_name = paperSim, unchecked_return_type = "PaperSim")]
-pub fn paper_sim(#[wasm_bindgen(unchecked_param_type = "PaperSimOptions | undefined")] options_js: JsValue) -> Result<Object, JsError> {
+pub fn paper_sim(#[wasm_bindgen(unchecked_optional_param_type = "PaperSimOptions")] options_js: JsValue) -> Result<Object, JsError> {
     let o: paper::PaperSimOptions = options(options_js)?;
     let s = paper::paper_sim(&o).map_err(|e| JsError::new(&e))?;
     let out = Object::new();
@@ -160,7 +160,7 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_param_type = "PaperSimOptions | undefi
 /// Filters every axis of a log (`gpsnoise filter --json`), the per-epoch columns as
 /// Float64Arrays.
 #[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]
-pub fn filter_log(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "FilterLogOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn filter_log(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: log::FilterLogOptions = options(options_js)?;
     let mut f = log::filter_log(bytes, &o);
     // Take the columns out so that serde does not make them into JS arrays first.

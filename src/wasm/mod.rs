@@ -101,7 +101,7 @@ pub fn version() -> String {
 
 /// Summarises a whole log: the same object as `gpsnoise summary --json`.
 #[wasm_bindgen(unchecked_return_type = "Summary")]
-pub fn summarize(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "LogOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn summarize(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let opts: LogOptions = options(options_js)?;
     let (summary, _) = crate::summarize_bytes(bytes, &opts);
     to_js(&summary)
@@ -138,7 +138,7 @@ pub struct LogReader {
 #[wasm_bindgen]
 impl LogReader {
     #[wasm_bindgen(constructor)]
-    pub fn new(#[wasm_bindgen(unchecked_param_type = "LogOptions | undefined")] options_js: JsValue) -> Result<LogReader, JsError> {
+    pub fn new(#[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<LogReader, JsError> {
         let opts: LogOptions = options(options_js)?;
         Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts })
     }
@@ -163,7 +163,7 @@ impl LogReader {
 /// A synthetic static log (NMEA bytes): `{hours, rate_hz, seed, …}`, defaults 24 h, 1 Hz,
 /// seed 1, the paper's Table 2 errors.
 #[wasm_bindgen(js_name = simulateLog)]
-pub fn simulate_log(#[wasm_bindgen(unchecked_param_type = "SimOptions | undefined")] options_js: JsValue) -> Result<Uint8Array, JsError> {
+pub fn simulate_log(#[wasm_bindgen(unchecked_optional_param_type = "SimOptions")] options_js: JsValue) -> Result<Uint8Array, JsError> {
     let o: sim::SimOptions = options(options_js)?;
     sim::validate(&o).map_err(|e| JsError::new(&e))?;
     let (bytes, _) = sim::simulate(&o);

@@ -41,6 +41,25 @@ export interface Acf { convention: string; dt_s: number; lag_s: Float64Array; ac
 export interface PlanOptions { model?: "gm1" | "gm2"; beta_per_s?: number; time_constant_s?: number; zeta?: number;
   omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "zero" | "peak";
   beta_accuracy?: number; dt_s?: number }
+/** What `plan` returns without `beta_accuracy`: the PSD planner (eq. 4–6). */
+export interface PsdPlan { model: ModelKind; at: "zero" | "peak"; omega_at_rad_s: number; sr_s2: number; eps_b: number;
+  eps_r: number; W_rad_s: number; segment_s: number; n_segments: number; record_s: number }
+/** What `plan` returns with `beta_accuracy`: the record for sd(β̂)/β, from the Cramér–Rao bound. */
+export interface BetaPlan { model: ModelKind; beta_per_s: number; beta_accuracy: number; dt_s: number; bound: "cramer_rao";
+  n_samples: number; record_s: number; record_s_continuous: number; record_time_constants: number }
+export interface MonteCarloOptions { beta_per_s?: number; sigma_m?: number; dt_s?: number; record_s?: number; runs?: number; seed?: number }
+/** sd(β̂)/β over the runs (95 % interval) beside the bound; `failed` runs gave no β. */
+export interface MonteCarlo { runs: number; failed: number; beta_mean_per_s: number; rel_sd: number; rel_sd_ci_low: number;
+  rel_sd_ci_high: number; bound_rel_sd: number; estimator: string }
+export interface FigureOptions { eps_r?: number; at?: "zero" | "peak"; a?: number; b?: number; omega_n_rad_s?: number }
+/** The paper's Fig. 1 (a)–(d): SR against the time constant, record against ε_b per time constant,
+ *  SR against ζ, record against ε_b per ζ. */
+export interface PlanFigure {
+  a: { time_constant_s: number[]; sr_zero_s2: number[]; sr_peak_s2: number[] };
+  b: { eps_b: number[]; eps_r: number; at: "zero" | "peak"; curves: { time_constant_s: number; record_s: number[] }[] };
+  c: { zeta: number[]; omega_n_rad_s: number; a: number; b: number; sr_zero_s2: number[]; sr_peak_s2: number[] };
+  d: { eps_b: number[]; eps_r: number; at: "zero" | "peak"; omega_n_rad_s: number; curves: { zeta: number; record_s: number[] }[] };
+}
 "#;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -86,7 +105,7 @@ pub fn axis_on_grid(t_s: &[f64], values: &[f64], interval_s: Option<f64>, #[wasm
 /// Welch/Bartlett PSD of a series sampled every `dt_s` (NaN = gap): the object of
 /// `gpsnoise psd --json`.
 #[wasm_bindgen(unchecked_return_type = "Psd")]
-pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "PsdOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "PsdOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: psd::PsdOptions = options(options_js)?;
     let mut p = psd::welch(series, dt_s, &o).map_err(err)?;
     let t = std::mem::take;
@@ -113,7 +132,7 @@ pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "Psd
 
 /// Overlapping Allan deviation (series as rate data; NaN = gap).
 #[wasm_bindgen(unchecked_return_type = "Allan")]
-pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "AllanOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "AllanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AllanOptions = options(options_js)?;
     let mut a = allan::allan(series, dt_s, &o).map_err(err)?;
     let t = std::mem::take;
@@ -125,7 +144,7 @@ pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "A
 
 /// Biased autocorrelation (NaN = gap).
 #[wasm_bindgen(unchecked_return_type = "Acf")]
-pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ max_lag_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "{ max_lag_s?: number }")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AcfOptions = options(options_js)?;
     let mut a = allan::acf(series, dt_s, &o).map_err(err)?;
     let (lag, r) = (std::mem::take(&mut a.lag_s), std::mem::take(&mut a.acf));
@@ -134,22 +153,22 @@ pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ m
 
 /// The PSD planner (eq. 4–6) or, with `beta_accuracy`, the β planner: the object of
 /// `gpsnoise plan --json`.
-#[wasm_bindgen]
+#[wasm_bindgen(unchecked_return_type = "PsdPlan | BetaPlan")]
 pub fn plan(#[wasm_bindgen(unchecked_param_type = "PlanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: plan::PlanOptions = options(options_js)?;
     to_js(&plan::plan(&o).map_err(|e| JsError::new(&e))?)
 }
 
 /// Monte Carlo check of the β planner: `{beta_per_s, sigma_m, dt_s, record_s, runs, seed}`.
-#[wasm_bindgen(js_name = planMonteCarlo)]
-pub fn plan_monte_carlo(#[wasm_bindgen(unchecked_param_type = "{ beta_per_s?: number; sigma_m?: number; dt_s?: number; record_s?: number; runs?: number; seed?: number }")] options_js: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(js_name = planMonteCarlo, unchecked_return_type = "MonteCarlo")]
+pub fn plan_monte_carlo(#[wasm_bindgen(unchecked_optional_param_type = "MonteCarloOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: plan::MonteCarloOptions = options(options_js)?;
     to_js(&plan::monte_carlo_beta(&o).map_err(|e| JsError::new(&e))?)
 }
 
 /// The curves of the paper's Fig. 1 (a)–(d) from the formulas.
-#[wasm_bindgen(js_name = planFigure)]
-pub fn plan_figure(#[wasm_bindgen(unchecked_param_type = "{ eps_r?: number; at?: \"zero\" | \"peak\"; a?: number; b?: number; omega_n_rad_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(js_name = planFigure, unchecked_return_type = "PlanFigure")]
+pub fn plan_figure(#[wasm_bindgen(unchecked_optional_param_type = "FigureOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: plan::FigureOptions = options(options_js)?;
     to_js(&plan::figure(&o))
 }
