@@ -44,6 +44,9 @@ export interface FilterLogOptions extends LogOptions {
   models?: PerAxis<{ sigma_m: number; beta_per_s: number }>; vel_sigma_mps?: PerAxis<number>;
   q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: FitOptions; seed?: number;
   smoother?: boolean; naive?: boolean }
+/** Options as a result repeats them: every field there, null where none was given or defaults. */
+export type Echoed<T> = { [K in keyof T]-?: (NonNullable<T[K]> extends readonly unknown[] ? NonNullable<T[K]>
+  : NonNullable<T[K]> extends object ? Echoed<NonNullable<T[K]>> : NonNullable<T[K]>) | null };
 export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number;
   source: "identified" | "given" | "table2"; vel_sigma_mps: number | null; d_m2_s2: number | null;
   vel_source: "identified" | "given" | "table2" | null; q_m2_s5: number }
@@ -57,7 +60,7 @@ export interface FilterLogAxis { model: FilterLogModel; epochs: number; position
   filtered_sd_m: Float64Array; velocity_mps: Float64Array; velocity_sd_mps: Float64Array;
   smoothed_m: Float64Array; smoothed_sd_m: Float64Array; smoothed_velocity_mps: Float64Array;
   smoothed_velocity_sd_mps: Float64Array; naive_m: Float64Array; naive_sd_m: Float64Array }
-export interface FilterLog { summary: Summary; dt_s: number | null; options: FilterLogOptions;
+export interface FilterLog { summary: Summary; dt_s: number | null; options: Echoed<FilterLogOptions>;
   axes: PerAxis<FilterLogAxis>; errors: Record<string, string> }
 "#;
 

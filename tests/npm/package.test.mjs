@@ -119,10 +119,11 @@ test('tsc accepts a program that uses the whole API with its types', () => {
   assert.equal(r.status, 0, `tsc --noEmit uses-api.ts:\n${r.stdout}${r.stderr}`);
 });
 
-test('the declared result types are those of the objects returned (tsc on them as literals: no field missing, none extra)', (t) => {
+test('the declared result types are those of the objects every function returns (tsc on them as literals: no field missing, none extra)', (t) => {
   if (!typed) return t.skip('needs the run under Node above');
   const names = Object.keys(typed);
-  const text = `import type { ${names.join(', ')} } from 'gpsnoise';\n${names.map((n) => `export const ${n.toLowerCase()}: ${n} = ${JSON.stringify(typed[n])};\n`).join('')}`;
+  const literal = (v) => JSON.stringify(v).replace(/\{"\$float64array":(\d+)\}/g, 'new Float64Array($1)');
+  const text = `import type { ${names.join(', ')} } from 'gpsnoise';\n${names.map((n) => `export const ${n.toLowerCase()}: ${n} = ${literal(typed[n])};\n`).join('')}`;
   const r = tsc('results.ts', text);
   assert.equal(r.status, 0, `tsc --noEmit on the results as literals:\n${r.stdout.slice(0, 4000)}${r.stderr}`);
 });
