@@ -44,7 +44,7 @@ export interface FilterLogOptions extends LogOptions {
   models?: PerAxis<{ sigma_m: number; beta_per_s: number }>; vel_sigma_mps?: PerAxis<number>;
   q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: FitOptions; seed?: number;
   smoother?: boolean; naive?: boolean }
-/** Options as a result repeats them: every field there, null where none was given or defaults. */
+/** Options as a result repeats them: every field present, null where it has no value (none given, no default). */
 export type Echoed<T> = { [K in keyof T]-?: (NonNullable<T[K]> extends readonly unknown[] ? NonNullable<T[K]>
   : NonNullable<T[K]> extends object ? Echoed<NonNullable<T[K]>> : NonNullable<T[K]>) | null };
 export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number;
