@@ -260,7 +260,7 @@ test('the Identification view of the sample: fits equal the CLI\'s, σ and β ne
       assert.ok(c[0].coloured > 500, `${chart} has curves (${c[0].coloured})`);
     }
     const label = () => page.locator('#view-identify [data-out="fit.north.density"]').innerText();
-    assert.equal(await label(), 'S(ω), two-sided, m²·s per rad/s');
+    assert.equal(await label(), 'S(ω), two-sided, m²/(rad/s)');
     await selectIn(page, 'id-density', 'one');
     assert.equal(await label(), 'P(f), one-sided, m²/Hz');
     assert.ok((await canvasStats(page, '#view-identify [data-chart="psd-north"]'))[0].coloured > 500, 'the PSD is redrawn per Hz');

@@ -114,8 +114,8 @@ test('the Spectra view of the sample: PSD, Allan and autocorrelation charts; seg
 
     // Two-sided per rad/s, then one-sided per Hz: the labels say which; the density doubles.
     const label = (kind) => page.locator(`#view-spectra [data-out="psd.${kind}.density"]`).innerText();
-    assert.equal(await label('position'), 'S(ω), two-sided, m²·s per rad/s');
-    assert.equal(await label('velocity'), 'S(ω), two-sided, (m/s)²·s per rad/s');
+    assert.equal(await label('position'), 'S(ω), two-sided, m²/(rad/s)');
+    assert.equal(await label('velocity'), 'S(ω), two-sided, (m/s)²/(rad/s)');
     const two = out;
     await selectIn(page, 'sp-density', 'one');
     assert.equal(await label('position'), 'P(f), one-sided, m²/Hz');

@@ -51,6 +51,7 @@ export function watchWidth(el, fn) {
 
 /** Canvas text with a halo in the background colour, readable over dense points. */
 export function haloText(ctx, text, x, y, color, halo, k) {
+  ctx.textAlign = 'left'; // uPlot leaves the context right-aligned after drawing its axes
   ctx.textBaseline = 'bottom';
   ctx.lineJoin = 'round';
   ctx.lineWidth = 3 * k;

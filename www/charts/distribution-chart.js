@@ -3,7 +3,7 @@
 
 import uPlot from '../vendor/uPlot.esm.js';
 import { h } from '../ui/dom.js';
-import { formatFixed, formatInt } from '../ui/format.js';
+import { formatFixed, formatInt, formatLength } from '../ui/format.js';
 import { dpr, formatTicks, baseAxis, watchWidth, haloText } from './common.js';
 
 export class CdfChart {
@@ -41,7 +41,7 @@ export class CdfChart {
         { ...baseAxis(theme), label: 'Epochs within (%)', labelSize: 18, size: 56, splits: () => [0, 25, 50, 75, 100], values: (u, sp) => sp.map((v) => `${v}`) },
       ],
       series: [
-        { label: 'Error', value: (u, v) => (v == null ? '\u2014' : `${formatFixed(v, 3)} m`) },
+        { label: 'Error', value: (u, v) => (v == null ? '\u2014' : formatLength(v, 4)) },
         { label: 'Within', stroke: theme.north, width: 2, value: (u, v) => (v == null ? '\u2014' : `${v.toFixed(1)} %`) },
       ],
       hooks: {
@@ -58,7 +58,7 @@ export class CdfChart {
             ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(x, y); ctx.lineTo(x, top + height); ctx.stroke();
             ctx.setLineDash([]);
             // Above the level line and left of the vertical one: the curve never goes there.
-            const label = `${name} ${formatFixed(r, 2)} m`;
+            const label = `${name} ${formatLength(r)}`;
             const tw = ctx.measureText(label).width;
             haloText(ctx, label, Math.max(left + 4 * k, x - 6 * k - tw), y - 3 * k, color, theme.surface, k);
           }

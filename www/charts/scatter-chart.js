@@ -3,7 +3,7 @@
 
 import uPlot from '../vendor/uPlot.esm.js';
 import { h } from '../ui/dom.js';
-import { formatFixed, formatInt } from '../ui/format.js';
+import { formatFixed, formatInt, formatLength } from '../ui/format.js';
 import { thinScatter, lowerBound } from './series.js';
 import { dpr, formatTicks, baseAxis, watchWidth, haloText } from './common.js';
 
@@ -130,7 +130,7 @@ export class ScatterChart {
     const [X, Y] = this.shown.data;
     let e, n, what;
     if (i != null && X[i] != null) { e = X[i]; n = Y[i]; what = 'Point'; } else { e = u.posToVal(left, 'x'); n = u.posToVal(top, 'y'); what = 'Cursor'; }
-    this.readout.textContent = `${what}: East ${formatFixed(e, 3)} m, North ${formatFixed(n, 3)} m, distance ${formatFixed(Math.hypot(e, n), 3)} m`;
+    this.readout.textContent = `${what}: East ${formatLength(e, 4)}, North ${formatLength(n, 4)}, distance ${formatLength(Math.hypot(e, n), 4)}`;
   }
 
   onSelect(u) {
@@ -197,7 +197,7 @@ export class ScatterChart {
       ctx.stroke();
       ctx.setLineDash([]);
       const a = -Math.PI / 4;
-      haloText(ctx, `${name} ${formatFixed(r, 2)} m`, ox + rx * Math.cos(a) + 4 * k, oy + ry * Math.sin(a) - 2 * k, color, theme.surface, k);
+      haloText(ctx, `${name} ${formatLength(r)}`, ox + rx * Math.cos(a) + 4 * k, oy + ry * Math.sin(a) - 2 * k, color, theme.surface, k);
     }
     ctx.restore();
   }

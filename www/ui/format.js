@@ -33,6 +33,44 @@ export function formatFixed(x, decimals) {
   return /^-[0.,\s]*$/.test(s) ? s.slice(1) : s.replace('-', '\u2212');
 }
 
+/** `x` with `digits` significant digits (at most 9 decimals, none from 10⁵ on). */
+export function formatSignificant(x, digits = 3) {
+  if (!Number.isFinite(x)) return DASH;
+  const a = Math.abs(x);
+  const d = a === 0 ? 0 : Math.min(9, Math.max(0, digits - 1 - Math.floor(Math.log10(a))));
+  return formatFixed(x, d);
+}
+
+/**
+ * A length in metres in the unit its size calls for, with `digits` significant digits: metres
+ * from 1 m (4.31 m, 707 m), centimetres from 1 cm (48.3 cm), millimetres below (4.80 mm,
+ * 0.480 mm). A cm-level receiver's CEP reads "1.23 cm", never "0.00 m".
+ */
+export function formatLength(m, digits = 3) {
+  return scaled(m, digits, 'm');
+}
+
+/** A speed in m/s the same way: m/s, cm/s, mm/s. */
+export function formatSpeed(mps, digits = 3) {
+  return scaled(mps, digits, 'm/s');
+}
+
+/**
+ * The unit for metres (`base` 'm') or metres per second ('m/s') of size `x`: { k, unit } with
+ * the value in that unit x·k. A table whose column shares one unit takes it from its largest value.
+ */
+export function lengthUnit(x, base = 'm') {
+  const a = Math.abs(x);
+  const [k, prefix] = !(a > 0) || a >= 1 ? [1, ''] : a >= 0.01 ? [100, 'c'] : [1000, 'm'];
+  return { k, unit: prefix + base };
+}
+
+function scaled(x, digits, base) {
+  if (!Number.isFinite(x)) return DASH;
+  const { k, unit } = lengthUnit(x, base);
+  return `${formatSignificant(x * k, digits)} ${unit}`;
+}
+
 export function formatBytes(n) {
   if (!Number.isFinite(n)) return DASH;
   if (n < 1024) return `${intFmt.format(n)} B`;
@@ -67,9 +105,9 @@ export function formatHz(hz) {
 const KINDS = {
   count: (v) => formatInt(v),
   bytes: (v) => `${formatInt(v)} (${formatBytes(v)})`,
-  bare3: (v) => formatFixed(v, 3),
-  m: (v) => `${formatFixed(v, 3)} m`,
-  mps: (v) => `${formatFixed(v, 3)} m/s`,
+  m: (v) => formatLength(v),
+  height_m: (v) => `${formatFixed(v, 3)} m`, // a coordinate, to the millimetre
+  mps: (v) => formatSpeed(v),
   deg: (v) => `${formatFixed(v, 8)}\u00b0`,
   seconds: (v) => formatDuration(v),
   secondsShort: (v) => `${formatFixed(v, v % 1 === 0 ? 0 : 3)} s`,

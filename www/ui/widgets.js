@@ -44,9 +44,9 @@ export function numberField(id, label, value, { help, step = 'any', min, max, pl
 /** A row of a key-value table: the label (with an optional hint under it) and the value's cell. */
 export const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
 
-/** A key-value table (class "data kv" and `className`) of kv() rows, with a caption unless it is null. */
-export const kvTable = (className, caption, rows) => h('table', { class: ['data kv', className] },
-  caption == null ? null : h('caption', {}, caption), h('tbody', {}, rows));
+/** A key-value table (class "data kv" and `className`) of kv() rows, with a caption unless it is null, in its horizontal scroller. */
+export const kvTable = (className, caption, rows) => h('div', { class: 'table-scroll' }, h('table', { class: ['data kv', className] },
+  caption == null ? null : h('caption', {}, caption), h('tbody', {}, rows)));
 
 /** A column heading of a data table: its text (or nodes), what it means (the tooltip), its class. */
 export const colHead = (text, title, className = 'num') => h('th', { scope: 'col', class: className || null, title }, text);

@@ -72,7 +72,7 @@ export function psdCharts(root, data, axes, one) {
     if (!f || !host) continue;
     clear(host);
     const lab = host.parentElement.querySelector('.density-label');
-    lab.textContent = one ? 'P(f), one-sided, m\u00b2/Hz' : 'S(\u03c9), two-sided, m\u00b2\u00b7s per rad/s';
+    lab.textContent = one ? 'P(f), one-sided, m\u00b2/Hz' : 'S(\u03c9), two-sided, m\u00b2/(rad/s)';
     lab.dataset.value = one ? 'one_sided_per_hz' : 'two_sided_per_rad_s';
     const traces = psdTraces(axis, f, theme, one);
     if (traces.tiny) {
@@ -83,7 +83,7 @@ export function psdCharts(root, data, axes, one) {
     out.push(new XYChart(host, {
       theme, traces, height: 320,
       xLabel: one ? 'f (Hz)' : '\u03c9 (rad/s)', xName: one ? 'f' : '\u03c9',
-      yLabel: one ? 'P(f), one-sided (m\u00b2/Hz)' : 'S(\u03c9), two-sided (m\u00b2\u00b7s per rad/s)',
+      yLabel: one ? 'P(f), one-sided (m\u00b2/Hz)' : 'S(\u03c9), two-sided (m\u00b2/(rad/s))',
       formatX: (v) => `${formatSci(v, 4)} ${one ? 'Hz' : 'rad/s'}`, formatY: (v) => formatSci(v, 3),
       bandLabel: 'shaded: 95 % bands',
       describe: `Log-log chart of the ${label.toLowerCase()} position error's power spectral density, log-binned with its 95 % band, and the fitted first- and second-order model spectra with their 95 % bands; the selected model is drawn bold.`,

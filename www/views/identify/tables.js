@@ -127,7 +127,7 @@ function modelTables(axis, f) {
     const b = `fit.${axis}.gm1`;
     const d = g1.discrete || {};
     out.first = kvTable('id-kv', ['First order (Table 1 form) ', sel('gm1')], [
-      kv('S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2)', h('td', { class: 'mono', text: `${sci(g1.psd_numerator)} / (\u03c9\u00b2 + ${sci(g1.psd_beta_sq)})` }), 'two-sided, m\u00b2\u00b7s per rad/s'),
+      kv('S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2)', h('td', { class: 'mono', text: `${sci(g1.psd_numerator)} / (\u03c9\u00b2 + ${sci(g1.psd_beta_sq)})` }), 'two-sided, m\u00b2/(rad/s)'),
       kv('G(s) = \u221a(2\u03c3\u00b2\u03b2)/(s + \u03b2)', h('td', { class: 'mono', text: `${sci(g1.tf_gain)} / (s + ${sci(g1.beta_per_s)})` })),
       kv('2\u03c3\u00b2\u03b2', outCell(`${b}.psd_numerator`, g1.psd_numerator, `${sci(g1.psd_numerator, 6)} m\u00b2/s`)),
       kv('\u03b2\u00b2', outCell(`${b}.psd_beta_sq`, g1.psd_beta_sq, `${sci(g1.psd_beta_sq, 6)} s\u207b\u00b2`)),

@@ -1,7 +1,7 @@
 // The statistics panel: position errors, accuracy measures, velocities, time line, reference.
 
 import { h } from '../../ui/dom.js';
-import { fieldCell, getPath } from '../../ui/format.js';
+import { fieldCell, formatFixed, getPath, lengthUnit } from '../../ui/format.js';
 import { kv, kvTable } from '../../ui/widgets.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
@@ -18,11 +18,17 @@ function utcText(iso) {
   return iso.replace('T', ' ').replace(/Z$/, ' UTC');
 }
 
-function axisTable(summary, group, unit, kind, caption, unitLabel) {
+/** Decimals that give `x` three significant digits. */
+const decimals = (x) => (x === 0 || !Number.isFinite(x) ? 0 : Math.min(9, Math.max(0, 2 - Math.floor(Math.log10(Math.abs(x))))));
+
+/** Mean, std and RMS per axis, in the one unit (m, cm or mm; m/s, cm/s or mm/s) its largest value calls for. */
+function axisTable(summary, group, unit, caption, base) {
   const cols = [['mean', 'Mean'], ['std', 'Std. dev.'], ['rms', 'RMS']];
   // Newer cores also report how many epochs each axis has (n).
   const withN = AXES.some(([axis]) => Number.isFinite(getPath(summary, `${group}.${axis}.n`)));
-  return h('table', { class: 'data stats-axes' },
+  const largest = Math.max(0, ...AXES.flatMap(([axis]) => cols.map(([stat]) => Math.abs(getPath(summary, `${group}.${axis}.${stat}_${unit}`)))).filter(Number.isFinite));
+  const { k, unit: unitLabel } = lengthUnit(largest, base);
+  return h('div', { class: 'table-scroll stats-axes-scroll' }, h('table', { class: 'data stats-axes' },
     h('caption', { text: caption }),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col', text: 'Axis' }),
@@ -30,9 +36,14 @@ function axisTable(summary, group, unit, kind, caption, unitLabel) {
       withN ? h('th', { scope: 'col', class: 'num', text: 'Epochs' }) : null)),
     h('tbody', {}, AXES.map(([axis, label]) => h('tr', {},
       h('th', { scope: 'row', text: label }),
-      cols.map(([stat]) => fieldCell(summary, `${group}.${axis}.${stat}_${unit}`, kind, { className: 'plain' })),
+      cols.map(([stat]) => {
+        const v = getPath(summary, `${group}.${axis}.${stat}_${unit}`);
+        // Three significant digits, but no more decimals than one past the largest value's (a mean near 0 reads 0.000, not 1.85 × 10⁻⁷).
+        const d = Math.min(decimals(v * k), decimals(largest * k) + 1);
+        return fieldCell(summary, `${group}.${axis}.${stat}_${unit}`, 'text', { className: 'plain', display: Number.isFinite(v) ? formatFixed(v * k, d) : undefined });
+      }),
       withN ? fieldCell(summary, `${group}.${axis}.n`, 'count', { className: 'muted-num' }) : null))),
-  );
+  ));
 }
 
 /** A key-value table of Summary fields: rows of [label, path, kind, { hint, display, className }]. */
@@ -44,8 +55,8 @@ export function renderStats(summary) {
   const root = h('div', { class: 'stats' });
   const pos = summary.position;
   // Numbers in axis tables carry their unit in the header; show bare numbers there.
-  const posTable = axisTable(summary, 'position', 'm', 'bare3', 'Position error about the reference', 'm');
-  const velTable = axisTable(summary, 'velocity', 'mps', 'bare3', 'Velocity', 'm/s');
+  const posTable = axisTable(summary, 'position', 'm', 'Position error about the reference', 'm');
+  const velTable = axisTable(summary, 'velocity', 'mps', 'Velocity', 'm/s');
   root.append(
     h('div', { class: 'stats-grid' },
       posTable,
@@ -58,7 +69,7 @@ export function renderStats(summary) {
       fieldTable(summary, 'Reference', [
         ['Latitude', 'reference.lat_deg', 'deg'],
         ['Longitude', 'reference.lon_deg', 'deg'],
-        ['Ellipsoidal height', 'reference.height_m', 'm'],
+        ['Ellipsoidal height', 'reference.height_m', 'height_m'],
         ['Kind', 'reference.kind', 'text', { display: REFERENCE_KIND[getPath(summary, 'reference.kind')] ?? getPath(summary, 'reference.kind') ?? undefined }],
       ]),
       velTable,

@@ -10,8 +10,8 @@ import { f64 } from '../../charts/series.js';
 import { colHead, dataTable } from '../../ui/widgets.js';
 
 export const KINDS = {
-  position: { title: 'Position error', unit: 'm', sq: 'm\u00b2', sqTwo: 'm\u00b2\u00b7s per rad/s', sqOne: 'm\u00b2/Hz' },
-  velocity: { title: 'Velocity error', unit: 'm/s', sq: '(m/s)\u00b2', sqTwo: '(m/s)\u00b2\u00b7s per rad/s', sqOne: '(m/s)\u00b2/Hz' },
+  position: { title: 'Position error', unit: 'm', sq: 'm\u00b2', sqTwo: 'm\u00b2/(rad/s)', sqOne: 'm\u00b2/Hz' },
+  velocity: { title: 'Velocity error', unit: 'm/s', sq: '(m/s)\u00b2', sqTwo: '(m/s)\u00b2/(rad/s)', sqOne: '(m/s)\u00b2/Hz' },
 };
 
 const TWO_PI = 2 * Math.PI;
@@ -49,7 +49,7 @@ export function gridsText(grids, axes) {
   return `each axis on its own grid: ${parts.map(([dt, p]) => `${p.labels.join(', ')} every ${formatSci(dt, 4)} s (${formatInt(p.n)} points)`).join('; ')}`;
 }
 
-/** The density label for a kind and a convention: "S(ω), two-sided, m²·s per rad/s". */
+/** The density label for a kind and a convention: "S(ω), two-sided, m²/(rad/s)". */
 export function densityLabel(kind, oneSided) {
   const k = KINDS[kind];
   return oneSided ? `P(f), one-sided, ${k.sqOne}` : `S(\u03c9), two-sided, ${k.sqTwo}`;
