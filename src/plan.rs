@@ -119,11 +119,15 @@ impl Spectrum {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum At {
-    /// ω = 0: |SR| is largest there for the first-order model (conservative).
-    #[default]
+    /// ω = 0: |SR| is largest there for the first-order model.
     Zero,
     /// The positive maximum of SR (the paper's choice).
     Peak,
+    /// Whichever of the two has the larger |SR|, so the longer record (the conservative
+    /// choice): ω = 0 for the first-order model, often the peak for an underdamped second
+    /// order (ζ 0.707, ω_n 0.051: 3.6 min at ω = 0, 4.09 h at the peak). The answer says which.
+    #[default]
+    Largest,
 }
 
 /// Options of [`plan`]; the model is `gm1` (β or time constant) or `gm2` (ζ, ω_n, a, b). With
@@ -159,7 +163,7 @@ impl Default for PlanOptions {
             b: None,
             eps_b: None,
             eps_r: None,
-            at: At::Zero,
+            at: At::Largest,
             beta_accuracy: None,
             dt_s: None,
         }
@@ -170,7 +174,9 @@ impl Default for PlanOptions {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PsdPlan {
     pub model: ModelKind,
+    /// Where SR was taken: `zero` or `peak` (for `largest`, the one chosen).
     pub at: At,
+    pub at_asked: At,
     /// The ω at which SR was taken, rad/s.
     pub omega_at_rad_s: f64,
     /// SR there, s² (signed; |SR| enters W).
@@ -247,13 +253,23 @@ pub fn psd_plan(s: &Spectrum, eps_b: f64, eps_r: f64, at: At) -> PsdPlan {
     let (w_at, sr) = match at {
         At::Zero => (0.0, s.sr(0.0)),
         At::Peak => s.sr_peak(),
+        At::Largest => {
+            let (zero, peak) = ((0.0, s.sr(0.0)), s.sr_peak());
+            if peak.1.abs() > zero.1.abs() {
+                peak
+            } else {
+                zero
+            }
+        }
     };
+    let at_used = if w_at == 0.0 { At::Zero } else { At::Peak };
     let w = (24.0 * eps_b / sr.abs()).sqrt();
     let segment_s = 2.0 * std::f64::consts::PI / w;
     let n_d = (1.0 / (eps_r * eps_r) - 1e-9).ceil().max(1.0) as usize;
     PsdPlan {
         model: s.kind(),
-        at,
+        at: at_used,
+        at_asked: at,
         omega_at_rad_s: w_at,
         sr_s2: sr,
         eps_b,
@@ -306,6 +322,131 @@ pub fn plan(o: &PlanOptions) -> Result<Plan, String> {
         return Err(format!("eps_r must be at most 1 (one segment), not {eps_r}"));
     }
     Ok(Plan::Psd(psd_plan(&s, eps_b, eps_r, o.at)))
+}
+
+/// Options of [`log_plan`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LogPlanOptions {
+    /// β by hand; None: the record's first-order fit (as `analyze` fits it).
+    pub beta_per_s: Option<f64>,
+    pub eps_b: f64,
+    pub eps_r: f64,
+    pub at: At,
+    /// Wanted sd(β̂)/β.
+    pub beta_accuracy: f64,
+    pub psd: crate::psd::PsdOptions,
+    pub fit: crate::fit::FitOptions,
+}
+
+impl Default for LogPlanOptions {
+    fn default() -> Self {
+        LogPlanOptions { beta_per_s: None, eps_b: 0.01, eps_r: 0.2, at: At::Largest, beta_accuracy: 0.1, psd: Default::default(), fit: Default::default() }
+    }
+}
+
+/// Where the β of a [`LogPlan`] comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BetaSource {
+    Given,
+    /// The record's first-order PSD fit, determined (not at a bound, its plateau seen).
+    Fitted,
+    /// The record's first-order fit, which the record does not determine: the plan rests on a
+    /// β that may be far off.
+    FittedUndetermined,
+}
+
+/// What a recorded log already gives the planners, and what more it needs.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LogPlan {
+    pub dt_s: f64,
+    /// Samples present, runs between gaps, the longest run, the time present.
+    pub n_present: usize,
+    pub n_runs: usize,
+    pub longest_run_s: f64,
+    pub present_s: f64,
+    pub beta_per_s: f64,
+    /// The fit's standard error (None: given, or not determined).
+    pub beta_per_s_se: Option<f64>,
+    pub beta_source: BetaSource,
+    /// The PSD planner at this β (first order).
+    pub psd: PsdPlan,
+    /// Segments of `psd.segment_s` the log holds: runs between gaps cut into whole segments
+    /// (a segment never straddles a gap, as in [`crate::psd::welch`]).
+    pub segment_samples: usize,
+    pub n_segments_log: usize,
+    /// 1/√n_d of those segments (∞ with none).
+    pub eps_r_log: f64,
+    /// Record still needed for `eps_r`: the missing segments, each gap-free.
+    pub more_gap_free_s: f64,
+    /// sd(β̂)/β at the Cramér–Rao bound for the samples present (first order, no white floor:
+    /// optimistic with gaps or a floor).
+    pub beta_rel_sd_bound: f64,
+    /// The β planner for `beta_accuracy`, and the record it needs beyond the present samples.
+    pub beta: BetaPlan,
+    pub beta_more_s: f64,
+}
+
+/// The planners applied to a recorded axis `x` on its grid (NaN = gap) of interval `dt_s`:
+/// this log gives n_d = …, ε_r = …, sd(β̂)/β ≥ …; for the wanted ε_r and accuracy it needs …
+/// more.
+pub fn log_plan(x: &[f64], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, String> {
+    let dt = positive("dt_s", Some(dt_s))?;
+    let eps_b = positive("eps_b", Some(o.eps_b))?;
+    let eps_r = positive("eps_r", Some(o.eps_r))?;
+    let accuracy = positive("beta_accuracy", Some(o.beta_accuracy))?;
+    if eps_r > 1.0 {
+        return Err(format!("eps_r must be at most 1 (one segment), not {eps_r}"));
+    }
+    let mut runs = Vec::new();
+    let mut run = 0usize;
+    for v in x.iter().chain(std::iter::once(&f64::NAN)) {
+        if v.is_finite() {
+            run += 1;
+        } else if run > 0 {
+            runs.push(run);
+            run = 0;
+        }
+    }
+    let n_present: usize = runs.iter().sum();
+    if n_present < 2 {
+        return Err(format!("the record has {n_present} samples: nothing to plan from"));
+    }
+    let (beta_per_s, beta_per_s_se, beta_source) = match o.beta_per_s {
+        Some(b) => (positive("beta_per_s", Some(b))?, None, BetaSource::Given),
+        None => {
+            let fo = crate::analyze::FitSeriesOptions { psd: o.psd.clone(), fit: o.fit.clone() };
+            let r = crate::analyze::fit_series(x, dt, &fo)?;
+            let g = r.fit.gm1.ok_or("the record has no first-order fit: give β")?;
+            let determined = g.stats.converged && !g.beta_at_bound && g.plateau_seen && g.beta_per_s_se.is_finite();
+            let src = if determined { BetaSource::Fitted } else { BetaSource::FittedUndetermined };
+            (g.beta_per_s, determined.then_some(g.beta_per_s_se), src)
+        }
+    };
+    let psd = psd_plan(&Spectrum::Gm1 { beta_per_s }, eps_b, eps_r, o.at);
+    let segment_samples = ((psd.segment_s / dt).round() as usize).max(1);
+    let n_segments_log: usize = runs.iter().map(|r| r / segment_samples).sum();
+    let beta = beta_plan(beta_per_s, accuracy, dt);
+    let present_s = n_present as f64 * dt;
+    Ok(LogPlan {
+        dt_s: dt,
+        n_present,
+        n_runs: runs.len(),
+        longest_run_s: *runs.iter().max().unwrap_or(&0) as f64 * dt,
+        present_s,
+        beta_per_s,
+        beta_per_s_se,
+        beta_source,
+        segment_samples,
+        n_segments_log,
+        eps_r_log: 1.0 / (n_segments_log as f64).sqrt(),
+        more_gap_free_s: psd.n_segments.saturating_sub(n_segments_log) as f64 * segment_samples as f64 * dt,
+        psd,
+        beta_rel_sd_bound: beta_bound(beta_per_s, present_s, dt),
+        beta_more_s: (beta.record_s - present_s).max(0.0),
+        beta,
+    })
 }
 
 /// Options of the Monte Carlo check of the β planner.

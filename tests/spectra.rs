@@ -57,6 +57,16 @@ fn planner_matches_hand_derivations() {
 }
 
 #[test]
+fn planner_takes_the_larger_sr() {
+    c::planner_takes_the_larger_sr();
+}
+
+#[test]
+fn planner_from_a_record_counts_its_segments() {
+    c::planner_from_a_record_counts_its_segments();
+}
+
+#[test]
 fn beta_planner_agrees_with_monte_carlo() {
     c::beta_planner_agrees_with_monte_carlo(400);
 }

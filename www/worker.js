@@ -77,6 +77,7 @@ const HANDLERS = {
   plan: (msg) => reply(msg, Array.isArray(msg.options)
     ? msg.options.map((o) => { try { return callCore('plan', clean(o)); } catch (e) { return { error: errorText(e) }; } })
     : callCore('plan', clean(msg.options))),
+  planLog: (msg) => perAxis(msg, 'planLog'),
   planFigure: (msg) => reply(msg, callCore('planFigure', clean(msg.options))),
   planMonteCarlo: (msg) => reply(msg, callCore('planMonteCarlo', clean(msg.options))),
   paperSim: (msg) => reply(msg, teachingSim(callCore, clean(msg.options))),

@@ -1,5 +1,5 @@
 //! Binding of gridding, spectra, Allan deviation, autocorrelation and the planner: `onGrid`,
-//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planMonteCarlo`, `planFigure`. Columns come back as
+//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planLog`, `planMonteCarlo`, `planFigure`. Columns come back as
 //! `Float64Array`s; everything else is the object `gpsnoise … --json` prints.
 
 use js_sys::{Float64Array, Object};
@@ -39,8 +39,11 @@ export interface Allan { convention: string; dt_s: number; confidence: number; t
   ci_low: Float64Array; ci_high: Float64Array; n: Float64Array; edf: Float64Array; edf_rule: string }
 export interface Acf { convention: string; dt_s: number; lag_s: Float64Array; acf: Float64Array; n: number; band95: number }
 export interface PlanOptions { model?: "gm1" | "gm2"; beta_per_s?: number; time_constant_s?: number; zeta?: number;
-  omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "zero" | "peak";
+  omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "largest" | "zero" | "peak";
   beta_accuracy?: number; dt_s?: number }
+/** Options of `planLog`: β by hand (default: the record's first-order fit), ε_b 0.01, ε_r 0.2, accuracy 0.1. */
+export interface LogPlanOptions { beta_per_s?: number; eps_b?: number; eps_r?: number; at?: "largest" | "zero" | "peak";
+  beta_accuracy?: number; psd?: PsdOptions; fit?: object }
 "#;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -140,6 +143,14 @@ pub fn plan(#[wasm_bindgen(unchecked_param_type = "PlanOptions")] options_js: Js
     to_js(&plan::plan(&o).map_err(|e| JsError::new(&e))?)
 }
 
+/// The planners applied to a recorded axis on its grid (NaN = gap): the object of
+/// `gpsnoise plan FILE --json` (what the record gives, what more it needs).
+#[wasm_bindgen(js_name = planLog)]
+pub fn plan_log(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "LogPlanOptions | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: plan::LogPlanOptions = options(options_js)?;
+    to_js(&plan::log_plan(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
+}
+
 /// Monte Carlo check of the β planner: `{beta_per_s, sigma_m, dt_s, record_s, runs, seed}`.
 #[wasm_bindgen(js_name = planMonteCarlo)]
 pub fn plan_monte_carlo(#[wasm_bindgen(unchecked_param_type = "{ beta_per_s?: number; sigma_m?: number; dt_s?: number; record_s?: number; runs?: number; seed?: number }")] options_js: JsValue) -> Result<JsValue, JsError> {
@@ -149,7 +160,7 @@ pub fn plan_monte_carlo(#[wasm_bindgen(unchecked_param_type = "{ beta_per_s?: nu
 
 /// The curves of the paper's Fig. 1 (a)–(d) from the formulas.
 #[wasm_bindgen(js_name = planFigure)]
-pub fn plan_figure(#[wasm_bindgen(unchecked_param_type = "{ eps_r?: number; at?: \"zero\" | \"peak\"; a?: number; b?: number; omega_n_rad_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+pub fn plan_figure(#[wasm_bindgen(unchecked_param_type = "{ eps_r?: number; at?: \"largest\" | \"zero\" | \"peak\"; a?: number; b?: number; omega_n_rad_s?: number } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: plan::FigureOptions = options(options_js)?;
     to_js(&plan::figure(&o))
 }

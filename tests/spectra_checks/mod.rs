@@ -318,6 +318,50 @@ pub fn planner_matches_hand_derivations() {
     assert!(r > 10.0, "gm2 easting at the peak: {r} h, not 45 min");
 }
 
+/// `largest` takes SR where |SR| is larger, so the longer record: ω = 0 for the first order,
+/// the peak for the underdamped second order of issue 11 (ζ 0.707, ω_n 0.051: 3.6 min at
+/// ω = 0, 4.09 h at the peak).
+pub fn planner_takes_the_larger_sr() {
+    let g2 = Spectrum::Gm2 { a: 0.0, b: 1.0, zeta: 0.707, omega_n_rad_s: 0.051 };
+    let zero = plan::psd_plan(&g2, 0.01, 0.2, At::Zero);
+    let peak = plan::psd_plan(&g2, 0.01, 0.2, At::Peak);
+    let largest = plan::psd_plan(&g2, 0.01, 0.2, At::Largest);
+    assert!((zero.record_s / 60.0 - 3.6).abs() < 0.1 && (peak.record_s / 3600.0 - 4.09).abs() < 0.01, "{} s, {} s", zero.record_s, peak.record_s);
+    assert_eq!((largest.at, largest.at_asked, largest.record_s), (At::Peak, At::Largest, peak.record_s));
+    let g1 = plan::psd_plan(&Spectrum::Gm1 { beta_per_s: 0.002 }, 0.01, 0.2, At::Largest);
+    assert_eq!((g1.at, g1.record_s), (At::Zero, plan::psd_plan(&Spectrum::Gm1 { beta_per_s: 0.002 }, 0.01, 0.2, At::Zero).record_s));
+}
+
+/// The planners from a record with gaps, against the hand count: for the first order at ω = 0
+/// W = β√(12 ε_b), a segment 2π/W; runs of 4000, 1000 and 3700 samples hold 2 + 0 + 2 of them.
+pub fn planner_from_a_record_counts_its_segments() {
+    let (beta, dt) = (0.01, 1.0);
+    let mut x = vec![0.5; 4000 + 3 + 1000 + 7 + 3700];
+    for i in (4000..4003).chain(5003..5010) {
+        x[i] = f64::NAN;
+    }
+    let o = plan::LogPlanOptions { beta_per_s: Some(beta), ..Default::default() };
+    let r = plan::log_plan(&x, dt, &o).unwrap();
+    let seg = 2.0 * std::f64::consts::PI / (beta * (12.0f64 * 0.01).sqrt());
+    let l = (seg / dt).round();
+    assert!((r.psd.segment_s / seg - 1.0).abs() < 1e-12);
+    assert_eq!((r.n_present, r.n_runs, r.segment_samples), (8700, 3, l as usize));
+    assert_eq!(r.n_segments_log, 2 + 0 + 2);
+    assert!((r.eps_r_log - 0.5).abs() < 1e-15);
+    assert!((r.more_gap_free_s - 21.0 * l * dt).abs() < 1e-9, "{}", r.more_gap_free_s);
+    // sd(β̂)/β at the bound for 8 700 samples: √((1 − Ψ²)/N)/(Ψ β Δt).
+    let psi = (-beta * dt).exp();
+    assert!((r.beta_rel_sd_bound - ((1.0 - psi * psi) / 8700.0).sqrt() / (psi * beta * dt)).abs() < 1e-12);
+    assert!((r.beta_more_s - (plan::beta_plan(beta, 0.1, dt).record_s - 8700.0)).abs() < 1e-6);
+    assert_eq!(r.beta_source, plan::BetaSource::Given);
+    // Without β: the record's own fit (a constant has none to give).
+    assert!(plan::log_plan(&x, dt, &plan::LogPlanOptions::default()).is_err());
+    let sim = sim::series(AxisModel::gm1(2.0, beta), dt, 86_400, 3);
+    let f = plan::log_plan(&sim, dt, &plan::LogPlanOptions::default()).unwrap();
+    assert_eq!(f.beta_source, plan::BetaSource::Fitted);
+    assert!((f.beta_per_s / beta - 1.0).abs() < 3.0 * f.beta_per_s_se.unwrap() / beta, "β̂ {} ± {}", f.beta_per_s, f.beta_per_s_se.unwrap());
+}
+
 /// The β planner: its record gives the wanted sd of β̂ in a Monte Carlo of the core's
 /// simulator, and its continuous limit is 2/(βF²).
 pub fn beta_planner_agrees_with_monte_carlo(runs: usize) {

@@ -2,7 +2,9 @@
 // the worker. The PSD planner: SR(ω) = S''(ω)/S(ω) of the model at ω = 0 (conservative) or at its
 // peak, W = √(24 ε_b/|SR|), segment length 2π/W, n_d = 1/ε_r², T_r = n_d·2π/W. Beyond the paper: the
 // record length for a wanted accuracy of the fitted β itself (Cramér–Rao), with a Monte Carlo check.
-// And Fig. 1 (a)–(d) redrawn from the formulas.
+// And Fig. 1 (a)–(d) redrawn from the formulas. With a log loaded, both planners start from it:
+// what its runs between gaps give (n_d, ε_r, sd(β̂)/β at the bound) and how much more it needs
+// (the core's planLog on each axis' grid).
 
 import { h, clear } from '../ui/dom.js';
 import { card, selectField, numberField, kv, kvTable } from '../ui/widgets.js';
@@ -12,10 +14,16 @@ import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
 
+const AXES = [['north_m', 'North'], ['east_m', 'East'], ['up_m', 'Up']];
+
+/** Where a plan took SR: "ω = 0" or "its peak", and why when the planner chose. */
+const atText = (r) => `${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}${r.at_asked === 'largest' ? ', where |SR| is larger' : ''}`;
+
 export function createPlannerView(panel, ctx) {
   const { engine } = ctx;
   // The paper's table and Fig. 1 once, the two planners after every change.
   const job = new Computing(panel, { run: request, dirty: ['paper', 'plans'] });
+  let result = null; // the loaded log (app's run result), or null
   let figure = null;
   let figCharts = [];
 
@@ -38,7 +46,7 @@ export function createPlannerView(panel, ctx) {
     h('div', { class: 'field-group' },
       numberField('pl-epsb', 'Bias error \u03b5_b', 0.01, { min: '0' }),
       numberField('pl-epsr', 'Random error \u03b5_r', 0.2, { min: '0' }),
-      selectField('pl-at', 'SR taken at', [['zero', '\u03c9 = 0 (conservative)'], ['peak', 'the peak of SR']], 'zero')),
+      selectField('pl-at', 'SR taken at', [['largest', 'where |SR| is larger (conservative)'], ['zero', '\u03c9 = 0'], ['peak', 'the peak of SR (the paper\u2019s)']], 'largest')),
     h('p', { class: 'field-error', id: 'pl-error', attrs: { 'aria-live': 'polite' } }));
   const planOut = h('div', { class: 'planner-out' });
 
@@ -57,6 +65,9 @@ export function createPlannerView(panel, ctx) {
   const mcOut = h('div', { class: 'planner-out', attrs: { 'aria-live': 'polite' } });
 
   const paperOut = h('div', { class: 'planner-out' });
+  const logOut = h('div', { class: 'planner-out', attrs: { 'aria-live': 'polite' } });
+  const logCard = card('This log', 'What the loaded log already gives the two planners below, per axis, with their \u03b5_b, \u03b5_r and wanted accuracy: its runs between gaps cut into whole segments of the PSD planner\u2019s length (a segment never straddles a gap), the relative random error \u03b5_r = 1/\u221an_d they give, the bound on sd(\u03b2\u0302)/\u03b2 for the samples present, and how much more record each answer needs. \u03b2 is the log\u2019s first-order fit (as Identification fits it).', logOut);
+  logCard.hidden = true;
   const figHosts = { a: h('div', { class: 'chart-host' }), b: h('div', { class: 'chart-host' }), c: h('div', { class: 'chart-host' }), d: h('div', { class: 'chart-host' }) };
   const figTitles = {
     a: h('h3', { class: 'chart-title', text: '(a) First order: SR against time constant' }),
@@ -69,8 +80,9 @@ export function createPlannerView(panel, ctx) {
     h('div', { class: 'result-head' },
       h('h2', { class: 'result-title', text: 'How long to record' }),
       h('p', { class: 'result-meta', text: 'The planner of Kim & Suk (2012), section 2.2\u20132.3, computed by the gpsnoise core in the background worker; and the record length a fitted \u03b2 needs, which the paper does not give.' })),
+    logCard,
     h('div', { class: 'cards-2 even' },
-      card('PSD planner', 'Record length for a PSD estimate with relative bias \u03b5_b (resolution, eq. 4) and relative random error \u03b5_r (averaging, eq. 5). SR(\u03c9) = S\u2033(\u03c9)/S(\u03c9) of the model; |SR| is largest at \u03c9 = 0 for a first-order model, so \u03c9 = 0 is the conservative choice.', planForm, planOut),
+      card('PSD planner', 'Record length for a PSD estimate with relative bias \u03b5_b (resolution, eq. 4) and relative random error \u03b5_r (averaging, eq. 5). SR(\u03c9) = S\u2033(\u03c9)/S(\u03c9) of the model. |SR| is largest at \u03c9 = 0 for a first-order model; for an underdamped second order it can be far larger at the peak. \u201cWhere |SR| is larger\u201d takes whichever needs the longer record.', planForm, planOut),
       card('Accuracy of the fitted \u03b2', 'What a model fit needs: the record length T for a wanted relative standard deviation of \u03b2\u0302, from the Cram\u00e9r\u2013Rao bound sd(\u03b2\u0302)/\u03b2 \u2265 \u221a(2/(\u03b2T)); the Monte Carlo check simulates first-order series of that length and fits \u03b2 to each.', accForm, accOut, mcOut)),
     card('The paper\u2019s \u201cn_d = 25, T_r = 45 min\u201d', null,
       h('p', { class: 'prose', text: 'For \u03b5_b = 0.01 and \u03b5_r = 0.2 the paper states n_d = 25 and a record of 45 minutes. n_d = 1/\u03b5_r\u00b2 = 25 is right, but 45 minutes does not follow from its own formulas with the \u03b2 of its Table 2: a segment must resolve the spectrum near \u03c9 = 0, which for \u03b2 \u2248 0.002 /s takes hours, and 25 of them take well over a day. Here is what the formulas give:' }),
@@ -134,8 +146,19 @@ export function createPlannerView(panel, ctx) {
     if (!r.ok) r.field?.setAttribute('aria-invalid', 'true');
   }
 
+  /** One β for both planners: typing β (or T) in one sets the other's. */
+  function linkBeta(name) {
+    const beta = name === 'pl-tc' ? 1 / num('pl-tc') : num(name);
+    if (!(beta > 0 && Number.isFinite(beta))) return;
+    const text = String(Number(beta.toPrecision(6)));
+    if (name !== 'pa-beta') $('pa-beta').value = text;
+    if (name !== 'pl-beta') $('pl-beta').value = text;
+    if (name !== 'pl-tc') $('pl-tc').value = String(Number((1 / beta).toPrecision(6)));
+  }
+
   function onInput(e) {
     if (e.target.name === 'pl-model' || e.target.name === 'pl-given') syncFields();
+    if (['pl-beta', 'pl-tc', 'pa-beta'].includes(e.target.name)) linkBeta(e.target.name);
     job.changed('plans');
   }
   for (const f of [planForm, accForm]) {
@@ -149,6 +172,17 @@ export function createPlannerView(panel, ctx) {
   function request(parts) {
     if (parts.has('paper')) requestPaper();
     return parts.has('plans') ? requestPlans() : true;
+  }
+
+  /** The log's plans per position axis, with the forms' ε_b, ε_r, SR point and wanted accuracy. */
+  function requestLog(p, a) {
+    clear(logOut);
+    if (!result) return;
+    if (!p.ok || !a.ok) { logOut.append(h('p', { class: 'missing', text: 'Correct the planners\u2019 inputs below to plan from this log.' })); return; }
+    const options = { eps_b: p.options.eps_b, eps_r: p.options.eps_r, at: p.options.at, beta_accuracy: a.options.beta_accuracy };
+    logOut.append(h('p', { class: 'chart-note', text: 'Fitting each axis in the background worker\u2026' }));
+    job.track(engine.request('planLog', { log_id: result.meta.log_id, axes: AXES.map(([key]) => key), options }, { channel: 'planner-log' }), renderLog,
+      (m) => { clear(logOut); logOut.append(h('p', { class: 'field-error', text: `Could not plan from this log: ${m}` })); });
   }
 
   /** Both planners from their forms; false when a form is invalid. */
@@ -165,6 +199,7 @@ export function createPlannerView(panel, ctx) {
       job.track(engine.request('plan', { options: a.options }, { channel: 'planner-accuracy' }), renderAccuracy,
         (m) => { clear(accOut); accOut.append(h('p', { class: 'field-error', text: `Could not plan: ${m}` })); });
     } else clear(accOut);
+    requestLog(p, a);
     return p.ok && a.ok;
   }
 
@@ -208,7 +243,7 @@ export function createPlannerView(panel, ctx) {
   function renderPlan(r) {
     clear(planOut);
     const seg = r.segment_s;
-    planOut.append(kvTable('planner-table', `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${r.at === 'peak' ? 'its peak' : '\u03c9 = 0'}`, [
+    planOut.append(kvTable('planner-table', `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${atText(r)}`, [
       kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
       kv('SR(\u03c9)', outCell('plan.sr_s2', r.sr_s2, `${formatSci(r.sr_s2, 4)} s\u00b2`), 'S\u2033(\u03c9)/S(\u03c9)'),
       kv('Resolution W', outCell('plan.W_rad_s', r.W_rad_s, `${formatSci(r.W_rad_s, 4)} rad/s`), '\u221a(24 \u03b5_b/|SR|)'),
@@ -218,12 +253,60 @@ export function createPlannerView(panel, ctx) {
     ]));
   }
 
+  function renderLog(v) {
+    clear(logOut);
+    const res = v?.results || {};
+    const cols = AXES.filter(([key]) => res[key]);
+    if (!cols.length) { logOut.append(h('p', { class: 'missing', text: 'This log has no position axis to plan from.' })); return; }
+    const cell = (key, field, text, opts) => {
+      const r = res[key];
+      if (r.error || r.empty) return h('td', { class: 'missing', text: r.error || `${formatInt(r.samples)} samples: too few` });
+      return outCell(`log.${key}.${field}`, field.split('.').reduce((o, k) => o?.[k], r), text(r), opts);
+    };
+    const row = (label, hint, field, text, opts) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cols.map(([key]) => cell(key, field, text, opts)));
+    const any = Object.values(res).find((r) => r && r.psd);
+    const wantR = any?.psd.eps_r, wantA = any?.beta.beta_accuracy;
+    const betaText = (r) => `${formatSci(r.beta_per_s, 3)} /s${r.beta_per_s_se != null ? ` \u00b1 ${formatSci(r.beta_per_s_se, 2)}` : ''}${r.beta_source === 'fitted_undetermined' ? ' (not determined by this log)' : ''}`;
+    logOut.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data planner-log' },
+      h('caption', { text: `The loaded log with \u03b5_b = ${any?.psd.eps_b ?? '\u2014'}, \u03b5_r = ${wantR ?? '\u2014'}, wanted sd(\u03b2\u0302)/\u03b2 = ${wantA == null ? '\u2014' : `${formatSci(100 * wantA, 3)} %`}` }),
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: '' }), cols.map(([, label]) => h('th', { scope: 'col', class: 'num', text: label })))),
+      h('tbody', {},
+        row('\u03b2', 'first-order fit of the axis', 'beta_per_s', betaText),
+        row('Record present', 'samples \u00d7 \u0394t', 'present_s', (r) => formatSpan(r.present_s)),
+        row('Runs between gaps', null, 'n_runs', (r) => formatInt(r.n_runs)),
+        row('Longest run', null, 'longest_run_s', (r) => formatSpan(r.longest_run_s)),
+        row('Segment 2\u03c0/W', `SR at the point chosen`, 'psd.segment_s', (r) => `${formatSpan(r.psd.segment_s)}, at ${atText(r.psd)}`),
+        row('This log gives n_d', 'whole segments in its runs', 'n_segments_log', (r) => formatInt(r.n_segments_log), { className: 'emph' }),
+        row('\u2026 so \u03b5_r', '1/\u221an_d', 'eps_r_log', (r) => (Number.isFinite(r.eps_r_log) ? formatSci(r.eps_r_log, 3) : 'no whole segment')),
+        row(`More for \u03b5_r = ${wantR ?? '\u2014'}`, 'the missing segments, each without gaps', 'more_gap_free_s', (r) => (r.more_gap_free_s > 0 ? `${formatSpan(r.more_gap_free_s)} without gaps` : 'none: enough'), { className: 'emph' }),
+        row('sd(\u03b2\u0302)/\u03b2 now', 'Cram\u00e9r\u2013Rao for the samples present (first order, no white floor: optimistic)', 'beta_rel_sd_bound', (r) => `\u2265 ${formatSci(100 * r.beta_rel_sd_bound, 3)} %`),
+        row(`More for sd(\u03b2\u0302)/\u03b2 = ${wantA == null ? '\u2014' : `${formatSci(100 * wantA, 3)} %`}`, null, 'beta_more_s', (r) => (r.beta_more_s > 0 ? formatSpan(r.beta_more_s) : 'none: enough'), { className: 'emph' }),
+      ))),
+    h('div', { class: 'field-row' }, cols.filter(([key]) => res[key]?.beta_per_s > 0).map(([key, label]) => h('button', {
+      type: 'button', class: 'btn btn-small', text: `Plan with the ${label.toLowerCase()} \u03b2`,
+      on: { click: () => useBeta(res[key].beta_per_s, res[key].dt_s) },
+    }))));
+  }
+
+  /** The planners' forms take a log's β (and its interval for the β planner). */
+  function useBeta(beta, dt) {
+    $('pl-model').value = 'gm1';
+    $('pl-given').value = 'beta';
+    $('pl-beta').value = String(Number(beta.toPrecision(6)));
+    linkBeta('pl-beta');
+    $('pa-dt').value = String(dt);
+    syncFields();
+    job.changed('plans');
+  }
+
   function renderAccuracy(r) {
     clear(accOut);
     accOut.append(kvTable('planner-table', 'Record length for the wanted accuracy of \u03b2\u0302', [
       kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
-      kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), 'Cram\u00e9r\u2013Rao: T = 2/(\u03b2 \u00b7 accuracy\u00b2)'),
-      kv('Samples', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
+      kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), `Cram\u00e9r\u2013Rao for samples \u0394t = ${formatSci(r.dt_s, 3)} s apart: T = N\u0394t, N = (1 \u2212 \u03a8\u00b2)/(F \u03a8 \u03b2\u0394t)\u00b2, \u03a8 = e^\u2212\u03b2\u0394t, F the wanted sd`),
+      kv('Samples N', outCell('accuracy.n_samples', r.n_samples, formatInt(r.n_samples))),
+      kv('As \u0394t \u2192 0', outCell('accuracy.record_s_continuous', r.record_s_continuous, `${formatSpan(r.record_s_continuous)} (${formatSci(r.record_s_continuous, 5)} s)`), 'T = 2/(\u03b2F\u00b2): the limit of the row above'),
+      kv('Time constants in the record', outCell('accuracy.record_time_constants', r.record_time_constants, formatSci(r.record_time_constants, 3)), '\u03b2T'),
       kv('Bound', outCell('accuracy.bound', r.bound, r.bound === 'cramer_rao' ? 'Cram\u00e9r\u2013Rao (no estimator does better on average)' : String(r.bound ?? ''))),
     ]));
   }
@@ -339,8 +422,8 @@ export function createPlannerView(panel, ctx) {
   }
 
   return {
-    update() {},
-    clear() {},
+    update(r) { result = r; logCard.hidden = false; job.changed('plans'); },
+    clear() { result = null; logCard.hidden = true; clear(logOut); },
     refresh() { if (job.shown && figure) drawFigure(); },
     visible: (on) => job.visible(on),
   };

@@ -41,13 +41,19 @@ USAGE:
                  [--acf [--max-lag SECONDS]] [--json]
       Overlapping Allan deviation (the series as rate data) with χ² intervals; --acf adds the
       autocorrelation.
-  gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at zero|peak] [--json]
-  gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at zero|peak] [--json]
+  gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at largest|zero|peak] [--json]
+  gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at largest|zero|peak] [--json]
       The paper's PSD planner (eq. 4–6): W_rad_s, segment_s, n_segments, record_s.
   gpsnoise plan --model gm1 --beta B --beta-accuracy F [--dt S] [--monte-carlo RUNS [--seed S]] [--json]
       Record length for a relative standard deviation F of the fitted β (Cramér–Rao bound),
       optionally checked by Monte Carlo.
-  gpsnoise plan --figure [--eps-r R] [--at zero|peak]
+  gpsnoise plan FILE.nmea [--axis north|east|up] [--beta B] [--eps-b E] [--eps-r R] [--beta-accuracy F]
+               [--at largest|zero|peak] [--json]
+      The planners from a recorded log: its runs between gaps, its fitted β (or B), the
+      segments n_d and ε_r it gives, sd(β̂)/β at the bound, and how much more (gap-free) record
+      ε_r (default 0.2) and F (default 0.1) need. SR is taken where |SR| is larger (largest, the
+      default and conservative), at ω = 0 or at its peak.
+  gpsnoise plan --figure [--eps-r R] [--at largest|zero|peak]
       The curves of the paper's Fig. 1 (a)–(d) as JSON.
   gpsnoise fit --series FILE.csv --dt SECONDS | FILE.nmea --axis A [--model gm1|gm2|auto]
                [--white yes|no|auto] [--dt-model S] [--omega-max W] [PSD options] [--json]

@@ -292,6 +292,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = plan::PlanOptions::default();
     let (mut json, mut figure, mut mc_runs, mut seed, mut sigma) = (false, false, None, 1u64, 1.0);
+    let (mut file, mut axis, mut opts) = (None::<OsString>, Axis::North, LogOptions::default());
     let num = |p: &mut lexopt::Parser, name: &str| -> Result<Option<f64>, String> { Ok(Some(parse_f64(name, &value(p)?)?)) };
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
@@ -308,7 +309,8 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
                 o.at = match value(&mut p)?.as_str() {
                     "zero" => plan::At::Zero,
                     "peak" => plan::At::Peak,
-                    v => return Err(format!("--at wants zero or peak, got {v:?}")),
+                    "largest" => plan::At::Largest,
+                    v => return Err(format!("--at wants zero, peak or largest, got {v:?}")),
                 }
             }
             Long("beta-accuracy") => o.beta_accuracy = num(&mut p, "--beta-accuracy")?,
@@ -318,8 +320,17 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
             Long("sigma") => sigma = parse_f64("--sigma", &value(&mut p)?)?,
             Long("figure") => figure = true,
             Long("json") => json = true,
+            Long("axis") => {
+                let v = value(&mut p)?;
+                axis = Axis::parse(&v).filter(|a| a.unit() == "m").ok_or_else(|| format!("--axis wants north|east|up, got {v:?}"))?;
+            }
+            Long("ignore-checksums") => opts.ignore_checksums = true,
+            Value(v) if file.is_none() => file = Some(v),
             _ => return Err(arg.unexpected().to_string()),
         }
+    }
+    if let Some(file) = file {
+        return plan_log(load(Source::Log { file, axis, opts })?, &o, json);
     }
     if figure {
         let f = plan::figure(&plan::FigureOptions { eps_r: o.eps_r.unwrap_or(0.2), at: o.at, ..Default::default() });
@@ -353,7 +364,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
         match &r {
             plan::Plan::Psd(p) => {
-                writeln!(out, "model            {} (SR taken at {})", p.model, if p.at == plan::At::Zero { "ω = 0, conservative" } else { "its peak" })?;
+                writeln!(out, "model            {} (SR taken at {})", p.model, at_text(p))?;
                 writeln!(out, "SR               {:.6e} s² at ω = {:.6e} rad/s", p.sr_s2, p.omega_at_rad_s)?;
                 writeln!(out, "W                {:.6e} rad/s for ε_b = {}", p.w_rad_s, p.eps_b)?;
                 writeln!(out, "segment          {:.1} s ({})", p.segment_s, hms(p.segment_s))?;
@@ -534,5 +545,49 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     if !usable {
         return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Where the PSD planner took SR, and why.
+fn at_text(p: &plan::PsdPlan) -> &'static str {
+    match (p.at, p.at_asked) {
+        (plan::At::Zero, plan::At::Largest) => "ω = 0, where |SR| is larger: conservative",
+        (_, plan::At::Largest) => "its peak, where |SR| is larger: conservative",
+        (plan::At::Zero, _) => "ω = 0",
+        _ => "its peak",
+    }
+}
+
+/// `gpsnoise plan FILE`: the planners from a recorded axis.
+fn plan_log(input: Input, o: &plan::PlanOptions, json: bool) -> Result<ExitCode, String> {
+    let d = plan::LogPlanOptions::default();
+    let lo = plan::LogPlanOptions {
+        beta_per_s: o.beta_per_s.or(o.time_constant_s.map(|t| 1.0 / t)),
+        eps_b: o.eps_b.unwrap_or(d.eps_b),
+        eps_r: o.eps_r.unwrap_or(d.eps_r),
+        at: o.at,
+        beta_accuracy: o.beta_accuracy.unwrap_or(d.beta_accuracy),
+        ..d
+    };
+    let r = plan::log_plan(&input.x, input.dt_s, &lo).map_err(|e| format!("{}: {e}", input.what))?;
+    write_out(|out| {
+        if json {
+            serde_json::to_writer_pretty(&mut *out, &r)?;
+            return writeln!(out);
+        }
+        let src = match r.beta_source {
+            plan::BetaSource::Given => "given".to_string(),
+            plan::BetaSource::Fitted => format!("fitted, se {:.3e} /s", r.beta_per_s_se.unwrap_or(f64::NAN)),
+            plan::BetaSource::FittedUndetermined => "fitted, but this record does not determine it".to_string(),
+        };
+        writeln!(out, "{}", input.what)?;
+        writeln!(out, "record           {} samples in {} runs between gaps ({} present, longest run {})", r.n_present, r.n_runs, hms(r.present_s), hms(r.longest_run_s))?;
+        writeln!(out, "β                {:.6e} /s ({src})", r.beta_per_s)?;
+        writeln!(out, "segment          {} for ε_b = {} (SR taken at {})", hms(r.psd.segment_s), r.psd.eps_b, at_text(&r.psd))?;
+        writeln!(out, "this log         n_d = {} segments, ε_r = {:.3}", r.n_segments_log, r.eps_r_log)?;
+        writeln!(out, "for ε_r = {}     n_d = {}: {} more without gaps", r.psd.eps_r, r.psd.n_segments, hms(r.more_gap_free_s))?;
+        writeln!(out, "sd(β̂)/β          ≥ {:.3} now (Cramér–Rao, first order, no floor); {} for {}: {} more", r.beta_rel_sd_bound, hms(r.beta.record_s), r.beta.beta_accuracy, hms(r.beta_more_s))?;
+        Ok(())
+    })?;
     Ok(ExitCode::SUCCESS)
 }
