@@ -284,7 +284,7 @@ fn monte_carlo_nees_and_nis_within_chi2_bands_and_naive_far_outside() {
     let mut nees = vec![vec![0.0; checks.len()]; methods.len() + 1];
     let mut nis = vec![vec![0.0; checks.len()]; methods.len()];
     for seed in 0..runs {
-        let o = PaperSimOptions { seed: 1000 + seed, steps, methods: methods.clone(), smoother: true, ..Default::default() };
+        let o = PaperSimOptions { seed: 1000 + seed, steps, methods: methods.clone(), smoother: true, band_runs: 0, ..Default::default() };
         let s = paper::paper_sim(&o).unwrap();
         for (mi, r) in s.runs.iter().enumerate() {
             for (ci, &k) in checks.iter().enumerate() {
@@ -327,6 +327,34 @@ fn monte_carlo_nees_and_nis_within_chi2_bands_and_naive_far_outside() {
             }
         }
     }
+}
+
+/// The band of a mean NEES over one run (Monte Carlo of the exact filter) covers the hybrid's
+/// mean NEES of independent runs (seeds apart from the band's) about 95 % of the time, holds
+/// the expectation 3, and is far wider than χ²(3N)/N of N independent values; the mean-NIS band
+/// is χ²(2N)/N (Wilson–Hilferty here, independent of statrs).
+#[test]
+fn mean_nees_band_covers_independent_runs_and_mean_nis_band_is_chi2() {
+    let steps = 2000;
+    let base = PaperSimOptions { steps, methods: vec![Method::Hybrid], smoother: false, ..Default::default() };
+    let s = paper::paper_sim(&PaperSimOptions { band_runs: 400, ..base.clone() }).unwrap();
+    let [lo, hi] = s.mean_nees_band95.unwrap();
+    assert_eq!(s.mean_nees_band_runs, 400);
+    let naive = (chi2_quantile(3.0 * steps as f64, -1.96) / steps as f64, chi2_quantile(3.0 * steps as f64, 1.96) / steps as f64);
+    assert!(lo < 3.0 && hi > 3.0 && lo < naive.0 - 0.3 && hi > naive.1 + 0.3, "band {lo}..{hi} against χ²(3N)/N {naive:?}");
+    let n = 300;
+    let inside = (0..n)
+        .filter(|i| {
+            let r = paper::paper_sim(&PaperSimOptions { seed: 100_000 + i, band_runs: 0, ..base.clone() }).unwrap();
+            (lo..=hi).contains(&r.runs[0].mean_nees)
+        })
+        .count() as f64
+        / n as f64;
+    // 95 % of 300: binomial sd 1.3 %, and the band's own Monte Carlo error.
+    assert!((0.90..=0.99).contains(&inside), "coverage {inside}");
+    let [nlo, nhi] = s.mean_nis_band95;
+    let (wlo, whi) = (chi2_quantile(2.0 * steps as f64, -1.959964) / steps as f64, chi2_quantile(2.0 * steps as f64, 1.959964) / steps as f64);
+    assert!((nlo / wlo - 1.0).abs() < 1e-4 && (nhi / whi - 1.0).abs() < 1e-4, "{nlo}..{nhi} vs {wlo}..{whi}");
 }
 
 fn min_eig4(p: &Matrix4<f64>) -> (f64, f64) {

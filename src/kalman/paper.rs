@@ -47,7 +47,14 @@ pub struct PaperSimOptions {
     pub methods: Vec<Method>,
     /// Adds the RTS smoother on the hybrid's forward pass, as the run named "rts".
     pub smoother: bool,
+    /// Monte Carlo runs of the exact (hybrid) filter, seeds `seed + 1 …`, whose mean NEES give
+    /// the band of a mean NEES over this many steps (0: none). At most
+    /// [`MAX_BAND_STEPS`]/`steps` are run (but at least 20): [`PaperSim::mean_nees_band_runs`].
+    pub band_runs: usize,
 }
+
+/// Steps of the Monte Carlo band's runs together, beyond which fewer runs are made.
+pub const MAX_BAND_STEPS: usize = 2_000_000;
 
 impl Default for PaperSimOptions {
     fn default() -> Self {
@@ -66,6 +73,7 @@ impl Default for PaperSimOptions {
             eps: DEFAULT_EPS,
             methods: Method::ALL.to_vec(),
             smoother: true,
+            band_runs: 100,
         }
     }
 }
@@ -120,6 +128,16 @@ pub struct SimRun {
     /// NaN (null in JSON) for the smoother.
     pub mean_nis: f64,
     pub max_cond_innov: f64,
+    /// Share of the steps whose NEES is inside the per-step band [`NEES_BAND95`].
+    pub nees_inside: f64,
+    /// The mean NEES inside [`PaperSim::mean_nees_band95`] (None without the band, and for the
+    /// smoother: the band is the filter's).
+    pub mean_nees_inside: Option<bool>,
+    /// The mean NIS inside [`PaperSim::mean_nis_band95`] (None for the smoother).
+    pub mean_nis_inside: Option<bool>,
+    /// The largest |x̂ − x̂_hybrid| over the run in units of the hybrid's σ, per p, v, a (None
+    /// for the hybrid itself, or without it).
+    pub max_dev_sigma: Option<[f64; 3]>,
 }
 
 /// The whole simulation.
@@ -135,6 +153,49 @@ pub struct PaperSim {
     pub nees_band95: [f64; 2],
     pub nis_dof: usize,
     pub nis_band95: [f64; 2],
+    /// The 95 % band of the mean NEES over `steps` steps of an exact filter: the 2.5 % and
+    /// 97.5 % quantiles of the hybrid's mean NEES over `mean_nees_band_runs` Monte Carlo runs.
+    /// Not χ²(3N)/N: successive NEES values are correlated (the estimation error remembers the
+    /// Gauss–Markov error for about 1/(1 − Ψ) steps, often more than the run), so a mean over N
+    /// steps spreads far wider than one of N independent values. None without runs.
+    pub mean_nees_band95: Option<[f64; 2]>,
+    pub mean_nees_band_runs: usize,
+    /// The 95 % band of the mean NIS over the steps: χ²(2N)/N (an exact filter's innovations
+    /// are white, so here the N values are independent).
+    pub mean_nis_band95: [f64; 2],
+}
+
+/// The two-sided 95 % band of the mean of `n` independent χ²(`dof`) values: χ²(dof·n)/n.
+pub fn chi2_mean_band95(dof: usize, n: usize) -> [f64; 2] {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    match ChiSquared::new((dof * n) as f64) {
+        Ok(c) => [c.inverse_cdf(0.025) / n as f64, c.inverse_cdf(0.975) / n as f64],
+        Err(_) => [f64::NAN, f64::NAN],
+    }
+}
+
+/// The Monte Carlo band of the exact filter's mean NEES (see [`PaperSim::mean_nees_band95`]).
+fn mean_nees_band(o: &PaperSimOptions) -> Result<(Option<[f64; 2]>, usize), String> {
+    let runs = o.band_runs.min((MAX_BAND_STEPS / o.steps).max(20));
+    if runs == 0 {
+        return Ok((None, 0));
+    }
+    let setup = o.setup();
+    let mut means = Vec::with_capacity(runs);
+    for i in 0..runs {
+        let oi = PaperSimOptions { seed: o.seed.wrapping_add(1 + i as u64), ..o.clone() };
+        let (truth, z_pos, z_vel) = simulate_truth(&oi)?;
+        let rec = run_record(Method::Hybrid, &setup, &z_pos, &z_vel)?;
+        means.push(mean(&nees(&rec.estimates, &rec.p3, &truth)));
+    }
+    means.sort_by(f64::total_cmp);
+    // Type 7 quantiles (numpy's default).
+    let q = |p: f64| {
+        let h = p * (runs - 1) as f64;
+        let (lo, f) = (h.floor() as usize, h - h.floor());
+        means[lo] + f * (means[(lo + 1).min(runs - 1)] - means[lo])
+    };
+    Ok((Some([q(0.025), q(0.975)]), runs))
 }
 
 /// Draws the truth and the measurements (module docs).
@@ -194,7 +255,14 @@ fn finish(mut r: SimRun, p3: &[Matrix3<f64>], t: &Truth) -> SimRun {
     r.mean_nees = mean(&r.nees);
     r.mean_nis = if r.nis.is_empty() { f64::NAN } else { mean(&r.nis) };
     r.max_cond_innov = r.cond_innov.iter().copied().fold(f64::NAN, f64::max);
+    r.nees_inside = r.nees.iter().filter(|v| (NEES_BAND95[0]..=NEES_BAND95[1]).contains(*v)).count() as f64 / r.nees.len().max(1) as f64;
     r
+}
+
+/// The largest |x̂ − x̂_ref| in units of the reference's σ, per p, v, a.
+fn max_dev_sigma(e: &Estimates, reference: &Estimates) -> [f64; 3] {
+    let dev = |x: &[f64], r: &[f64], var: &[f64]| x.iter().zip(r).zip(var).map(|((a, b), v)| (a - b).abs() / v.sqrt()).fold(0.0, f64::max);
+    [dev(&e.p, &reference.p, &reference.var_p), dev(&e.v, &reference.v, &reference.var_v), dev(&e.a, &reference.a, &reference.var_a)]
 }
 
 /// Runs the simulation and every requested filter.
@@ -221,6 +289,19 @@ pub fn paper_sim(o: &PaperSimOptions) -> Result<PaperSim, String> {
         let r = SimRun { method: "rts".to_owned(), estimates: s.estimates, ..Default::default() };
         runs.push(finish(r, &s.p3, &truth));
     }
+    if let Some(h) = runs.iter().position(|r| r.method == Method::Hybrid.name()) {
+        let devs: Vec<_> = runs.iter().enumerate().map(|(i, r)| (i != h).then(|| max_dev_sigma(&r.estimates, &runs[h].estimates))).collect();
+        for (r, d) in runs.iter_mut().zip(devs) {
+            r.max_dev_sigma = d;
+        }
+    }
+    let (mean_nees_band95, mean_nees_band_runs) = mean_nees_band(o)?;
+    let mean_nis_band95 = chi2_mean_band95(2, o.steps);
+    for r in &mut runs {
+        // The band is the filter's; the smoother's errors remember differently.
+        r.mean_nees_inside = mean_nees_band95.filter(|_| r.method != "rts").map(|b| (b[0]..=b[1]).contains(&r.mean_nees));
+        r.mean_nis_inside = r.mean_nis.is_finite().then(|| (mean_nis_band95[0]..=mean_nis_band95[1]).contains(&r.mean_nis));
+    }
     Ok(PaperSim {
         options: o.clone(),
         t_s: (0..o.steps).map(|k| k as f64 * o.dt_s).collect(),
@@ -232,5 +313,8 @@ pub fn paper_sim(o: &PaperSimOptions) -> Result<PaperSim, String> {
         nees_band95: NEES_BAND95,
         nis_dof: 2,
         nis_band95: NIS_BAND95,
+        mean_nees_band95,
+        mean_nees_band_runs,
+        mean_nis_band95,
     })
 }

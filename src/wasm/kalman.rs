@@ -24,18 +24,30 @@ export interface KalmanEstimates { p: Float64Array; v: Float64Array; a: Float64A
   var_p: Float64Array; var_v: Float64Array; var_a: Float64Array }
 export interface PaperSimOptions { seed?: number; steps?: number; dt_s?: number; q?: number; d?: number;
   v?: number; psi?: number; x0?: [number, number, number]; p0?: [number, number, number]; eps?: number;
-  methods?: KalmanMethod[]; smoother?: boolean }
+  methods?: KalmanMethod[]; smoother?: boolean;
+  /** Monte Carlo runs of the exact filter for the band of a mean NEES (default 100; 0: none). */
+  band_runs?: number }
 /** One filter on the simulation; method "rts" is the smoother (no gains, NIS or conditioning). */
 export interface PaperSimRun extends KalmanEstimates {
   method: KalmanMethod | "rts";
   /** gain_rows × 2 per step, row-major (rows p, v, a[, e]; columns position, velocity). */
   gain_rows: number; gains: Float64Array; nis: Float64Array; cond_innov: Float64Array; nees: Float64Array;
   rms_p_m: number; rms_v_mps: number; rms_a_mps2: number; mean_nees: number; mean_nis: number | null;
-  max_cond_innov: number | null }
+  max_cond_innov: number | null;
+  /** Share of steps with NEES in the per-step χ²(3) band. */
+  nees_inside: number;
+  /** The mean NEES inside PaperSim.mean_nees_band95, the mean NIS inside mean_nis_band95 (null: no band / the smoother). */
+  mean_nees_inside: boolean | null; mean_nis_inside: boolean | null;
+  /** Largest |x̂ − x̂_hybrid|/σ_hybrid per p, v, a (null for the hybrid). */
+  max_dev_sigma: [number, number, number] | null }
 export interface PaperSim { options: Required<PaperSimOptions>; t_s: Float64Array;
   truth: { p: Float64Array; v: Float64Array; a: Float64Array; e: Float64Array };
   z_pos: Float64Array; z_vel: Float64Array; runs: PaperSimRun[];
-  nees_dof: number; nees_band95: [number, number]; nis_dof: number; nis_band95: [number, number] }
+  nees_dof: number; nees_band95: [number, number]; nis_dof: number; nis_band95: [number, number];
+  /** The band of a mean NEES over the run: Monte Carlo quantiles of the exact filter's mean NEES (the values are correlated). */
+  mean_nees_band95: [number, number] | null; mean_nees_band_runs: number;
+  /** The band of a mean NIS: χ²(2N)/N. */
+  mean_nis_band95: [number, number] }
 type PerAxis<T> = { north?: T; east?: T; up?: T };
 /** Options of `filterLog` (as `gpsnoise filter`): models by hand per axis (else identified, else
  *  the paper's Table 2 with a warning), jerk PSD q (m²/s⁵, default 1e-4), prior variances of
@@ -144,9 +156,13 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_param_type = "PaperSimOptions | undefi
             ("mean_nees", r.mean_nees),
             ("mean_nis", r.mean_nis),
             ("max_cond_innov", r.max_cond_innov),
+            ("nees_inside", r.nees_inside),
         ] {
             set(&o, k, &num(v));
         }
+        set(&o, "mean_nees_inside", &to_js(&r.mean_nees_inside)?);
+        set(&o, "mean_nis_inside", &to_js(&r.mean_nis_inside)?);
+        set(&o, "max_dev_sigma", &to_js(&r.max_dev_sigma)?);
         runs.push(&o);
     }
     set(&out, "runs", &runs.into());
@@ -154,6 +170,9 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_param_type = "PaperSimOptions | undefi
     set(&out, "nees_band95", &to_js(&s.nees_band95)?);
     set(&out, "nis_dof", &JsValue::from_f64(s.nis_dof as f64));
     set(&out, "nis_band95", &to_js(&s.nis_band95)?);
+    set(&out, "mean_nees_band95", &to_js(&s.mean_nees_band95)?);
+    set(&out, "mean_nees_band_runs", &JsValue::from_f64(s.mean_nees_band_runs as f64));
+    set(&out, "mean_nis_band95", &to_js(&s.mean_nis_band95)?);
     Ok(out)
 }
 

@@ -44,6 +44,10 @@ function checkAgainstCore(out) {
   const s = core.paperSim(options);
   same(out.get('kf.nees_band95.low'), s.nees_band95[0], 'NEES band low');
   same(out.get('kf.nees_band95.high'), s.nees_band95[1], 'NEES band high');
+  same(out.get('kf.mean_nees_band.low'), s.mean_nees_band95[0], 'mean-NEES band low');
+  same(out.get('kf.mean_nees_band.high'), s.mean_nees_band95[1], 'mean-NEES band high');
+  same(out.get('kf.nis_mean_band.low'), s.mean_nis_band95[0], 'mean-NIS band low');
+  same(out.get('kf.nis_mean_band.high'), s.mean_nis_band95[1], 'mean-NIS band high');
   const byMethod = Object.fromEntries(s.runs.map((r) => [r.method, r]));
   assert.deepEqual(Object.keys(byMethod).sort(), [...METHODS].sort(), 'the core ran every filter and the smoother');
   const [lo, hi] = s.nees_band95;
@@ -55,6 +59,9 @@ function checkAgainstCore(out) {
     let inside = 0;
     for (const v of r.nees) if (v >= lo && v <= hi) inside++;
     same(out.get(`${b}.nees_inside`), inside / r.nees.length, `${b}.nees_inside`);
+    // The verdicts are the core's bands applied to the core's means.
+    const [mlo, mhi] = s.mean_nees_band95;
+    assert.equal(out.get(`${b}.nees_ok`), m === 'rts' ? '' : String(r.mean_nees >= mlo && r.mean_nees <= mhi), `${b}.nees_ok`);
     if (m !== 'hybrid') {
       const h = byMethod.hybrid;
       let mx = 0;
@@ -105,10 +112,16 @@ test('the Teaching view: the paper\'s simulation with every filter, numbers equa
     assert.ok(naive > 10 * hi, `naive mean NEES ${naive} far above the band's upper end ${hi}`);
     assert.equal(out.get('kf.naive.nees_ok'), 'false');
     assert.equal((await shownText(page, 'teaching', 'kf.naive.nees_ok')).toLowerCase(), 'outside', 'the naive row says outside');
+    // The band of a mean over the run (Monte Carlo of the exact filter) holds the exact filter's
+    // expectation 3 and is far wider than χ²(3N)/N of N independent values (≈ 3 ± 0.04 here):
+    // successive NEES values are correlated.
+    const mlo = out.get('kf.mean_nees_band.low'), mhi = out.get('kf.mean_nees_band.high');
+    assert.ok(mlo < 3 && mhi > 3 && mhi - mlo > 1, `mean-NEES band ${mlo} – ${mhi}`);
     for (const m of CORRECT) {
       const v = out.get(`kf.${m}.mean_nees`);
       assert.ok(v >= lo && v <= hi, `${m}: mean NEES ${v} inside ${lo} – ${hi}`);
-      assert.equal(out.get(`kf.${m}.nees_ok`), 'true', `${m} verdict`);
+      assert.ok(v >= mlo && v <= mhi, `${m}: mean NEES ${v} inside the band of a mean ${mlo} – ${mhi}`);
+      assert.equal(out.get(`kf.${m}.nees_ok`), m === 'rts' ? '' : 'true', `${m} verdict (the smoother has none: the band is the filter's)`);
       assert.ok(out.get(`kf.${m}.nees_inside`) > 0.85, `${m}: most steps inside the band`);
     }
     assert.ok(out.get('kf.naive.nees_inside') < 0.05, 'naive: almost no step inside the band');
@@ -166,6 +179,20 @@ test('the Teaching view: the paper\'s simulation with every filter, numbers equa
     assert.equal(o.dt_s, 0.1);
     same(-Math.log(o.psi) / o.dt_s, -Math.log(0.999925) / 0.05, 'β kept when Δt moves', 1e-9);
     checkAgainstCore(out);
+
+    // Ψ = 0: a white error; β is not left at its old value, and the line under the form says so.
+    await recompute(page, 'teaching', () => page.locator('#tv-psi').fill('0'));
+    assert.equal(await page.locator('#tv-beta').inputValue(), '', 'β is empty for Ψ = 0 (β = ∞)');
+    assert.match(await page.locator('#tv-derived').innerText(), /Ψ = 0: β = ∞, the position error is white/);
+    checkAgainstCore(await outputs(page, 'teaching'));
+
+    // No filter ticked: the charts say why they show no filter.
+    const boxes = page.locator('#view-teaching input[name="tv-method"]');
+    assert.ok(await page.locator('#view-teaching .tv-none-shown').isHidden());
+    for (let i = 0; i < await boxes.count(); i++) await boxes.nth(i).uncheck();
+    assert.ok(await page.locator('#view-teaching .tv-none-shown').isVisible(), 'the notice shows with every filter unticked');
+    await boxes.first().check();
+    assert.ok(await page.locator('#view-teaching .tv-none-shown').isHidden());
 
     // A bad value: an error shown, nothing run.
     await page.locator('#tv-psi').fill('1.5');

@@ -54,6 +54,7 @@ export function createTeachingView(panel, ctx) {
     return f;
   }
 
+  const noneShown = h('p', { class: 'field-error tv-none-shown', hidden: true, attrs: { role: 'status' }, text: 'No filter is ticked: the charts below show only the truth and the measurements. Tick a filter above to draw it (the table has them all).' });
   const form = h('form', { class: 'tv-form', attrs: { 'aria-label': 'Simulation parameters', novalidate: true } },
     h('div', { class: 'field-group' },
       logField('tv-q', 'q', 'q (m²/s⁵)', PAPER.q, 'jerk noise PSD; the paper: 0.001²'),
@@ -77,7 +78,8 @@ export function createTeachingView(panel, ctx) {
       METHODS.map((m) => h('label', { class: 'tv-method' },
         h('input', { type: 'checkbox', name: 'tv-method', value: m.id, checked: !HIDDEN.has(m.id) }),
         h('span', { class: ['key', `kf-key-${m.id}`] }), m.label)),
-      h('p', { class: 'field-help tv-methods-help', text: 'Every filter runs and is in the table. Bryson–Henrikson and augmented are hidden in the charts at first: they lie exactly on the hybrid.' })),
+      h('p', { class: 'field-help tv-methods-help', text: 'Every filter runs and is in the table. Bryson–Henrikson and augmented are hidden in the charts at first: they lie exactly on the hybrid.' }),
+      noneShown),
     h('div', { class: 'field-row' },
       h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'tv-reset', text: 'The paper\u2019s values' }),
       h('p', { class: 'tv-derived', id: 'tv-derived', attrs: { 'aria-live': 'polite' } })),
@@ -127,6 +129,7 @@ export function createTeachingView(panel, ctx) {
   function syncBetaFromPsi() {
     const psi = val('tv-psi'), dt = val('tv-dt');
     if (psi > 0 && psi < 1 && dt > 0) setPair('tv-beta', roundSig(-Math.log(psi) / dt, 6));
+    else if (psi === 0) $('tv-beta').value = ''; // Ψ = 0: β = ∞, a white error (said under the form)
   }
   function syncRanges() {
     for (const id of ['tv-q', 'tv-d', 'tv-v', 'tv-beta', 'tv-dt', 'tv-steps']) {
@@ -211,6 +214,10 @@ export function createTeachingView(panel, ctx) {
     const beta = -Math.log(o.psi) / o.dt_s;
     const sdE = Math.sqrt(o.v / (1 - o.psi * o.psi));
     const T = o.steps * o.dt_s;
+    if (o.psi === 0) {
+      el.textContent = `Ψ = 0: β = \u221e, the position error is white (σ_e = \u221aV = ${formatSci(sdE, 4)} m, new at every step) \u00b7 duration ${formatSpan(T)} \u00b7 ${formatSci(1 / o.dt_s, 4)} Hz`;
+      return;
+    }
     el.textContent = `β = ${formatSci(beta, 4)} /s (time constant ${formatSpan(1 / beta)}) \u00b7 stationary σ_e = √(V/(1−Ψ²)) = ${formatSci(sdE, 4)} m \u00b7 duration ${formatSpan(T)} = ${formatSci(T * beta, 3)} time constants \u00b7 ${formatSci(1 / o.dt_s, 4)} Hz`;
   }
 
@@ -259,6 +266,7 @@ export function createTeachingView(panel, ctx) {
       if (ch.gainChart) continue;
       for (const cb of boxes) ch.setGroupVisible(cb.value, cb.checked);
     }
+    noneShown.hidden = boxes.some((cb) => cb.checked);
   }
 
   function render() {

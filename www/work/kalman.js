@@ -2,9 +2,10 @@
 //
 // teachingSim(core, options): runs the core's paperSim(options) (the paper's section 4 simulation
 // with every requested filter) and returns what the page shows: every scalar of the core at full
-// precision, a few derived from its arrays (share of steps whose NEES is inside the χ²(3) band,
-// the largest difference from the hybrid in units of its σ), and the series min/max-decimated to
-// at most 2·buckets points (the page never receives the 100 000-step arrays themselves).
+// precision (the share of steps whose NEES is inside the χ²(3) band, the largest difference from
+// the hybrid in units of its σ and the bands of the mean NEES and NIS are the core's too), and the
+// series min/max-decimated to at most 2·buckets points (the page never receives the 100 000-step
+// arrays themselves).
 //
 // filterLogDisplay(core, bytes, options): runs the core's filterLog(bytes, options) and returns
 // the same result with each axis' columns decimated for the charts and its scalars untouched.
@@ -24,7 +25,6 @@ export function teachingSim(core, options) {
   const t = f64(s.t_s);
   const truth = { p: f64(s.truth.p), v: f64(s.truth.v), a: f64(s.truth.a), e: f64(s.truth.e) };
   const band = Array.from(s.nees_band95, Number);
-  const hybrid = s.runs.find((r) => r.method === 'hybrid');
   const cols = {
     truth_p: truth.p, truth_v: truth.v, truth_a: truth.a, truth_e: truth.e,
     z_pos: f64(s.z_pos), z_vel: f64(s.z_vel),
@@ -48,24 +48,12 @@ export function teachingSim(core, options) {
         for (let j = 0; j < 2; j++) cols[`${m}.k${i}${j}`] = t.map((_, k) => g[k * rows * 2 + i * 2 + j]);
       }
     }
-    let inside = 0;
-    for (let k = 0; k < nees.length; k++) if (nees[k] >= band[0] && nees[k] <= band[1]) inside++;
-    // The largest |x̂ − x̂_hybrid| over the run, in units of the hybrid's σ (per quantity).
-    const dev = {};
-    if (hybrid && m !== 'hybrid') {
-      for (const q of ['p', 'v', 'a']) {
-        const hp = f64(hybrid[q]), hv = f64(hybrid[`var_${q}`]);
-        let mx = 0;
-        for (let k = 0; k < hp.length; k++) mx = Math.max(mx, Math.abs(est[q][k] - hp[k]) / Math.sqrt(hv[k]));
-        dev[q] = mx;
-      }
-    }
     runs.push({
       method: m, gain_rows: rows,
       rms_p_m: num(r.rms_p_m), rms_v_mps: num(r.rms_v_mps), rms_a_mps2: num(r.rms_a_mps2),
       mean_nees: num(r.mean_nees), mean_nis: num(r.mean_nis), max_cond_innov: num(r.max_cond_innov),
-      nees_inside: nees.length ? inside / nees.length : null,
-      max_dev_sigma: hybrid && m !== 'hybrid' ? dev : null,
+      nees_inside: num(r.nees_inside), mean_nees_inside: r.mean_nees_inside ?? null, mean_nis_inside: r.mean_nis_inside ?? null,
+      max_dev_sigma: r.max_dev_sigma ? { p: r.max_dev_sigma[0], v: r.max_dev_sigma[1], a: r.max_dev_sigma[2] } : null,
       final_sd: { p: sd.p[sd.p.length - 1], v: sd.v[sd.v.length - 1], a: sd.a[sd.a.length - 1] },
     });
   }
@@ -73,6 +61,8 @@ export function teachingSim(core, options) {
   return {
     options: s.options, steps: t.length, dt_s: Number(s.options.dt_s),
     nees_dof: Number(s.nees_dof), nees_band95: band, nis_dof: Number(s.nis_dof), nis_band95: Array.from(s.nis_band95, Number),
+    mean_nees_band95: s.mean_nees_band95 ? Array.from(s.mean_nees_band95, Number) : null, mean_nees_band_runs: Number(s.mean_nees_band_runs),
+    mean_nis_band95: Array.from(s.mean_nis_band95, Number),
     runs, series,
   };
 }

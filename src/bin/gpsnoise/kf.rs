@@ -179,6 +179,7 @@ fn paper_sim_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, St
                 }
             }
             "no-smoother" => o.smoother = false,
+            "band-runs" => o.band_runs = value(&mut p, "--band-runs")?.trim().parse().map_err(|_| "--band-runs wants a non-negative integer")?,
             "csv" => format = Format::Csv,
             "json" => format = Format::Json,
             _ => return Err(format!("invalid option '--{name}'")),
@@ -256,17 +257,22 @@ fn write_sim_text(w: &mut dyn Write, s: &paper::PaperSim) -> std::io::Result<()>
         o.v,
         o.psi
     )?;
-    writeln!(w, "{:<18} {:>10} {:>12} {:>13} {:>10} {:>9} {:>11}", "method", "RMS p (m)", "RMS v (m/s)", "RMS a (m/s²)", "mean NEES", "mean NIS", "max cond Σ")?;
+    writeln!(w, "{:<18} {:>10} {:>12} {:>13} {:>10} {:>9} {:>9} {:>11}", "method", "RMS p (m)", "RMS v (m/s)", "RMS a (m/s²)", "mean NEES", "in band", "mean NIS", "max cond Σ")?;
     for r in &s.runs {
         let opt = |x: f64, prec: usize| if x.is_finite() { format!("{x:.prec$}") } else { "–".into() };
         writeln!(
             w,
-            "{:<18} {:>10.4} {:>12.5} {:>13.6} {:>10} {:>9} {:>11}",
+            "{:<18} {:>10.4} {:>12.5} {:>13.6} {:>10} {:>9} {:>9} {:>11}",
             r.method,
             r.rms_p_m,
             r.rms_v_mps,
             r.rms_a_mps2,
             opt(r.mean_nees, 2),
+            match r.mean_nees_inside {
+                Some(true) => "yes",
+                Some(false) => "NO",
+                None => "–",
+            },
             opt(r.mean_nis, 2),
             opt(r.max_cond_innov, 1)
         )?;
@@ -275,7 +281,11 @@ fn write_sim_text(w: &mut dyn Write, s: &paper::PaperSim) -> std::io::Result<()>
         w,
         "NEES of p, v, a per step: χ²({}), 95 % band {}..{}; NIS: χ²({}), {}..{}",
         s.nees_dof, s.nees_band95[0], s.nees_band95[1], s.nis_dof, s.nis_band95[0], s.nis_band95[1]
-    )
+    )?;
+    if let Some(b) = s.mean_nees_band95 {
+        writeln!(w, "mean NEES over {} steps: 95 % band {:.3}..{:.3} (the exact filter's mean NEES over {} Monte Carlo runs: successive NEES values are correlated)", s.options.steps, b[0], b[1], s.mean_nees_band_runs)?;
+    }
+    writeln!(w, "mean NIS over {} steps: 95 % band {:.4}..{:.4} (χ²(2N)/N)", s.options.steps, s.mean_nis_band95[0], s.mean_nis_band95[1])
 }
 
 /// `gpsnoise filter FILE.nmea [--json|--csv] [options]`: every axis of a log filtered

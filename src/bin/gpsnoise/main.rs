@@ -68,10 +68,12 @@ USAGE:
       and writes p,v,a,var_p,var_v,var_a per step. The paper's section 4 model: q jerk PSD
       (m²/s⁵), D velocity noise variance, V Gauss-Markov driving noise variance, PSI = e^(−βΔt);
       defaults x0 = 0, p0 = 1,0.01,0.0001, eps = 1e-9 m² (augmented filter only).
-  gpsnoise paper-sim [--seed S] [--steps N] [--method M[,M…]] [--no-smoother] [--csv|--json]
-                     [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
+  gpsnoise paper-sim [--seed S] [--steps N] [--method M[,M…]] [--no-smoother] [--band-runs R]
+                     [--csv|--json] [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
       The paper's section 4 simulation (seed 1, 20 000 steps, its parameters by default) with
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
+      The band of a mean NEES over the run comes from R (default 100) Monte Carlo runs of the
+      exact filter (seeds S+1…; successive NEES values are correlated); --band-runs 0: none.
   gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
                   [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
                   [--reference LAT,LON,H] [--ignore-checksums]

@@ -6,20 +6,18 @@ import { h, clear } from '../../ui/dom.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../../ui/format.js';
 import { math } from '../../ui/math.js';
 import { colHead, dataTable } from '../../ui/widgets.js';
-import { METHOD, chi2MeanBand } from './methods.js';
+import { METHOD } from './methods.js';
 
 /** The filters side by side (RMS, claimed σ, NEES/NIS and their χ² verdicts) into `host`. */
 export function renderTable(host, sim) {
   clear(host);
-  const band = sim.nees_band95;
-  const nisBand = chi2MeanBand(sim.nis_dof, sim.steps);
+  const meanBand = sim.mean_nees_band95;
+  const nisBand = sim.mean_nis_band95;
   const f4 = (x) => formatSci(x, 4);
   const verdict = (path, ok) => h('td', { class: ['tv-verdict', ok == null ? 'missing' : ok ? 'ok' : 'bad'], dataset: { out: path, value: ok == null ? '' : String(ok) }, text: ok == null ? '\u2014' : ok ? 'inside' : 'outside' });
   const rows = sim.runs.map((r) => {
     const m = METHOD[r.method] || { label: r.method };
     const base = `kf.${r.method}`;
-    const neesOk = r.mean_nees == null ? null : r.mean_nees >= band[0] && r.mean_nees <= band[1];
-    const nisOk = r.mean_nis == null ? null : r.mean_nis >= nisBand[0] && r.mean_nis <= nisBand[1];
     const dev = r.max_dev_sigma?.p;
     return h('tr', { class: [`tv-row-${r.method}`], dataset: { method: r.method } },
       h('th', { scope: 'row' }, h('span', { class: ['key', `kf-key-${r.method}`] }), ` ${m.label}`),
@@ -28,10 +26,10 @@ export function renderTable(host, sim) {
       outCell(`${base}.rms_a_mps2`, r.rms_a_mps2, f4(r.rms_a_mps2)),
       outCell(`${base}.final_sd_p_m`, r.final_sd.p, f4(r.final_sd.p)),
       outCell(`${base}.mean_nees`, r.mean_nees, f4(r.mean_nees), { className: 'emph' }),
-      verdict(`${base}.nees_ok`, neesOk),
+      verdict(`${base}.nees_ok`, r.mean_nees_inside),
       outCell(`${base}.nees_inside`, r.nees_inside, `${formatSci(100 * r.nees_inside, 3)} %`),
       outCell(`${base}.mean_nis`, r.mean_nis, f4(r.mean_nis)),
-      verdict(`${base}.nis_ok`, nisOk),
+      verdict(`${base}.nis_ok`, r.mean_nis_inside),
       outCell(`${base}.dev_p_sigma`, dev, formatSci(dev, 2)),
       outCell(`${base}.max_cond_innov`, r.max_cond_innov, formatSci(r.max_cond_innov, 3)));
   });
@@ -40,8 +38,11 @@ export function renderTable(host, sim) {
     className: 'tv-compare',
     caption: [
       `${formatInt(sim.steps)} steps of ${formatSci(sim.dt_s, 3)} s, seed ${sim.options.seed}. NEES band (χ²(${sim.nees_dof}), 95 %, per step): `,
-      h('span', { class: 'num', dataset: { out: 'kf.nees_band95.low', value: String(band[0]) }, text: f4(band[0]) }), ' \u2013 ',
-      h('span', { class: 'num', dataset: { out: 'kf.nees_band95.high', value: String(band[1]) }, text: f4(band[1]) }),
+      h('span', { class: 'num', dataset: { out: 'kf.nees_band95.low', value: String(sim.nees_band95[0]) }, text: f4(sim.nees_band95[0]) }), ' \u2013 ',
+      h('span', { class: 'num', dataset: { out: 'kf.nees_band95.high', value: String(sim.nees_band95[1]) }, text: f4(sim.nees_band95[1]) }),
+      ...(meanBand ? [`; band of the mean NEES over ${formatInt(sim.steps)} steps (95 %, the exact filter's mean NEES over ${formatInt(sim.mean_nees_band_runs)} Monte Carlo runs: successive NEES values are correlated, so this is far wider than χ²(${sim.nees_dof * sim.steps})/${sim.steps}): `,
+        h('span', { class: 'num', dataset: { out: 'kf.mean_nees_band.low', value: String(meanBand[0]) }, text: f4(meanBand[0]) }), ' \u2013 ',
+        h('span', { class: 'num', dataset: { out: 'kf.mean_nees_band.high', value: String(meanBand[1]) }, text: f4(meanBand[1]) })] : []),
       `; band of the mean NIS (χ²(${2 * sim.steps})/${sim.steps}, 95 %): `,
       h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.low', value: String(nisBand[0]) }, text: f4(nisBand[0]) }), ' \u2013 ',
       h('span', { class: 'num', dataset: { out: 'kf.nis_mean_band.high', value: String(nisBand[1]) }, text: f4(nisBand[1]) }),
@@ -53,7 +54,7 @@ export function renderTable(host, sim) {
       col('RMS a (m/s²)', 'Root mean square of the acceleration estimate\u2019s error'),
       col('σ_{p} claimed, last step (m)', 'The filter\u2019s own standard deviation of p at the last step'),
       col('mean NEES', 'Mean over the steps of the normalised estimation error squared (3 for an exact filter)'),
-      col('in band?', 'Mean NEES inside the per-step 95 % band of χ²(3)', ''),
+      col('in band?', 'Mean NEES inside the 95 % band of a mean over this many steps (Monte Carlo of the exact filter); the smoother is not tested against the filter\u2019s band', ''),
       col('steps in band', 'Share of steps whose NEES is inside the band (about 95 % for an exact filter)'),
       col('mean NIS', 'Mean normalised innovation squared (2 for an exact filter)'),
       col('in band?', 'Mean NIS inside the 95 % band of its mean over N steps', ''),
@@ -68,7 +69,7 @@ export function renderNotes(host, sim) {
   clear(host);
   const by = Object.fromEntries(sim.runs.map((r) => [r.method, r]));
   const band = sim.nees_band95;
-  const nisBand = chi2MeanBand(sim.nis_dof, sim.steps);
+  const nisBand = sim.mean_nis_band95;
   const f = (x, d = 4) => formatSci(x, d);
   const li = (cls, ...parts) => host.append(h('li', { class: cls }, parts.map((p) => (typeof p === 'string' ? math(p) : p))));
   const hy = by.hybrid, bh = by['bryson-henrikson'], au = by.augmented, nv = by.naive, pr = by['hybrid-printed'], rts = by.rts;
@@ -79,7 +80,8 @@ export function renderNotes(host, sim) {
     li('tv-note-same', 'The same filter three ways. RMS position error: ', parts, `. Largest difference from the hybrid's estimate: ${devs}. Derived right, augmentation plus differencing, Bryson\u2013Henrikson differencing and augmentation with the perfect measurement compute the same conditional mean E[x(k) | z(0..k)].`);
   }
   if (nv) {
-    li('tv-note-naive', `The naive filter is far outside its band: mean NEES ${f(nv.mean_nees)}, ${f(nv.mean_nees / band[1], 3)}× the band's upper end ${f(band[1])}; ${f(100 * nv.nees_inside, 3)} % of its steps are inside. At the last step it claims σ_{p} = ${f(nv.final_sd.p, 3)} m while its RMS error is ${f(nv.rms_p_m, 3)} m: treating a correlated error as white averages it away as if each epoch were new information.`);
+    const top = (sim.mean_nees_band95 ?? band)[1];
+    li('tv-note-naive', `The naive filter is far outside its band: mean NEES ${f(nv.mean_nees)}, ${f(nv.mean_nees / top, 3)}× the upper end ${f(top)} of the band ${sim.mean_nees_band95 ? 'of a mean over the run' : 'per step'}; ${f(100 * nv.nees_inside, 3)} % of its steps are inside the per-step band. At the last step it claims σ_{p} = ${f(nv.final_sd.p, 3)} m while its RMS error is ${f(nv.rms_p_m, 3)} m: treating a correlated error as white averages it away as if each epoch were new information.`);
   }
   if (pr) {
     const nisOut = pr.mean_nis < nisBand[0] || pr.mean_nis > nisBand[1];
