@@ -1,5 +1,5 @@
 //! Binding of gridding, spectra, Allan deviation, autocorrelation and the planner: `onGrid`,
-//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planMonteCarlo`, `planFigure`. Columns come back as
+//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planLog`, `planMonteCarlo`, `planFigure`. Columns come back as
 //! `Float64Array`s; everything else is the object `gpsnoise … --json` prints.
 
 use js_sys::{Float64Array, Object};
@@ -39,10 +39,10 @@ export interface Allan { convention: string; dt_s: number; confidence: number; t
   ci_low: Float64Array; ci_high: Float64Array; n: Float64Array; edf: Float64Array; edf_rule: string }
 export interface Acf { convention: string; dt_s: number; lag_s: Float64Array; acf: Float64Array; n: number; band95: number }
 export interface PlanOptions { model?: "gm1" | "gm2"; beta_per_s?: number; time_constant_s?: number; zeta?: number;
-  omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "zero" | "peak";
+  omega_n_rad_s?: number; a?: number; b?: number; eps_b?: number; eps_r?: number; at?: "largest" | "zero" | "peak";
   beta_accuracy?: number; dt_s?: number }
 /** What `plan` returns without `beta_accuracy`: the PSD planner (eq. 4–6). */
-export interface PsdPlan { model: ModelKind; at: "zero" | "peak"; omega_at_rad_s: number; sr_s2: number; eps_b: number;
+export interface PsdPlan { model: ModelKind; at: "zero" | "peak"; at_asked: "largest" | "zero" | "peak"; omega_at_rad_s: number; sr_s2: number; eps_b: number;
   eps_r: number; W_rad_s: number; segment_s: number; n_segments: number; record_s: number }
 /** What `plan` returns with `beta_accuracy`: the record for sd(β̂)/β, from the Cramér–Rao bound. */
 export interface BetaPlan { model: ModelKind; beta_per_s: number; beta_accuracy: number; dt_s: number; bound: "cramer_rao";
@@ -51,15 +51,23 @@ export interface MonteCarloOptions { beta_per_s?: number; sigma_m?: number; dt_s
 /** sd(β̂)/β over the runs (95 % interval) beside the bound; `failed` runs gave no β. */
 export interface MonteCarlo { runs: number; failed: number; beta_mean_per_s: number; rel_sd: number; rel_sd_ci_low: number;
   rel_sd_ci_high: number; bound_rel_sd: number; estimator: string }
-export interface FigureOptions { eps_r?: number; at?: "zero" | "peak"; a?: number; b?: number; omega_n_rad_s?: number }
+export interface FigureOptions { eps_r?: number; at?: "largest" | "zero" | "peak"; a?: number; b?: number; omega_n_rad_s?: number }
 /** The paper's Fig. 1 (a)–(d): SR against the time constant, record against ε_b per time constant,
  *  SR against ζ, record against ε_b per ζ. */
 export interface PlanFigure {
   a: { time_constant_s: number[]; sr_zero_s2: number[]; sr_peak_s2: number[] };
-  b: { eps_b: number[]; eps_r: number; at: "zero" | "peak"; curves: { time_constant_s: number; record_s: number[] }[] };
+  b: { eps_b: number[]; eps_r: number; at: "largest" | "zero" | "peak"; curves: { time_constant_s: number; record_s: number[] }[] };
   c: { zeta: number[]; omega_n_rad_s: number; a: number; b: number; sr_zero_s2: number[]; sr_peak_s2: number[] };
-  d: { eps_b: number[]; eps_r: number; at: "zero" | "peak"; omega_n_rad_s: number; curves: { zeta: number; record_s: number[] }[] };
+  d: { eps_b: number[]; eps_r: number; at: "largest" | "zero" | "peak"; omega_n_rad_s: number; curves: { zeta: number; record_s: number[] }[] };
 }
+/** Options of `planLog`: β by hand (default: the record's first-order fit), ε_b 0.01, ε_r 0.2, accuracy 0.1. */
+export interface LogPlanOptions { beta_per_s?: number; eps_b?: number; eps_r?: number; at?: "largest" | "zero" | "peak";
+  beta_accuracy?: number; psd?: PsdOptions; fit?: FitOptions }
+/** What `planLog` returns: what a recorded axis gives the planners and what more it needs. */
+export interface LogPlan { dt_s: number; n_present: number; n_runs: number; longest_run_s: number; present_s: number;
+  beta_per_s: number; beta_per_s_se: number | null; beta_source: "given" | "fitted" | "fitted_undetermined";
+  psd: PsdPlan; segment_samples: number; n_segments_log: number; eps_r_log: number | null; more_gap_free_s: number;
+  beta_rel_sd_bound: number; beta: BetaPlan; beta_more_s: number }
 "#;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -157,6 +165,14 @@ pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_ty
 pub fn plan(#[wasm_bindgen(unchecked_param_type = "PlanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: plan::PlanOptions = options(options_js)?;
     to_js(&plan::plan(&o).map_err(|e| JsError::new(&e))?)
+}
+
+/// The planners applied to a recorded axis on its grid (NaN = gap): the object of
+/// `gpsnoise plan FILE --json` (what the record gives, what more it needs).
+#[wasm_bindgen(js_name = planLog, unchecked_return_type = "LogPlan")]
+pub fn plan_log(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "LogPlanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: plan::LogPlanOptions = options(options_js)?;
+    to_js(&plan::log_plan(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
 }
 
 /// Monte Carlo check of the β planner: `{beta_per_s, sigma_m, dt_s, record_s, runs, seed}`.

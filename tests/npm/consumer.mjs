@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import {
-  initSync, version, summarize, LogReader, simulateLog, axisOnGrid, psd, allan, acf, plan, planMonteCarlo, planFigure,
+  initSync, version, summarize, LogReader, simulateLog, axisOnGrid, psd, allan, acf, plan, planLog, planMonteCarlo, planFigure,
   analyze, fit, table2, kalman, paperSim, filterLog,
 } from 'gpsnoise';
 
@@ -33,6 +33,7 @@ const typed = {
   PsdPlan: plan({ model: 'gm2', zeta: 0.7, omega_n_rad_s: 0.05, eps_b: 0.1, eps_r: 0.2 }),
   BetaPlan: plan({ model: 'gm1', beta_per_s: 0.002, beta_accuracy: 0.1 }),
   MonteCarlo: planMonteCarlo({ beta_per_s: 0.01, record_s: 2000, runs: 5, seed: 1 }), PlanFigure: planFigure(),
+  LogPlan: planLog(white, input.dt_s, { beta_per_s: 0.01 }),
   KalmanEstimates: kalman('hybrid', k.params, Float64Array.from(k.z_pos), Float64Array.from(k.z_vel)),
   PaperSim: paperSim({ steps: 50 }), FilterLog: filterLog(bytes),
 };

@@ -41,13 +41,19 @@ USAGE:
                  [--acf [--max-lag SECONDS]] [--json]
       Overlapping Allan deviation (the series as rate data) with χ² intervals; --acf adds the
       autocorrelation.
-  gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at zero|peak] [--json]
-  gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at zero|peak] [--json]
+  gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at largest|zero|peak] [--json]
+  gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at largest|zero|peak] [--json]
       The paper's PSD planner (eq. 4–6): W_rad_s, segment_s, n_segments, record_s.
   gpsnoise plan --model gm1 --beta B --beta-accuracy F [--dt S] [--monte-carlo RUNS [--seed S]] [--json]
       Record length for a relative standard deviation F of the fitted β (Cramér–Rao bound),
       optionally checked by Monte Carlo.
-  gpsnoise plan --figure [--eps-r R] [--at zero|peak]
+  gpsnoise plan FILE.nmea [--axis north|east|up] [--beta B] [--eps-b E] [--eps-r R] [--beta-accuracy F]
+               [--at largest|zero|peak] [--json]
+      The planners from a recorded log: its runs between gaps, its fitted β (or B), the
+      segments n_d and ε_r it gives, sd(β̂)/β at the bound, and how much more (gap-free) record
+      ε_r (default 0.2) and F (default 0.1) need. SR is taken where |SR| is larger (largest, the
+      default and conservative), at ω = 0 or at its peak.
+  gpsnoise plan --figure [--eps-r R] [--at largest|zero|peak]
       The curves of the paper's Fig. 1 (a)–(d) as JSON.
   gpsnoise fit --series FILE.csv --dt SECONDS | FILE.nmea --axis A [--model gm1|gm2|auto]
                [--white yes|no|auto] [--dt-model S] [--omega-max W] [PSD options] [--json]
@@ -62,10 +68,12 @@ USAGE:
       and writes p,v,a,var_p,var_v,var_a per step. The paper's section 4 model: q jerk PSD
       (m²/s⁵), D velocity noise variance, V Gauss-Markov driving noise variance, PSI = e^(−βΔt);
       defaults x0 = 0, p0 = 1,0.01,0.0001, eps = 1e-9 m² (augmented filter only).
-  gpsnoise paper-sim [--seed S] [--steps N] [--method M[,M…]] [--no-smoother] [--csv|--json]
-                     [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
+  gpsnoise paper-sim [--seed S] [--steps N] [--method M[,M…]] [--no-smoother] [--band-runs R]
+                     [--csv|--json] [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
       The paper's section 4 simulation (seed 1, 20 000 steps, its parameters by default) with
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
+      The band of a mean NEES over the run comes from R (default 100) Monte Carlo runs of the
+      exact filter (seeds S+1…; successive NEES values are correlated); --band-runs 0: none.
   gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
                   [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
                   [--reference LAT,LON,H] [--ignore-checksums]

@@ -1,10 +1,10 @@
 // Uses every function of the package with its types (tsc --noEmit --strict must accept it;
 // tests/npm/package.test.mjs). Nothing here runs.
 import init, {
-  initSync, version, summarize, LogReader, simulateLog, onGrid, axisOnGrid, psd, allan, acf, plan, planMonteCarlo,
+  initSync, version, summarize, LogReader, simulateLog, onGrid, axisOnGrid, psd, allan, acf, plan, planLog, planMonteCarlo,
   planFigure, analyze, fit, simulateModel, simulateBeside, table2, kalman, paperSim, filterLog,
   type Summary, type Series, type Psd, type Analysis, type AxisAnalysis, type FitReport, type PsdPlan, type BetaPlan,
-  type MonteCarlo, type PlanFigure, type KalmanEstimates, type PaperSim, type FilterLog, type Warning, type AxisModel,
+  type MonteCarlo, type PlanFigure, type LogPlan, type KalmanEstimates, type PaperSim, type FilterLog, type Warning, type AxisModel,
 } from 'gpsnoise';
 
 declare const wasm: Uint8Array;
@@ -39,6 +39,8 @@ export function all(): number[] {
   const mc: MonteCarlo = planMonteCarlo({ beta_per_s: 0.002, runs: 20, seed: 1 });
   planMonteCarlo();
   const fig: PlanFigure = planFigure({ eps_r: 0.2 });
+  const lp: LogPlan = planLog(x, g.dt_s, { eps_r: 0.2, at: 'largest' });
+  planLog(x, g.dt_s);
 
   const an: Analysis = analyze(sample);
   analyze(sample, { seed: 1, psd: { n_segments: 8 }, fit: { model: 'auto', white: null } });
@@ -59,6 +61,6 @@ export function all(): number[] {
   filterLog(bytes);
 
   return [v.length, s.lines, s2.epochs, grid.length, p.psd[0], a.adev[0], c.acf[0], record, psdPlan.W_rad_s,
-    betaPlan.record_time_constants, mc.rel_sd, fig.a.sr_zero_s2[0], codes.length, beta ?? 0, simulated[0],
+    betaPlan.record_time_constants, mc.rel_sd, fig.a.sr_zero_s2[0], lp.n_segments_log, codes.length, beta ?? 0, simulated[0],
     beside?.values[0] ?? 0, t2.north.sigma_m, k.p[0], sim.runs.length, fl.axes.north?.rms.filtered_m ?? 0];
 }
