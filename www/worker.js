@@ -9,7 +9,7 @@
 //               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
-//               { type: 'paperSim', id, channel, options } (Teaching view; work/kalman.js)
+//               { type: 'paperSim'|'paperSimCsv', id, channel, options } (Teaching view and its CSV export; work/kalman.js)
 //               { type: 'filterLog', id, channel, log_id, options } (Filter view, on the last log's bytes;
 //                 work/kalman.js)
 //               { type: 'identify', id, channel, log_id, options } (Identification view: analyze() on the
@@ -22,7 +22,7 @@
 // A job superseded by a newer one of its channel before it starts is dropped without a reply (the
 // page has already let go of it).
 
-import { teachingSim, filterLogDisplay } from './work/kalman.js';
+import { teachingCsv, teachingSim, filterLogDisplay } from './work/kalman.js';
 import { identifyDisplay } from './work/identify.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
@@ -81,6 +81,7 @@ const HANDLERS = {
   planFigure: (msg) => reply(msg, callCore('planFigure', clean(msg.options))),
   planMonteCarlo: (msg) => reply(msg, callCore('planMonteCarlo', clean(msg.options))),
   paperSim: (msg) => reply(msg, teachingSim(callCore, clean(msg.options))),
+  paperSimCsv: (msg) => reply(msg, teachingCsv(callCore, clean(msg.options))),
   // Jobs on the last log's bytes (Filter, Identification).
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options) => filterLogDisplay(callCore, bytes, options)),
   identify: (msg) => onLogBytes(msg, 'identification', (bytes, options) => identifyDisplay(callCore, bytes, options, (axis) => last.grid(`${axis}_m`))),

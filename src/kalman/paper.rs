@@ -198,6 +198,50 @@ fn mean_nees_band(o: &PaperSimOptions) -> Result<(Option<[f64; 2]>, usize), Stri
     Ok((Some([q(0.025), q(0.975)]), runs))
 }
 
+impl PaperSim {
+    /// One row per step: k, t_s, the truth (p, v, a, e), the measurements, and per run its
+    /// estimates, variances, NEES (and for a filter its NIS and gains). `gpsnoise paper-sim
+    /// --csv` and wasm `paperSimCsv` (the Teaching view's export) write this.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let s = self;
+        let state = ["p", "v", "a", "e"];
+        let mut head = vec!["k".to_owned(), "t_s".into(), "p".into(), "v".into(), "a".into(), "e".into(), "z_pos".into(), "z_vel".into()];
+        for r in &s.runs {
+            let m = r.method.replace('-', "_");
+            for c in ["p", "v", "a", "var_p", "var_v", "var_a", "nees"] {
+                head.push(format!("{m}_{c}"));
+            }
+            if r.gain_rows > 0 {
+                head.push(format!("{m}_nis"));
+                for st in &state[..r.gain_rows] {
+                    head.push(format!("{m}_k_{st}_pos"));
+                    head.push(format!("{m}_k_{st}_vel"));
+                }
+            }
+        }
+        writeln!(w, "{}", head.join(","))?;
+        let t = &s.truth;
+        let mut row = String::new();
+        for k in 0..s.t_s.len() {
+            use std::fmt::Write as _;
+            row.clear();
+            let _ = write!(row, "{k},{},{},{},{},{},{},{}", s.t_s[k], t.p[k], t.v[k], t.a[k], t.e[k], s.z_pos[k], s.z_vel[k]);
+            for r in &s.runs {
+                let e = &r.estimates;
+                let _ = write!(row, ",{},{},{},{},{},{},{}", e.p[k], e.v[k], e.a[k], e.var_p[k], e.var_v[k], e.var_a[k], r.nees[k]);
+                if r.gain_rows > 0 {
+                    let _ = write!(row, ",{}", r.nis[k]);
+                    for g in &r.gains[k * 2 * r.gain_rows..(k + 1) * 2 * r.gain_rows] {
+                        let _ = write!(row, ",{g}");
+                    }
+                }
+            }
+            writeln!(w, "{row}")?;
+        }
+        Ok(())
+    }
+}
+
 /// Draws the truth and the measurements (module docs).
 pub fn simulate_truth(o: &PaperSimOptions) -> Result<(Truth, Vec<f64>, Vec<f64>), String> {
     o.validate_up_to(MAX_TRUTH_STEPS)?;

@@ -126,6 +126,17 @@ pub fn kalman(
     Ok(o)
 }
 
+/// The simulation of `paperSim` as `gpsnoise paper-sim --csv` writes it: one row per step
+/// (the Teaching view's export; no Monte Carlo band, which the CSV does not hold).
+#[wasm_bindgen(js_name = paperSimCsv)]
+pub fn paper_sim_csv(#[wasm_bindgen(unchecked_optional_param_type = "PaperSimOptions")] options_js: JsValue) -> Result<String, JsError> {
+    let o: paper::PaperSimOptions = options(options_js)?;
+    let s = paper::paper_sim(&paper::PaperSimOptions { band_runs: 0, ..o }).map_err(|e| JsError::new(&e))?;
+    let mut out = Vec::new();
+    s.write_csv(&mut out).map_err(|e| JsError::new(&e.to_string()))?;
+    String::from_utf8(out).map_err(|e| JsError::new(&e.to_string()))
+}
+
 /// The paper's section 4 simulation with every requested filter (defaults: the paper's
 /// parameters, seed 1, 20 000 steps, all filters and the smoother).
 #[wasm_bindgen(js_name = paperSim, unchecked_return_type = "PaperSim")]

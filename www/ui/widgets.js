@@ -65,7 +65,12 @@ export function dataTable({ className, caption, first, cols, rows }) {
 
 /** Offer `text` as a file download. */
 export function download(name, type, text) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
+  downloadBlob(name, new Blob([text], { type }));
+}
+
+/** Offer a Blob as a file download (an object URL, revoked after a while). */
+export function downloadBlob(name, blob) {
+  const url = URL.createObjectURL(blob);
   const a = h('a', { href: url, download: name, hidden: true });
   document.body.append(a);
   a.click();

@@ -12,6 +12,7 @@ import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
+import { exportBar, fileStem, csvText, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
 
 const AXES = [['north_m', 'North'], ['east_m', 'East'], ['up_m', 'Up']];
@@ -25,6 +26,47 @@ export function createPlannerView(panel, ctx) {
   const job = new Computing(panel, { run: request, dirty: ['paper', 'plans'] });
   let result = null; // the loaded log (app's run result), or null
   let figure = null;
+  const last = {}; // the answers shown: plan, accuracy, monte_carlo, log (per axis), paper
+
+  // ------------------------------------------------------------------ export
+
+  const stem = () => fileStem(result?.meta, 'planner');
+  /** The answers as rows part, axis, quantity, value (every number of each object shown). */
+  function answerRows() {
+    const rows = [];
+    const flat = (part, axis, o, prefix = '') => {
+      for (const [k, v] of Object.entries(o || {})) {
+        if (v && typeof v === 'object' && !Array.isArray(v)) flat(part, axis, v, `${prefix}${k}.`);
+        else if (!Array.isArray(v)) rows.push([part, axis, `${prefix}${k}`, v]);
+      }
+    };
+    flat('psd_plan', '', last.plan);
+    flat('beta_plan', '', last.accuracy);
+    flat('monte_carlo', '', last.monte_carlo);
+    for (const [key, r] of Object.entries(last.log || {})) flat('log', key.replace(/_m$/, ''), r);
+    return rows;
+  }
+  /** Fig. 1's curves as rows panel, curve, x name, x, y name, y. */
+  function figureRows() {
+    const rows = [];
+    if (!figure) return rows;
+    const { a, b, c, d } = figure;
+    const xy = (panel, curve, xn, xs, yn, ys) => Array.from(xs || [], (x, i) => rows.push([panel, curve, xn, x, yn, ys[i]]));
+    if (a) { xy('a', 'sr_zero', 'time_constant_s', a.time_constant_s, 'sr_s2', a.sr_zero_s2); xy('a', 'sr_peak', 'time_constant_s', a.time_constant_s, 'sr_s2', a.sr_peak_s2); }
+    for (const cv of b?.curves || []) xy('b', `time_constant_s=${cv.time_constant_s}`, 'eps_b', b.eps_b, 'record_s', cv.record_s);
+    if (c) { xy('c', 'sr_zero', 'zeta', c.zeta, 'sr_s2', c.sr_zero_s2); xy('c', 'sr_peak', 'zeta', c.zeta, 'sr_s2', c.sr_peak_s2); }
+    for (const cv of d?.curves || []) xy('d', `zeta=${cv.zeta}`, 'eps_b', d.eps_b, 'record_s', cv.record_s);
+    return rows;
+  }
+  const exports = exportBar({
+    label: 'Export',
+    csv: () => {
+      downloadCsvText(`${stem()}-answers`, csvText(['part', 'axis', 'quantity', 'value'], answerRows()));
+      downloadCsvText(`${stem()}-figure1`, csvText(['panel', 'curve', 'x_name', 'x', 'y_name', 'y'], figureRows()));
+    },
+    json: () => downloadJsonDoc(stem(), { source: result ? (result.meta.kind === 'sample' ? 'sample' : result.meta.name) : null, ...last, figure }),
+    png: () => downloadChartPngs(stem(), panel),
+  });
   let figCharts = [];
 
   const $ = (id) => panel.querySelector(`#${id}`);
@@ -68,7 +110,7 @@ export function createPlannerView(panel, ctx) {
   const logOut = h('div', { class: 'planner-out', attrs: { 'aria-live': 'polite' } });
   const logCard = card('This log', 'What the loaded log already gives the two planners below, per axis, with their \u03b5_b, \u03b5_r and wanted accuracy: its runs between gaps cut into whole segments of the PSD planner\u2019s length (a segment never straddles a gap), the relative random error \u03b5_r = 1/\u221an_d they give, the bound on sd(\u03b2\u0302)/\u03b2 for the samples present, and how much more record each answer needs. \u03b2 is the log\u2019s first-order fit (as Identification fits it).', logOut);
   logCard.hidden = true;
-  const figHosts = { a: h('div', { class: 'chart-host' }), b: h('div', { class: 'chart-host' }), c: h('div', { class: 'chart-host' }), d: h('div', { class: 'chart-host' }) };
+  const figHosts = Object.fromEntries(['a', 'b', 'c', 'd'].map((k) => [k, h('div', { class: 'chart-host', dataset: { chart: `fig1${k}` } })]));
   const figTitles = {
     a: h('h3', { class: 'chart-title', text: '(a) First order: SR against time constant' }),
     b: h('h3', { class: 'chart-title', text: '(b) First order: record length against \u03b5_b' }),
@@ -78,6 +120,7 @@ export function createPlannerView(panel, ctx) {
 
   panel.append(
     h('div', { class: 'result-head' },
+      exports,
       h('h2', { class: 'result-title', text: 'How long to record' }),
       h('p', { class: 'result-meta', text: 'The planner of Kim & Suk (2012), section 2.2\u20132.3, computed by the gpsnoise core in the background worker; and the record length a fitted \u03b2 needs, which the paper does not give.' })),
     logCard,
@@ -242,6 +285,8 @@ export function createPlannerView(panel, ctx) {
 
   function renderPlan(r) {
     clear(planOut);
+    last.plan = r;
+    exports.enable(true);
     const seg = r.segment_s;
     planOut.append(kvTable('planner-table', `${r.model === 'gm2' ? 'Second' : 'First'}-order model, SR at ${atText(r)}`, [
       kv('\u03c9 at which SR is taken', outCell('plan.omega_at_rad_s', r.omega_at_rad_s, `${formatSci(r.omega_at_rad_s, 4)} rad/s`)),
@@ -255,6 +300,7 @@ export function createPlannerView(panel, ctx) {
 
   function renderLog(v) {
     clear(logOut);
+    last.log = v?.results;
     const res = v?.results || {};
     const cols = AXES.filter(([key]) => res[key]);
     if (!cols.length) { logOut.append(h('p', { class: 'missing', text: 'This log has no position axis to plan from.' })); return; }
@@ -301,6 +347,7 @@ export function createPlannerView(panel, ctx) {
 
   function renderAccuracy(r) {
     clear(accOut);
+    last.accuracy = r;
     accOut.append(kvTable('planner-table', 'Record length for the wanted accuracy of \u03b2\u0302', [
       kv('Wanted sd(\u03b2\u0302)/\u03b2', outCell('accuracy.beta_accuracy', r.beta_accuracy, `${formatSci(100 * r.beta_accuracy, 3)} %`)),
       kv('Record length', outCell('accuracy.record_s', r.record_s, `${formatSpan(r.record_s)} (${formatSci(r.record_s, 5)} s)`, { className: 'emph' }), `Cram\u00e9r\u2013Rao for samples \u0394t = ${formatSci(r.dt_s, 3)} s apart: T = N\u0394t, N = (1 \u2212 \u03a8\u00b2)/(F \u03a8 \u03b2\u0394t)\u00b2, \u03a8 = e^\u2212\u03b2\u0394t, F the wanted sd`),
@@ -314,6 +361,7 @@ export function createPlannerView(panel, ctx) {
   function renderMonteCarlo(v) {
     clear(mcOut);
     const { mc, plan } = v;
+    last.monte_carlo = mc;
     mcOut.append(kvTable('planner-table', `Monte Carlo check: ${formatInt(mc.runs)} simulated records of ${formatSpan(plan.record_s)}`, [
       kv('sd(\u03b2\u0302)/\u03b2, Monte Carlo', outCell('mc.rel_sd', mc.rel_sd, formatSci(mc.rel_sd, 3), { className: 'emph' })),
       kv('its 95 % interval', outCell('mc.rel_sd_ci', mc.rel_sd_ci_low, `${formatSci(mc.rel_sd_ci_low, 3)} \u2013 ${formatSci(mc.rel_sd_ci_high, 3)}`)),

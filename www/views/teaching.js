@@ -19,6 +19,7 @@ import { Computing } from '../ui/compute.js';
 import { METHODS, METHOD } from './teaching/methods.js';
 import { renderTable, renderNotes } from './teaching/table.js';
 import { explanation } from './teaching/explanation.js';
+import { exportBar, fileStem, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
 const MAX_STEPS = 100000;
 // The paper's section 4: q = 0.001², D = 0.01², V = 0.03², Ψ = 0.999925, Δt = 0.05 s.
@@ -34,6 +35,18 @@ export function createTeachingView(panel, ctx) {
   const { engine } = ctx;
   const job = new Computing(panel, { run: request, dirty: ['sim'] });
   let sim = null;
+  // The run as the core writes it (CSV: every step, computed again in the worker from the same
+  // options and seed), its figures as JSON, the charts as PNG.
+  const stem = () => fileStem(null, 'teaching');
+  const exports = exportBar({
+    label: 'Export the run',
+    csv: async () => {
+      const v = await engine.request('paperSimCsv', { options: sim.options }, { channel: 'teaching-csv' });
+      if (!v?.cancelled) downloadCsvText(`${stem()}-seed${sim.options.seed}`, v);
+    },
+    json: () => downloadJsonDoc(`${stem()}-seed${sim.options.seed}`, { ...sim, series: undefined, convention: 'NEES over p, v, a; NIS over the two measurements; σ in metres, m/s, m/s²' }),
+    png: () => downloadChartPngs(`${stem()}-seed${sim.options.seed}`, panel),
+  });
   let charts = [];
 
   const $ = (id) => panel.querySelector(`#${id}`);
@@ -94,12 +107,14 @@ export function createTeachingView(panel, ctx) {
     k0: h('div', { class: 'chart-host' }), k1: h('div', { class: 'chart-host' }), k2: h('div', { class: 'chart-host' }),
     nees: h('div', { class: 'chart-host' }),
   };
+  for (const [key, el] of Object.entries(hosts)) el.dataset.chart = key; // names the PNG exports
   const gainSelect = h('select', { id: 'tv-gains', name: 'tv-gains' });
   const gainCompare = h('select', { id: 'tv-gains-compare', name: 'tv-gains-compare' });
   const block = (title, host) => h('div', { class: 'chart-block' }, h('h3', { class: 'chart-title' }, math(title)), host);
 
   panel.append(
     h('div', { class: 'result-head' },
+      exports,
       h('h2', { class: 'result-title', text: 'Teaching: the paper\u2019s simulation, every filter side by side' }),
       h('p', { class: 'result-meta', text: 'Kim & Suk (2012), section 4: a constant-white-noise-jerk trajectory, a first-order Gauss\u2013Markov position error and a white velocity error, filtered by each method. Computed by the gpsnoise core\u2019s paperSim() in the background worker.' })),
     card('Model and run', 'Move a value and the run is repeated. The sliders are logarithmic.', form),
@@ -247,6 +262,7 @@ export function createTeachingView(panel, ctx) {
         sim = v;
         status.textContent = '';
         render();
+        exports.enable(true);
       },
       (message) => {
         status.textContent = `Could not run the simulation: ${message}`;

@@ -18,9 +18,19 @@ const BUCKETS = 2500;
 const num = (v) => (v == null || !Number.isFinite(Number(v)) ? null : Number(v));
 const sqrtOf = (a) => a.map((v) => (v >= 0 ? Math.sqrt(v) : NaN));
 
-export function teachingSim(core, options) {
+function checkSteps(options) {
   const steps = Number(options?.steps);
   if (steps > TEACHING_MAX_STEPS) throw new Error(`The page runs at most ${TEACHING_MAX_STEPS.toLocaleString('en')} steps (the command line paper-sim runs more).`);
+}
+
+/** The run as CSV, one row per step: the core's paperSimCsv (what `gpsnoise paper-sim --csv` writes). */
+export function teachingCsv(core, options) {
+  checkSteps(options);
+  return core('paperSimCsv', options);
+}
+
+export function teachingSim(core, options) {
+  checkSteps(options);
   const s = core('paperSim', options);
   const t = f64(s.t_s);
   const truth = { p: f64(s.truth.p), v: f64(s.truth.v), a: f64(s.truth.a), e: f64(s.truth.e) };

@@ -198,49 +198,11 @@ fn paper_sim_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, St
     let mut w = BufWriter::new(out);
     let written = match format {
         Format::Json => serde_json::to_writer(&mut w, &s).map_err(|e| e.to_string()).and_then(|_| writeln!(w).map_err(|e| e.to_string())),
-        Format::Csv => write_sim_csv(&mut w, &s).map_err(|e| e.to_string()),
+        Format::Csv => s.write_csv(&mut w).map_err(|e| e.to_string()),
         Format::Text => write_sim_text(&mut w, &s).map_err(|e| e.to_string()),
     };
     written.and_then(|_| w.flush().map_err(|e| e.to_string())).map_err(|e| format!("writing the simulation: {e}"))?;
     Ok(ExitCode::SUCCESS)
-}
-
-fn write_sim_csv(w: &mut dyn Write, s: &paper::PaperSim) -> std::io::Result<()> {
-    let state = ["p", "v", "a", "e"];
-    let mut head = vec!["k".to_owned(), "t_s".into(), "p".into(), "v".into(), "a".into(), "e".into(), "z_pos".into(), "z_vel".into()];
-    for r in &s.runs {
-        let m = r.method.replace('-', "_");
-        for c in ["p", "v", "a", "var_p", "var_v", "var_a", "nees"] {
-            head.push(format!("{m}_{c}"));
-        }
-        if r.gain_rows > 0 {
-            head.push(format!("{m}_nis"));
-            for st in &state[..r.gain_rows] {
-                head.push(format!("{m}_k_{st}_pos"));
-                head.push(format!("{m}_k_{st}_vel"));
-            }
-        }
-    }
-    writeln!(w, "{}", head.join(","))?;
-    let t = &s.truth;
-    let mut row = String::new();
-    for k in 0..s.t_s.len() {
-        use std::fmt::Write as _;
-        row.clear();
-        let _ = write!(row, "{k},{},{},{},{},{},{},{}", s.t_s[k], t.p[k], t.v[k], t.a[k], t.e[k], s.z_pos[k], s.z_vel[k]);
-        for r in &s.runs {
-            let e = &r.estimates;
-            let _ = write!(row, ",{},{},{},{},{},{},{}", e.p[k], e.v[k], e.a[k], e.var_p[k], e.var_v[k], e.var_a[k], r.nees[k]);
-            if r.gain_rows > 0 {
-                let _ = write!(row, ",{}", r.nis[k]);
-                for g in &r.gains[k * 2 * r.gain_rows..(k + 1) * 2 * r.gain_rows] {
-                    let _ = write!(row, ",{g}");
-                }
-            }
-        }
-        writeln!(w, "{row}")?;
-    }
-    Ok(())
 }
 
 fn write_sim_text(w: &mut dyn Write, s: &paper::PaperSim) -> std::io::Result<()> {
