@@ -21,6 +21,7 @@ use crate::{allan, sim, LogOptions};
 pub struct AnalyzeOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
     pub ignore_checksums: bool,
+    pub include_estimated: bool,
     pub psd: PsdOptions,
     pub fit: FitOptions,
     /// Seed of the simulations of the identified models.
@@ -29,7 +30,7 @@ pub struct AnalyzeOptions {
 
 impl AnalyzeOptions {
     pub fn log_options(&self) -> LogOptions {
-        LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums }
+        LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums, include_estimated: self.include_estimated }
     }
 }
 

@@ -24,10 +24,19 @@ pub enum Reason {
     UnusedType,
     BeforeFirstEpoch,
     DuplicateInEpoch,
+    // reader (issue 10): sentences whose quality or mode says the position is not a measured fix.
+    /// GGA quality 6 or mode `E` (dead reckoning) without `include_estimated`.
+    EstimatedFix,
+    /// GGA quality 7 or mode `M`: a position typed in by hand.
+    ManualFix,
+    /// GGA quality 8 or mode `S`: a simulator's position.
+    SimulatedFix,
+    /// Mode `N` (data not valid) on a sentence whose status says valid.
+    ModeNotValid,
 }
 
 impl Reason {
-    pub const ALL: [Reason; 10] = [
+    pub const ALL: [Reason; 14] = [
         Reason::Overlong,
         Reason::NoSentence,
         Reason::BadChecksum,
@@ -38,6 +47,10 @@ impl Reason {
         Reason::UnusedType,
         Reason::BeforeFirstEpoch,
         Reason::DuplicateInEpoch,
+        Reason::EstimatedFix,
+        Reason::ManualFix,
+        Reason::SimulatedFix,
+        Reason::ModeNotValid,
     ];
 
     /// The stable code: the key of the `rejected` / `not_used` maps and a diagnostic's `reason`.
@@ -53,6 +66,10 @@ impl Reason {
             Reason::UnusedType => "unused_type",
             Reason::BeforeFirstEpoch => "before_first_epoch",
             Reason::DuplicateInEpoch => "duplicate_in_epoch",
+            Reason::EstimatedFix => "estimated_fix",
+            Reason::ManualFix => "manual_fix",
+            Reason::SimulatedFix => "simulated_fix",
+            Reason::ModeNotValid => "mode_not_valid",
         }
     }
 
@@ -75,12 +92,16 @@ impl Reason {
             Reason::NoSentence => "no '$' in the line: not an NMEA sentence (binary data, garbage or another format)",
             Reason::BadChecksum => "checksum after '*' missing, not hexadecimal or not matching the sentence",
             Reason::NonAscii => "sentence contains bytes outside printable ASCII",
-            Reason::BadAddress => "sentence address (talker + type) empty or shorter than 3 characters",
+            Reason::BadAddress => "sentence address (talker + type) shorter than 3 characters or not upper-case letters and digits",
             Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
             Reason::Comment => "comment line starting with '#'",
             Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
             Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
             Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
+            Reason::EstimatedFix => "estimated (dead-reckoning) position, GGA quality 6 or mode E: left out (include it with --include-estimated)",
+            Reason::ManualFix => "position entered by hand, GGA quality 7 or mode M: not a fix",
+            Reason::SimulatedFix => "simulated position, GGA quality 8 or mode S (simulator mode): not a fix",
+            Reason::ModeNotValid => "mode N (data not valid) although the status says valid: not a fix",
         }
     }
 
@@ -104,11 +125,37 @@ pub enum Note {
     Gap,
     DateDisagrees,
     NoHeight,
+    // reader (issue 10)
+    /// A used sentence gave a speed but no course: kept as a speed, no north/east velocity.
+    SpeedWithoutCourse,
+    /// Heights above mean sea level (GGA/GNS without geoid separation), not ellipsoidal.
+    HeightAboveMsl,
+    /// The log mixes ellipsoidal and above-MSL heights: the minority kind's heights are dropped
+    /// from the Up axis.
+    HeightKindDropped,
+    /// GLL sentences on a time lattice of their own, apart from GGA/RMC/GNS: set aside.
+    GllSetAside,
+    /// The input has no line at all.
+    EmptyInput,
+    /// A user reference (ellipsoidal height) against above-MSL heights.
+    UserReferenceAgainstMsl,
 }
 
 impl Note {
-    pub const ALL: [Note; 6] =
-        [Note::MissingChecksum, Note::ChecksumIgnored, Note::TimeBackwards, Note::Gap, Note::DateDisagrees, Note::NoHeight];
+    pub const ALL: [Note; 12] = [
+        Note::MissingChecksum,
+        Note::ChecksumIgnored,
+        Note::TimeBackwards,
+        Note::Gap,
+        Note::DateDisagrees,
+        Note::NoHeight,
+        Note::SpeedWithoutCourse,
+        Note::HeightAboveMsl,
+        Note::HeightKindDropped,
+        Note::GllSetAside,
+        Note::EmptyInput,
+        Note::UserReferenceAgainstMsl,
+    ];
     /// The stable code: a diagnostic's `reason`.
     pub fn code(self) -> &'static str {
         match self {
@@ -118,6 +165,12 @@ impl Note {
             Note::Gap => "gap",
             Note::DateDisagrees => "date_disagrees",
             Note::NoHeight => "no_height",
+            Note::SpeedWithoutCourse => "speed_without_course",
+            Note::HeightAboveMsl => "height_above_msl",
+            Note::HeightKindDropped => "height_kind_dropped",
+            Note::GllSetAside => "gll_set_aside",
+            Note::EmptyInput => "empty_input",
+            Note::UserReferenceAgainstMsl => "user_reference_against_msl",
         }
     }
     pub fn message(self) -> &'static str {
@@ -128,6 +181,85 @@ impl Note {
             Note::Gap => "gap: more than 1.5 sample intervals since the previous epoch",
             Note::DateDisagrees => "date differs from the log's (receiver default date before a fix, or a date jump): time placed on the log's time line",
             Note::NoHeight => "fixed epoch without height (RMC/GLL only): not used for the up axis",
+            Note::SpeedWithoutCourse => "speed given without a course: kept as a speed (speed_mps), not as north/east velocity",
+            Note::HeightAboveMsl => "altitude above mean sea level (no geoid separation in the sentence), not an ellipsoidal height",
+            Note::HeightKindDropped => "the log mixes ellipsoidal and above-MSL heights: these epochs' heights are of the minority kind and left out of the up axis",
+            Note::GllSetAside => "GLL time stamps never match the GGA/RMC/GNS ones (a lattice of their own): GLL epochs set aside",
+            Note::EmptyInput => "the input is empty: no line to read",
+            Note::UserReferenceAgainstMsl => "the user reference's height is ellipsoidal but the log's heights are above mean sea level: the up errors include the geoid separation",
+        }
+    }
+}
+
+// reader (issue 10)
+/// What kind of position a sentence reports, from GGA's quality or the mode indicator of
+/// RMC/GLL/VTG/GNS (NMEA 2.3) or PUBX,00's navStat; `fix_kinds` in the summary counts the fixed
+/// epochs by it. Only the first six are fixes; `estimated` is one with `include_estimated`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FixKind {
+    /// GGA 1, mode `A`: autonomous GNSS.
+    Gps,
+    /// GGA 2, mode `D`: differential (DGPS, SBAS).
+    Dgps,
+    /// GGA 3, mode `P`: precise (PPS, P code).
+    Pps,
+    /// GGA 4, mode `R`: RTK with fixed integers.
+    RtkFixed,
+    /// GGA 5, mode `F`: RTK with float ambiguities.
+    RtkFloat,
+    /// GGA 9 or more: a receiver-specific kind of fix.
+    Other,
+    /// GGA 6, mode `E`, navStat `DR`: dead reckoning.
+    Estimated,
+    /// GGA 7, mode `M`: entered by hand.
+    Manual,
+    /// GGA 8, mode `S`: a simulator.
+    Simulator,
+    /// Mode `N`: not valid.
+    NotValid,
+}
+
+impl FixKind {
+    /// GGA's quality field (0 is no fix: `None`).
+    pub fn from_quality(q: u8) -> Option<FixKind> {
+        Some(match q {
+            0 => return None,
+            1 => FixKind::Gps,
+            2 => FixKind::Dgps,
+            3 => FixKind::Pps,
+            4 => FixKind::RtkFixed,
+            5 => FixKind::RtkFloat,
+            6 => FixKind::Estimated,
+            7 => FixKind::Manual,
+            8 => FixKind::Simulator,
+            _ => FixKind::Other,
+        })
+    }
+    /// A mode indicator letter; `None` for an unknown letter (the status decides alone).
+    pub fn from_mode(c: u8) -> Option<FixKind> {
+        Some(match c {
+            b'A' => FixKind::Gps,
+            b'D' => FixKind::Dgps,
+            b'P' => FixKind::Pps,
+            b'R' => FixKind::RtkFixed,
+            b'F' => FixKind::RtkFloat,
+            b'E' => FixKind::Estimated,
+            b'M' => FixKind::Manual,
+            b'S' => FixKind::Simulator,
+            b'N' => FixKind::NotValid,
+            _ => return None,
+        })
+    }
+    /// Why a sentence of this kind gives no fix (`None`: it is one); `estimated` is one only
+    /// when `include_estimated`.
+    pub fn not_a_fix(self, include_estimated: bool) -> Option<Reason> {
+        match self {
+            FixKind::Estimated if !include_estimated => Some(Reason::EstimatedFix),
+            FixKind::Manual => Some(Reason::ManualFix),
+            FixKind::Simulator => Some(Reason::SimulatedFix),
+            FixKind::NotValid => Some(Reason::ModeNotValid),
+            _ => None,
         }
     }
 }

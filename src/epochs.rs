@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 
 use crate::calendar::{self, Days, DAY_MS};
-use crate::codes::{Note, Reason};
+use crate::codes::{FixKind, Note, Reason};
 use crate::nmea::{self, Checksum, ChecksumPolicy, Kind, LatLon, Sentence, TimeOfDayMs, KNOT_MPS};
 
 /// How many example lines are kept per reason.
@@ -36,6 +36,16 @@ pub enum VelSource {
     Pubx00,
 }
 
+/// What a height is measured from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeightKind {
+    /// Above the WGS-84 ellipsoid: GGA/GNS altitude plus geoid separation, PUBX,00 altRef.
+    Ellipsoidal,
+    /// Above mean sea level: GGA/GNS altitude without a geoid separation.
+    AboveMsl,
+}
+
 /// One epoch: the sentences sharing one UTC time of day.
 #[derive(Clone, Debug)]
 pub struct Epoch {
@@ -44,12 +54,21 @@ pub struct Epoch {
     pub tod_ms: TimeOfDayMs,
     pub date: Option<Days>,
     pub pos: Option<(LatLon, PosSource)>,
-    /// Ellipsoidal height, m, from the position source; `NaN` when not given.
+    /// Height, m, from the position source; `NaN` when not given (or of the log's minority
+    /// kind, see [`Log::height_kind`]).
     pub height_m: f64,
+    /// What `height_m` is measured from.
+    pub height_kind: Option<HeightKind>,
+    /// The kind of fix of the position source.
+    pub fix_kind: Option<FixKind>,
     /// North, east velocity (m/s).
     pub vel_ne: Option<([f64; 2], VelSource)>,
     /// Up velocity, m/s; `NaN` when not given.
     pub vel_up_mps: f64,
+    /// Ground speed, m/s, of the best velocity source that gives one, with or without a course;
+    /// `NaN` when none does.
+    pub speed_mps: f64,
+    speed_src: Option<VelSource>,
     /// Milliseconds on the log's time line (see [`Log`]); set by [`Reader::finish`].
     pub t_ms: i64,
     seen: u16,
@@ -58,7 +77,22 @@ pub struct Epoch {
 
 impl Epoch {
     fn new(line: u64, tod_ms: TimeOfDayMs) -> Self {
-        Epoch { line, tod_ms, date: None, pos: None, height_m: f64::NAN, vel_ne: None, vel_up_mps: f64::NAN, t_ms: 0, seen: 0, date_from_rmc: false }
+        Epoch {
+            line,
+            tod_ms,
+            date: None,
+            pos: None,
+            height_m: f64::NAN,
+            height_kind: None,
+            fix_kind: None,
+            vel_ne: None,
+            vel_up_mps: f64::NAN,
+            speed_mps: f64::NAN,
+            speed_src: None,
+            t_ms: 0,
+            seen: 0,
+            date_from_rmc: false,
+        }
     }
     pub fn is_fixed(&self) -> bool {
         self.pos.is_some()
@@ -111,6 +145,8 @@ fn example_text(text: &[u8]) -> String {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ReadOptions {
     pub checksums: ChecksumPolicy,
+    /// Take estimated (dead-reckoning) positions as fixes.
+    pub include_estimated: bool,
 }
 
 /// A read log: epochs on one time line, and what was not used.
@@ -131,6 +167,9 @@ pub struct Log {
     /// True when epoch times are on a calendar (a date came from RMC or ZDA); then `t_ms` is
     /// milliseconds since 1970-01-01 UTC. Otherwise `t_ms` counts from midnight of the first day.
     pub date_known: bool,
+    /// The kind of the heights the up axis uses: the majority kind of the fixed epochs'
+    /// heights (ellipsoidal on a tie); `None` without heights.
+    pub height_kind: Option<HeightKind>,
 }
 
 impl Log {
@@ -158,8 +197,8 @@ struct State {
     sentences: Counter,
     talkers: Counter,
     missing_checksum: u64,
-    reasons: [Tally; 10],
-    notes: [Tally; 6],
+    reasons: [Tally; Reason::ALL.len()],
+    notes: [Tally; Note::ALL.len()],
     epochs: Vec<Epoch>,
     current: Option<Epoch>,
 }
@@ -219,20 +258,24 @@ impl Reader {
     /// Reads a chunk of any size.
     pub fn feed(&mut self, chunk: &[u8]) {
         let st = &mut self.state;
-        let policy = self.opts.checksums;
+        let opts = self.opts;
         st.bytes += chunk.len() as u64;
-        self.split.feed(chunk, |n, line| st.line(n, line, policy));
+        self.split.feed(chunk, |n, line| st.line(n, line, opts));
     }
 
     /// Ends the input and builds the log.
     pub fn finish(mut self) -> Log {
         let st = &mut self.state;
-        let policy = self.opts.checksums;
-        self.split.finish(|n, line| st.line(n, line, policy));
+        let opts = self.opts;
+        self.split.finish(|n, line| st.line(n, line, opts));
         let mut st = self.state;
         if let Some(e) = st.current.take() {
             st.epochs.push(e);
         }
+        if st.lines == 0 {
+            st.notes[Note::EmptyInput as usize].count = 1;
+        }
+        set_aside_gll(&mut st.epochs, &mut st.notes);
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
         let (interval_s, longest_gap_s) = timing(&st.epochs, &mut st.notes);
         for e in &st.epochs {
@@ -240,6 +283,7 @@ impl Reader {
                 st.notes[Note::NoHeight as usize].add_with(e.line, || format!("epoch opened at line {}", e.line));
             }
         }
+        let height_kind = one_height_kind(&mut st.epochs, &mut st.notes);
         let reasons = Reason::ALL.iter().zip(st.reasons).filter(|(_, t)| t.count > 0).map(|(r, t)| (*r, t)).collect();
         let notes = Note::ALL.iter().zip(st.notes).filter(|(_, t)| t.count > 0).map(|(r, t)| (*r, t)).collect();
         Log {
@@ -254,6 +298,7 @@ impl Reader {
             interval_s,
             longest_gap_s,
             date_known,
+            height_kind,
         }
     }
 }
@@ -285,9 +330,9 @@ impl State {
         }
     }
 
-    fn line(&mut self, n: u64, line: &[u8], policy: ChecksumPolicy) {
+    fn line(&mut self, n: u64, line: &[u8], opts: ReadOptions) {
         self.lines += 1;
-        let framed = match nmea::frame(line, policy) {
+        let framed = match nmea::frame(line, opts.checksums) {
             Ok(f) => f,
             Err(r) => return self.reject(r, n, line),
         };
@@ -304,6 +349,9 @@ impl State {
             Err(r) => return self.reject(r, n, line),
         };
         self.accept(&framed, &addr, n, line);
+        if let Some(r) = claimed_kind(&s).and_then(|k| k.not_a_fix(opts.include_estimated)) {
+            return self.reject(r, n, line);
+        }
         if let Some(t) = s.time() {
             if self.current.as_ref().is_none_or(|e| e.tod_ms != t) {
                 if let Some(e) = self.current.take() {
@@ -320,56 +368,78 @@ impl State {
             return self.reject(Reason::DuplicateInEpoch, n, line);
         }
         epoch.seen |= bit;
-        apply(epoch, s);
+        apply(epoch, s, &mut self.notes[Note::SpeedWithoutCourse as usize], n, line);
     }
 }
 
-fn set_pos(e: &mut Epoch, pos: Option<LatLon>, ok: bool, src: PosSource, height: Option<f64>) {
-    if let (true, Some(p)) = (ok, pos) {
+/// The kind of fix a sentence claims when it would give a position (GGA quality ≥ 1, RMC/GLL
+/// status `A`, GNS mode not all `N`, PUBX,00 navStat not `NF`) or a velocity (VTG with a speed);
+/// without a mode indicator a valid RMC/GLL/VTG is autonomous.
+fn claimed_kind(s: &Sentence) -> Option<FixKind> {
+    match *s {
+        Sentence::Gga { pos: Some(_), quality, .. } => FixKind::from_quality(quality),
+        Sentence::Gns { pos: Some(_), mode, .. } | Sentence::Pubx00 { pos: Some(_), mode, .. } => mode,
+        Sentence::Rmc { valid: true, mode, .. } | Sentence::Gll { valid: true, pos: Some(_), mode, .. } => {
+            Some(mode.unwrap_or(FixKind::Gps))
+        }
+        Sentence::Vtg { speed_mps: Some(_), mode, .. } => Some(mode.unwrap_or(FixKind::Gps)),
+        _ => None,
+    }
+}
+
+type Height = Option<(f64, HeightKind)>;
+
+fn set_pos(e: &mut Epoch, pos: Option<LatLon>, kind: Option<FixKind>, src: PosSource, height: Height) {
+    if let (Some(k), Some(p)) = (kind, pos) {
         if e.pos.is_none_or(|(_, s)| src < s) {
             e.pos = Some((p, src));
-            e.height_m = height.unwrap_or(f64::NAN);
+            e.fix_kind = Some(k);
+            e.height_m = height.map_or(f64::NAN, |h| h.0);
+            e.height_kind = height.map(|h| h.1);
         }
     }
 }
 
-fn set_vel(e: &mut Epoch, speed_mps: Option<f64>, course_deg: Option<f64>, src: VelSource) {
-    let v = match (speed_mps, course_deg) {
-        (Some(s), Some(c)) => {
-            let (sin, cos) = c.to_radians().sin_cos();
-            [s * cos, s * sin]
-        }
-        (Some(s), None) if s == 0.0 => [0.0, 0.0],
-        _ => return,
-    };
+/// Where a sentence gives a speed, the best source's speed; with a course also north/east.
+/// A speed without a course counts in `no_course` and gives no north/east velocity.
+fn set_vel(e: &mut Epoch, speed_mps: Option<f64>, course_deg: Option<f64>, src: VelSource, no_course: &mut Tally, n: u64, line: &[u8]) {
+    let Some(speed) = speed_mps else { return };
+    if e.speed_src.is_none_or(|s| src < s) {
+        e.speed_mps = speed;
+        e.speed_src = Some(src);
+    }
+    let Some(c) = course_deg else { return no_course.add(n, line) };
+    let (sin, cos) = c.to_radians().sin_cos();
     if e.vel_ne.is_none_or(|(_, s)| src < s) {
-        e.vel_ne = Some((v, src));
+        e.vel_ne = Some(([speed * cos, speed * sin], src));
     }
 }
 
-fn ellipsoidal(alt: Option<f64>, sep: Option<f64>) -> Option<f64> {
-    alt.map(|a| a + sep.unwrap_or(0.0))
+/// GGA/GNS height: altitude plus geoid separation (ellipsoidal), the altitude alone (above
+/// mean sea level) when the separation is empty.
+fn gga_height(alt: Option<f64>, sep: Option<f64>) -> Height {
+    alt.map(|a| match sep {
+        Some(s) => (a + s, HeightKind::Ellipsoidal),
+        None => (a, HeightKind::AboveMsl),
+    })
 }
 
-fn apply(e: &mut Epoch, s: Sentence) {
+fn apply(e: &mut Epoch, s: Sentence, no_course: &mut Tally, n: u64, line: &[u8]) {
+    let kind = claimed_kind(&s);
     match s {
-        Sentence::Gga { pos, quality, altitude_m, separation_m, .. } => {
-            set_pos(e, pos, quality >= 1, PosSource::Gga, ellipsoidal(altitude_m, separation_m))
-        }
-        Sentence::Gns { pos, fix, altitude_m, separation_m, .. } => {
-            set_pos(e, pos, fix, PosSource::Gns, ellipsoidal(altitude_m, separation_m))
-        }
-        Sentence::Pubx00 { pos, fix, height_m, sog_kmh, cog_deg, vvel_down_mps, .. } => {
-            set_pos(e, pos, fix, PosSource::Pubx00, height_m);
-            set_vel(e, sog_kmh.map(|k| k / 3.6), cog_deg, VelSource::Pubx00);
+        Sentence::Gga { pos, altitude_m, separation_m, .. } => set_pos(e, pos, kind, PosSource::Gga, gga_height(altitude_m, separation_m)),
+        Sentence::Gns { pos, altitude_m, separation_m, .. } => set_pos(e, pos, kind, PosSource::Gns, gga_height(altitude_m, separation_m)),
+        Sentence::Pubx00 { pos, height_m, sog_kmh, cog_deg, vvel_down_mps, .. } => {
+            set_pos(e, pos, kind, PosSource::Pubx00, height_m.map(|h| (h, HeightKind::Ellipsoidal)));
+            set_vel(e, sog_kmh.map(|k| k / 3.6), cog_deg, VelSource::Pubx00, no_course, n, line);
             if let Some(v) = vvel_down_mps {
                 e.vel_up_mps = -v;
             }
         }
         Sentence::Rmc { valid, pos, speed_knots, course_deg, date, .. } => {
-            set_pos(e, pos, valid, PosSource::Rmc, None);
+            set_pos(e, pos, kind, PosSource::Rmc, None);
             if valid {
-                set_vel(e, speed_knots.map(|k| k * KNOT_MPS), course_deg, VelSource::Rmc);
+                set_vel(e, speed_knots.map(|k| k * KNOT_MPS), course_deg, VelSource::Rmc, no_course, n, line);
             }
             // The RMC date outranks ZDA's.
             if date.is_some() {
@@ -377,8 +447,8 @@ fn apply(e: &mut Epoch, s: Sentence) {
                 e.date_from_rmc = true;
             }
         }
-        Sentence::Gll { pos, valid, .. } => set_pos(e, pos, valid, PosSource::Gll, None),
-        Sentence::Vtg { course_deg, speed_mps } => set_vel(e, speed_mps, course_deg, VelSource::Vtg),
+        Sentence::Gll { pos, .. } => set_pos(e, pos, kind, PosSource::Gll, None),
+        Sentence::Vtg { course_deg, speed_mps, .. } => set_vel(e, speed_mps, course_deg, VelSource::Vtg, no_course, n, line),
         Sentence::Zda { date, .. } => {
             if date.is_some() && !e.date_from_rmc {
                 e.date = date;
@@ -388,8 +458,53 @@ fn apply(e: &mut Epoch, s: Sentence) {
     }
 }
 
+/// Sentence kinds that give a position and a height: GGA, RMC, GNS, PUBX,00.
+const MAIN_FIX: u16 = 1 << Kind::Gga as u16 | 1 << Kind::Rmc as u16 | 1 << Kind::Gns as u16 | 1 << Kind::Pubx00 as u16;
+
+/// GLL on a time lattice of its own: when the log has GGA/RMC/GNS/PUBX,00 epochs and no GLL
+/// shares an epoch with one of them, the GLL epochs (with whatever time-less sentences joined
+/// them) are removed and counted in the `gll_set_aside` note.
+fn set_aside_gll(epochs: &mut Vec<Epoch>, notes: &mut [Tally]) {
+    const GLL: u16 = 1 << Kind::Gll as u16;
+    let main = epochs.iter().any(|e| e.seen & MAIN_FIX != 0);
+    let shared = epochs.iter().any(|e| e.seen & GLL != 0 && e.seen & MAIN_FIX != 0);
+    if !main || shared {
+        return;
+    }
+    let tally = &mut notes[Note::GllSetAside as usize];
+    epochs.retain(|e| {
+        let apart = e.seen & GLL != 0;
+        if apart {
+            tally.add_with(e.line, || format!("GLL epoch at {} set aside", calendar::format_utc(e.tod_ms as i64, false)));
+        }
+        !apart
+    });
+}
+
+/// Keeps the heights of one kind, the majority among the fixed epochs (ellipsoidal on a tie),
+/// and drops the others' (noted); notes the fixed epochs with above-MSL heights. Returns the
+/// kind kept.
+fn one_height_kind(epochs: &mut [Epoch], notes: &mut [Tally]) -> Option<HeightKind> {
+    let count = |k| epochs.iter().filter(|e| e.pos.is_some() && e.height_kind == Some(k)).count();
+    let (ell, msl) = (count(HeightKind::Ellipsoidal), count(HeightKind::AboveMsl));
+    if ell + msl == 0 {
+        return None;
+    }
+    let kept = if ell >= msl { HeightKind::Ellipsoidal } else { HeightKind::AboveMsl };
+    for e in epochs.iter_mut().filter(|e| e.pos.is_some()) {
+        if e.height_kind == Some(HeightKind::AboveMsl) {
+            notes[Note::HeightAboveMsl as usize].add_with(e.line, || format!("epoch opened at line {}: {:.3} m above MSL", e.line, e.height_m));
+        }
+        if e.height_kind.is_some_and(|k| k != kept) {
+            notes[Note::HeightKindDropped as usize].add_with(e.line, || format!("epoch opened at line {}", e.line));
+            e.height_m = f64::NAN;
+        }
+    }
+    Some(kept)
+}
+
 /// Sets `t_ms` of every epoch; returns whether a date anchored the time line.
-fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
+fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally]) -> bool {
     let mut day = 0i64;
     let mut days = Vec::with_capacity(epochs.len());
     for (i, e) in epochs.iter().enumerate() {
@@ -428,7 +543,7 @@ fn place_on_time_line(epochs: &mut [Epoch], notes: &mut [Tally; 6]) -> bool {
 
 /// Backward steps and gaps between consecutive epochs, counted in `notes`; returns the nominal
 /// interval (median positive step) and the longest gap, in seconds.
-fn timing(epochs: &[Epoch], notes: &mut [Tally; 6]) -> (Option<f64>, Option<f64>) {
+fn timing(epochs: &[Epoch], notes: &mut [Tally]) -> (Option<f64>, Option<f64>) {
     let dt_s = |w: &[Epoch]| (w[1].t_ms - w[0].t_ms) as f64 / 1000.0;
     let mut dts: Vec<f64> = epochs.windows(2).map(dt_s).filter(|d| *d > 0.0).collect();
     dts.sort_unstable_by(f64::total_cmp);
@@ -476,8 +591,11 @@ mod tests {
         assert_eq!(log.count(Reason::UnusedType), 1);
         let e = &log.epochs[0];
         assert_eq!(e.pos.unwrap().0.lat_deg, 35.0 + 14.04 / 60.0);
-        // RMC (speed 0, no course) outranks VTG.
-        assert_eq!(e.vel_ne, Some(([0.0, 0.0], VelSource::Rmc)));
+        // RMC's speed has no course: it is the speed, VTG gives the north/east velocity.
+        assert_eq!((e.speed_mps, log.note(Note::SpeedWithoutCourse)), (0.0, 1));
+        let (v, src) = e.vel_ne.unwrap();
+        assert_eq!(src, VelSource::Vtg);
+        assert!(v[0].abs() < 1e-15 && (v[1] - 1.852 / 3.6).abs() < 1e-15, "{v:?}");
         assert!(log.date_known);
         assert_eq!(e.t_s(), (calendar::days_from_civil(2024, 1, 1) as f64) * 86400.0 + 43200.0);
         assert_eq!(log.sentences["GGA"], 3);

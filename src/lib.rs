@@ -39,12 +39,15 @@ pub struct LogOptions {
     pub reference: Option<geodesy::Geodetic>,
     /// Accept sentences whose checksum does not match (counted in a note).
     pub ignore_checksums: bool,
+    /// Take estimated (dead-reckoning) positions as fixes (counted apart in `fix_kinds`).
+    pub include_estimated: bool,
 }
 
 impl LogOptions {
     pub fn read_options(&self) -> epochs::ReadOptions {
         epochs::ReadOptions {
             checksums: if self.ignore_checksums { nmea::ChecksumPolicy::Ignore } else { nmea::ChecksumPolicy::Verify },
+            include_estimated: self.include_estimated,
         }
     }
 }

@@ -7,7 +7,7 @@
 //! as a [`Sentence`] or as a [`Reason`] it was not used for.
 
 use crate::calendar::{self, Days};
-use crate::codes::Reason;
+use crate::codes::{FixKind, Reason};
 
 /// Longest line accepted, in bytes. NMEA allows 82 characters; logger prefixes and
 /// high-precision receivers make real lines longer, binary junk makes them much longer.
@@ -198,7 +198,7 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
         Some(i) => (&s[..i], &s[i + 1..]),
         None => (s, ""),
     };
-    if addr.len() < 3 {
+    if addr.len() < 3 || !addr.bytes().all(|b| b.is_ascii_uppercase() || b.is_ascii_digit()) {
         return Err(Reason::BadAddress);
     }
     if addr.starts_with('P') {
@@ -229,14 +229,16 @@ pub struct LatLon {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sentence {
     Gga { time: Option<TimeOfDayMs>, pos: Option<LatLon>, quality: u8, altitude_m: Option<f64>, separation_m: Option<f64> },
-    Rmc { time: Option<TimeOfDayMs>, valid: bool, pos: Option<LatLon>, speed_knots: Option<f64>, course_deg: Option<f64>, date: Option<Days> },
-    Vtg { course_deg: Option<f64>, speed_mps: Option<f64> },
-    Gns { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, altitude_m: Option<f64>, separation_m: Option<f64> },
-    Gll { time: Option<TimeOfDayMs>, pos: Option<LatLon>, valid: bool },
+    Rmc { time: Option<TimeOfDayMs>, valid: bool, pos: Option<LatLon>, speed_knots: Option<f64>, course_deg: Option<f64>, date: Option<Days>, mode: Option<FixKind> },
+    Vtg { course_deg: Option<f64>, speed_mps: Option<f64>, mode: Option<FixKind> },
+    /// `fix`: a mode other than all `N`; `mode`: the kind of its first letter that is not `N`.
+    Gns { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, mode: Option<FixKind>, altitude_m: Option<f64>, separation_m: Option<f64> },
+    Gll { time: Option<TimeOfDayMs>, pos: Option<LatLon>, valid: bool, mode: Option<FixKind> },
     Gst { time: Option<TimeOfDayMs>, sd_lat_m: Option<f64>, sd_lon_m: Option<f64>, sd_alt_m: Option<f64> },
     Gsa { fix_type: Option<u8>, pdop: Option<f64>, hdop: Option<f64>, vdop: Option<f64> },
     Zda { time: Option<TimeOfDayMs>, date: Option<Days> },
-    Pubx00 { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, height_m: Option<f64>, sog_kmh: Option<f64>, cog_deg: Option<f64>, vvel_down_mps: Option<f64> },
+    /// `mode`: navStat `DR` is estimated, `D2`/`D3` differential, any other fix autonomous.
+    Pubx00 { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, mode: Option<FixKind>, height_m: Option<f64>, sog_kmh: Option<f64>, cog_deg: Option<f64>, vvel_down_mps: Option<f64> },
 }
 
 /// Kinds of used sentences, for per-epoch duplicate detection.
@@ -496,7 +498,9 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             let speed_knots = opt_f64(f.next())?;
             let course_deg = opt_f64(f.next())?;
             let date = opt_ddmmyy(f.next())?;
-            Sentence::Rmc { time, valid, pos, speed_knots, course_deg, date }
+            f.skip(2);
+            let mode = mode_of(f.next());
+            Sentence::Rmc { time, valid, pos, speed_knots, course_deg, date, mode }
         }
         Kind::Vtg => {
             let v: Vec<&str> = (0..9).map(|_| f.next()).collect();
@@ -508,25 +512,29 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             let knots = opt_f64(knots)?;
             let kmh = opt_f64(kmh)?;
             let speed_mps = kmh.map(|k| k / 3.6).or(knots.map(|k| k * KNOT_MPS));
-            Sentence::Vtg { course_deg, speed_mps }
+            let mode = if modern { mode_of(v[8]) } else { None };
+            Sentence::Vtg { course_deg, speed_mps, mode }
         }
         Kind::Gns => {
             let time = opt_time(f.next())?;
             let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
             let pos = opt_latlon(lat, ns, lon, ew)?;
             let mode = f.next();
-            let fix = !mode.is_empty() && mode.bytes().any(|c| c != b'N');
+            let first = mode.bytes().find(|&c| c != b'N');
+            let fix = first.is_some();
+            let mode = first.map(|c| FixKind::from_mode(c).unwrap_or(FixKind::Other));
             f.skip(2);
             let altitude_m = opt_f64(f.next())?;
             let separation_m = opt_f64(f.next())?;
-            Sentence::Gns { time, pos, fix, altitude_m, separation_m }
+            Sentence::Gns { time, pos, fix, mode, altitude_m, separation_m }
         }
         Kind::Gll => {
             let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
             let pos = opt_latlon(lat, ns, lon, ew)?;
             let time = opt_time(f.next())?;
             let valid = f.next() == "A";
-            Sentence::Gll { time, pos, valid }
+            let mode = mode_of(f.next());
+            Sentence::Gll { time, pos, valid, mode }
         }
         Kind::Gst => {
             let time = opt_time(f.next())?;
@@ -562,13 +570,27 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             let height_m = opt_f64(f.next())?;
             let nav = f.next();
             let fix = !nav.is_empty() && nav != "NF";
+            let mode = fix.then_some(match nav {
+                "DR" => FixKind::Estimated,
+                "D2" | "D3" => FixKind::Dgps,
+                _ => FixKind::Gps,
+            });
             f.skip(2);
             let sog_kmh = opt_f64(f.next())?;
             let cog_deg = opt_f64(f.next())?;
             let vvel_down_mps = opt_f64(f.next())?;
-            Sentence::Pubx00 { time, pos, fix, height_m, sog_kmh, cog_deg, vvel_down_mps }
+            Sentence::Pubx00 { time, pos, fix, mode, height_m, sog_kmh, cog_deg, vvel_down_mps }
         }
     })
+}
+
+/// The mode indicator (NMEA 2.3) of RMC, GLL and VTG: one letter, else `None` (not given, or
+/// unknown: the status decides alone).
+fn mode_of(field: &str) -> Option<FixKind> {
+    match field.as_bytes() {
+        [c] => FixKind::from_mode(*c),
+        _ => None,
+    }
 }
 
 /// One international knot in m/s.
@@ -647,6 +669,12 @@ mod tests {
         assert_eq!(address(b"PGRME,1").unwrap().0, Address { talker: "", kind: "PGRME" });
         assert_eq!(address(b"GPGSV").unwrap().0.kind, "GSV");
         assert_eq!(address(b",1,2"), Err(Reason::BadAddress));
+        // Only upper-case letters and digits (proprietary addresses too): junk out of binary
+        // lines and /bin/ls is no sentence of an unused type.
+        for junk in [&b"@A?NX,1"[..], b"ErfY&6X!", b"L9", b"PGRMe,1", b"GP GGA,1"] {
+            assert_eq!(address(junk), Err(Reason::BadAddress), "{}", String::from_utf8_lossy(junk));
+        }
+        assert_eq!(address(b"PMTK001,1").unwrap().0.kind, "PMTK001");
     }
 
     #[test]
@@ -669,12 +697,19 @@ mod tests {
     #[test]
     fn rmc_vtg_zda_pubx_fields() {
         let s = parse(Kind::Rmc, "225446,A,4916.45,N,12311.12,W,000.5,054.7,191194,020.3,E").unwrap();
-        let Sentence::Rmc { valid, speed_knots, course_deg, date, .. } = s else { panic!() };
+        let Sentence::Rmc { valid, speed_knots, course_deg, date, mode, .. } = s else { panic!() };
         assert!(valid);
+        assert_eq!(mode, None);
+        let Sentence::Rmc { mode, .. } = parse(Kind::Rmc, "125106,V,3854.5087,N,07726.4523,W,0.0,0.0,241011,10.5,W,S").unwrap() else { panic!() };
+        assert_eq!(mode, Some(FixKind::Simulator));
+        let Sentence::Gll { mode, .. } = parse(Kind::Gll, "3854.5087,N,07726.4523,W,125106,A,M").unwrap() else { panic!() };
+        assert_eq!(mode, Some(FixKind::Manual));
+        let Sentence::Gns { fix, mode, .. } = parse(Kind::Gns, "112257.00,3844.24011,N,00908.43828,W,NRN,10,1.2,60.0,50.0,,").unwrap() else { panic!() };
+        assert_eq!((fix, mode), (true, Some(FixKind::RtkFixed)));
         assert_eq!((speed_knots, course_deg), (Some(0.5), Some(54.7)));
         assert_eq!(date, Some(calendar::days_from_civil(1994, 11, 19)));
-        let Sentence::Vtg { course_deg, speed_mps } = parse(Kind::Vtg, "054.7,T,034.4,M,005.5,N,010.2,K,A").unwrap() else { panic!() };
-        assert_eq!(course_deg, Some(54.7));
+        let Sentence::Vtg { course_deg, speed_mps, mode } = parse(Kind::Vtg, "054.7,T,034.4,M,005.5,N,010.2,K,A").unwrap() else { panic!() };
+        assert_eq!((course_deg, mode), (Some(54.7), Some(FixKind::Gps)));
         assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);
         let Sentence::Vtg { speed_mps, .. } = parse(Kind::Vtg, "054.7,034.4,005.5,010.2").unwrap() else { panic!() };
         assert!((speed_mps.unwrap() - 10.2 / 3.6).abs() < 1e-15);

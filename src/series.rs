@@ -9,8 +9,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::calendar;
-use crate::codes::Note;
-use crate::epochs::{Example, Log};
+use crate::codes::{FixKind, Note};
+use crate::epochs::{Example, HeightKind, Log};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
 #[cfg(test)]
 use crate::codes::Reason;
@@ -33,6 +33,9 @@ pub struct Reference {
     pub lon_deg: f64,
     pub height_m: f64,
     pub kind: ReferenceKind,
+    /// What the reference's and the up axis' heights are measured from (a user's reference is
+    /// ellipsoidal; `null` for `mean_horizontal`).
+    pub height_kind: Option<HeightKind>,
 }
 
 /// Per-epoch errors of the fixed epochs, columnar.
@@ -47,6 +50,8 @@ pub struct Series {
     pub vel_north_mps: Vec<f64>,
     pub vel_east_mps: Vec<f64>,
     pub vel_up_mps: Vec<f64>,
+    /// Ground speed (also where no course gives north/east components).
+    pub speed_mps: Vec<f64>,
 }
 
 /// Chooses the reference and computes the series.
@@ -72,10 +77,10 @@ pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Seri
         (n > 0).then(|| geodesy::from_ecef(sum.map(|s| s / n as f64)))
     };
     let reference = match user {
-        Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::User }),
+        Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::User, height_kind: Some(HeightKind::Ellipsoidal) }),
         None => match mean(true) {
-            Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::Mean }),
-            None => mean(false).map(|g| Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: 0.0, kind: ReferenceKind::MeanHorizontal }),
+            Some(g) => Some(Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: g.height_m, kind: ReferenceKind::Mean, height_kind: log.height_kind }),
+            None => mean(false).map(|g| Reference { lat_deg: g.lat_deg, lon_deg: g.lon_deg, height_m: 0.0, kind: ReferenceKind::MeanHorizontal, height_kind: None }),
         },
     };
     let mut s = Series::default();
@@ -83,7 +88,7 @@ pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Seri
     let frame = LocalFrame::new(Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
     let t0_ms = log.epochs.first().map_or(0, |e| e.t_ms);
     let n = ecef.len();
-    for v in [&mut s.t_s, &mut s.north_m, &mut s.east_m, &mut s.up_m, &mut s.vel_north_mps, &mut s.vel_east_mps, &mut s.vel_up_mps] {
+    for v in [&mut s.t_s, &mut s.north_m, &mut s.east_m, &mut s.up_m, &mut s.vel_north_mps, &mut s.vel_east_mps, &mut s.vel_up_mps, &mut s.speed_mps] {
         v.reserve_exact(n);
     }
     for ((e, p), x) in fixed().zip(ecef.iter_mut()) {
@@ -99,6 +104,7 @@ pub fn neu_series(log: &Log, user: Option<Geodetic>) -> (Option<Reference>, Seri
         s.vel_north_mps.push(v[0]);
         s.vel_east_mps.push(v[1]);
         s.vel_up_mps.push(e.vel_up_mps);
+        s.speed_mps.push(e.speed_mps);
     }
     (Some(r), s)
 }
@@ -168,6 +174,8 @@ pub struct VelocityStats {
     pub north: Option<VelStats>,
     pub east: Option<VelStats>,
     pub up: Option<VelStats>,
+    /// Ground speed, m/s (`speed_mps`), over the fixed epochs that give one.
+    pub speed: Option<VelStats>,
 }
 
 pub fn position_stats(s: &Series) -> Option<PositionStats> {
@@ -190,7 +198,7 @@ pub fn position_stats(s: &Series) -> Option<PositionStats> {
 
 pub fn velocity_stats(s: &Series) -> VelocityStats {
     let axis = |x: &[f64]| moments(x).map(|(mean_mps, std_mps, rms_mps, n)| VelStats { mean_mps, std_mps, rms_mps, n });
-    VelocityStats { north: axis(&s.vel_north_mps), east: axis(&s.vel_east_mps), up: axis(&s.vel_up_mps) }
+    VelocityStats { north: axis(&s.vel_north_mps), east: axis(&s.vel_east_mps), up: axis(&s.vel_up_mps), speed: axis(&s.speed_mps) }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -235,6 +243,8 @@ pub struct Summary {
     pub diagnostics: Vec<Diagnostic>,
     pub epochs: u64,
     pub fixed_epochs: u64,
+    /// Fixed epochs by the kind of fix of their position (only kinds that occur).
+    pub fix_kinds: BTreeMap<FixKind, u64>,
     pub date_known: bool,
     pub start_utc: Option<String>,
     pub end_utc: Option<String>,
@@ -269,6 +279,14 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
     for (n, tally) in &log.notes {
         diagnostics.push(Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: tally.count, message: n.message(), examples: tally.examples.clone() });
     }
+    if user.is_some() && log.height_kind == Some(HeightKind::AboveMsl) {
+        let n = Note::UserReferenceAgainstMsl;
+        diagnostics.push(Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: 1, message: n.message(), examples: Vec::new() });
+    }
+    let mut fix_kinds = BTreeMap::new();
+    for k in log.epochs.iter().filter_map(|e| e.pos.and(e.fix_kind)) {
+        *fix_kinds.entry(k).or_insert(0) += 1;
+    }
     let (first, last) = (log.epochs.first(), log.epochs.last());
     let summary = Summary {
         lines: log.lines,
@@ -282,6 +300,7 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         diagnostics,
         epochs: log.epochs.len() as u64,
         fixed_epochs: series.t_s.len() as u64,
+        fix_kinds,
         date_known: log.date_known,
         start_utc: first.map(|e| calendar::format_utc(e.t_ms, log.date_known)),
         end_utc: last.map(|e| calendar::format_utc(e.t_ms, log.date_known)),

@@ -15,7 +15,7 @@ use crate::sim;
 const TS_TYPES: &str = r#"
 /** Options of `analyze`: reading, PSD (see PsdOptions) and fit options, and the simulations' seed. */
 export interface AnalyzeOptions {
-  reference?: { lat_deg: number; lon_deg: number; height_m: number }; ignore_checksums?: boolean;
+  reference?: { lat_deg: number; lon_deg: number; height_m: number }; ignore_checksums?: boolean; include_estimated?: boolean;
   psd?: PsdOptions; fit?: FitOptions; seed?: number;
 }
 export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | null;

@@ -48,6 +48,8 @@ export interface LogOptions {
   reference?: { lat_deg: number; lon_deg: number; height_m: number };
   /** Accept sentences whose checksum does not match (counted in a note). */
   ignore_checksums?: boolean;
+  /** Take estimated (dead-reckoning) positions, GGA quality 6 / mode E, as fixes. */
+  include_estimated?: boolean;
 }
 export interface AxisStats { mean_m: number; std_m: number | null; rms_m: number; n: number }
 export interface VelStats { mean_mps: number; std_mps: number | null; rms_mps: number; n: number }
@@ -67,17 +69,22 @@ export interface Summary {
   used: number; missing_checksum: number;
   rejected: Record<string, number>; not_used: Record<string, number>; diagnostics: Diagnostic[];
   epochs: number; fixed_epochs: number; date_known: boolean;
+  /** Fixed epochs by fix kind (src/codes.rs: FixKind). */
+  fix_kinds: Partial<Record<"gps" | "dgps" | "pps" | "rtk_fixed" | "rtk_float" | "other" | "estimated" | "manual" | "simulator" | "not_valid", number>>;
   start_utc: string | null; end_utc: string | null; duration_s: number | null;
   rate_hz: number | null; interval_s: number | null; time_backwards: number;
   gaps: { count: number; longest_s: number | null };
-  reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user" } | null;
+  reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user";
+    height_kind: "ellipsoidal" | "above_msl" | null } | null;
   position: { north: AxisStats; east: AxisStats; up: AxisStats | null; cep50_m: number; cep95_m: number; drms2_m: number; vertical95_m: number | null } | null;
-  velocity: { north: VelStats | null; east: VelStats | null; up: VelStats | null };
+  velocity: { north: VelStats | null; east: VelStats | null; up: VelStats | null; speed: VelStats | null };
 }
 /** Per fixed epoch, columnar; NaN where missing. t_s counts from the first epoch. */
 export interface Series {
   t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; up_m: Float64Array;
   vel_north_mps: Float64Array; vel_east_mps: Float64Array; vel_up_mps: Float64Array;
+  /** Ground speed, also where no course gives north/east components. */
+  speed_mps: Float64Array;
 }
 export interface SimOptions { hours?: number; rate_hz?: number;
   /** GGA (height) sentences per second, dividing rate_hz; default: one per epoch. */
@@ -121,6 +128,7 @@ fn series_js(s: &series::Series) -> Object {
         ("vel_north_mps", &s.vel_north_mps),
         ("vel_east_mps", &s.vel_east_mps),
         ("vel_up_mps", &s.vel_up_mps),
+        ("speed_mps", &s.speed_mps),
     ] {
         set(&o, k, &Float64Array::from(v.as_slice()).into());
     }

@@ -23,10 +23,9 @@ Lines
  L3. The checksum digits are the two bytes right after the `*`; both must be hex digits (either
      case), else `bad_checksum`. Only the body (between the chosen `$` and the `*`) is tested for
      non-printable bytes; the prefix and what follows the checksum are not.
- L4. Address rules apply to every address: shorter than 3 characters (proprietary too, e.g.
-     `P`, `PX`) -> `bad_address`. No other check on its characters. `PUBX` with no second field
-     gets the type `PUBX,` (unused). Types are compared case-sensitively (`gpgga` is the type
-     `gga`, unused).
+ L4. Address rules apply to every address (proprietary too): shorter than 3 characters
+     (`P`, `PX`) or holding anything but A-Z and 0-9 (`@A?NX`, `gpgga`, `GP GGA`) ->
+     `bad_address`. `PUBX` with no second field gets the type `PUBX,` (unused).
  L5. `sentences` and `missing_checksum` count only lines that end up accepted, i.e. not rejected
      for any reason, *including* `malformed`. Thus
         lines = sum(rejected) + not_used.comment + sum(sentences)
@@ -94,6 +93,27 @@ Reference and statistics
  R3. Velocity statistics are over the fixed epochs only (the "Statistics over fixed epochs"
      bullet covers them); each axis over those fixed epochs that have that component.
  R4. std with fewer than 2 values is null; means/rms/percentiles of one value are that value.
+Fix kinds, heights, speeds, GLL (issue 10)
+ K1. A sentence "claims a fix" when it would give a position (GGA quality >= 1 with lat/lon; GNS
+     mode with a letter other than N, with lat/lon; PUBX,00 navStat not ''/NF with lat/lon; GLL
+     status A with lat/lon) or a velocity (RMC status A, with or without lat/lon; VTG with a
+     speed). Its kind: GGA quality 1..8 -> gps dgps pps rtk_fixed rtk_float estimated manual
+     simulator, 9+ -> other; RMC/GLL/VTG mode letter (the field must be exactly one letter of
+     ADPRFEMSN, else gps); GNS: its first letter that is not N (unknown letter -> other);
+     PUBX,00: DR estimated, D2/D3 dgps, else gps. Kinds estimated, manual, simulator, not_valid
+     make the sentence not used (it is still in `sentences`): not_used estimated_fix,
+     manual_fix, simulated_fix, mode_not_valid; it opens no epoch and joins none. (Default
+     options only: estimated is never included here.)
+ K2. fix_kinds counts the fixed epochs by the kind of the sentence their position came from.
+ K3. Height kind: GGA/GNS with a separation -> ellipsoidal (alt + sep), without -> above_msl (alt);
+     PUBX,00 altRef -> ellipsoidal. Among fixed epochs with a height the more frequent kind wins
+     (ellipsoidal on a tie); heights of the other kind are treated as absent (no up, not in the
+     reference mean). reference.height_kind is that kind ("mean"), null for "mean_horizontal".
+ K4. A speed without a course never gives north/east velocity (zero included). velocity.speed:
+     statistics over the fixed epochs of the epoch speed: the first of RMC (status A), VTG,
+     PUBX,00 that gives a speed, with or without course.
+ K5. GLL set aside: if some epoch holds a GGA, RMC, GNS or PUBX,00 and no epoch holds both a GLL
+     and one of those, every epoch holding a GLL is removed (before the time line).
 """
 
 import argparse
@@ -175,7 +195,7 @@ def classify_line(line):
     text = body.decode("ascii")
     parts = text.split(",")
     address = parts[0]
-    if len(address) < 3:
+    if not re.fullmatch(r"[A-Z0-9]{3,}", address):
         return ("rejected", "bad_address")
     if address.startswith("P"):
         if address == "PUBX":
@@ -309,13 +329,22 @@ def p_zda_date(d, mo, y):
     return mk_date(int(y), int(mo), int(d))
 
 
+QUALITY_KIND = {1: "gps", 2: "dgps", 3: "pps", 4: "rtk_fixed", 5: "rtk_float", 6: "estimated",
+                7: "manual", 8: "simulator"}
+MODE_KIND = {"A": "gps", "D": "dgps", "P": "pps", "R": "rtk_fixed", "F": "rtk_float",
+             "E": "estimated", "M": "manual", "S": "simulator", "N": "not_valid"}
+NOT_A_FIX = {"estimated": "estimated_fix", "manual": "manual_fix", "simulator": "simulated_fix",
+             "not_valid": "mode_not_valid"}
+
+
+def mode_kind(field):
+    """RMC/GLL/VTG mode indicator -> kind; gps when absent or not one known letter."""
+    return MODE_KIND.get(field, "gps") if len(field) == 1 else "gps"
+
+
 def velocity(speed_mps, course_deg):
-    """(north, east) or None."""
-    if speed_mps is None:
-        return None
-    if course_deg is None:
-        if speed_mps == 0.0:
-            return (0.0, 0.0)
+    """(north, east) or None: a speed without a course gives none."""
+    if speed_mps is None or course_deg is None:
         return None
     c = math.radians(course_deg)
     return (speed_mps * math.cos(c), speed_mps * math.sin(c))
@@ -327,8 +356,10 @@ def velocity(speed_mps, course_deg):
 
 def decode(stype, body):
     """Returns dict with keys: time (ms or None), pos ((lat, lon, h|None) or None, only when the
-    sentence reports a fix), vel ((n, e) or None), up (float or None), date (date or None)."""
-    out = {"time": None, "pos": None, "vel": None, "up": None, "date": None}
+    sentence reports a fix), vel ((n, e) or None), up (float or None), date (date or None),
+    speed (m/s or None), kind (the fix kind claimed, K1, or None)."""
+    out = {"time": None, "pos": None, "vel": None, "up": None, "date": None, "speed": None,
+           "kind": None}
     if stype == "GSA":
         return out
     if stype == "VTG":
@@ -345,6 +376,9 @@ def decode(stype, body):
         course, kn, kmh = p_num(course), p_num(kn), p_num(kmh)
         speed = kmh / 3.6 if kmh is not None else (kn * KNOT if kn is not None else None)
         out["vel"] = velocity(speed, course)
+        out["speed"] = speed
+        if speed is not None:
+            out["kind"] = mode_kind(Fields(stype, body)["faa_mode"]) if modern else "gps"
         return out
 
     f = Fields(stype, body)
@@ -356,8 +390,8 @@ def decode(stype, body):
         alt = p_num(f["altitude"])
         sep = p_num(f["geo_sep"])
         if q is not None and q >= 1 and lat is not None and lon is not None:
-            h = None if alt is None else alt + (sep if sep is not None else 0.0)
-            out["pos"] = (lat, lon, h)
+            out["pos"] = (lat, lon) + height(alt, sep)
+            out["kind"] = QUALITY_KIND.get(q, "other")
     elif stype == "GNS":
         out["time"] = p_time(f["timestamp"])
         lat = p_coord(f["lat"], f["lat_dir"], "N", "S", 90.0)
@@ -365,9 +399,10 @@ def decode(stype, body):
         mode = f["mode_indicator"]
         alt = p_num(f["altitude"])
         sep = p_num(f["geo_sep"])
-        if mode != "" and any(c != "N" for c in mode) and lat is not None and lon is not None:
-            h = None if alt is None else alt + (sep if sep is not None else 0.0)
-            out["pos"] = (lat, lon, h)
+        not_n = [c for c in mode if c != "N"]
+        if not_n and lat is not None and lon is not None:
+            out["pos"] = (lat, lon) + height(alt, sep)
+            out["kind"] = MODE_KIND.get(not_n[0], "other")
     elif stype == "PUBX,00":
         out["time"] = p_time(f["timestamp"])
         lat = p_coord(f["lat"], f["lat_dir"], "N", "S", 90.0)
@@ -378,8 +413,10 @@ def decode(stype, body):
         cog = p_num(f["cog"])
         vv = p_num(f["v_vel"])
         if nav != "" and nav != "NF" and lat is not None and lon is not None:
-            out["pos"] = (lat, lon, alt)
-        out["vel"] = velocity(None if sog is None else sog / 3.6, cog)
+            out["pos"] = (lat, lon, alt, None if alt is None else "ellipsoidal")
+            out["kind"] = {"DR": "estimated", "D2": "dgps", "D3": "dgps"}.get(nav, "gps")
+        out["speed"] = None if sog is None else sog / 3.6
+        out["vel"] = velocity(out["speed"], cog)
         out["up"] = None if vv is None else -vv
     elif stype == "RMC":
         out["time"] = p_time(f["timestamp"])
@@ -391,20 +428,32 @@ def decode(stype, body):
         out["date"] = p_rmc_date(f["datestamp"])
         if status == "A":
             if lat is not None and lon is not None:
-                out["pos"] = (lat, lon, None)
-            out["vel"] = velocity(None if spd is None else spd * KNOT, crs)
+                out["pos"] = (lat, lon, None, None)
+            out["speed"] = None if spd is None else spd * KNOT
+            out["vel"] = velocity(out["speed"], crs)
+            out["kind"] = mode_kind(f["mode_indicator"])
     elif stype == "GLL":
         lat = p_coord(f["lat"], f["lat_dir"], "N", "S", 90.0)
         lon = p_coord(f["lon"], f["lon_dir"], "E", "W", 180.0)
         out["time"] = p_time(f["timestamp"])
         if f["status"] == "A" and lat is not None and lon is not None:
-            out["pos"] = (lat, lon, None)
+            out["pos"] = (lat, lon, None, None)
+            out["kind"] = mode_kind(f["faa_mode"])
     elif stype == "GST":
         out["time"] = p_time(f["timestamp"])
     elif stype == "ZDA":
         out["time"] = p_time(f["timestamp"])
         out["date"] = p_zda_date(f["day"], f["month"], f["year"])
     return out
+
+
+def height(alt, sep):
+    """(height, kind) of GGA/GNS (K3)."""
+    if alt is None:
+        return (None, None)
+    if sep is None:
+        return (alt, "above_msl")
+    return (alt + sep, "ellipsoidal")
 
 
 # The pynmea2 UBX00 field names used above; checked once so a pynmea2 upgrade cannot silently
@@ -436,10 +485,18 @@ class Epoch:
         return True
 
     def position(self):
+        """(lat, lon, height|None, height kind|None, fix kind) or None."""
         for t in POS_PRIORITY:
             d = self.kept.get(t)
             if d is not None and d["pos"] is not None:
-                return d["pos"]
+                return d["pos"] + (d["kind"],)
+        return None
+
+    def speed(self):
+        for t in VEL_PRIORITY:
+            d = self.kept.get(t)
+            if d is not None and d["speed"] is not None:
+                return d["speed"]
         return None
 
     def velocity(self):
@@ -534,6 +591,9 @@ def summarise(path):
             continue
         sentences[stype] += 1
         missing += not has_star
+        if dec["kind"] in NOT_A_FIX:
+            not_used[NOT_A_FIX[dec["kind"]]] += 1
+            continue
         t = dec["time"]
         if t is not None and (cur is None or t != cur.tod):
             cur = Epoch(t)
@@ -545,6 +605,11 @@ def summarise(path):
             continue
         if not cur.add(stype, dec):
             not_used["duplicate_in_epoch"] += 1
+
+    main_types = {"GGA", "RMC", "GNS", "PUBX,00"}
+    if any(main_types & set(e.kept) for e in epochs) and \
+            not any("GLL" in e.kept and main_types & set(e.kept) for e in epochs):
+        epochs = [e for e in epochs if "GLL" not in e.kept]
 
     res = {
         "file": os.path.basename(path),
@@ -603,14 +668,23 @@ def summarise(path):
 
     # ---- positions
     fixed = []
+    speeds = []
     for e in epochs:
         p = e.position()
         if p is not None:
             fixed.append((p, e.velocity(), e.up()))
+            speeds.append(e.speed())
     res["fixed_epochs"] = len(fixed)
+    res["fix_kinds"] = dict(collections.Counter(p[4] for p, _, _ in fixed))
+    hkinds = collections.Counter(p[3] for p, _, _ in fixed if p[2] is not None)
+    hkind = None
+    if hkinds:
+        hkind = "ellipsoidal" if hkinds["ellipsoidal"] >= hkinds["above_msl"] else "above_msl"
+    # heights of the other kind count as absent (K3)
+    fixed = [((p[0], p[1], p[2] if p[3] == hkind else None), v, w) for p, v, w in fixed]
     res["reference"] = None
     res["position"] = None
-    vel = {"north": None, "east": None, "up": None}
+    vel = {"north": None, "east": None, "up": None, "speed": None}
     if fixed:
         lat = np.array([p[0] for p, _, _ in fixed])
         lon = np.array([p[1] for p, _, _ in fixed])
@@ -625,7 +699,9 @@ def summarise(path):
             rlat, rlon, _ = to_geodetic(mean)
             rh = 0.0
             kind = "mean_horizontal"
-        res["reference"] = {"lat_deg": rlat, "lon_deg": rlon, "height_m": rh, "kind": kind}
+            hkind = None
+        res["reference"] = {"lat_deg": rlat, "lon_deg": rlon, "height_m": rh, "kind": kind,
+                            "height_kind": hkind}
         ref_xyz = to_ecef(rlat, rlon, rh)[0]
         h_used = np.where(has_h, hgt, rh)
         d = to_ecef(lat, lon, h_used) - ref_xyz
@@ -645,7 +721,8 @@ def summarise(path):
         ve = [v[1] for _, v, _ in fixed if v is not None]
         vu = [w for _, _, w in fixed if w is not None]
         vel = {"north": axis_stats(vn, "mps"), "east": axis_stats(ve, "mps"),
-               "up": axis_stats(vu, "mps")}
+               "up": axis_stats(vu, "mps"),
+               "speed": axis_stats([v for v in speeds if v is not None], "mps")}
     res["velocity"] = vel
     return res
 

@@ -320,6 +320,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "seed" => o.seed = value(&mut p, &flag)?.trim().parse().map_err(|_| "--seed wants a non-negative integer")?,
             "reference" => o.reference = Some(crate::parse_reference(&value(&mut p, &flag)?)?),
             "ignore-checksums" => o.ignore_checksums = true,
+            "include-estimated" => o.include_estimated = true,
             "no-smoother" => o.smoother = false,
             "no-naive" => o.naive = false,
             n if n.strip_prefix("model-").and_then(axis).is_some() => {

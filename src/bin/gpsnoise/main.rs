@@ -18,10 +18,12 @@ const USAGE: &str = "\
 gpsnoise — GPS receiver error analysis (GPS Noise Lab)
 
 USAGE:
-  gpsnoise summary FILE [--reference LAT,LON,H] [--ignore-checksums] [--json]
+  gpsnoise summary FILE [--reference LAT,LON,H] [--ignore-checksums] [--include-estimated] [--json]
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
+      Every command that reads a log takes --ignore-checksums and --include-estimated (take
+      dead-reckoning positions, GGA quality 6 / mode E, as fixes).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
                    [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
@@ -166,6 +168,7 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("json") => json = true,
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
             Long("ignore-checksums") => opts.ignore_checksums = true,
+            Long("include-estimated") => opts.include_estimated = true,
             Value(v) if file.is_none() => file = Some(v),
             _ => return Err(arg.unexpected().to_string()),
         }
@@ -182,6 +185,9 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         write!(out, "{}", text(&s)).map_err(|e| e.to_string())
     };
     written?;
+    if s.lines == 0 {
+        return Err(format!("{}: the input is empty", file.to_string_lossy()));
+    }
     if !series::usable(&s) {
         return Err(format!(
             "{}: nothing usable: {} lines, {} epochs, no epoch with a position fix",
@@ -215,6 +221,8 @@ fn text(s: &Summary) -> String {
         }
     }
     let _ = writeln!(o, "epochs           {} ({} with a fix)", s.epochs, s.fixed_epochs);
+    let kinds: Vec<String> = s.fix_kinds.iter().map(|(k, n)| format!("{} {n}", serde_json::to_value(k).unwrap_or_default().as_str().unwrap_or(""))).collect();
+    let _ = writeln!(o, "fix kinds        {}", if kinds.is_empty() { "–".into() } else { kinds.join(", ") });
     let _ = writeln!(
         o,
         "time             {} … {} ({} s), {} Hz, {} gaps, {} backwards",
@@ -231,7 +239,12 @@ fn text(s: &Summary) -> String {
             series::ReferenceKind::MeanHorizontal => "mean of the fixed positions (no heights: h = 0)",
             series::ReferenceKind::User => "given",
         };
-        let _ = writeln!(o, "reference        {:.9}°, {:.9}°, {:.3} m ({kind})", r.lat_deg, r.lon_deg, r.height_m);
+        let height = match r.height_kind {
+            Some(gpsnoise::epochs::HeightKind::AboveMsl) => " above MSL",
+            Some(gpsnoise::epochs::HeightKind::Ellipsoidal) => " ellipsoidal",
+            None => "",
+        };
+        let _ = writeln!(o, "reference        {:.9}°, {:.9}°, {:.3} m{height} ({kind})", r.lat_deg, r.lon_deg, r.height_m);
     }
     if let Some(p) = &s.position {
         let _ = writeln!(o, "position error   mean (m)   std (m)    RMS (m)");
