@@ -31,7 +31,8 @@ pub enum Reason {
     ManualFix,
     /// GGA quality 8 or mode `S`: a simulator's position.
     SimulatedFix,
-    /// Mode `N` (data not valid) on a sentence whose status says valid.
+    /// Mode `N` (data not valid) on a sentence that would otherwise give a position or a
+    /// velocity (RMC/GLL status `A`, VTG with a speed).
     ModeNotValid,
 }
 
@@ -101,7 +102,7 @@ impl Reason {
             Reason::EstimatedFix => "estimated (dead-reckoning) position, GGA quality 6 or mode E: left out (include it with --include-estimated)",
             Reason::ManualFix => "position entered by hand, GGA quality 7 or mode M: not a fix",
             Reason::SimulatedFix => "simulated position, GGA quality 8 or mode S (simulator mode): not a fix",
-            Reason::ModeNotValid => "mode N (data not valid) although the status says valid: not a fix",
+            Reason::ModeNotValid => "mode N (data not valid) on a sentence that would otherwise give a position or a velocity: not used",
         }
     }
 
@@ -532,5 +533,34 @@ mod tests {
                 && !c.contains("__");
             assert!(snake, "code {c} is not snake_case");
         }
+    }
+
+    /// reader (issue 10): the codes of its reasons, notes and fix kinds, frozen like the
+    /// warning codes (the page and scripts match on them).
+    #[test]
+    fn reader_codes_are_frozen() {
+        let reasons: Vec<&str> = Reason::ALL[10..].iter().map(|r| r.code()).collect();
+        assert_eq!(reasons, ["estimated_fix", "manual_fix", "simulated_fix", "mode_not_valid"]);
+        let notes: Vec<&str> = Note::ALL[6..].iter().map(|n| n.code()).collect();
+        let want = ["speed_without_course", "height_above_msl", "height_kind_dropped", "gll_set_aside", "empty_input", "user_reference_against_msl"];
+        assert_eq!(notes, want);
+        let kinds = [
+            FixKind::Gps,
+            FixKind::Dgps,
+            FixKind::Pps,
+            FixKind::RtkFixed,
+            FixKind::RtkFloat,
+            FixKind::Other,
+            FixKind::Estimated,
+            FixKind::Manual,
+            FixKind::Simulator,
+            FixKind::NotValid,
+        ];
+        let codes: Vec<String> = kinds.iter().map(|k| serde_json::to_value(k).unwrap().as_str().unwrap().to_owned()).collect();
+        let want = ["gps", "dgps", "pps", "rtk_fixed", "rtk_float", "other", "estimated", "manual", "simulator", "not_valid"];
+        assert_eq!(codes, want);
+        // Every index is its position (the reader's tallies are indexed by it).
+        assert!(Reason::ALL.iter().enumerate().all(|(i, r)| r.index() == i));
+        assert!(Note::ALL.iter().enumerate().all(|(i, n)| *n as usize == i));
     }
 }
