@@ -22,6 +22,8 @@ pub struct AnalyzeOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
     pub ignore_checksums: bool,
     pub include_estimated: bool,
+    pub from: Option<crate::epochs::TimeBound>,
+    pub to: Option<crate::epochs::TimeBound>,
     pub psd: PsdOptions,
     pub fit: FitOptions,
     /// Seed of the simulations of the identified models.
@@ -30,7 +32,7 @@ pub struct AnalyzeOptions {
 
 impl AnalyzeOptions {
     pub fn log_options(&self) -> LogOptions {
-        LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums, include_estimated: self.include_estimated }
+        LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums, include_estimated: self.include_estimated, from: self.from, to: self.to }
     }
 }
 

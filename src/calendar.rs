@@ -61,6 +61,30 @@ pub fn format_utc(ms_total: i64, date_known: bool) -> String {
     }
 }
 
+/// `YYYY-MM-DD[THH:MM:SS]` (UTC, optional trailing `Z`; the seconds may have a fraction) to
+/// (year, seconds since 1970). The date must exist and the time of day be in range (hours under
+/// 24, minutes under 60, 0 ≤ seconds < 60: no leap second, nothing rolls over into the next day);
+/// the error says what is wanted.
+pub fn parse_utc(v: &str) -> Result<(i32, f64), &'static str> {
+    const FORM: &str = "YYYY-MM-DDTHH:MM:SS";
+    let s = v.trim_end_matches('Z');
+    let (date, time) = s.split_once('T').unwrap_or((s, "00:00:00"));
+    let d: Vec<u16> = date.split('-').map(|x| x.parse().map_err(|_| FORM)).collect::<Result<_, _>>()?;
+    let t: Vec<&str> = time.split(':').collect();
+    let ([y, mo, day], [h, mi, sec]) = (&d[..], &t[..]) else { return Err(FORM) };
+    let (h, mi): (u32, u32) = (h.parse().map_err(|_| FORM)?, mi.parse().map_err(|_| FORM)?);
+    let sec: f64 = sec.parse().map_err(|_| FORM)?;
+    let (y, mo, day) = (i32::from(*y), u32::from(*mo), u32::from(*day));
+    if !days_in_month(y, mo).is_some_and(|n| (1..=n).contains(&day)) {
+        return Err("a date that exists (month 1–12, day within the month)");
+    }
+    if !(h < 24 && mi < 60 && (0.0..60.0).contains(&sec)) {
+        return Err("a time of day with hours 0–23, minutes 0–59 and seconds 0 to under 60");
+    }
+    let days = days_from_civil(y, mo, day) as f64;
+    Ok((y, days * 86400.0 + f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + sec))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -91,5 +115,15 @@ mod tests {
         let t = days_from_civil(2017, 5, 25) as i64 * DAY_MS + (6 * 3600 + 22 * 60 + 15) * 1000 + 90;
         assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
         assert_eq!(format_utc(86_405_000, false), "00:00:05.000Z");
+    }
+
+    #[test]
+    fn utc_parsing() {
+        let want = days_from_civil(2017, 5, 25) as f64 * 86400.0 + 6.0 * 3600.0 + 22.0 * 60.0 + 15.5;
+        assert_eq!(parse_utc("2017-05-25T06:22:15.5Z"), Ok((2017, want)));
+        assert_eq!(parse_utc("2017-05-25"), Ok((2017, days_from_civil(2017, 5, 25) as f64 * 86400.0)));
+        assert!(parse_utc("2017-02-29T00:00:00").unwrap_err().contains("date"));
+        assert!(parse_utc("2017-05-25T24:00:00").unwrap_err().contains("time of day"));
+        assert!(parse_utc("12.5").is_err() && parse_utc("2017-05").is_err());
     }
 }

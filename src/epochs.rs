@@ -147,6 +147,71 @@ pub struct ReadOptions {
     pub checksums: ChecksumPolicy,
     /// Take estimated (dead-reckoning) positions as fixes.
     pub include_estimated: bool,
+    /// The time window: epochs before `from` or after `to` are cut (see [`Window`]).
+    pub from: Option<TimeBound>,
+    pub to: Option<TimeBound>,
+}
+
+/// One end of a time window: seconds from the first fixed epoch (a number in JSON and on the
+/// command line), or a UTC time, ISO 8601 `YYYY-MM-DD[THH:MM:SS[.f]][Z]` (a string), held as
+/// milliseconds since 1970 (a log without a date compares its time of day).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "BoundText", into = "BoundText")]
+pub enum TimeBound {
+    SinceFirstFixS(f64),
+    UtcMs(i64),
+}
+
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+enum BoundText {
+    Seconds(f64),
+    Utc(String),
+}
+
+impl TimeBound {
+    /// A number of seconds, or an ISO 8601 UTC time; the error says what is wanted.
+    pub fn parse(v: &str) -> Result<TimeBound, String> {
+        if let Ok(s) = v.trim().parse::<f64>() {
+            return if s.is_finite() { Ok(TimeBound::SinceFirstFixS(s)) } else { Err(format!("wants a finite number of seconds, got {v:?}")) };
+        }
+        let (_, unix_s) = calendar::parse_utc(v.trim()).map_err(|want| format!("wants seconds from the first fix or an ISO 8601 UTC time ({want}), got {v:?}"))?;
+        Ok(TimeBound::UtcMs((unix_s * 1000.0).round() as i64))
+    }
+}
+
+impl TryFrom<BoundText> for TimeBound {
+    type Error = String;
+    fn try_from(b: BoundText) -> Result<Self, String> {
+        match b {
+            BoundText::Seconds(s) => TimeBound::parse(&s.to_string()),
+            BoundText::Utc(t) => TimeBound::parse(&t),
+        }
+    }
+}
+
+impl From<TimeBound> for BoundText {
+    fn from(b: TimeBound) -> Self {
+        match b {
+            TimeBound::SinceFirstFixS(s) => BoundText::Seconds(s),
+            TimeBound::UtcMs(ms) => BoundText::Utc(calendar::format_utc(ms, true)),
+        }
+    }
+}
+
+/// The time window a log was cut to, and what it cut.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Window {
+    /// The ends on the log's time line, as seconds from the first fixed epoch and as UTC text
+    /// (`null`: open).
+    pub from_s: Option<f64>,
+    pub to_s: Option<f64>,
+    pub from_utc: Option<String>,
+    pub to_utc: Option<String>,
+    /// Epochs cut before `from` and after `to`, and how many of them were fixed.
+    pub epochs_before: u64,
+    pub epochs_after: u64,
+    pub fixed_epochs_cut: u64,
 }
 
 /// A read log: epochs on one time line, and what was not used.
@@ -170,6 +235,8 @@ pub struct Log {
     /// The kind of the heights the up axis uses: the majority kind of the fixed epochs'
     /// heights (ellipsoidal on a tie); `None` without heights.
     pub height_kind: Option<HeightKind>,
+    /// The time window, when one was asked for.
+    pub window: Option<Window>,
 }
 
 impl Log {
@@ -277,6 +344,7 @@ impl Reader {
         }
         set_aside_gll(&mut st.epochs, &mut st.notes);
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
+        let window = cut_window(&mut st.epochs, opts, date_known);
         let (interval_s, longest_gap_s) = timing(&st.epochs, &mut st.notes);
         for e in &st.epochs {
             if e.pos.is_some() && e.height_m.is_nan() {
@@ -299,6 +367,7 @@ impl Reader {
             longest_gap_s,
             date_known,
             height_kind,
+            window,
         }
     }
 }
@@ -501,6 +570,39 @@ fn one_height_kind(epochs: &mut [Epoch], notes: &mut [Tally]) -> Option<HeightKi
         }
     }
     Some(kept)
+}
+
+/// Cuts the epochs to the window of `opts` (both ends included); `None` without one. Seconds
+/// count from the first fixed epoch (the first epoch when none is fixed).
+fn cut_window(epochs: &mut Vec<Epoch>, opts: ReadOptions, date_known: bool) -> Option<Window> {
+    if opts.from.is_none() && opts.to.is_none() {
+        return None;
+    }
+    let origin = epochs.iter().find(|e| e.is_fixed()).or(epochs.first()).map_or(0, |e| e.t_ms);
+    let at = |b: TimeBound| match b {
+        TimeBound::SinceFirstFixS(s) => origin + (s * 1000.0).round() as i64,
+        TimeBound::UtcMs(ms) if date_known => ms,
+        TimeBound::UtcMs(ms) => ms.rem_euclid(DAY_MS),
+    };
+    let (lo, hi) = (opts.from.map(at), opts.to.map(at));
+    let (mut before, mut after, mut fixed) = (0, 0, 0);
+    epochs.retain(|e| {
+        let (b, a) = (lo.is_some_and(|l| e.t_ms < l), hi.is_some_and(|h| e.t_ms > h));
+        before += b as u64;
+        after += a as u64;
+        fixed += ((b || a) && e.is_fixed()) as u64;
+        !(b || a)
+    });
+    let secs = |t: i64| (t - origin) as f64 / 1000.0;
+    Some(Window {
+        from_s: lo.map(secs),
+        to_s: hi.map(secs),
+        from_utc: lo.map(|t| calendar::format_utc(t, date_known)),
+        to_utc: hi.map(|t| calendar::format_utc(t, date_known)),
+        epochs_before: before,
+        epochs_after: after,
+        fixed_epochs_cut: fixed,
+    })
 }
 
 /// Sets `t_ms` of every epoch; returns whether a date anchored the time line.

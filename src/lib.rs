@@ -41,6 +41,9 @@ pub struct LogOptions {
     pub ignore_checksums: bool,
     /// Take estimated (dead-reckoning) positions as fixes (counted apart in `fix_kinds`).
     pub include_estimated: bool,
+    /// The time window (seconds from the first fixed epoch, or ISO 8601 UTC text).
+    pub from: Option<epochs::TimeBound>,
+    pub to: Option<epochs::TimeBound>,
 }
 
 impl LogOptions {
@@ -48,6 +51,8 @@ impl LogOptions {
         epochs::ReadOptions {
             checksums: if self.ignore_checksums { nmea::ChecksumPolicy::Ignore } else { nmea::ChecksumPolicy::Verify },
             include_estimated: self.include_estimated,
+            from: self.from,
+            to: self.to,
         }
     }
 }

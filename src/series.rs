@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::calendar;
 use crate::codes::{FixKind, Note};
-use crate::epochs::{Example, HeightKind, Log};
+use crate::epochs::{Example, HeightKind, Log, Window};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
 #[cfg(test)]
 use crate::codes::Reason;
@@ -254,6 +254,8 @@ pub struct Summary {
     pub interval_s: Option<f64>,
     pub time_backwards: u64,
     pub gaps: Gaps,
+    /// The time window the log was cut to (`null` without one).
+    pub window: Option<Window>,
     pub reference: Option<Reference>,
     pub position: Option<PositionStats>,
     pub velocity: VelocityStats,
@@ -309,6 +311,7 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         interval_s: log.interval_s,
         time_backwards: log.note(Note::TimeBackwards),
         gaps: Gaps { count: log.note(Note::Gap), longest_s: log.longest_gap_s },
+        window: log.window.clone(),
         reference,
         position: position_stats(&series),
         velocity: velocity_stats(&series),

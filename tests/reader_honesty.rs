@@ -149,3 +149,20 @@ fn named_logs_of_shared() {
     assert!(s.velocity.north.is_none());
     assert_eq!(s.velocity.speed.unwrap().n, 4600);
 }
+
+#[test]
+fn a_time_window_cuts_epochs_and_says_what_it_cut() {
+    // Four fixes at 12:00:00.3 … 12:00:03.3 on 2024-01-01.
+    let bytes = include_bytes!("data/reader/gll_apart.nmea");
+    let opts: LogOptions = serde_json::from_str(r#"{"from": 1, "to": "2024-01-01T12:00:02.3Z"}"#).unwrap();
+    let (_, s) = read(bytes, &opts);
+    assert_eq!((s.epochs, s.fixed_epochs), (2, 2));
+    assert_eq!(s.start_utc.as_deref(), Some("2024-01-01T12:00:01.300Z"));
+    let w = s.window.unwrap();
+    assert_eq!((w.from_s, w.to_s), (Some(1.0), Some(2.0)));
+    assert_eq!((w.epochs_before, w.epochs_after, w.fixed_epochs_cut), (1, 1, 2));
+    assert_eq!(w.to_utc.as_deref(), Some("2024-01-01T12:00:02.300Z"));
+    // Without a window the summary says none; a bad bound is refused with what is wanted.
+    assert!(read(bytes, &LogOptions::default()).1.window.is_none());
+    assert!(serde_json::from_str::<LogOptions>(r#"{"from": "2024-02-30T00:00:00Z"}"#).unwrap_err().to_string().contains("date that exists"));
+}

@@ -103,6 +103,8 @@ pub struct FilterLogOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
     pub ignore_checksums: bool,
     pub include_estimated: bool,
+    pub from: Option<crate::epochs::TimeBound>,
+    pub to: Option<crate::epochs::TimeBound>,
     /// Position error models by hand; an axis without one is identified.
     pub models: PerAxis<Gm1>,
     /// Velocity noise standard deviations by hand (m/s); an axis without one is identified.
@@ -125,6 +127,8 @@ impl Default for FilterLogOptions {
             reference: None,
             ignore_checksums: false,
             include_estimated: false,
+            from: None,
+            to: None,
             models: PerAxis::default(),
             vel_sigma_mps: PerAxis::default(),
             q: DEFAULT_Q,
@@ -291,7 +295,7 @@ fn flagged(g: &Gm1Fit, dt: f64) -> Option<String> {
 
 /// Reads, identifies (where the options give no model) and filters every axis of a log.
 pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
-    let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated };
+    let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to };
     let (summary, series) = crate::summarize_bytes(bytes, &lo);
     filter_series(summary, &series, o)
 }
@@ -316,7 +320,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
     let has_vel = |i: usize| s.column(VEL[i]).iter().any(|v| v.is_finite());
     let need = present.iter().any(|&i| o.models.get(i).is_none() || (has_vel(i) && o.vel_sigma_mps.get(i).is_none()));
     let analysis = need.then(|| {
-        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed };
+        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed };
         analyze::analyze_series(out.summary.clone(), s, &ao)
     });
     for &i in &present {

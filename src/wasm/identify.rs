@@ -16,7 +16,7 @@ const TS_TYPES: &str = r#"
 /** Options of `analyze`: reading, PSD (see PsdOptions) and fit options, and the simulations' seed. */
 export interface AnalyzeOptions {
   reference?: { lat_deg: number; lon_deg: number; height_m: number }; ignore_checksums?: boolean; include_estimated?: boolean;
-  psd?: PsdOptions; fit?: FitOptions; seed?: number;
+  from?: number | string; to?: number | string; psd?: PsdOptions; fit?: FitOptions; seed?: number;
 }
 export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | null;
   bins?: { bins_per_decade?: number; k_min?: number; omega_max_rad_s?: number | null }; dt_model_s?: number | null }

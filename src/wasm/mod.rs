@@ -50,6 +50,8 @@ export interface LogOptions {
   ignore_checksums?: boolean;
   /** Take estimated (dead-reckoning) positions, GGA quality 6 / mode E, as fixes. */
   include_estimated?: boolean;
+  /** Time window: seconds from the first fixed epoch, or ISO 8601 UTC text. */
+  from?: number | string; to?: number | string;
 }
 export interface AxisStats { mean_m: number; std_m: number | null; rms_m: number; n: number }
 export interface VelStats { mean_mps: number; std_mps: number | null; rms_mps: number; n: number }
@@ -74,6 +76,8 @@ export interface Summary {
   start_utc: string | null; end_utc: string | null; duration_s: number | null;
   rate_hz: number | null; interval_s: number | null; time_backwards: number;
   gaps: { count: number; longest_s: number | null };
+  window: { from_s: number | null; to_s: number | null; from_utc: string | null; to_utc: string | null;
+    epochs_before: number; epochs_after: number; fixed_epochs_cut: number } | null;
   reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user";
     height_kind: "ellipsoidal" | "above_msl" | null } | null;
   position: { north: AxisStats; east: AxisStats; up: AxisStats | null; cep50_m: number; cep95_m: number; drms2_m: number; vertical95_m: number | null } | null;

@@ -321,6 +321,8 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "reference" => o.reference = Some(crate::parse_reference(&value(&mut p, &flag)?)?),
             "ignore-checksums" => o.ignore_checksums = true,
             "include-estimated" => o.include_estimated = true,
+            "from" => o.from = Some(crate::time_bound("--from", &value(&mut p, &flag)?)?),
+            "to" => o.to = Some(crate::time_bound("--to", &value(&mut p, &flag)?)?),
             "no-smoother" => o.smoother = false,
             "no-naive" => o.naive = false,
             n if n.strip_prefix("model-").and_then(axis).is_some() => {

@@ -22,8 +22,9 @@ USAGE:
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
-      Every command that reads a log takes --ignore-checksums and --include-estimated (take
-      dead-reckoning positions, GGA quality 6 / mode E, as fixes).
+      Every command that reads a log takes --ignore-checksums, --include-estimated (take
+      dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
+      window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
                    [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
@@ -140,6 +141,11 @@ pub(crate) fn parse_reference(v: &str) -> Result<Geodetic, String> {
     Ok(g)
 }
 
+/// `--from` / `--to`: seconds from the first fixed epoch, or ISO 8601 UTC.
+pub(crate) fn time_bound(flag: &str, v: &str) -> Result<epochs::TimeBound, String> {
+    epochs::TimeBound::parse(v).map_err(|e| format!("{flag} {e}"))
+}
+
 pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) -> Result<(), String> {
     let mut f: Box<dyn Read> = if path == "-" {
         Box::new(std::io::stdin().lock())
@@ -169,6 +175,8 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
             Long("ignore-checksums") => opts.ignore_checksums = true,
             Long("include-estimated") => opts.include_estimated = true,
+            Long("from") => opts.from = Some(time_bound("--from", &value(&mut p)?)?),
+            Long("to") => opts.to = Some(time_bound("--to", &value(&mut p)?)?),
             Value(v) if file.is_none() => file = Some(v),
             _ => return Err(arg.unexpected().to_string()),
         }
@@ -233,6 +241,17 @@ fn text(s: &Summary) -> String {
         s.gaps.count,
         s.time_backwards
     );
+    if let Some(w) = &s.window {
+        let _ = writeln!(
+            o,
+            "window           {} … {}: cut {} epochs before, {} after ({} fixed)",
+            w.from_utc.as_deref().unwrap_or("start"),
+            w.to_utc.as_deref().unwrap_or("end"),
+            w.epochs_before,
+            w.epochs_after,
+            w.fixed_epochs_cut
+        );
+    }
     if let Some(r) = &s.reference {
         let kind = match r.kind {
             series::ReferenceKind::Mean => "mean of the fixed positions",
@@ -283,31 +302,15 @@ const START_YEARS: std::ops::RangeInclusive<u32> = 1980..=2079;
 /// since 1970. The year is in [`START_YEARS`] and the time of day in range (hours under 24,
 /// minutes under 60, 0 ≤ seconds < 60: no leap second, nothing rolls over into the next day).
 fn parse_start(v: &str) -> Result<f64, String> {
-    let bad = || format!("--start wants YYYY-MM-DDTHH:MM:SS, got {v:?}");
-    let s = v.trim_end_matches('Z');
-    let (date, time) = s.split_once('T').unwrap_or((s, "00:00:00"));
-    let d: Vec<u32> = date.split('-').map(|x| x.parse().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    let t: Vec<&str> = time.split(':').collect();
-    let [y, mo, day] = d[..] else { return Err(bad()) };
-    let [h, mi, sec] = t[..] else { return Err(bad()) };
-    let (h, mi): (u32, u32) = (h.parse().map_err(|_| bad())?, mi.parse().map_err(|_| bad())?);
-    let sec: f64 = sec.parse().map_err(|_| bad())?;
-    if !START_YEARS.contains(&y) {
+    let (y, unix_s) = calendar::parse_utc(v).map_err(|want| format!("--start wants {want}, got {v:?}"))?;
+    if !u32::try_from(y).is_ok_and(|y| START_YEARS.contains(&y)) {
         return Err(format!(
             "--start wants a year from {} to {} (RMC writes two digits, read back as {0}–{1}), got {v:?}",
             START_YEARS.start(),
             START_YEARS.end()
         ));
     }
-    let y = y as i32; // in START_YEARS: fits
-    if !calendar::days_in_month(y, mo).is_some_and(|n| (1..=n).contains(&day)) {
-        return Err(format!("--start wants a date that exists (month 1–12, day within the month), got {v:?}"));
-    }
-    if !(h < 24 && mi < 60 && (0.0..60.0).contains(&sec)) {
-        return Err(format!("--start wants a time of day with hours 0–23, minutes 0–59 and seconds 0 to under 60, got {v:?}"));
-    }
-    let days = calendar::days_from_civil(y, mo, day) as f64;
-    Ok(days * 86400.0 + f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + sec)
+    Ok(unix_s)
 }
 
 /// `SIGMA_M,BETA_PER_S[,WHITE_M]`: a first-order error model (plus white noise) of one axis.

@@ -115,6 +115,8 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
         Arg::Long(s) if s == "dt" => *dt = Some(parse_f64("--dt", &value(p)?)?),
         Arg::Long(s) if s == "ignore-checksums" => opts.ignore_checksums = true,
         Arg::Long(s) if s == "include-estimated" => opts.include_estimated = true,
+        Arg::Long(s) if s == "from" => opts.from = Some(super::time_bound("--from", &value(p)?)?),
+        Arg::Long(s) if s == "to" => opts.to = Some(super::time_bound("--to", &value(p)?)?),
         Arg::Long(s) if s == "reference" => opts.reference = Some(super::parse_reference(&value(p)?)?),
         Arg::Value(v) if file.is_none() => *file = Some(v.clone()),
         _ => return Ok(false),
@@ -495,6 +497,8 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
             Arg::Long(n) if n == "json" => json = true,
             Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
             Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
+            Arg::Long(n) if n == "from" => o.from = Some(super::time_bound("--from", &value(&mut p)?)?),
+            Arg::Long(n) if n == "to" => o.to = Some(super::time_bound("--to", &value(&mut p)?)?),
             Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
             Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
