@@ -197,11 +197,17 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         return Err(format!("{}: the input is empty", file.to_string_lossy()));
     }
     if !series::usable(&s) {
+        use gpsnoise::codes::Reason;
+        let not_fixes: Vec<String> = [Reason::SimulatedFix, Reason::ManualFix, Reason::EstimatedFix, Reason::ModeNotValid]
+            .iter()
+            .filter_map(|r| s.not_used.get(r.code()).map(|n| format!(" ({n} sentences {})", r.code())))
+            .collect();
         return Err(format!(
-            "{}: nothing usable: {} lines, {} epochs, no epoch with a position fix",
+            "{}: nothing usable: {} lines, {} epochs, no epoch with a position fix{}",
             file.to_string_lossy(),
             s.lines,
-            s.epochs
+            s.epochs,
+            not_fixes.concat()
         ));
     }
     Ok(ExitCode::SUCCESS)

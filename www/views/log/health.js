@@ -8,12 +8,16 @@ export const REASONS = {
   no_sentence: ['No NMEA sentence', 'No $ in the line (binary bytes, garbage, other text).'],
   overlong: ['Line too long', 'Longer than 1024 bytes.'],
   non_ascii: ['Non-ASCII bytes', 'A byte outside printable ASCII in the sentence.'],
-  bad_address: ['Bad address', 'The sentence address is empty or too short.'],
+  bad_address: ['Bad address', 'The sentence address is too short or not upper-case letters and digits.'],
   malformed: ['Malformed fields', 'A needed field is present but does not parse.'],
   comment: ['Comment', 'Lines starting with #.'],
   unused_type: ['Sentence type not used', 'Valid, but not a type the analysis uses (GSV, TXT, \u2026).'],
   before_first_epoch: ['Before the first epoch', 'A time-less sentence before any time-bearing one.'],
   duplicate_in_epoch: ['Duplicate in epoch', 'A second sentence of the same type in one epoch; the first is kept.'],
+  estimated_fix: ['Estimated position', 'Dead reckoning (GGA quality 6, mode E): left out unless estimated fixes are included.'],
+  manual_fix: ['Manual position', 'Entered by hand (GGA quality 7, mode M): not a fix.'],
+  simulated_fix: ['Simulated position', 'Simulator mode (GGA quality 8, mode S): not a fix.'],
+  mode_not_valid: ['Mode: not valid', 'Mode N on a sentence that would otherwise give a fix.'],
   // Notes: lines kept, but worth knowing about.
   missing_checksum: ['No checksum', 'Accepted without a *hh checksum.'],
   checksum_ignored: ['Checksum ignored', 'A wrong checksum, accepted because checksums are ignored.'],
@@ -21,6 +25,12 @@ export const REASONS = {
   gap: ['Gap in time', 'More than 1.5 nominal intervals since the previous epoch.'],
   date_disagrees: ['Date disagrees', 'A date that does not fit the rest of the log.'],
   no_height: ['No height', 'A fix without a height; its up error is not defined.'],
+  speed_without_course: ['Speed without course', 'Kept as a speed, not as north/east velocity.'],
+  height_above_msl: ['Height above sea level', 'No geoid separation: the altitude is above mean sea level, not ellipsoidal.'],
+  height_kind_dropped: ['Height of the other kind', 'The log mixes height kinds; these heights are left out of the up axis.'],
+  gll_set_aside: ['GLL set aside', 'GLL stamped on times of its own, apart from GGA/RMC.'],
+  empty_input: ['Empty input', 'The file has no lines.'],
+  user_reference_against_msl: ['Reference against sea-level heights', 'The given (ellipsoidal) reference is compared with heights above mean sea level.'],
 };
 
 const KIND_LABEL = { rejected: 'rejected', not_used: 'not used', note: 'note' };

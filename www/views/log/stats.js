@@ -58,7 +58,8 @@ export function renderStats(summary) {
       fieldTable(summary, 'Reference', [
         ['Latitude', 'reference.lat_deg', 'deg'],
         ['Longitude', 'reference.lon_deg', 'deg'],
-        ['Ellipsoidal height', 'reference.height_m', 'm'],
+        ['Height', 'reference.height_m', 'm'],
+        ['Height kind', 'reference.height_kind', 'text', { hint: 'ellipsoidal or above mean sea level' }],
         ['Kind', 'reference.kind', 'text', { display: REFERENCE_KIND[getPath(summary, 'reference.kind')] ?? getPath(summary, 'reference.kind') ?? undefined }],
       ]),
       velTable,
