@@ -38,6 +38,8 @@ impl AnalyzeOptions {
 pub struct SpectrumFacts {
     pub convention: &'static str,
     pub nperseg: usize,
+    /// What set `nperseg`.
+    pub nperseg_limited_by: psd::SegmentLimit,
     pub noverlap: usize,
     pub window: psd::Window,
     pub n_segments: usize,
@@ -49,6 +51,9 @@ pub struct SpectrumFacts {
     pub variance: f64,
     /// Epochs off the regular grid, left out.
     pub off_grid: usize,
+    /// What bridging filled; absent without `bridge_gaps_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bridged: Option<psd::Bridged>,
 }
 
 /// Fitted spectra on a log grid, with ±1.96 se bands (S two-sided per rad/s).
@@ -108,6 +113,7 @@ fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
     SpectrumFacts {
         convention: psd::CONVENTION,
         nperseg: p.nperseg,
+        nperseg_limited_by: p.nperseg_limited_by,
         noverlap: p.noverlap,
         window: p.window,
         n_segments: p.n_segments,
@@ -118,6 +124,7 @@ fn facts(p: &psd::Psd, off_grid: usize) -> SpectrumFacts {
         resolution_rad_s: p.resolution_rad_s,
         variance: p.variance,
         off_grid,
+        bridged: p.bridged.clone(),
     }
 }
 
@@ -162,7 +169,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
             match psd::welch(x, dt, &longer) {
                 Ok(q) if q.n_segments >= 4 => {
                     f = fit::fit_psd(&q, record_s, &o.fit);
-                    p = q;
+                    p = psd::Psd { nperseg_limited_by: psd::SegmentLimit::LengthenedForFit, ..q };
                 }
                 _ => break,
             }

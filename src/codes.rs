@@ -224,12 +224,16 @@ pub enum WarningCode {
     /// No model has σ and τ_e determined with a positive-definite information: the selection
     /// is made among the others.
     NoDeterminedModel,
+    // bridge: the spectrum of a series with bridged gaps (`psd::welch` with `bridge_gaps_s`).
+    /// Gaps were filled by linear interpolation: the bins above 1/(2·longest bridge) are biased
+    /// low by about the bridged share of the segments (at most 1 %).
+    GapsBridged,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 33] = [
+    pub const ALL: [WarningCode; 34] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -263,6 +267,8 @@ impl WarningCode {
         WarningCode::InformationSingular,
         WarningCode::ParameterFlat,
         WarningCode::NoDeterminedModel,
+        // bridge
+        WarningCode::GapsBridged,
     ];
 }
 
@@ -347,10 +353,12 @@ mod tests {
                 WarningCode::InformationSingular => 30,
                 WarningCode::ParameterFlat => 31,
                 WarningCode::NoDeterminedModel => 32,
+                // bridge
+                WarningCode::GapsBridged => 33,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 33] = [
+        const FROZEN: [&str; 34] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -384,6 +392,8 @@ mod tests {
             "information_singular",
             "parameter_flat",
             "no_determined_model",
+            // bridge
+            "gaps_bridged",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

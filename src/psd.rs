@@ -17,6 +17,21 @@
 //!   split into contiguous runs; segments lie inside one run and never straddle a gap; nothing
 //!   is interpolated. Runs shorter than one segment and the tail of each run past its last
 //!   segment are counted in `n_samples_unused`.
+//! - **Bridged gaps** (only with `bridge_gaps_s = Some(S)`; without it nothing below happens):
+//!   a gap of g missing samples (g·Δt seconds of missing time) between two measured samples is
+//!   filled by linear interpolation between them, x_{a+i} = x_a + (x_b − x_a)·i/(g+1), when
+//!   g·Δt ≤ S and the bridged samples stay at most 1 % of a segment: the gaps are taken in time
+//!   order, and a gap is bridged only if every segment of the run being extended (segments at
+//!   the run's start + j·step, length L) that overlaps it then holds at most ⌊L/100⌋ bridged
+//!   samples in total (counted on that segment, this gap's and the earlier ones'); otherwise it
+//!   stays a gap and a new run starts after it (`gaps_refused`). Segments then lie inside the
+//!   runs so joined exactly as without bridging. The automatic segment length is chosen on the
+//!   runs each candidate L gives. `n_samples`, `n_samples_used` count measured samples only;
+//!   [`Bridged`] counts what was filled. A linear bridge is a low-pass: across a gap of g
+//!   samples it keeps only what varies slowly over (g+1)·Δt (the interpolating kernel's power
+//!   transfer is about sinc⁴(f·(g+1)·Δt)), so the bins above 1/(2·g·Δt) lose the bridged
+//!   samples' share of the power: they are biased low by about `mean_segment_share` (at most
+//!   1 %), the note [`crate::codes::WarningCode::GapsBridged`] says so.
 //! - **Confidence**: the mean of K segment periodograms is taken as S·χ²_ν/ν with the
 //!   equivalent degrees of freedom ν of the window and overlap (Percival & Walden 1993,
 //!   eq. 292b, summed over runs): ν = 2K² / (K + 2 Σ_runs Σ_{m=1}^{K_r−1} (K_r − m) ρ(m)²),
@@ -35,6 +50,8 @@ use serde::{Deserialize, Serialize};
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 use std::fmt;
 use std::sync::Arc;
+
+use crate::codes::{Warning, WarningCode};
 
 /// Segment window.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -118,6 +135,10 @@ pub struct PsdOptions {
     pub confidence: f64,
     /// Log bins per decade (0: no bins).
     pub bins_per_decade: usize,
+    /// Bridge gaps of at most this many seconds of missing time by linear interpolation,
+    /// within 1 % of a segment (module docs, "Bridged gaps"); absent: nothing is interpolated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bridge_gaps_s: Option<f64>,
 }
 
 impl Default for PsdOptions {
@@ -131,6 +152,7 @@ impl Default for PsdOptions {
             detrend: Detrend::Mean,
             confidence: 0.95,
             bins_per_decade: 10,
+            bridge_gaps_s: None,
         }
     }
 }
@@ -222,6 +244,11 @@ pub struct Psd {
     pub ci_low: Vec<f64>,
     pub ci_high: Vec<f64>,
     pub bins: Bins,
+    /// What set `nperseg`.
+    pub nperseg_limited_by: SegmentLimit,
+    /// What bridging filled; absent without `bridge_gaps_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bridged: Option<Bridged>,
 }
 
 pub const CONVENTION: &str = "psd: S(omega), two-sided, per rad/s (x^2*s), variance = (1/2pi) * integral of S over all omega; psd_one_sided_per_hz: P(f) = 2*S(2*pi*f) except at DC and Nyquist (scipy.signal.welch density)";
@@ -258,38 +285,151 @@ fn noverlap_for(o: &PsdOptions, l: usize) -> usize {
     o.noverlap.unwrap_or((o.overlap * l as f64).floor() as usize)
 }
 
-/// The segment length the options ask for, given the runs.
-fn choose_nperseg(o: &PsdOptions, run_lens: &[usize]) -> Result<usize, PsdError> {
-    let longest = run_lens.iter().copied().max().unwrap_or(0);
-    let total = |l: usize| -> usize {
-        let step = (l - noverlap_for(o, l).min(l - 1)).max(1);
-        run_lens.iter().map(|&r| segments_in(r, l, step)).sum()
-    };
+/// The segment step for length `l` (at least 1, even for an overlap that `welch` refuses).
+fn step_for(o: &PsdOptions, l: usize) -> usize {
+    (l - noverlap_for(o, l).min(l - 1)).max(1)
+}
+
+/// What set the segment length: the option given, or what stopped the automatic choice from
+/// doubling it (the stable codes of `nperseg_limited_by`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SegmentLimit {
+    /// `nperseg` was given.
+    Nperseg,
+    /// `n_segments` was given: the longest L that gives that many.
+    NSegments,
+    /// The record: even without its gaps, twice the length would give fewer than 8 segments
+    /// (or the record is shorter than 16 samples).
+    Record,
+    /// The runs between gaps: the record without gaps would allow twice the length, its runs
+    /// (after any bridging) do not give 8 segments of it.
+    RunsBetweenGaps,
+    /// `analyze` lengthened the automatic segments while the fitted β sat below twice the
+    /// lowest frequency fitted (and at least four segments remained).
+    LengthenedForFit,
+}
+
+impl SegmentLimit {
+    pub const ALL: [SegmentLimit; 5] =
+        [SegmentLimit::Nperseg, SegmentLimit::NSegments, SegmentLimit::Record, SegmentLimit::RunsBetweenGaps, SegmentLimit::LengthenedForFit];
+}
+
+/// The segment length the options ask for and what limited it, given the run lengths that
+/// each candidate length gives (they depend on it only when gaps are bridged); `record` is the
+/// number of samples from the first measured one to the last.
+fn choose_nperseg(o: &PsdOptions, run_lens: impl Fn(usize) -> Vec<usize>, record: usize) -> Result<(usize, SegmentLimit), PsdError> {
+    let total = |l: usize, lens: &[usize]| -> usize { lens.iter().map(|&r| segments_in(r, l, step_for(o, l))).sum() };
+    let longest = |lens: &[usize]| lens.iter().copied().max().unwrap_or(0);
     if let Some(l) = o.nperseg {
-        return Ok(l);
+        return Ok((l, SegmentLimit::Nperseg));
     }
     let wanted = o.n_segments.unwrap_or(8).max(1);
     if let Some(k) = o.n_segments {
-        // Largest L with at least k segments: the count falls as L grows.
-        let (mut lo, mut hi) = (2usize, longest.max(2));
-        if total(lo) < k {
+        // Largest L with at least k segments, by bisection (the count falls as L grows; with
+        // bridging only nearly so, and the L found gives at least k).
+        let enough = |l: usize| total(l, &run_lens(l)) >= k;
+        let (mut lo, mut hi) = (2usize, record.max(2));
+        if !enough(lo) {
             return Err(PsdError::BadOption(format!("n_segments = {k} is more than segments of 2 samples give")));
         }
         while lo < hi {
             let mid = lo + (hi - lo).div_ceil(2);
-            if total(mid) >= k {
+            if enough(mid) {
                 lo = mid;
             } else {
                 hi = mid - 1;
             }
         }
-        return Ok(lo);
+        return Ok((lo, SegmentLimit::NSegments));
     }
+    let allows = |l: usize, lens: &[usize]| l <= longest(lens) && total(l, lens) >= wanted;
     let mut l = 16usize;
-    while l * 2 <= longest && total(l * 2) >= wanted {
+    while allows(l * 2, &run_lens(l * 2)) {
         l *= 2;
     }
-    Ok(l.min(longest.max(2)))
+    let longest_run = longest(&run_lens(l));
+    // Shorter than the minimum of 16 (the longest run is taken), or not doubled.
+    let by_record = if l > longest_run { longest_run >= record } else { !allows(l * 2, &[record]) };
+    let limit = if by_record { SegmentLimit::Record } else { SegmentLimit::RunsBetweenGaps };
+    Ok((l.min(longest_run.max(2)), limit))
+}
+
+/// What bridging filled, in a [`Psd`] (present whenever `bridge_gaps_s` was given).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Bridged {
+    /// The option: longest gap bridged, seconds of missing time.
+    pub limit_s: f64,
+    /// Gaps filled, and the samples filled in them (all of them, in segments or not).
+    pub gaps: usize,
+    pub samples: usize,
+    /// Filled samples inside at least one segment.
+    pub samples_in_segments: usize,
+    /// The longest gap filled, g·Δt seconds (0 when none).
+    pub max_gap_s: f64,
+    /// Gaps short enough that were not filled because a segment would have held more than 1 %
+    /// of bridged samples.
+    pub gaps_refused: usize,
+    /// The largest share of bridged samples in one segment (at most 0.01), and the mean share
+    /// over all segments: about how much the bins above `biased_above_rad_s` are biased low.
+    pub max_segment_share: f64,
+    pub mean_segment_share: f64,
+    /// 2π/(2·max_gap_s): above this the bridges removed power (0 when nothing was filled).
+    pub biased_above_rad_s: f64,
+    /// `gaps_bridged`, when something was filled.
+    pub note: Option<Warning>,
+}
+
+/// A gap filled: its first missing sample and how many.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bridge {
+    start: usize,
+    len: usize,
+}
+
+/// The runs the segments lie in (start, length) when the gaps of at most `max_gap` samples
+/// between the measured runs `rs` are bridged for segments of `l` samples every `step` (module
+/// docs, "Bridged gaps"), the bridges, and how many short gaps the 1 % rule refused.
+fn bridged_runs(rs: &[(usize, usize)], max_gap: usize, l: usize, step: usize) -> (Vec<(usize, usize)>, Vec<Bridge>, usize) {
+    let per_segment = l / 100;
+    let (mut out, mut bridges, mut refused) = (Vec::new(), Vec::new(), 0usize);
+    let Some(&(first, first_len)) = rs.first() else { return (out, bridges, 0) };
+    let (mut start, mut end) = (first, first + first_len);
+    // Index in `bridges` of the current run's first bridge.
+    let mut run_bridges = 0usize;
+    for &(s, len) in &rs[1..] {
+        let gap = Bridge { start: end, len: s - end };
+        let mut ok = gap.len <= max_gap && gap.len <= per_segment;
+        if ok {
+            // Segments of this run overlapping the gap: offsets start + j·step with
+            // offset ≤ gap end − 1 and offset + l > gap start.
+            let last = (gap.start + gap.len - 1 - start) / step;
+            let first_j = (gap.start + 1).saturating_sub(start + l).div_ceil(step);
+            for j in first_j..=last {
+                let (a, b) = (start + j * step, start + j * step + l);
+                let held: usize = bridges[run_bridges..]
+                    .iter()
+                    .chain(std::iter::once(&gap))
+                    .map(|g: &Bridge| (g.start + g.len).min(b).saturating_sub(g.start.max(a)))
+                    .sum();
+                if held > per_segment {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if ok {
+            bridges.push(gap);
+        } else {
+            refused += usize::from(gap.len <= max_gap);
+            out.push((start, end - start));
+            start = s;
+            run_bridges = bridges.len();
+        }
+        end = s + len;
+    }
+    out.push((start, end - start));
+    (out, bridges, refused)
 }
 
 fn validate(o: &PsdOptions) -> Result<(), PsdError> {
@@ -304,6 +444,9 @@ fn validate(o: &PsdOptions) -> Result<(), PsdError> {
     }
     if !(o.overlap.is_finite() && (0.0..1.0).contains(&o.overlap)) {
         return Err(PsdError::BadOption(format!("overlap must be a fraction in [0, 1), not {}", o.overlap)));
+    }
+    if matches!(o.bridge_gaps_s, Some(g) if !(g.is_finite() && g >= 0.0)) {
+        return Err(PsdError::BadOption(format!("bridge_gaps_s must be a number of seconds ≥ 0, not {}", o.bridge_gaps_s.unwrap_or_default())));
     }
     if !(o.confidence > 0.0 && o.confidence < 1.0) {
         return Err(PsdError::BadOption(format!("confidence must be in (0, 1), not {}", o.confidence)));
@@ -432,10 +575,18 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
         return Err(PsdError::BadInterval(dt_s));
     }
     validate(o)?;
-    let rs = runs(x);
-    let run_lens: Vec<usize> = rs.iter().map(|r| r.1).collect();
-    let longest = run_lens.iter().copied().max().unwrap_or(0);
-    let l = choose_nperseg(o, &run_lens)?;
+    let measured = runs(x);
+    let record = measured.last().map_or(0, |&(s, len)| s + len - measured[0].0);
+    // Longest gap bridged, in samples (the small tolerance keeps 0.3 s / 0.1 s at 3).
+    let max_gap = o.bridge_gaps_s.map(|s| (s / dt_s + 1e-9).floor() as usize);
+    let layout = |l: usize| match max_gap {
+        Some(g) if l >= 2 => bridged_runs(&measured, g, l, step_for(o, l)),
+        _ => (measured.clone(), Vec::new(), 0),
+    };
+    let lens_of = |rs: &[(usize, usize)]| -> Vec<usize> { rs.iter().map(|r| r.1).collect() };
+    let (l, limited_by) = choose_nperseg(o, |l| lens_of(&layout(l).0), record)?;
+    let (rs, bridges, refused) = layout(l);
+    let longest = rs.iter().map(|r| r.1).max().unwrap_or(0);
     if l < 2 || longest < l {
         return Err(PsdError::TooShort { longest_run: longest, nperseg: l.max(2) });
     }
@@ -444,8 +595,31 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
         return Err(PsdError::BadOption(format!("noverlap = {noverlap} must be less than nperseg = {l}")));
     }
     let step = l - noverlap;
+    // The series with the bridges filled, and the running count of bridged samples.
+    let mut filled = Vec::new();
+    let mut bridged_before = Vec::new();
+    if !bridges.is_empty() {
+        filled = x.to_vec();
+        for g in &bridges {
+            let (xa, xb) = (x[g.start - 1], x[g.start + g.len]);
+            for i in 0..g.len {
+                filled[g.start + i] = xa + (xb - xa) * (i + 1) as f64 / (g.len + 1) as f64;
+            }
+        }
+        bridged_before = vec![0usize; x.len() + 1];
+        let mut next = bridges.iter().peekable();
+        for i in 0..x.len() {
+            let inside = next.peek().is_some_and(|g| i >= g.start);
+            bridged_before[i + 1] = bridged_before[i] + usize::from(inside);
+            if next.peek().is_some_and(|g| i + 1 == g.start + g.len) {
+                next.next();
+            }
+        }
+    }
+    let data: &[f64] = if bridges.is_empty() { x } else { &filled };
+    let bridged_in = |a: usize, b: usize| if bridged_before.is_empty() { 0 } else { bridged_before[b] - bridged_before[a] };
     let mut wl = Welch::new(l, o.window, o.detrend);
-    let mut used = 0usize;
+    let (mut used, mut bridged_used, mut share_max, mut share_sum) = (0usize, 0usize, 0.0f64, 0.0f64);
     let mut per_run = Vec::new();
     for &(s, len) in &rs {
         let k = segments_in(len, l, step);
@@ -453,9 +627,16 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
             continue;
         }
         for j in 0..k {
-            wl.add(&x[s + j * step..s + j * step + l]);
+            let a = s + j * step;
+            wl.add(&data[a..a + l]);
+            let share = bridged_in(a, a + l) as f64 / l as f64;
+            share_max = share_max.max(share);
+            share_sum += share;
         }
-        used += (k - 1) * step + l;
+        let covered = (k - 1) * step + l;
+        let b = bridged_in(s, s + covered);
+        used += covered - b;
+        bridged_used += b;
         per_run.push(k);
     }
     let k_total = wl.count;
@@ -485,8 +666,34 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     let ci_low = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { lo_e } else { lo_i }).collect();
     let ci_high = psd.iter().enumerate().map(|(k, s)| s * if edge(k) { hi_e } else { hi_i }).collect();
     let integral = one_sided.iter().sum::<f64>() / (l as f64 * dt_s);
-    let n_samples = run_lens.iter().sum();
+    let n_samples = measured.iter().map(|r| r.1).sum();
     let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, l, o.window, o.bins_per_decade, o.confidence) } else { Bins::default() };
+    let bridged = o.bridge_gaps_s.map(|limit_s| {
+        let samples: usize = bridges.iter().map(|g| g.len).sum();
+        let max_gap_s = bridges.iter().map(|g| g.len).max().unwrap_or(0) as f64 * dt_s;
+        let biased_above_rad_s = if max_gap_s > 0.0 { std::f64::consts::PI / max_gap_s } else { 0.0 };
+        let mean_segment_share = share_sum / kf;
+        let note = (!bridges.is_empty()).then(|| {
+            Warning::new(WarningCode::GapsBridged, format!(
+                "{} gaps ({samples} samples, the longest {max_gap_s} s) were filled by linear interpolation, which keeps only what varies slowly across a gap: the bins above 1/(2·{max_gap_s} s) ({biased_above_rad_s:.4e} rad/s) are biased low by about the bridged share of the segments, {:.3} % on average (at most {:.3} % in one)",
+                bridges.len(),
+                100.0 * mean_segment_share,
+                100.0 * share_max
+            ))
+        });
+        Bridged {
+            limit_s,
+            gaps: bridges.len(),
+            samples,
+            samples_in_segments: bridged_used,
+            max_gap_s,
+            gaps_refused: refused,
+            max_segment_share: share_max,
+            mean_segment_share,
+            biased_above_rad_s,
+            note,
+        }
+    });
     Ok(Psd {
         convention: CONVENTION,
         dt_s,
@@ -515,6 +722,8 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
         ci_low,
         ci_high,
         bins,
+        nperseg_limited_by: limited_by,
+        bridged,
     })
 }
 
@@ -628,6 +837,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// `nperseg_limited_by`'s codes are a JSON contract (the page matches on them): frozen.
+    #[test]
+    fn segment_limit_codes_are_frozen() {
+        for (i, &c) in SegmentLimit::ALL.iter().enumerate() {
+            let at = match c {
+                SegmentLimit::Nperseg => 0,
+                SegmentLimit::NSegments => 1,
+                SegmentLimit::Record => 2,
+                SegmentLimit::RunsBetweenGaps => 3,
+                SegmentLimit::LengthenedForFit => 4,
+            };
+            assert_eq!(at, i, "{c:?}");
+        }
+        let codes: Vec<String> = SegmentLimit::ALL.iter().map(|c| serde_json::to_value(c).unwrap().as_str().unwrap().to_owned()).collect();
+        assert_eq!(codes, ["nperseg", "n_segments", "record", "runs_between_gaps", "lengthened_for_fit"]);
     }
 
     #[test]

@@ -322,6 +322,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "ignore-checksums" => o.ignore_checksums = true,
             "no-smoother" => o.smoother = false,
             "no-naive" => o.naive = false,
+            "bridge-gaps" => o.psd.bridge_gaps_s = Some(number(&flag, &value(&mut p, &flag)?)?),
             n if n.strip_prefix("model-").and_then(axis).is_some() => {
                 let (sigma_m, beta_per_s) = pair(&flag, &value(&mut p, &flag)?)?;
                 let m = Some(Gm1 { sigma_m, beta_per_s });

@@ -36,7 +36,8 @@ USAGE:
       or a one-column CSV; NaN or an empty row is a gap). psd is S(ω), two-sided, per rad/s
       (units²·s); psd_one_sided_per_hz is P(f) = 2·S(2πf), scipy.signal.welch's density.
       PSD options: --nperseg N | --segments N_D, --overlap F (0.5), --window hann|rect (hann),
-      --detrend mean|linear|none (mean), --confidence C (0.95).
+      --detrend mean|linear|none (mean), --confidence C (0.95), --bridge-gaps S (fill gaps of at
+      most S s of missing time by linear interpolation, within 1 % of a segment; reported).
   gpsnoise allan FILE.nmea [--axis …] | --series FILE.csv --dt SECONDS [--taus octave|decade|all]
                  [--acf [--max-lag SECONDS]] [--json]
       Overlapping Allan deviation (the series as rate data) with χ² intervals; --acf adds the
@@ -68,7 +69,7 @@ USAGE:
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
   gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
                   [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
-                  [--reference LAT,LON,H] [--ignore-checksums]
+                  [--reference LAT,LON,H] [--ignore-checksums] [--bridge-gaps S]
       Filter every axis of a log: position with its first-order Gauss-Markov error (identified,
       or by hand; the paper's Table 2 with a warning when identification fails), velocity with
       white noise where the log has it (RMC/VTG, PUBX,00), the hybrid filter, the RTS smoother

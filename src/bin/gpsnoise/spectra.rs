@@ -152,6 +152,7 @@ fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Re
                 }
             }
             "confidence" => o.confidence = parse_f64("--confidence", &value(p)?)?,
+            "bridge-gaps" => o.bridge_gaps_s = Some(parse_f64("--bridge-gaps", &value(p)?)?),
             _ => return Ok(false),
     }
     Ok(true)
@@ -202,6 +203,13 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
                     r.eps_r,
                     r.confidence * 100.0
                 )?;
+                writeln!(out, "# nperseg limited by {}", serde_json::to_value(r.nperseg_limited_by)?.as_str().unwrap_or_default())?;
+                if let Some(b) = &r.bridged {
+                    writeln!(out, "# bridged up to {} s: {} gaps, {} samples ({} in segments), {} short gaps refused by the 1 % rule", b.limit_s, b.gaps, b.samples, b.samples_in_segments, b.gaps_refused)?;
+                    if let Some(n) = &b.note {
+                        writeln!(out, "# note: {}", n.message)?;
+                    }
+                }
                 writeln!(out, "# variance {:.6e}, integral of the PSD {:.6e}", r.variance, r.integral)?;
             }
             writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
