@@ -12,6 +12,11 @@ fn welch_matches_scipy() {
 }
 
 #[test]
+fn bridged_welch_matches_scipy() {
+    c::bridged_welch_matches_scipy();
+}
+
+#[test]
 fn overlap_fraction_rounds_like_scipy() {
     c::overlap_fraction_rounds_like_scipy();
 }

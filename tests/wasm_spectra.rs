@@ -13,6 +13,7 @@ use wasm_bindgen_test::wasm_bindgen_test;
 fn welch_matches_scipy() {
     c::welch_matches_scipy();
     c::overlap_fraction_rounds_like_scipy();
+    c::bridged_welch_matches_scipy();
 }
 
 #[wasm_bindgen_test]

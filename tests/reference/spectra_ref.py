@@ -38,6 +38,19 @@ Conventions
      overlapping Allan deviation of the tau-averages of x. "n" is N as allantools returns it.
  C5. ACF: biased, r_k = sum_{i<n-k} (x_i - m)(x_{i+k} - m) / sum_i (x_i - m)^2, k = 0 .. 200,
      lag_s = k dt. "variance" is the population variance sum (x - m)^2 / n (ddof = 0).
+ C7. Bridged gaps (series gm1_gaps, NaN = missing; tests/data/expected/spectra/gm1_gaps.json),
+     the rule of the core's PsdOptions.bridge_gaps_s as its docs state it, written here from
+     that statement: a gap is a maximal stretch of g NaNs with a measured sample on each side;
+     it may be bridged when g dt <= S (seconds of missing time); gaps are taken in time order,
+     and a gap is bridged only if every segment of the run being built (the run starts at its
+     first measured sample, segments of nperseg start at its start + j step) that overlaps the
+     gap then holds at most nperseg // 100 bridged samples (this gap's and the run's earlier
+     bridges); a gap not bridged ends the run and the next starts after it. Bridged samples are
+     numpy.interp between the two neighbours. The filled series is split at the NaNs left; each
+     run of at least nperseg samples goes through scipy.signal.welch alone (its segments as C3),
+     and the runs' PSDs are averaged weighted by their segment counts. With nperseg = None the
+     length is the automatic one: from 16, doubled while the doubled length fits in the longest
+     run its own bridging gives and gives at least 8 segments over its runs.
  C6. --check compares with |a - b| <= 1e-12 max(|a|, |b|) + 1e-12 max|array| per array (values
      that are rounding noise, e.g. the DC bin of a rect window after mean removal, about 1e-31 of
      the largest bin, would fail a purely relative test).
@@ -125,6 +138,39 @@ SERIES = {
         "draw_order": "x0, u(0..n-2)",
         "sigma_m": 2.0, "beta_per_s": 0.01, "trend_offset_m": 5.0, "trend_slope_m_per_s": 0.002,
         "dt_s": 1.0, "n": 6000, "seed": 20240603, "rng": RNG}),
+}
+
+
+def make_gm1_gaps(p):
+    rng = np.random.default_rng(p["seed"])
+    x = gm1(rng, p["n"], p["sigma_m"], p["beta_per_s"], p["dt_s"])
+    x = x + p["white_sigma_m"] * rng.standard_normal(p["n"])
+    starts = np.sort(rng.choice(np.arange(100, p["n"] - 100), size=p["short_gaps"], replace=False))
+    lengths = rng.integers(1, p["short_max"] + 1, size=p["short_gaps"])
+    for s0, g in zip(starts, lengths):
+        x[s0:s0 + g] = np.nan
+    for s0, g in p["long_gaps"]:
+        x[s0:s0 + g] = np.nan
+    return x
+
+
+# Bridged cases (C7): (nperseg or None for automatic, noverlap fraction, window, detrend, S)
+BRIDGE_CASES = [
+    (1024, 0.5, "hann", "mean", 6.0),
+    (2048, 0.5, "hann", "linear", 6.0),
+    (1000, 0.25, "hann", "none", 3.0),
+    (512, 0.0, "rect", "mean", 8.0),
+    (None, 0.5, "hann", "mean", 6.0),
+]
+GAPPED = {
+    "gm1_gaps": (make_gm1_gaps, {
+        "model": "GM1 + white as gm1_white, then short_gaps stretches of NaN at distinct starts "
+                 "drawn from [100, n - 100) (sorted), lengths uniform in 1..short_max, then the "
+                 "long_gaps (start, length)",
+        "draw_order": "x0, u(0..n-2), w(0..n-1), starts, lengths",
+        "sigma_m": 3.0, "beta_per_s": 0.005, "white_sigma_m": 0.3, "dt_s": 1.0, "n": 16000,
+        "short_gaps": 30, "short_max": 8, "long_gaps": [[5000, 40], [11000, 150]],
+        "seed": 20261215, "rng": RNG}),
 }
 
 
@@ -219,6 +265,118 @@ def acf(x, dt):
     return {"lag_s": [k * dt for k in range(ACF_MAX_LAG + 1)], "acf": r}
 
 
+def finite_runs(x):
+    """(start, end) of the maximal stretches of finite values, end exclusive."""
+    f = np.concatenate([[False], np.isfinite(x), [False]]).astype(int)
+    d = np.diff(f)
+    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
+
+
+def bridge(x, dt, limit_s, nperseg, step):
+    """C7: the filled series, the bridged mask and the number of gaps refused by the 1 % rule."""
+    cap = nperseg // 100
+    max_g = math.floor(limit_s / dt + 1e-9)
+    mask = np.zeros(len(x), dtype=bool)
+    runs = finite_runs(x)
+    refused = 0
+    run_start = runs[0][0]
+    for (_, e0), (s1, _) in zip(runs[:-1], runs[1:]):
+        g = s1 - e0
+        ok = g <= max_g
+        if ok:
+            trial = mask.copy()
+            trial[e0:s1] = True
+            j = 0
+            while run_start + j * step < s1:
+                a = run_start + j * step
+                if a + nperseg > e0 and trial[a:a + nperseg].sum() > cap:
+                    ok = False
+                    break
+                j += 1
+        if ok:
+            mask[e0:s1] = True
+        else:
+            refused += int(g <= max_g)
+            run_start = s1
+    y = x.copy()
+    idx = np.flatnonzero(mask)
+    good = np.flatnonzero(np.isfinite(x))
+    y[idx] = np.interp(idx, good, x[good])
+    return y, mask, refused
+
+
+def bridged_case(x, dt, nperseg, overlap, window, detrend, limit_s):
+    fs = 1.0 / dt
+    def plan(l):
+        nov = int(math.floor(overlap * l))
+        y, mask, refused = bridge(x, dt, limit_s, l, l - nov)
+        runs = finite_runs(y)
+        return nov, y, mask, refused, runs
+    if nperseg is None:
+        l = 16
+        while True:
+            l2 = 2 * l
+            nov2, _, _, _, runs2 = plan(l2)
+            lens = [e - s0 for s0, e in runs2]
+            if l2 <= max(lens) and sum(max(0, (n - nov2) // (l2 - nov2)) for n in lens if n >= l2) >= 8:
+                l = l2
+            else:
+                break
+        nperseg = l
+    noverlap, y, mask, refused, runs = plan(nperseg)
+    step = nperseg - noverlap
+    acc, k_total, used, bridged_used = 0.0, 0, 0, 0
+    for s0, e in runs:
+        n = e - s0
+        if n < nperseg:
+            continue
+        k = (n - noverlap) // step
+        f, p = scipy.signal.welch(y[s0:e], fs=fs, window=SCIPY_WINDOW[window], nperseg=nperseg,
+                                  noverlap=noverlap, detrend=SCIPY_DETREND[detrend],
+                                  return_onesided=True, scaling="density", average="mean")
+        acc = acc + k * p
+        k_total += k
+        covered = (k - 1) * step + nperseg
+        b = int(mask[s0:s0 + covered].sum())
+        used += covered - b
+        bridged_used += b
+    p = acc / k_total
+    s = p / 2.0
+    s[0] = p[0]
+    if nperseg % 2 == 0:
+        s[-1] = p[-1]
+    d = np.diff(np.concatenate([[0], mask.astype(int), [0]]))
+    return {
+        "options": {"nperseg": nperseg if nperseg is not None else None, "overlap": overlap,
+                    "window": window, "detrend": detrend, "bridge_gaps_s": limit_s},
+        "nperseg": int(nperseg), "noverlap": int(noverlap), "n_segments": int(k_total),
+        "n_runs": len(runs), "n_samples_used": int(used),
+        "bridged": {"gaps": int((d == 1).sum()), "samples": int(mask.sum()),
+                    "samples_in_segments": int(bridged_used), "gaps_refused": int(refused)},
+        "omega_rad_s": (2.0 * np.pi * f).tolist(),
+        "psd": s.tolist(),
+        "psd_one_sided_per_hz": p.tolist(),
+    }
+
+
+def compute_gapped(name):
+    _, p = GAPPED[name]
+    x = read_series(name)
+    assert len(x) == p["n"]
+    cases = [bridged_case(x, p["dt_s"], *c) for c in BRIDGE_CASES]
+    for c, case in zip(BRIDGE_CASES, cases):
+        if c[0] is None:
+            case["options"]["nperseg"] = None
+    return {
+        "series": "tests/data/series/%s.csv" % name,
+        "dt_s": p["dt_s"],
+        "n": len(x),
+        "generator": p,
+        "versions": {"numpy": np.__version__, "scipy": scipy.__version__},
+        "bridged_welch": cases,
+    }
+
+
 def compute(name):
     _, p = SERIES[name]
     x = read_series(name)
@@ -290,23 +448,25 @@ def main(argv):
     g.add_argument("--write", action="store_true")
     g.add_argument("--check", action="store_true")
     a = ap.parse_args(argv)
+    every = {**SERIES, **GAPPED}
+    result = lambda name: compute_gapped(name) if name in GAPPED else compute(name)
     if a.make_series:
         os.makedirs(SERIES_DIR, exist_ok=True)
-        for name, (make, p) in SERIES.items():
+        for name, (make, p) in every.items():
             with open(series_path(name), "w") as fh:
                 fh.write(series_text(make(p)))
             print("wrote", os.path.relpath(series_path(name), ROOT))
         return 0
     if a.write:
         os.makedirs(EXP_DIR, exist_ok=True)
-        for name in SERIES:
+        for name in every:
             out = os.path.join(EXP_DIR, name + ".json")
             with open(out, "w") as fh:
-                fh.write(dumps(compute(name)))
+                fh.write(dumps(result(name)))
             print("wrote", os.path.relpath(out, ROOT))
         return 0
     passed = failed = 0
-    for name, (make, p) in SERIES.items():
+    for name, (make, p) in every.items():
         try:
             with open(series_path(name)) as fh:
                 same = fh.read() == series_text(make(p))
@@ -327,14 +487,14 @@ def main(argv):
             print("FAIL %s.json: %s" % (name, err))
             failed += 1
             continue
-        got = json.loads(dumps(compute(name)))
+        got = json.loads(dumps(result(name)))
         bad = diff(got, want)
         if bad:
             print("FAIL %s.json: differs in %s" % (name, ", ".join(bad)))
             failed += 1
         else:
             passed += 1
-    names = {n + ".json" for n in SERIES}
+    names = {n + ".json" for n in every}
     if os.path.isdir(EXP_DIR):
         for f in sorted(os.listdir(EXP_DIR)):
             if f.endswith(".json") and f not in names:

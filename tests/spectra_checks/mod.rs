@@ -35,6 +35,39 @@ fn close(what: &str, got: &[f64], want: &[f64], rel: f64, floor: f64) {
     }
 }
 
+/// Bridged gaps (`bridge_gaps_s`): the PSD, segments, runs and bridged counts equal those of
+/// spectra_ref.py's own statement of the rule (numpy interpolation, scipy.signal.welch per run,
+/// runs averaged by segment count; its convention C7), for every case of gm1_gaps.json.
+pub fn bridged_welch_matches_scipy() {
+    let x = read_csv(include_str!("../data/series/gm1_gaps.csv"));
+    let r: Value = serde_json::from_str(include_str!("../data/expected/spectra/gm1_gaps.json")).unwrap();
+    let dt = r["dt_s"].as_f64().unwrap();
+    assert_eq!(x.len(), r["n"].as_u64().unwrap() as usize);
+    for case in r["bridged_welch"].as_array().unwrap() {
+        let o = &case["options"];
+        let opts = PsdOptions {
+            nperseg: o["nperseg"].as_u64().map(|l| l as usize),
+            overlap: o["overlap"].as_f64().unwrap(),
+            window: serde_json::from_value(o["window"].clone()).unwrap(),
+            detrend: serde_json::from_value(o["detrend"].clone()).unwrap(),
+            bridge_gaps_s: o["bridge_gaps_s"].as_f64(),
+            ..Default::default()
+        };
+        let p = psd::welch(&x, dt, &opts).unwrap();
+        let b = p.bridged.as_ref().unwrap();
+        let what = format!("gm1_gaps {o}");
+        let got = [p.nperseg, p.noverlap, p.n_segments, p.n_runs, p.n_samples_used, b.gaps, b.samples, b.samples_in_segments, b.gaps_refused];
+        let want = ["nperseg", "noverlap", "n_segments", "n_runs", "n_samples_used"]
+            .map(|k| case[k].as_u64().unwrap() as usize)
+            .into_iter()
+            .chain(["gaps", "samples", "samples_in_segments", "gaps_refused"].map(|k| case["bridged"][k].as_u64().unwrap() as usize))
+            .collect::<Vec<_>>();
+        assert_eq!(got.to_vec(), want, "{what}: nperseg, noverlap, segments, runs, used, bridged gaps, samples, in segments, refused");
+        close(&format!("{what} psd"), &p.psd, &floats(&case["psd"]), 1e-9, 1e-12);
+        close(&format!("{what} one-sided"), &p.psd_one_sided_per_hz, &floats(&case["psd_one_sided_per_hz"]), 1e-9, 1e-12);
+    }
+}
+
 /// Welch PSDs equal scipy.signal.welch's after the documented conversion, for every
 /// window/segment/overlap/detrend case of the reference file.
 pub fn welch_matches_scipy() {
