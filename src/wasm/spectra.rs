@@ -22,6 +22,16 @@ export interface PsdOptions {
   overlap?: number; noverlap?: number;
   window?: "hann" | "rect"; detrend?: "mean" | "linear" | "none";
   confidence?: number; bins_per_decade?: number;
+  /** Bridge gaps of at most this many seconds of missing time by linear interpolation, within 1 % of a segment. */
+  bridge_gaps_s?: number;
+}
+/** What set nperseg. */
+export type SegmentLimit = "nperseg" | "n_segments" | "record" | "runs_between_gaps" | "lengthened_for_fit";
+/** What bridging filled (present whenever bridge_gaps_s was given). */
+export interface Bridged {
+  limit_s: number; gaps: number; samples: number; samples_in_segments: number; max_gap_s: number;
+  gaps_refused: number; max_segment_share: number; mean_segment_share: number; biased_above_rad_s: number;
+  note: { code: "gaps_bridged"; message: string } | null;
 }
 /** A PSD: `psd` is S(ω), two-sided, per rad/s (x²·s); `psd_one_sided_per_hz` is scipy's P(f). */
 export interface Psd {
@@ -30,7 +40,7 @@ export interface Psd {
   n_samples_used: number; n_samples_unused: number; n_gap_samples: number; dof: number;
   eps_r: number; eps_r_dof: number; resolution_rad_s: number; variance: number; integral: number;
   omega_rad_s: Float64Array; freq_hz: Float64Array; psd: Float64Array; psd_one_sided_per_hz: Float64Array;
-  ci_low: Float64Array; ci_high: Float64Array;
+  ci_low: Float64Array; ci_high: Float64Array; nperseg_limited_by: SegmentLimit; bridged?: Bridged;
   bins: { omega_rad_s: Float64Array; psd: Float64Array; ci_low: Float64Array; ci_high: Float64Array;
           dof: Float64Array; count: Float64Array; log_bias: Float64Array };
 }

@@ -11,7 +11,7 @@
 // each axis' card), identify/charts.js (PSD and fits, simulation, Bode), identify/export.js.
 
 import { h, clear } from '../ui/dom.js';
-import { card, emptyState, selectField, numberField } from '../ui/widgets.js';
+import { card, emptyState, selectField, numberField, warningItem } from '../ui/widgets.js';
 import { formatInt, formatSci } from '../ui/format.js';
 import { countFinite } from '../charts/series.js';
 import { Computing } from '../ui/compute.js';
@@ -70,6 +70,7 @@ export function createIdentifyView(panel, ctx) {
         selectField('id-model', 'Model', [['auto', 'auto (AICc)'], ['gm1', 'first order'], ['gm2', 'second order']], 'auto'),
         selectField('id-white', 'White-noise floor', [['auto', 'auto (AICc)'], ['yes', 'yes'], ['no', 'no']], 'auto'),
         selectField('id-nperseg', 'Segment length (samples)', lengths, 'auto'),
+        numberField('id-bridge', 'Bridge gaps up to (s)', null, { min: '0', placeholder: 'off (gaps kept)' }),
         numberField('id-dtmodel', 'Discrete model \u0394t (s)', null, { placeholder: 'each axis\u2019 own', min: '0' }),
         numberField('id-seed', 'Simulation seed', 0, { step: '1', min: '0' }),
         selectField('id-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two')),
@@ -126,6 +127,13 @@ export function createIdentifyView(panel, ctx) {
     const options = { fit };
     const L = value('id-nperseg');
     if (L && L !== 'auto') options.psd = { nperseg: Number(L) };
+    const bridge = panel.querySelector('#id-bridge');
+    const bridgeText = bridge.value.trim();
+    const bridgeS = Number(bridgeText);
+    if (bridge.validity.badInput || (bridgeText !== '' && !(bridgeS >= 0 && Number.isFinite(bridgeS)))) {
+      return { ok: false, error: 'Bridge gaps up to: give a number of seconds \u2265 0, or leave it empty to keep every gap.' };
+    }
+    if (bridgeText !== '') options.psd = { ...options.psd, bridge_gaps_s: bridgeS };
     const seedText = value('id-seed')?.trim() || '0';
     const seed = Number(seedText);
     if (!(Number.isInteger(seed) && seed >= 0 && seed <= Number.MAX_SAFE_INTEGER)) return { ok: false, error: 'The seed must be a whole number \u2265 0.' };
@@ -171,6 +179,8 @@ export function createIdentifyView(panel, ctx) {
     // The axes the core analysed (or says why it could not).
     axes = AXES.filter(([k]) => data.fits?.[k] || data.errors?.[k]);
     renderParams(hosts.table, data, axes, usedOptions);
+    const bridged = axes.filter(([k]) => data.fits?.[k]?.spectrum?.bridged?.note);
+    if (bridged.length) hosts.table.append(h('ul', { class: 'tv-notes' }, bridged.map(([k, label]) => warningItem(data.fits[k].spectrum.bridged.note, { className: 'field-help', prefix: label, out: `fits.${k}.spectrum.bridged_note` }))));
     for (const [axis, label] of axes) hosts.axes.append(axisCard(data, axis, label, oneSided()));
     drawPsd();
     charts = [...simulationCharts(hosts.axes, data, axes), ...bodeCharts(hosts.bode, data, axes)];

@@ -5,7 +5,7 @@
 // The PSD's conventions (S(ω) two-sided per rad/s, P(f) one-sided per Hz) and its table: spectra/psd.js.
 
 import { h, clear } from '../ui/dom.js';
-import { card, colHead, dataTable, emptyState, selectField } from '../ui/widgets.js';
+import { card, colHead, dataTable, emptyState, numberField, selectField, warningItem } from '../ui/widgets.js';
 import { formatInt, formatSci, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
@@ -66,6 +66,7 @@ export function createSpectraView(panel, ctx) {
     els = {
       form: h('form', { class: 'spectra-controls', attrs: { 'aria-label': 'Spectrum options', novalidate: true } }),
       status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
+      formError: h('p', { class: 'field-error', attrs: { 'aria-live': 'polite' } }),
     };
     const segCount = h('div', { class: 'field', hidden: true },
       h('label', { attrs: { for: 'sp-count' }, text: 'Number of segments n_d' }),
@@ -77,6 +78,8 @@ export function createSpectraView(panel, ctx) {
       segLength, segCount,
       selectField('sp-overlap', 'Overlap', [[0, '0 %'], [0.25, '25 %'], [0.5, '50 %'], [0.75, '75 %']], 0.5),
       selectField('sp-detrend', 'Detrend (per segment)', [['mean', 'mean'], ['linear', 'linear']], 'mean'),
+      numberField('sp-bridge', 'Bridge gaps up to (s)', null, { min: '0', placeholder: 'off (gaps kept)',
+        help: 'Fill gaps of at most this many seconds by linear interpolation, at most 1 % of a segment; reported' }),
       selectField('sp-confidence', 'Confidence band', [[0.9, '90 %'], [0.95, '95 %'], [0.99, '99 %']], 0.95),
       selectField('sp-density', 'Density', [['two', 'S(\u03c9) two-sided, rad/s'], ['one', 'P(f) one-sided, Hz']], 'two'),
       h('fieldset', { class: 'axis-toggles' },
@@ -98,7 +101,7 @@ export function createSpectraView(panel, ctx) {
       if (name === 'sp-maxlag') { onControls('acf'); return; }
       onControls('psd');
     });
-    els.form.addEventListener('input', (e) => { if (e.target.name === 'sp-count') onControls('psd'); });
+    els.form.addEventListener('input', (e) => { if (e.target.name === 'sp-count' || e.target.name === 'sp-bridge') onControls('psd'); });
 
     hosts = {
       stats: h('div', { class: 'spectra-stats' }),
@@ -111,9 +114,9 @@ export function createSpectraView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
-        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated)` })),
+        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated unless you bridge short gaps, and then the table counts every sample filled)` })),
       card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
-        els.form, els.status, hosts.stats, hosts.psd),
+        els.form, els.formError, els.status, hosts.stats, hosts.psd),
       card('Allan deviation', 'Overlapping Allan deviation \u03c3_A(\u03c4) at octave-spaced \u03c4, each series taken as rate data, with its confidence interval. White noise falls as \u03c4^\u2212\u00bd; a Gauss\u2013Markov error rises, peaks near its time constant, then falls.', hosts.allan),
       card('Autocorrelation', 'Sample autocorrelation against lag. The band is \u00b11.96/\u221an: a white series stays inside it at 95 % of lags. A first-order Gauss\u2013Markov error decays as e^\u2212\u03b2\u03c4.',
         h('div', { class: 'spectra-controls compact' }, maxLag), hosts.acf),
@@ -128,6 +131,7 @@ export function createSpectraView(panel, ctx) {
   const oneSided = () => value('sp-density') === 'one';
   const shownGroups = () => new Set(GROUPS.map(([g]) => g).filter((g) => panel.querySelector(`input[name="sp-show-${g}"]`)?.checked !== false));
 
+  /** The PSD options of the form: { ok, options } or { ok: false, field, error }. */
   function psdOptions() {
     const o = {
       window: value('sp-window'), overlap: Number(value('sp-overlap')),
@@ -139,26 +143,40 @@ export function createSpectraView(panel, ctx) {
     } else if (value('sp-nperseg') !== 'auto') {
       o.nperseg = Number(value('sp-nperseg'));
     }
-    return o;
+    const bridge = panel.querySelector('#sp-bridge');
+    const text = bridge.value.trim();
+    // A number input's value is '' for text that is not a number: badInput tells it from empty.
+    if (bridge.validity.badInput || (text !== '' && !(Number(text) >= 0 && Number.isFinite(Number(text))))) {
+      return { ok: false, field: bridge, error: 'Bridge gaps up to: give a number of seconds ≥ 0, or leave it empty to keep every gap.' };
+    }
+    if (text !== '') o.bridge_gaps_s = Number(text);
+    return { ok: true, options: o };
   }
 
   function optionsFor(part) {
     if (part === 'psd') return psdOptions();
-    if (part === 'acf') { const m = value('sp-maxlag'); return m && m !== 'auto' ? { max_lag_s: Number(m) } : {}; }
-    return {};
+    if (part === 'acf') { const m = value('sp-maxlag'); return { ok: true, options: m && m !== 'auto' ? { max_lag_s: Number(m) } : {} }; }
+    return { ok: true, options: {} };
   }
 
   const onControls = (part) => job.changed(part);
 
   /** Ask the worker for the parts (psd, allan, acf) of the current log. */
   function request(parts) {
-    els.status.textContent = 'Computing in the background worker\u2026';
-    for (const part of parts) {
-      const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options: optionsFor(part) }, { channel: `spectra-${part}` });
+    const asked = [...parts].map((part) => [part, optionsFor(part)]);
+    const refused = asked.find(([, r]) => !r.ok)?.[1];
+    if (refused) refused.field.setAttribute('aria-invalid', 'true');
+    else panel.querySelector('#sp-bridge')?.removeAttribute('aria-invalid');
+    els.formError.textContent = refused ? refused.error : '';
+    if (asked.some(([, r]) => r.ok)) els.status.textContent = 'Computing in the background worker\u2026';
+    for (const [part, { ok, options }] of asked) {
+      if (!ok) continue;
+      const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options }, { channel: `spectra-${part}` });
       job.track(ask,
         (r) => { data[part] = r; delete errors[part]; draw(part); },
         (message) => { errors[part] = message; draw(part); });
     }
+    return !refused; // false: the settled state is 'error'
   }
 
   function showOutcome() {
@@ -199,6 +217,11 @@ export function createSpectraView(panel, ctx) {
     const one = oneSided();
     const res = data.psd.results || {};
     hosts.stats.append(psdTable(axes, res, one));
+    const bridgedNotes = axes.filter((a) => res[a.key]?.bridged?.note);
+    if (bridgedNotes.length) {
+      hosts.stats.append(h('ul', { class: 'tv-notes' }, bridgedNotes.map((a) => warningItem(res[a.key].bridged.note,
+        { className: 'field-help', prefix: `${a.label} ${a.kind}`, out: `psd.${a.key}.bridged_note` }))));
+    }
     for (const kind of kindsPresent()) {
       const traces = [];
       for (const a of axes.filter((x) => x.kind === kind)) {
@@ -223,10 +246,19 @@ export function createSpectraView(panel, ctx) {
         formatX: (v) => `${formatSci(v, 4)} ${one ? 'Hz' : 'rad/s'}`,
         formatY: (v) => formatSci(v, 3),
         describe: `Log-log chart of the ${KINDS[kind].title.toLowerCase()} power spectral density, ${label}, of ${traces.filter((t) => t.style === 'thin').map((t) => t.label.toLowerCase()).join(', ')}, with the confidence band shaded and the log-binned curve in bold. The numbers are in the table above.`,
-        note: `Thin line: the averaged periodogram, shaded: its ${Math.round(100 * (Number(value('sp-confidence')) || 0.95))} % confidence band; bold: the log-binned mean (bias of averaging χ² variables accounted for by the core). DC is not shown on the log axis.`,
+        note: `Thin line: the averaged periodogram, shaded: its ${Math.round(100 * (Number(value('sp-confidence')) || 0.95))} % confidence band; bold: the log-binned mean (bias of averaging χ² variables accounted for by the core). DC is not shown on the log axis.${bridgedAbove(kind, one)}`,
       }));
     }
     applyVisibility(charts.psd);
+  }
+
+  /** The chart note's sentence on bridged gaps of `kind`'s axes: where their bins are biased low. */
+  function bridgedAbove(kind, one) {
+    const res = data.psd?.results || {};
+    const b = axes.filter((a) => a.kind === kind).map((a) => res[a.key]?.bridged).filter((x) => x?.gaps);
+    if (!b.length) return '';
+    const w = Math.min(...b.map((x) => x.biased_above_rad_s));
+    return ` Gaps bridged by linear interpolation: above ${formatSci(one ? w / (2 * Math.PI) : w, 3)} ${one ? 'Hz' : 'rad/s'} the bins are biased low by about the bridged share of the segments (at most 1 %; see the notes above).`;
   }
 
   /** The Allan deviation or autocorrelation charts (`part`): one per kind (position, velocity), a trace per axis. */

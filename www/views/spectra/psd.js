@@ -74,7 +74,34 @@ export function inConvention(p, oneSided) {
   };
 }
 
+/** What set the segment length, by the core's `nperseg_limited_by` code. */
+export const SEGMENT_LIMITS = {
+  nperseg: 'the length chosen',
+  n_segments: 'the number of segments asked for',
+  record: 'the record (8 segments at least)',
+  runs_between_gaps: 'the runs between gaps (8 segments at least)',
+  lengthened_for_fit: 'doubled until the fitted β’s plateau was seen',
+};
+
+/** The bridged gaps of a PSD in words ("off" without the option). */
+export function bridgedText(b) {
+  if (!b) return 'off';
+  return b.gaps ? `${formatInt(b.samples)} samples in ${formatInt(b.gaps)} gaps` : 'none';
+}
+
+/** The hint under the bridged count: what went into segments, what the 1 % rule refused. */
+function bridgedHint(b) {
+  if (!b) return null;
+  return [`≤ ${formatSci(b.limit_s, 3)} s`, b.gaps ? `${formatInt(b.samples_in_segments)} in segments, up to ${formatSci(100 * b.max_segment_share, 2)} % of one` : null,
+    b.gaps_refused ? `${formatInt(b.gaps_refused)} refused by the 1 % rule` : null].filter(Boolean).join('; ');
+}
+
 const withHint = (cell, text) => { if (text) cell.append(h('span', { class: 'hint', text })); return cell; };
+/** The segment length's cell with what limited it (its code in data-out `<base>.nperseg_limited_by`). */
+const withLimit = (cell, code, base) => {
+  if (code) cell.append(h('span', { class: 'hint', dataset: { out: `${base}.nperseg_limited_by`, value: code }, text: `limited by ${SEGMENT_LIMITS[code] ?? code}` }));
+  return cell;
+};
 
 /** The segments, dof, ε_r and Parseval check of each axis' PSD (`res`: axis key → psd result) in the convention `one`. */
 export function psdTable(axes, res, one) {
@@ -85,7 +112,7 @@ export function psdTable(axes, res, one) {
     const base = `psd.${a.key}`;
     const th = h('th', { scope: 'row' }, h('span', { class: `key key-${a.group}` }), ` ${a.label} ${a.kind}`);
     if (!p || p.empty || p.error) {
-      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '12' }, text: p?.error ? `Not computed: ${p.error}` : 'Too few samples.' })));
+      rows.push(h('tr', {}, th, h('td', { class: 'missing', attrs: { colspan: '13' }, text: p?.error ? `Not computed: ${p.error}` : 'Too few samples.' })));
       continue;
     }
     const c = inConvention(p, one);
@@ -94,11 +121,12 @@ export function psdTable(axes, res, one) {
     rows.push(h('tr', {}, th,
       outCell(`${base}.n_segments`, p.n_segments, formatInt(p.n_segments)),
       outCell(`${base}.dt_s`, p.dt_s, `${formatSci(p.dt_s, 4)} s`, { className: 'muted-num' }),
-      outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`),
+      withLimit(outCell(`${base}.nperseg`, p.nperseg, `${formatInt(p.nperseg)} (${formatSpan(segS)})`), p.nperseg_limited_by, base),
       outCell(`${base}.noverlap`, p.noverlap, formatInt(p.noverlap), { className: 'muted-num' }),
       withHint(outCell(`${base}.n_samples_used`, p.n_samples_used, formatInt(p.n_samples_used)),
         [p.n_samples_unused ? `${formatInt(p.n_samples_unused)} unused` : null, p.off_grid ? `${formatInt(p.off_grid)} epochs off the grid, left out` : null].filter(Boolean).join('; ') || null),
       withHint(outCell(`${base}.n_runs`, p.n_runs, formatInt(p.n_runs)), p.n_runs_used != null && p.n_runs_used !== p.n_runs ? `${formatInt(p.n_runs_used)} used` : null),
+      withHint(outCell(`${base}.bridged_samples`, p.bridged ? p.bridged.samples : null, bridgedText(p.bridged)), bridgedHint(p.bridged)),
       outCell(`${base}.dof`, p.dof, formatSci(p.dof, 4)),
       outCell(`${base}.eps_r`, p.eps_r, formatSci(p.eps_r, 3)),
       outCell(`${base}.integral`, p.integral, `${formatSci(p.integral, 4)} ${sq}`),
@@ -112,10 +140,11 @@ export function psdTable(axes, res, one) {
     className: 'spectra-table', caption: `Segments and checks (${one ? 'P(f) one-sided per Hz' : 'S(\u03c9) two-sided per rad/s'})`, first: 'Series', cols: [
       col('n_d', 'Number of averaged segments'),
       col('\u0394t', 'The series\u2019 own sampling interval (an axis may be sampled more slowly than the log, e.g. 1 Hz heights in a 10 Hz log)'),
-      col('Segment', 'Samples per segment (and its length in time)'),
+      col('Segment', 'Samples per segment (and its length in time), and what limited it'),
       col('Overlap', 'Samples shared by neighbouring segments'),
       col('Samples used', 'Samples inside segments; samples of runs too short for a segment, or left at a run\u2019s end, are unused'),
-      col('Runs', 'Contiguous pieces between gaps'),
+      col('Runs', 'Contiguous pieces between gaps (after bridging)'),
+      col('Bridged', 'Missing samples filled by linear interpolation (gaps up to the limit, at most 1 % of a segment): not counted in Samples used'),
       col('dof', 'Equivalent degrees of freedom of the average (window and overlap)'),
       col('\u03b5_r', 'Relative random error 1/\u221an_d'),
       col('\u222b PSD', 'The density integrated over frequency: (1/2\u03c0)\u222bS(\u03c9)d\u03c9 = \u222bP(f)df. Parseval: equals the mean square of the windowed, detrended segments'),
