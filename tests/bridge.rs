@@ -157,3 +157,55 @@ fn a_bad_limit_is_refused() {
         assert!(matches!(psd::welch(&x, 1.0, &PsdOptions { bridge_gaps_s: Some(s), ..Default::default() }), Err(psd::PsdError::BadOption(_))), "{s}");
     }
 }
+
+/// The gap-riddled record of issue 15 (simulated: GM2 σ = 30 m, poles 0.0013 and 0.14 rad/s, 6 h
+/// at 1 Hz, 48 outages of 2–6 s): what bridging up to 6 s does to the automatic segment length
+/// and the lowest bins, against the sampled GM2 spectrum (`fit::gm2_sampled`). Printed with
+/// `cargo test --release --test bridge -- --nocapture` (docs/spectra.md quotes it).
+#[test]
+fn a_gap_riddled_record_regains_its_low_frequencies() {
+    let (p1, p2, sigma) = (0.0013f64, 0.14f64, 30.0f64);
+    let omega_n = (p1 * p2).sqrt();
+    let zeta = (p1 + p2) / (2.0 * omega_n);
+    let b = (sigma * sigma * 4.0 * zeta * omega_n.powi(3)).sqrt();
+    let n = 6 * 3600;
+    let mut x = sim::series(AxisModel::Gm2 { a: 0.0, b, zeta, omega_n_rad_s: omega_n, white_m: 0.0 }, 1.0, n, 15);
+    // 48 outages, 2–6 s, one every 450 s on average (a fixed jitter: k·450 + (k·137 mod 300)).
+    let gaps: Vec<(usize, usize)> = (0..48).map(|k| (200 + k * 440 + (k * 137) % 300, 2 + (k * 7) % 5)).collect();
+    cut(&mut x, &gaps);
+    let plain = psd::welch(&x, 1.0, &PsdOptions::default()).unwrap();
+    let bridged = psd::welch(&x, 1.0, &PsdOptions { bridge_gaps_s: Some(6.0), ..Default::default() }).unwrap();
+    let truth = |p: &psd::Psd| gpsnoise::fit::gm2_sampled(0.0, b, zeta, omega_n, 1.0, &p.omega_rad_s[1..4]);
+    for (name, p) in [("gaps kept", &plain), ("bridged ≤ 6 s", &bridged)] {
+        let t = truth(p);
+        println!(
+            "{name}: nperseg {} ({:?}), {} segments in {} runs, lowest ω {:.3e} rad/s; S/S_true at ω1..3: {:.2} {:.2} {:.2}; {:?}",
+            p.nperseg,
+            p.nperseg_limited_by,
+            p.n_segments,
+            p.n_runs_used,
+            p.omega_rad_s[1],
+            p.psd[1] / t[0],
+            p.psd[2] / t[1],
+            p.psd[3] / t[2],
+            p.bridged.as_ref().map(|b| (b.gaps, b.samples, b.samples_in_segments, b.gaps_refused, b.max_segment_share))
+        );
+    }
+    // What the PSD fit (analyze's automatic segments) makes of each.
+    for (name, bridge_gaps_s) in [("gaps kept", None), ("bridged ≤ 6 s", Some(6.0))] {
+        let o = gpsnoise::analyze::FitSeriesOptions { psd: PsdOptions { bridge_gaps_s, ..Default::default() }, fit: Default::default() };
+        let r = gpsnoise::analyze::fit_series(&x, 1.0, &o).unwrap();
+        let j = serde_json::to_value(&r).unwrap();
+        let (s, f) = (&j["spectrum"], &j["fit"]);
+        let codes: Vec<&str> = f["warnings"].as_array().map_or(vec![], |w| w.iter().filter_map(|w| w["code"].as_str()).collect());
+        println!(
+            "fit, {name}: nperseg {} ({}), selected {}, gm1 σ {:.1} m β {:.2e}, gm2 σ {:.1} m; warnings {codes:?}",
+            s["nperseg"], s["nperseg_limited_by"], f["selected"], f["gm1"]["sigma_m"].as_f64().unwrap_or(f64::NAN),
+            f["gm1"]["beta_per_s"].as_f64().unwrap_or(f64::NAN), f["gm2"]["sigma_m"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    assert_eq!(plain.nperseg_limited_by, SegmentLimit::RunsBetweenGaps);
+    assert!(bridged.nperseg >= 4 * plain.nperseg, "bridging lengthens the segments: {} against {}", bridged.nperseg, plain.nperseg);
+    let b = bridged.bridged.as_ref().unwrap();
+    assert!(b.max_segment_share <= 0.01 && b.gaps > 0);
+}
