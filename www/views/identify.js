@@ -18,7 +18,7 @@ import { Computing } from '../ui/compute.js';
 import { AXES, renderParams, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
-import { gridsText, segmentLengths } from './spectra/psd.js';
+import { bridgeGapsInput, gridsText, segmentLengths } from './spectra/psd.js';
 
 const MIN_SAMPLES = 16;
 
@@ -127,13 +127,9 @@ export function createIdentifyView(panel, ctx) {
     const options = { fit };
     const L = value('id-nperseg');
     if (L && L !== 'auto') options.psd = { nperseg: Number(L) };
-    const bridge = panel.querySelector('#id-bridge');
-    const bridgeText = bridge.value.trim();
-    const bridgeS = Number(bridgeText);
-    if (bridge.validity.badInput || (bridgeText !== '' && !(bridgeS >= 0 && Number.isFinite(bridgeS)))) {
-      return { ok: false, error: 'Bridge gaps up to: give a number of seconds \u2265 0, or leave it empty to keep every gap.' };
-    }
-    if (bridgeText !== '') options.psd = { ...options.psd, bridge_gaps_s: bridgeS };
+    const bridge = bridgeGapsInput(panel.querySelector('#id-bridge'));
+    if (!bridge.ok) return bridge;
+    if (bridge.value !== undefined) options.psd = { ...options.psd, bridge_gaps_s: bridge.value };
     const seedText = value('id-seed')?.trim() || '0';
     const seed = Number(seedText);
     if (!(Number.isInteger(seed) && seed >= 0 && seed <= Number.MAX_SAFE_INTEGER)) return { ok: false, error: 'The seed must be a whole number \u2265 0.' };

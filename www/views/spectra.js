@@ -9,7 +9,7 @@ import { card, colHead, dataTable, emptyState, numberField, selectField, warning
 import { formatInt, formatSci, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
-import { KINDS, densityLabel, gridsText, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
+import { KINDS, bridgeGapsInput, densityLabel, gridsText, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 
@@ -143,13 +143,10 @@ export function createSpectraView(panel, ctx) {
     } else if (value('sp-nperseg') !== 'auto') {
       o.nperseg = Number(value('sp-nperseg'));
     }
-    const bridge = panel.querySelector('#sp-bridge');
-    const text = bridge.value.trim();
-    // A number input's value is '' for text that is not a number: badInput tells it from empty.
-    if (bridge.validity.badInput || (text !== '' && !(Number(text) >= 0 && Number.isFinite(Number(text))))) {
-      return { ok: false, field: bridge, error: 'Bridge gaps up to: give a number of seconds ≥ 0, or leave it empty to keep every gap.' };
-    }
-    if (text !== '') o.bridge_gaps_s = Number(text);
+    const field = panel.querySelector('#sp-bridge');
+    const bridge = bridgeGapsInput(field);
+    if (!bridge.ok) return { ...bridge, field };
+    if (bridge.value !== undefined) o.bridge_gaps_s = bridge.value;
     return { ok: true, options: o };
   }
 

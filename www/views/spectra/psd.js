@@ -83,6 +83,21 @@ export const SEGMENT_LIMITS = {
   lengthened_for_fit: 'doubled until the fitted β’s plateau was seen',
 };
 
+/**
+ * The "Bridge gaps up to (s)" input's value as the core's `bridge_gaps_s`: { ok, value } (value
+ * undefined when empty: bridging off) or { ok: false, error } for text that is not a number ≥ 0
+ * (a number input's value is '' for unparsable text: validity.badInput tells it from empty).
+ * Shared by the Spectra and Identification views.
+ */
+export function bridgeGapsInput(input) {
+  const text = input.value.trim();
+  const v = Number(text);
+  if (input.validity.badInput || (text !== '' && !(v >= 0 && Number.isFinite(v)))) {
+    return { ok: false, error: 'Bridge gaps up to: give a number of seconds \u2265 0, or leave it empty to keep every gap.' };
+  }
+  return { ok: true, value: text === '' ? undefined : v };
+}
+
 /** The bridged gaps of a PSD in words ("off" without the option). */
 export function bridgedText(b) {
   if (!b) return 'off';
