@@ -407,11 +407,11 @@ fn bridged_runs(rs: &[(usize, usize)], max_gap: usize, l: usize, step: usize) ->
             let first_j = (gap.start + 1).saturating_sub(start + l).div_ceil(step);
             for j in first_j..=last {
                 let (a, b) = (start + j * step, start + j * step + l);
-                let held: usize = bridges[run_bridges..]
-                    .iter()
-                    .chain(std::iter::once(&gap))
-                    .map(|g: &Bridge| (g.start + g.len).min(b).saturating_sub(g.start.max(a)))
-                    .sum();
+                // This gap's samples in the segment, and the run's earlier bridges' (in time
+                // order: from the latest back to the first that ends before the segment).
+                let overlap = |g: &Bridge| (g.start + g.len).min(b).saturating_sub(g.start.max(a));
+                let earlier: usize = bridges[run_bridges..].iter().rev().take_while(|g| g.start + g.len > a).map(overlap).sum();
+                let held = overlap(&gap) + earlier;
                 if held > per_segment {
                     ok = false;
                     break;
@@ -600,21 +600,15 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     let mut bridged_before = Vec::new();
     if !bridges.is_empty() {
         filled = x.to_vec();
+        let mut is_bridged = vec![false; x.len()];
         for g in &bridges {
             let (xa, xb) = (x[g.start - 1], x[g.start + g.len]);
             for i in 0..g.len {
                 filled[g.start + i] = xa + (xb - xa) * (i + 1) as f64 / (g.len + 1) as f64;
+                is_bridged[g.start + i] = true;
             }
         }
-        bridged_before = vec![0usize; x.len() + 1];
-        let mut next = bridges.iter().peekable();
-        for i in 0..x.len() {
-            let inside = next.peek().is_some_and(|g| i >= g.start);
-            bridged_before[i + 1] = bridged_before[i] + usize::from(inside);
-            if next.peek().is_some_and(|g| i + 1 == g.start + g.len) {
-                next.next();
-            }
-        }
+        bridged_before = std::iter::once(0).chain(is_bridged.iter().scan(0usize, |c, &b| { *c += usize::from(b); Some(*c) })).collect();
     }
     let data: &[f64] = if bridges.is_empty() { x } else { &filled };
     let bridged_in = |a: usize, b: usize| if bridged_before.is_empty() { 0 } else { bridged_before[b] - bridged_before[a] };
@@ -670,7 +664,8 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     let bins = if o.bins_per_decade > 0 { log_bins(&omega, &psd, nu, l, o.window, o.bins_per_decade, o.confidence) } else { Bins::default() };
     let bridged = o.bridge_gaps_s.map(|limit_s| {
         let samples: usize = bridges.iter().map(|g| g.len).sum();
-        let max_gap_s = bridges.iter().map(|g| g.len).max().unwrap_or(0) as f64 * dt_s;
+        // g·Δt rounded to 1e-9 s, so that 3 × 0.1 s reads 0.3 s.
+        let max_gap_s = (bridges.iter().map(|g| g.len).max().unwrap_or(0) as f64 * dt_s * 1e9).round() / 1e9;
         let biased_above_rad_s = if max_gap_s > 0.0 { std::f64::consts::PI / max_gap_s } else { 0.0 };
         let mean_segment_share = share_sum / kf;
         let note = (!bridges.is_empty()).then(|| {
