@@ -226,7 +226,7 @@ pub enum WarningCode {
     NoDeterminedModel,
     // bridge: the spectrum of a series with bridged gaps (`psd::welch` with `bridge_gaps_s`).
     /// Gaps were filled by linear interpolation: the bins above 1/(2·longest bridge) are biased
-    /// low by about the bridged share of the segments (at most 1 %).
+    /// low by about the bridged share of the segments (at most 1 %), weighted by the window.
     GapsBridged,
 }
 

@@ -30,8 +30,10 @@
 //!   [`Bridged`] counts what was filled. A linear bridge is a low-pass: across a gap of g
 //!   samples it keeps only what varies slowly over (g+1)·Δt (the interpolating kernel's power
 //!   transfer is about sinc⁴(f·(g+1)·Δt)), so the bins above 1/(2·g·Δt) lose the bridged
-//!   samples' share of the power: they are biased low by about `mean_segment_share` (at most
-//!   1 %), the note [`crate::codes::WarningCode::GapsBridged`] says so.
+//!   samples' share of the power weighted by the window, Σ_bridged w_n²/Σ w_n² per segment:
+//!   about `mean_segment_share` (at most 1 %) when the bridges fall anywhere in the segments, up
+//!   to 8/3 of it for Hann when they sit at segment centres (tests/bridge.rs measures it); the
+//!   note [`crate::codes::WarningCode::GapsBridged`] says so.
 //! - **Confidence**: the mean of K segment periodograms is taken as S·χ²_ν/ν with the
 //!   equivalent degrees of freedom ν of the window and overlap (Percival & Walden 1993,
 //!   eq. 292b, summed over runs): ν = 2K² / (K + 2 Σ_runs Σ_{m=1}^{K_r−1} (K_r − m) ρ(m)²),
@@ -371,7 +373,8 @@ pub struct Bridged {
     /// of bridged samples.
     pub gaps_refused: usize,
     /// The largest share of bridged samples in one segment (at most 0.01), and the mean share
-    /// over all segments: about how much the bins above `biased_above_rad_s` are biased low.
+    /// over all segments: about how much the bins above `biased_above_rad_s` are biased low
+    /// (weighted by the window: up to 8/3 of it for bridges at Hann segments' centres).
     pub max_segment_share: f64,
     pub mean_segment_share: f64,
     /// 2π/(2·max_gap_s): above this the bridges removed power (0 when nothing was filled).
@@ -670,7 +673,7 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
         let mean_segment_share = share_sum / kf;
         let note = (!bridges.is_empty()).then(|| {
             Warning::new(WarningCode::GapsBridged, format!(
-                "{} gaps ({samples} samples, the longest {max_gap_s} s) were filled by linear interpolation, which keeps only what varies slowly across a gap: the bins above 1/(2·{max_gap_s} s) ({biased_above_rad_s:.4e} rad/s) are biased low by about the bridged share of the segments, {:.3} % on average (at most {:.3} % in one)",
+                "{} gaps ({samples} samples, the longest {max_gap_s} s) were filled by linear interpolation, which keeps only what varies slowly across a gap: the bins above 1/(2·{max_gap_s} s) ({biased_above_rad_s:.4e} rad/s) are biased low by about the bridged share of the segments weighted by the window, {:.3} % on average unweighted (at most {:.3} % in one; a bridge at a Hann segment's centre weighs up to 8/3 of its count, at its ends nothing)",
                 bridges.len(),
                 100.0 * mean_segment_share,
                 100.0 * share_max

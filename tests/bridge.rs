@@ -209,3 +209,29 @@ fn a_gap_riddled_record_regains_its_low_frequencies() {
     let b = bridged.bridged.as_ref().unwrap();
     assert!(b.max_segment_share <= 0.01 && b.gaps > 0);
 }
+
+/// The stated cost of bridging: on white noise (flat S = σ²Δt) with 5-sample bridges filling
+/// about 1 % of every segment, the bins above π/(g·Δt) lose the bridged share of their power,
+/// weighted by the window: here every segment holds its bridges at offsets 0–4 and 512–516, so
+/// the loss is Σ w_n² over those offsets / Σ w_n² (1.30 % for Hann, against a plain share of
+/// 0.98 %: bridges at a segment's centre weigh up to 8/3 of their count, at its ends nothing).
+#[test]
+fn bridged_bins_above_the_cutoff_are_biased_low_by_the_bridged_share() {
+    let n = 1024 * 1200;
+    let mut x = sim::series(AxisModel::Gm1 { sigma_m: 1e-9, beta_per_s: 1.0, white_m: 1.0 }, 1.0, n, 21);
+    let gaps: Vec<(usize, usize)> = (1..n / 512).map(|k| (k * 512, 5)).collect();
+    cut(&mut x, &gaps);
+    let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(1024), bridge_gaps_s: Some(5.0), ..Default::default() }).unwrap();
+    let b = p.bridged.as_ref().unwrap();
+    assert_eq!(b.gaps_refused, 0);
+    let share = b.mean_segment_share;
+    assert!(share > 0.009 && b.max_segment_share <= 0.01, "share {share}");
+    let w: Vec<f64> = (0..1024).map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / 1024.0).cos()).collect();
+    let w2 = |r: std::ops::Range<usize>| r.map(|i| w[i] * w[i]).sum::<f64>();
+    let weighted = (w2(0..5) + w2(512..517)) / w2(0..1024);
+    let above: Vec<f64> = p.omega_rad_s.iter().zip(&p.psd).filter(|(w, _)| **w > b.biased_above_rad_s).map(|(_, s)| *s).collect();
+    let loss = 1.0 - above.iter().sum::<f64>() / above.len() as f64;
+    println!("white noise, bridged share {share:.4} (window-weighted {weighted:.4}): the {} bins above {:.3} rad/s lose {loss:.4} of their power", above.len(), b.biased_above_rad_s);
+    // The mean of 410 bins × 2399 segments has a relative sd of about 0.001.
+    assert!((loss - weighted).abs() < 0.003, "loss {loss} against the window-weighted share {weighted}");
+}
