@@ -176,16 +176,6 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         Some(ModelKind::Gm2) => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
         None => None,
     };
-    // Receivers in a "static navigation" mode hold the position while the speed is low: the
-    // error is then piecewise constant, which no Gauss–Markov model describes.
-    let pairs = x.windows(2).filter(|w| w[0].is_finite() && w[1].is_finite());
-    let (same, total) = pairs.fold((0usize, 0usize), |(s, t), w| (s + (w[0] == w[1]) as usize, t + 1));
-    if total > 10 && same * 2 > total {
-        f.warnings.push(Warning::new(WarningCode::PositionHeld, format!(
-            "the receiver held its position: {:.0} % of consecutive epochs repeat the previous value exactly (a static-navigation or position-pinning mode); the error is piecewise constant, not a Gauss–Markov process, and the fit describes only its steps",
-            100.0 * same as f64 / total as f64
-        )));
-    }
     if let Some(mv) = model_var {
         if mv < 0.5 * var_total {
             f.warnings.push(Warning::new(WarningCode::ModelExplainsLittle, format!(
@@ -248,7 +238,9 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         }
         let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|g| analyze_axis(&g.values, g.dt_s, g.off_grid, o, o.seed.wrapping_add(i as u64)));
         match r {
-            Ok(v) => {
+            Ok(mut v) => {
+                // What the receiver did (held, moving) qualifies every fit.
+                v.fit.warnings.extend(a.summary.warnings.iter().cloned());
                 a.fits.insert(axis.name(), v);
             }
             Err(e) => {

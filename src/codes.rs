@@ -224,12 +224,17 @@ pub enum WarningCode {
     /// No model has σ and τ_e determined with a positive-definite information: the selection
     /// is made among the others.
     NoDeterminedModel,
+    // quality (issue 10): what the receiver did (`quality::receiver`); `position_held` above is
+    // raised from the same definition.
+    /// The receiver moved (`receiver.state` = `moving`): the errors about the mean are the
+    /// vehicle's track, not the receiver's errors.
+    ReceiverMoving,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 33] = [
+    pub const ALL: [WarningCode; 34] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -263,6 +268,8 @@ impl WarningCode {
         WarningCode::InformationSingular,
         WarningCode::ParameterFlat,
         WarningCode::NoDeterminedModel,
+        // quality
+        WarningCode::ReceiverMoving,
     ];
 }
 
@@ -347,10 +354,12 @@ mod tests {
                 WarningCode::InformationSingular => 30,
                 WarningCode::ParameterFlat => 31,
                 WarningCode::NoDeterminedModel => 32,
+                // quality
+                WarningCode::ReceiverMoving => 33,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 33] = [
+        const FROZEN: [&str; 34] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -384,6 +393,8 @@ mod tests {
             "information_singular",
             "parameter_flat",
             "no_determined_model",
+            // quality
+            "receiver_moving",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

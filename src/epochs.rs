@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 
 use crate::calendar::{self, Days, DAY_MS};
 use crate::codes::{Note, Reason};
+use crate::quality::EpochQuality;
 use crate::nmea::{self, Checksum, ChecksumPolicy, Kind, LatLon, Sentence, TimeOfDayMs, KNOT_MPS};
 
 /// How many example lines are kept per reason.
@@ -52,13 +53,15 @@ pub struct Epoch {
     pub vel_up_mps: f64,
     /// Milliseconds on the log's time line (see [`Log`]); set by [`Reader::finish`].
     pub t_ms: i64,
+    /// Fix quality, satellites, DOPs, C/N0, GST σ (module `quality`).
+    pub quality: EpochQuality,
     seen: u16,
     date_from_rmc: bool,
 }
 
 impl Epoch {
     fn new(line: u64, tod_ms: TimeOfDayMs) -> Self {
-        Epoch { line, tod_ms, date: None, pos: None, height_m: f64::NAN, vel_ne: None, vel_up_mps: f64::NAN, t_ms: 0, seen: 0, date_from_rmc: false }
+        Epoch { line, tod_ms, date: None, pos: None, height_m: f64::NAN, vel_ne: None, vel_up_mps: f64::NAN, t_ms: 0, quality: EpochQuality::default(), seen: 0, date_from_rmc: false }
     }
     pub fn is_fixed(&self) -> bool {
         self.pos.is_some()
@@ -235,7 +238,8 @@ impl Reader {
         }
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
         let (interval_s, longest_gap_s) = timing(&st.epochs, &mut st.notes);
-        for e in &st.epochs {
+        for e in &mut st.epochs {
+            e.quality.settle();
             if e.pos.is_some() && e.height_m.is_nan() {
                 st.notes[Note::NoHeight as usize].add_with(e.line, || format!("epoch opened at line {}", e.line));
             }
@@ -316,10 +320,11 @@ impl State {
             return self.reject(Reason::BeforeFirstEpoch, n, line);
         };
         let bit = 1u16 << kind as u16;
-        if epoch.seen & bit != 0 && !matches!(kind, Kind::Gsa | Kind::Gst) {
+        if epoch.seen & bit != 0 && !matches!(kind, Kind::Gsa | Kind::Gst | Kind::Gsv) {
             return self.reject(Reason::DuplicateInEpoch, n, line);
         }
         epoch.seen |= bit;
+        epoch.quality.take(&s, addr.talker);
         apply(epoch, s);
     }
 }
@@ -384,7 +389,7 @@ fn apply(e: &mut Epoch, s: Sentence) {
                 e.date = date;
             }
         }
-        Sentence::Gst { .. } | Sentence::Gsa { .. } => {}
+        Sentence::Gst { .. } | Sentence::Gsa { .. } | Sentence::Gsv { .. } => {}
     }
 }
 
@@ -464,7 +469,7 @@ mod tests {
             with_checksum("GPGGA,120000.00,3514.05,N,12904.74,E,1,08,0.9,50.0,M,0.0,M,,"),
             with_checksum("GNRMC,120000.00,A,3514.04,N,12904.74,E,0.0,,010124,,,A"),
             with_checksum("GNVTG,90.0,T,,M,1.0,N,1.852,K,A"),
-            with_checksum("GPGSV,1,1,00"),
+            with_checksum("GPTXT,01,01,02,hello"),
             with_checksum("GNGGA,120001.00,3514.04,N,12904.74,E,0,08,0.9,50.0,M,0.0,M,,"),
         ]
         .join("\r\n");

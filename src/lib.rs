@@ -23,6 +23,7 @@ pub mod model;
 pub mod nmea;
 pub mod plan;
 pub mod psd;
+pub mod quality;
 pub mod series;
 pub mod sim;
 

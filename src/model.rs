@@ -131,6 +131,14 @@ impl AxisModel {
             AxisModel::Gm1 { white_m, .. } | AxisModel::Gm2 { white_m, .. } => white_m,
         }
     }
+    /// Stationary standard deviation of the whole error (correlated part plus white), m.
+    pub fn sd_m(&self) -> f64 {
+        let correlated = match *self {
+            AxisModel::Gm1 { sigma_m, .. } => sigma_m * sigma_m,
+            AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, .. } => Gm2 { a, b, zeta, omega_n_rad_s }.variance(),
+        };
+        (correlated + self.white_m().powi(2)).sqrt()
+    }
     /// Checks the parameters; the message says which is wrong.
     pub fn validate(&self) -> Result<(), String> {
         let pos = |v: f64| v.is_finite() && v > 0.0;

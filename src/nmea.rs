@@ -228,13 +228,17 @@ pub struct LatLon {
 /// The fields of the sentences used, parsed. `None` means the field was empty.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sentence {
-    Gga { time: Option<TimeOfDayMs>, pos: Option<LatLon>, quality: u8, altitude_m: Option<f64>, separation_m: Option<f64> },
+    Gga { time: Option<TimeOfDayMs>, pos: Option<LatLon>, quality: u8, altitude_m: Option<f64>, separation_m: Option<f64>, sats_used: Option<u32>, hdop: Option<f64> },
     Rmc { time: Option<TimeOfDayMs>, valid: bool, pos: Option<LatLon>, speed_knots: Option<f64>, course_deg: Option<f64>, date: Option<Days> },
     Vtg { course_deg: Option<f64>, speed_mps: Option<f64> },
     Gns { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, altitude_m: Option<f64>, separation_m: Option<f64> },
     Gll { time: Option<TimeOfDayMs>, pos: Option<LatLon>, valid: bool },
     Gst { time: Option<TimeOfDayMs>, sd_lat_m: Option<f64>, sd_lon_m: Option<f64>, sd_alt_m: Option<f64> },
-    Gsa { fix_type: Option<u8>, pdop: Option<f64>, hdop: Option<f64>, vdop: Option<f64> },
+    /// `used`: the PRNs of the satellites used (0 = empty slot); `system`: the NMEA 4.10
+    /// system ID when present.
+    Gsa { fix_type: Option<u8>, pdop: Option<f64>, hdop: Option<f64>, vdop: Option<f64>, used: [u16; 12], system: Option<u8> },
+    /// Up to four satellites in view: PRN and C/N0 (dB-Hz; `None` when not tracked).
+    Gsv { sats: [Option<(u16, Option<f64>)>; 4] },
     Zda { time: Option<TimeOfDayMs>, date: Option<Days> },
     Pubx00 { time: Option<TimeOfDayMs>, pos: Option<LatLon>, fix: bool, height_m: Option<f64>, sog_kmh: Option<f64>, cog_deg: Option<f64>, vvel_down_mps: Option<f64> },
 }
@@ -251,6 +255,7 @@ pub enum Kind {
     Gsa,
     Zda,
     Pubx00,
+    Gsv,
 }
 
 impl Kind {
@@ -265,6 +270,7 @@ impl Kind {
             "GSA" => Kind::Gsa,
             "ZDA" => Kind::Zda,
             "PUBX,00" => Kind::Pubx00,
+            "GSV" => Kind::Gsv,
             _ => return None,
         })
     }
@@ -281,7 +287,7 @@ impl Sentence {
             | Sentence::Gst { time, .. }
             | Sentence::Zda { time, .. }
             | Sentence::Pubx00 { time, .. } => time,
-            Sentence::Vtg { .. } | Sentence::Gsa { .. } => None,
+            Sentence::Vtg { .. } | Sentence::Gsa { .. } | Sentence::Gsv { .. } => None,
         }
     }
 }
@@ -458,6 +464,11 @@ fn opt_ddmmyy(s: &str) -> R<Option<Days>> {
     date(d(0) * 10 + d(1), d(2) * 10 + d(3), year).map(Some)
 }
 
+/// A satellite number, 0 when empty or not a number.
+fn lenient_prn(s: &str) -> u16 {
+    opt_uint(s).ok().flatten().map_or(0, |v| v.min(u16::MAX as u32) as u16)
+}
+
 fn opt_uint(s: &str) -> R<Option<u32>> {
     opt_digits(s, 1, 9)
 }
@@ -482,11 +493,12 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             let (lat, ns, lon, ew) = (f.next(), f.next(), f.next(), f.next());
             let pos = opt_latlon(lat, ns, lon, ew)?;
             let quality = opt_uint(f.next())?.unwrap_or(0).min(255) as u8;
-            f.skip(2);
+            let sats_used = opt_uint(f.next()).ok().flatten();
+            let hdop = lenient_f64(f.next());
             let altitude_m = opt_f64(f.next())?;
             f.skip(1);
             let separation_m = opt_f64(f.next())?;
-            Sentence::Gga { time, pos, quality, altitude_m, separation_m }
+            Sentence::Gga { time, pos, quality, altitude_m, separation_m, sats_used, hdop }
         }
         Kind::Rmc => {
             let time = opt_time(f.next())?;
@@ -537,14 +549,27 @@ pub fn parse(kind: Kind, fields: &str) -> Result<Sentence, Reason> {
             Sentence::Gst { time, sd_lat_m, sd_lon_m, sd_alt_m }
         }
         Kind::Gsa => {
-            // Nothing in GSA is needed: read what parses.
+            // Quality only: read what parses, never reject.
             f.skip(1);
             let fix_type = opt_uint(f.next()).ok().flatten().map(|v| v.min(255) as u8);
-            f.skip(12);
+            let used = std::array::from_fn(|_| lenient_prn(f.next()));
             let pdop = lenient_f64(f.next());
             let hdop = lenient_f64(f.next());
             let vdop = lenient_f64(f.next());
-            Sentence::Gsa { fix_type, pdop, hdop, vdop }
+            let system = opt_uint(f.next()).ok().flatten().filter(|v| (1..=15).contains(v)).map(|v| v as u8);
+            Sentence::Gsa { fix_type, pdop, hdop, vdop, used, system }
+        }
+        Kind::Gsv => {
+            // Quality only: read what parses, never reject. Total, number, satellites in
+            // view; then (PRN, elevation, azimuth, C/N0) four times at most.
+            f.skip(3);
+            let sats = std::array::from_fn(|_| {
+                let prn = lenient_prn(f.next());
+                f.skip(2);
+                let cn0 = lenient_f64(f.next()).filter(|c| *c > 0.0);
+                (prn != 0).then_some((prn, cn0))
+            });
+            Sentence::Gsv { sats }
         }
         Kind::Zda => {
             let time = opt_time(f.next())?;
@@ -652,7 +677,8 @@ mod tests {
     #[test]
     fn gga_fields() {
         let s = parse(Kind::Gga, "123519.25,4807.038,N,01131.000,W,1,08,0.9,545.4,M,46.9,M,,").unwrap();
-        let Sentence::Gga { time, pos, quality, altitude_m, separation_m } = s else { panic!() };
+        let Sentence::Gga { time, pos, quality, altitude_m, separation_m, sats_used, hdop } = s else { panic!() };
+        assert_eq!((sats_used, hdop), (Some(8), Some(0.9)));
         assert_eq!(time, Some(((12 * 3600 + 35 * 60 + 19) * 1000) + 250));
         let p = pos.unwrap();
         assert!((p.lat_deg - (48.0 + 7.038 / 60.0)).abs() < 1e-15);
@@ -663,7 +689,7 @@ mod tests {
         assert_eq!(parse(Kind::Gga, "123519,4807.038,X,01131.000,E,1"), Err(Reason::Malformed));
         assert_eq!(parse(Kind::Gga, "123519,4867.038,N,01131.000,E,1"), Err(Reason::Malformed));
         let empty = parse(Kind::Gga, ",,,,,0,00,99.99,,,,,,").unwrap();
-        assert_eq!(empty, Sentence::Gga { time: None, pos: None, quality: 0, altitude_m: None, separation_m: None });
+        assert_eq!(empty, Sentence::Gga { time: None, pos: None, quality: 0, altitude_m: None, separation_m: None, sats_used: Some(0), hdop: Some(99.99) });
     }
 
     #[test]
@@ -684,6 +710,17 @@ mod tests {
         let Sentence::Pubx00 { fix, height_m, sog_kmh, vvel_down_mps, .. } = p else { panic!() };
         assert!(fix);
         assert_eq!((height_m, sog_kmh, vvel_down_mps), (Some(546.589), Some(0.007), Some(0.007)));
+    }
+
+    #[test]
+    fn gsa_gsv_fields() {
+        // NMEA 4.10 GSA with its system ID; a GSV of three satellites, one not tracked.
+        let Sentence::Gsa { used, system, pdop, hdop, vdop, .. } = parse(Kind::Gsa, "A,3,05,13,,,,,,,,,,,1.6,0.9,1.3,1").unwrap() else { panic!() };
+        assert_eq!((&used[..3], system, pdop, hdop, vdop), (&[5, 13, 0][..], Some(1), Some(1.6), Some(0.9), Some(1.3)));
+        let Sentence::Gsv { sats } = parse(Kind::Gsv, "2,1,07,05,40,083,46,13,12,200,,21,07,310,38").unwrap() else { panic!() };
+        assert_eq!(sats, [Some((5, Some(46.0))), Some((13, None)), Some((21, Some(38.0))), None]);
+        // Junk fields are no reason to drop a quality sentence.
+        assert!(parse(Kind::Gsv, "x,y,z,ab,,,zz").is_ok());
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::calendar;
+use crate::{calendar, quality};
 use crate::codes::Note;
 use crate::epochs::{Example, Log};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
@@ -247,6 +247,13 @@ pub struct Summary {
     pub reference: Option<Reference>,
     pub position: Option<PositionStats>,
     pub velocity: VelocityStats,
+    // quality (issue 10, items 6 and 8): what the receiver did, the log's own quality figures.
+    pub receiver: quality::Receiver,
+    pub quality: quality::QualityStats,
+    /// The GST σ held against the errors; `None` when the log has no GST.
+    pub receiver_accuracy: Option<quality::ReceiverAccuracy>,
+    /// About the whole log: `receiver_moving`, `position_held` (from `receiver`).
+    pub warnings: Vec<crate::codes::Warning>,
 }
 
 /// Builds the summary and the series of a log.
@@ -293,7 +300,12 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         reference,
         position: position_stats(&series),
         velocity: velocity_stats(&series),
+        receiver: quality::receiver(log, &series),
+        quality: quality::quality_stats(log),
+        receiver_accuracy: quality::receiver_accuracy(log, &series),
+        warnings: vec![],
     };
+    let summary = Summary { warnings: summary.receiver.warnings(), ..summary };
     (summary, series)
 }
 

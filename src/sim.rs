@@ -126,6 +126,9 @@ pub struct SimOptions {
     pub truth: Geodetic,
     /// UTC start, seconds since 1970-01-01.
     pub start_unix_s: f64,
+    /// Write a GST at every epoch whose σ per axis is this factor times the axis' true standard
+    /// deviation (1: an honest receiver; 0.5: one that claims twice its accuracy).
+    pub gst_scale: Option<f64>,
 }
 
 impl Default for SimOptions {
@@ -143,6 +146,7 @@ impl Default for SimOptions {
             truth: Geodetic { lat_deg: 35.2340, lon_deg: 129.0790, height_m: 50.0 },
             // 2012-03-01T00:00:00Z
             start_unix_s: 1_330_560_000.0,
+            gst_scale: None,
         }
     }
 }
@@ -221,6 +225,9 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     for (name, g) in [("north", o.north), ("east", o.east), ("up", o.up)] {
         g.validate().map_err(|e| format!("{name}: {e}"))?;
     }
+    if o.gst_scale.is_some_and(|g| !(g.is_finite() && g > 0.0)) {
+        return Err("gst_scale must be a positive number".into());
+    }
     if !(o.vel_sigma_mps.is_finite() && o.vel_sigma_mps >= 0.0) {
         return Err("vel_sigma_mps must be ≥ 0".into());
     }
@@ -284,6 +291,12 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
         push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
         let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,A", y % 100);
         finish_sentence(&mut out, s);
+        if let Some(k) = o.gst_scale {
+            let s = out.len();
+            let [sn, se, su] = [o.north, o.east, o.up].map(|m| k * m.sd_m());
+            let _ = write!(out, "$GPGST,{hh:02}{mm:02}{ss:02}.{cc:02},,,,,{sn:.3},{se:.3},{su:.3}");
+            finish_sentence(&mut out, s);
+        }
     }
     (out, truth)
 }

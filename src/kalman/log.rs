@@ -435,6 +435,8 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         match r {
             Ok(mut a) => {
                 warnings.append(&mut a.warnings);
+                // What the receiver did (moving, held), said again for every axis.
+                warnings.extend(out.summary.warnings.iter().cloned());
                 a.warnings = warnings;
                 out.axes.insert(name, a);
             }

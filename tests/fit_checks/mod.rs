@@ -137,13 +137,12 @@ pub fn untrustworthy_fits_are_flagged() {
     let p = psd::welch(&x, 1.0, &PsdOptions { nperseg: Some(8), ..Default::default() }).unwrap();
     let f = fit::fit_psd(&p, 40.0, &FitOptions::default());
     assert!(f.selected.is_none() && has(&f.warnings, W::TooFewBins), "{:?}", f.warnings);
-    // A receiver that holds its position: metre steps every 10 minutes, and a millimetre
-    // change at one epoch in ten.
+    // A receiver that holds its position (metre steps every 10 minutes, a millimetre change at
+    // one epoch in ten): `position_held` is decided per log from the receiver's state
+    // (tests/quality.rs), not from a bare series.
     let jitter = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 0.001 }, 1.0, 20_000, 14);
     let steps = sim::series(AxisModel::Gm1 { sigma_m: 0.0, beta_per_s: 1.0, white_m: 3.0 }, 1.0, 40, 15);
     let held: Vec<f64> = (0..20_000).map(|i| steps[i / 600] + jitter[i - i % 10]).collect();
-    let f = gpsnoise::analyze::fit_series(&held, 1.0, &Default::default()).unwrap().fit;
-    assert!(has(&f.warnings, W::PositionHeld), "{:?}", f.warnings);
     // Millimetre jitter without the steps: segments of 64 s see the jitter only, so the model
     // explains almost none of the record's variance, and says so.
     let f = gpsnoise::analyze::fit_series(&held, 1.0, &gpsnoise::analyze::FitSeriesOptions { psd: PsdOptions { nperseg: Some(64), ..Default::default() }, ..Default::default() }).unwrap().fit;

@@ -114,8 +114,8 @@ LOG_DIR = os.path.join(ROOT, "tests", "data", "logs")
 EXP_DIR = os.path.join(ROOT, "tests", "data", "expected")
 
 MAX_LINE = 1024
-USED = {"GGA", "RMC", "VTG", "GNS", "GLL", "GST", "GSA", "ZDA", "PUBX,00"}
-NO_DUP_CHECK = {"GSA", "GST"}
+USED = {"GGA", "RMC", "VTG", "GNS", "GLL", "GST", "GSA", "ZDA", "PUBX,00", "GSV"}
+NO_DUP_CHECK = {"GSA", "GST", "GSV"}
 HEX = set(b"0123456789abcdefABCDEF")
 
 RE_TIME = re.compile(r"(\d\d)(\d\d)(\d\d)(?:\.(\d*))?")
@@ -329,7 +329,7 @@ def decode(stype, body):
     """Returns dict with keys: time (ms or None), pos ((lat, lon, h|None) or None, only when the
     sentence reports a fix), vel ((n, e) or None), up (float or None), date (date or None)."""
     out = {"time": None, "pos": None, "vel": None, "up": None, "date": None}
-    if stype == "GSA":
+    if stype in ("GSA", "GSV"):
         return out
     if stype == "VTG":
         parts = body.split(",")

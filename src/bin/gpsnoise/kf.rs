@@ -353,6 +353,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     }
     .map_err(|e| format!("{fname}: {e}"))?;
     let f = log::filter_log(&bytes, &o);
+    crate::warn_receiver(&f.summary);
     let mut w = BufWriter::new(out);
     let written = match format {
         Format::Json => serde_json::to_writer(&mut w, &f).map_err(|e| e.to_string()).and_then(|_| writeln!(w).map_err(|e| e.to_string())),

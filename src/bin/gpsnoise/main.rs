@@ -23,13 +23,14 @@ USAGE:
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
-                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
+                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] [--gst SCALE] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
       --gga-rate 1), as many receivers do; RMC stays at every epoch. --north, --east and --up
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
-      standard deviation (m).
+      standard deviation (m). --gst SCALE adds a GST per epoch whose σ is SCALE times each
+      axis' true standard deviation (1: an honest receiver).
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -155,6 +156,14 @@ pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) ->
     }
 }
 
+/// Says on stderr what the receiver did when it matters (moving: the errors are its track;
+/// held), as the JSON's `summary.warnings` do.
+pub(crate) fn warn_receiver(s: &Summary) {
+    for w in &s.warnings {
+        eprintln!("gpsnoise: warning ({}): {}", serde_json::to_value(w.code).map_or(String::new(), |c| c.as_str().unwrap_or("").to_owned()), w.message);
+    }
+}
+
 fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
@@ -175,6 +184,7 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     read_input(&file, &mut reader)?;
     let log = reader.finish();
     let (s, _) = series::summarize(&log, opts.reference);
+    warn_receiver(&s);
     let mut out = std::io::stdout().lock();
     let written = if json {
         serde_json::to_writer_pretty(&mut out, &s).map_err(|e| e.to_string()).and_then(|_| writeln!(out).map_err(|e| e.to_string()))
@@ -323,6 +333,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("north") => o.north = parse_gm1("--north", &value(&mut p)?)?,
             Long("east") => o.east = parse_gm1("--east", &value(&mut p)?)?,
             Long("up") => o.up = parse_gm1("--up", &value(&mut p)?)?,
+            Long("gst") => o.gst_scale = Some(parse_f64("--gst", &value(&mut p)?)?),
             _ => return Err(arg.unexpected().to_string()),
         }
     }

@@ -506,6 +506,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let log = reader.finish();
     let (s, ser) = series::summarize(&log, o.reference);
     let usable = series::usable(&s);
+    crate::warn_receiver(&s);
     let a = gpsnoise::analyze::analyze_series(s, &ser, &o);
     write_out(|out| {
         if json {
