@@ -14,6 +14,7 @@ pub mod analyze;
 pub mod calendar;
 pub mod codes;
 pub mod epochs;
+pub mod export;
 pub mod fit;
 pub mod geodesy;
 pub mod grid;

@@ -73,13 +73,26 @@ export interface Summary {
   reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user" } | null;
   position: { north: AxisStats; east: AxisStats; up: AxisStats | null; cep50_m: number; cep95_m: number; drms2_m: number; vertical95_m: number | null } | null;
   velocity: { north: VelStats | null; east: VelStats | null; up: VelStats | null };
+  // quality (issue 10): docs/receiver.md
+  receiver: { state: "static" | "moving" | "held" | "unknown"; extent_m: number | null; median_speed_mps: number | null;
+    speed_source: "log" | "positions"; held_fraction: number | null };
+  quality: Record<"satellites_used" | "hdop" | "vdop" | "pdop" | "cn0_mean_dbhz", Distribution | null>;
+  receiver_accuracy: Record<"north" | "east" | "up", AxisAccuracy | null> | null;
+  warnings: Warning[];
 }
+export interface Distribution { min: number; median: number; p95: number; max: number; n: number }
+/** The receiver's GST σ against the errors; `interval`: 95 % Wilson intervals on n_eff. */
+export interface AxisAccuracy { mean_sigma_m: number; within_1_sigma: number; within_2_sigma: number; within_3_sigma: number;
+  n: number; n_eff: number; interval: [number, number][]; gaussian: number[] }
 /** Per fixed epoch, columnar; NaN where missing. t_s counts from the first epoch. */
 export interface Series {
   t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; up_m: Float64Array;
   vel_north_mps: Float64Array; vel_east_mps: Float64Array; vel_up_mps: Float64Array;
 }
-export interface SimOptions { hours?: number; rate_hz?: number;
+/** One row per fixed epoch (`gpsnoise series`): `utc` and `height_kind` are strings, the rest
+ *  Float64Arrays (NaN where missing), in the order of `columns` of `gpsnoise series --csv`. */
+export type EpochColumns = { utc: string[]; height_kind: string[] } & Record<string, Float64Array | string[]>;
+export interface SimOptions { hours?: number; rate_hz?: number; gst_scale?: number;
   /** GGA (height) sentences per second, dividing rate_hz; default: one per epoch. */
   gga_rate_hz?: number; seed?: number; vel_sigma_mps?: number;
   north?: { sigma_m: number; beta_per_s: number }; east?: { sigma_m: number; beta_per_s: number };
@@ -127,8 +140,23 @@ fn series_js(s: &series::Series) -> Object {
     o
 }
 
+/// The per-epoch export (`export::epoch_table`), columnar: `Float64Array`s (NaN where missing)
+/// and arrays of strings, in the order of `gpsnoise series`.
+fn epochs_js(t: &crate::export::EpochTable) -> Object {
+    let o = Object::new();
+    for (k, c) in &t.columns {
+        let v: JsValue = match c {
+            crate::export::Column::Number(v) => Float64Array::from(v.as_slice()).into(),
+            crate::export::Column::Text(v) => v.iter().map(|s| JsValue::from_str(s)).collect::<js_sys::Array>().into(),
+        };
+        set(&o, k, &v);
+    }
+    o
+}
+
 /// A log read in chunks (for progress on large files): `feed` any number of times, then
-/// `finish` once, which returns `{summary, series}`.
+/// `finish` once, which returns `{summary, series, epochs}` (`epochs`: the columns of
+/// `gpsnoise series`).
 #[wasm_bindgen]
 pub struct LogReader {
     reader: Option<epochs::Reader>,
@@ -148,7 +176,7 @@ impl LogReader {
         Ok(())
     }
 
-    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series }")]
+    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series; epochs: EpochColumns }")]
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let log = reader.finish();
@@ -156,6 +184,7 @@ impl LogReader {
         let o = Object::new();
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());
+        set(&o, "epochs", &epochs_js(&crate::export::epoch_table(&log, &s)).into());
         Ok(o.into())
     }
 }

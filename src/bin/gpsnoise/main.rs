@@ -31,6 +31,11 @@ USAGE:
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
       standard deviation (m). --gst SCALE adds a GST per epoch whose σ is SCALE times each
       axis' true standard deviation (1: an honest receiver).
+  gpsnoise series FILE [--csv|--json] [--reference LAT,LON,H] [--ignore-checksums]
+      One row per fixed epoch (CSV by default; --json: columnar): UTC time, seconds from the
+      start, latitude, longitude, height and its kind, north/east/up errors about the summary's
+      reference, velocities, GGA fix quality, satellites used, HDOP/VDOP/PDOP, mean C/N0 of the
+      satellites used, and the receiver's own σ (GST) per axis; empty where the log lacks it.
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -94,6 +99,7 @@ fn main() -> ExitCode {
     let r = match cmd.to_str() {
         Some("summary") => summary(rest),
         Some("simulate") => simulate(rest),
+        Some("series") => series_cmd(rest),
         Some("psd") => spectra::psd(rest),
         Some("allan") => spectra::allan(rest),
         Some("plan") => spectra::plan(rest),
@@ -199,6 +205,38 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             s.lines,
             s.epochs
         ));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
+    use lexopt::prelude::*;
+    let mut p = lexopt::Parser::from_args(args);
+    let (mut file, mut json) = (None, false);
+    let mut opts = LogOptions::default();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Long("json") => json = true,
+            Long("csv") => json = false,
+            Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
+            Long("ignore-checksums") => opts.ignore_checksums = true,
+            Value(v) if file.is_none() => file = Some(v),
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    let file = file.ok_or("series: FILE missing (use - for stdin)")?;
+    let mut reader = epochs::Reader::new(opts.read_options());
+    read_input(&file, &mut reader)?;
+    let log = reader.finish();
+    let (s, ser) = series::summarize(&log, opts.reference);
+    warn_receiver(&s);
+    let table = gpsnoise::export::epoch_table(&log, &ser);
+    let mut out = std::io::stdout().lock();
+    if json {
+        serde_json::to_writer(&mut out, &table).map_err(|e| e.to_string())?;
+        writeln!(out).map_err(|e| e.to_string())?;
+    } else {
+        out.write_all(table.to_csv().as_bytes()).map_err(|e| e.to_string())?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,133 @@
+//! The per-epoch export (`gpsnoise series`, the wasm `LogReader`'s `epochs`, the page's CSV and
+//! JSON downloads): one row per fixed epoch, the columns a user takes into their own tools.
+//! Columnar, in the order of [`COLUMNS`]; numbers are `NaN` where the epoch lacks them (an empty
+//! CSV cell, `null` in JSON).
+
+use std::fmt::Write as _;
+
+use serde::ser::{Serialize, SerializeMap, Serializer};
+
+use crate::calendar;
+use crate::epochs::Log;
+use crate::series::Series;
+
+/// One column: text (the UTC time, the height's kind) or numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Column {
+    Text(Vec<String>),
+    Number(Vec<f64>),
+}
+
+/// The columns, in order: time, position, errors about the summary's reference, velocities, and
+/// the receiver's own quality figures (module `quality`).
+pub const COLUMNS: [&str; 21] = [
+    "utc",
+    "t_s",
+    "lat_deg",
+    "lon_deg",
+    "height_m",
+    "height_kind",
+    "north_m",
+    "east_m",
+    "up_m",
+    "vel_north_mps",
+    "vel_east_mps",
+    "vel_up_mps",
+    "fix_quality",
+    "satellites_used",
+    "hdop",
+    "vdop",
+    "pdop",
+    "cn0_mean_dbhz",
+    "gst_sigma_north_m",
+    "gst_sigma_east_m",
+    "gst_sigma_up_m",
+];
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpochTable {
+    pub columns: Vec<(&'static str, Column)>,
+}
+
+/// The table of a log's fixed epochs; `s` is the log's series (`series::summarize`).
+pub fn epoch_table(log: &Log, s: &Series) -> EpochTable {
+    let fixed: Vec<_> = log.epochs.iter().filter(|e| e.is_fixed()).collect();
+    let num = |f: &dyn Fn(&crate::epochs::Epoch) -> f64| Column::Number(fixed.iter().map(|e| f(e)).collect());
+    let opt = |v: Option<u32>| v.map_or(f64::NAN, f64::from);
+    let pos = |e: &crate::epochs::Epoch| e.pos.map(|(p, _)| p).expect("a fixed epoch");
+    let series = |v: &[f64]| Column::Number(v.to_vec());
+    let columns = vec![
+        ("utc", Column::Text(fixed.iter().map(|e| calendar::format_utc(e.t_ms, log.date_known)).collect())),
+        ("t_s", series(&s.t_s)),
+        ("lat_deg", num(&|e| pos(e).lat_deg)),
+        ("lon_deg", num(&|e| pos(e).lon_deg)),
+        ("height_m", num(&|e| e.height_m)),
+        // Every height read is taken as ellipsoidal (docs/reading-nmea.md) until the reader
+        // tells heights above mean sea level apart (issue 10, item 2).
+        ("height_kind", Column::Text(fixed.iter().map(|e| if e.height_m.is_nan() { String::new() } else { "ellipsoidal".into() }).collect())),
+        ("north_m", series(&s.north_m)),
+        ("east_m", series(&s.east_m)),
+        ("up_m", series(&s.up_m)),
+        ("vel_north_mps", series(&s.vel_north_mps)),
+        ("vel_east_mps", series(&s.vel_east_mps)),
+        ("vel_up_mps", series(&s.vel_up_mps)),
+        ("fix_quality", num(&|e| opt(e.quality.fix_quality.map(u32::from)))),
+        ("satellites_used", num(&|e| opt(e.quality.sats_used))),
+        ("hdop", num(&|e| e.quality.hdop)),
+        ("vdop", num(&|e| e.quality.vdop)),
+        ("pdop", num(&|e| e.quality.pdop)),
+        ("cn0_mean_dbhz", num(&|e| e.quality.cn0_mean_dbhz)),
+        ("gst_sigma_north_m", num(&|e| e.quality.gst_sd_m[0])),
+        ("gst_sigma_east_m", num(&|e| e.quality.gst_sd_m[1])),
+        ("gst_sigma_up_m", num(&|e| e.quality.gst_sd_m[2])),
+    ];
+    debug_assert!(columns.iter().map(|c| c.0).eq(COLUMNS));
+    EpochTable { columns }
+}
+
+impl EpochTable {
+    pub fn rows(&self) -> usize {
+        match self.columns.first() {
+            Some((_, Column::Text(v))) => v.len(),
+            Some((_, Column::Number(v))) => v.len(),
+            None => 0,
+        }
+    }
+
+    /// CSV with a header row; numbers in Rust's shortest round-trip form, empty when missing.
+    pub fn to_csv(&self) -> String {
+        let mut o = String::with_capacity(self.rows() * 200);
+        o += &COLUMNS.join(",");
+        o.push('\n');
+        for r in 0..self.rows() {
+            for (i, (_, c)) in self.columns.iter().enumerate() {
+                if i > 0 {
+                    o.push(',');
+                }
+                match c {
+                    Column::Text(v) => o += &v[r],
+                    Column::Number(v) if v[r].is_nan() => {}
+                    Column::Number(v) => {
+                        let _ = write!(o, "{}", v[r]);
+                    }
+                }
+            }
+            o.push('\n');
+        }
+        o
+    }
+}
+
+/// JSON: `{column: [values…]}` in column order (`null` where missing).
+impl Serialize for EpochTable {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.columns.len()))?;
+        for (name, c) in &self.columns {
+            match c {
+                Column::Text(v) => m.serialize_entry(name, v)?,
+                Column::Number(v) => m.serialize_entry(name, &v.iter().map(|x| (!x.is_nan()).then_some(*x)).collect::<Vec<_>>())?,
+            }
+        }
+        m.end()
+    }
+}
