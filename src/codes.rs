@@ -78,7 +78,7 @@ impl Reason {
             Reason::BadAddress => "sentence address (talker + type) empty or shorter than 3 characters",
             Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
             Reason::Comment => "comment line starting with '#'",
-            Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
+            Reason::UnusedType => "valid sentence of a type not used (text, proprietary …)",
             Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
             Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
         }

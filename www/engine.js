@@ -70,7 +70,7 @@ export class Engine {
       job.onProgress?.(msg);
     } else if (msg.type === 'result') {
       this.jobs.delete(msg.id);
-      job.resolve(job.channel === 'run' ? { summary: msg.summary, series: msg.series, meta: msg.meta } : msg.value);
+      job.resolve(job.channel === 'run' ? { summary: msg.summary, series: msg.series, epochs: msg.epochs, meta: msg.meta } : msg.value);
     } else if (msg.type === 'error') {
       this.jobs.delete(msg.id);
       const err = new EngineError(msg.message);

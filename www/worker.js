@@ -179,8 +179,9 @@ async function run({ id, source, options }) {
     const summary = plain(out.summary);
     last = new LastLog(callCore, id, summary, out.series, { kind: source.kind, file: source.file, params: source.params, options });
     const { series, transfer } = packSeries(out.series, SERIES_KEYS);
+    const epochs = pack(out.epochs, transfer);
     post({
-      type: 'result', id, summary, series,
+      type: 'result', id, summary, series, epochs,
       meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids: last.gridFacts() },
     }, transfer);
   } finally {

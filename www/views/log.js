@@ -5,6 +5,7 @@ import { card, emptyState } from '../ui/widgets.js';
 import { formatInt, formatBytes, formatDuration, formatFixed } from '../ui/format.js';
 import { renderHealth } from './log/health.js';
 import { renderStats } from './log/stats.js';
+import { renderReceiver, renderQualityTable, renderCalibration, renderExport } from './log/quality.js';
 import { TimeChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
 import { ScatterChart } from '../charts/scatter-chart.js';
 import { CdfChart } from '../charts/distribution-chart.js';
@@ -43,6 +44,8 @@ export function createLogView(panel) {
         `${formatInt(summary.fixed_epochs)} fixed of ${formatInt(summary.epochs)} epochs`,
         summary.duration_s != null ? ` over ${formatDuration(summary.duration_s)}` : '',
         ` \u00b7 analysed in ${formatFixed(meta.ms / 1000, 2)} s by the gpsnoise core ${meta.version}, in this browser`)));
+    const receiver = renderReceiver(summary);
+    if (receiver) panel.append(receiver);
 
     panel.append(h('div', { class: 'cards-2' },
       card('Log health', 'Every line is accounted for: used, valid but not used, or rejected (with the reason).', renderHealth(summary)),
@@ -53,6 +56,7 @@ export function createLogView(panel) {
       scatter: h('div', { class: 'chart-host chart-host-square' }),
       cdf: h('div', { class: 'chart-host' }),
       velocity: h('div', { class: 'chart-host' }),
+      quality: h('div', { class: 'chart-host' }),
     };
     const hasFix = summary.fixed_epochs > 0;
     if (hasFix) {
@@ -61,6 +65,12 @@ export function createLogView(panel) {
         card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter),
         card('Horizontal error distribution', 'Share of fixed epochs whose horizontal error is within a distance: it crosses 50 % at CEP50 and 95 % at CEP95.', chartHosts.cdf)));
       panel.append(card('Velocity against time', 'North, east and up velocity, in metres per second.', chartHosts.velocity));
+      panel.append(h('div', { class: 'cards-2 even' },
+        card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)),
+        card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary))));
+      panel.append(card('Quality against time', 'Satellites used, HDOP/VDOP/PDOP and the mean C/N0 of the satellites used, per fixed epoch.', chartHosts.quality));
+      const base = meta.kind === 'sample' ? 'sample' : String(meta.name || 'log').replace(/\.[^.]*$/, '');
+      panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(result.epochs, base)));
     } else {
       panel.append(card('Charts', null, h('p', { class: 'missing', text: 'No fixed epochs in this log, so there is nothing to plot. The log health above shows what was read.' })));
     }
@@ -114,6 +124,32 @@ export function createLogView(panel) {
       chartHosts.cdf.append(h('p', { class: 'missing', text: 'No horizontal positions.' }));
     }
     timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], 'Velocity', 'Velocity', 'm/s', 3, 'velocity');
+    qualityCharts(result.epochs, theme, group, startTod, interval, span);
+  }
+
+  /** Satellites, DOPs and C/N0 against time (the epochs' columns), each where the log has it. */
+  function qualityCharts(epochs, theme, group, startTod, interval, span) {
+    const host = chartHosts.quality;
+    const sets = [
+      ['Satellites used', 'Satellites', '', 0, [['satellites_used', 'Satellites', theme.north]]],
+      ['Dilution of precision', 'DOP', '', 2, [['hdop', 'HDOP', theme.north], ['vdop', 'VDOP', theme.up], ['pdop', 'PDOP', theme.east]]],
+      ['Mean C/N0 of the satellites used', 'C/N0', 'dB-Hz', 1, [['cn0_mean_dbhz', 'C/N0', theme.east]]],
+    ];
+    let drawn = 0;
+    for (const [title, yLabel, unit, decimals, cols] of sets) {
+      const present = cols.filter(([k]) => epochs?.[k]?.some?.(Number.isFinite));
+      if (!present.length) continue;
+      const prepared = prepareTimeSeries(epochs.t_s, present.map(([k]) => epochs[k]), interval);
+      const sub = h('div', { class: 'chart-host', dataset: { out: `quality-chart-${present[0][0]}` } });
+      host.append(sub);
+      charts.push(new TimeChart(sub, {
+        title, yLabel, unit, decimals, prepared, theme, group, startTod, interval,
+        columns: present.map(([, label, color]) => ({ label, color })),
+        describe: `Line chart of ${present.map(([, l]) => l).join(', ')} against time over ${span}, ${formatInt(prepared.points)} epochs.`,
+      }));
+      drawn++;
+    }
+    if (!drawn) host.append(h('p', { class: 'missing', text: 'This log reports no satellites, DOPs or C/N0 per epoch.' }));
   }
 
   return {

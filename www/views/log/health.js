@@ -11,7 +11,7 @@ export const REASONS = {
   bad_address: ['Bad address', 'The sentence address is empty or too short.'],
   malformed: ['Malformed fields', 'A needed field is present but does not parse.'],
   comment: ['Comment', 'Lines starting with #.'],
-  unused_type: ['Sentence type not used', 'Valid, but not a type the analysis uses (GSV, TXT, \u2026).'],
+  unused_type: ['Sentence type not used', 'Valid, but not a type the analysis uses (TXT, proprietary, \u2026).'],
   before_first_epoch: ['Before the first epoch', 'A time-less sentence before any time-bearing one.'],
   duplicate_in_epoch: ['Duplicate in epoch', 'A second sentence of the same type in one epoch; the first is kept.'],
   // Notes: lines kept, but worth knowing about.

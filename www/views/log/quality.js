@@ -1,0 +1,120 @@
+// The Log view's receiver and quality parts (docs/receiver.md): what the receiver did (a notice
+// when it moved or held its position), the fix kinds, the distributions of the log's own quality
+// figures, the GST calibration table, and the per-epoch export. Every number comes from the core
+// (summary.receiver, summary.quality, summary.receiver_accuracy, LogReader's epochs).
+
+import { h } from '../../ui/dom.js';
+import { formatFixed, formatInt } from '../../ui/format.js';
+import { colHead, dataTable, download, warningItem } from '../../ui/widgets.js';
+
+const STATE_TEXT = {
+  static: ['Static receiver', 'It neither moved nor held its position: the errors about the mean are its errors.'],
+  moving: ['The receiver moved', 'The \u201cerrors\u201d about the mean are the vehicle\u2019s track, not the receiver\u2019s errors: the statistics, spectra, fits and filters below describe the motion.'],
+  held: ['The receiver held its position', 'It repeated its position for most epochs (a static-navigation mode): the error is piecewise constant, and a Gauss\u2013Markov fit describes only its steps.'],
+  unknown: ['Receiver state unknown', 'Too few fixed epochs to tell whether it moved.'],
+};
+
+const num = (v, d) => (Number.isFinite(v) ? formatFixed(v, d) : '\u2013');
+
+/** The receiver's state at the top of the view: prominent (an alert) when it moved or held. */
+export function renderReceiver(summary) {
+  const r = summary.receiver;
+  if (!r) return null;
+  const [title, text] = STATE_TEXT[r.state] || [r.state, ''];
+  const loud = r.state === 'moving' || r.state === 'held';
+  const speed = r.median_speed_mps == null ? '\u2013' : `${num(r.median_speed_mps, 2)} m/s (${r.speed_source === 'log' ? 'the log\u2019s speeds' : 'from position differences over 10 s'})`;
+  const facts = `Extent (95 % of fixes within) ${num(r.extent_m, 1)} m \u00b7 median speed ${speed} \u00b7 position repeated at ${r.held_fraction == null ? '\u2013' : formatFixed(100 * r.held_fraction, 1) + ' %'} of epochs`;
+  return h('div', {
+    class: ['alert', loud ? 'alert-warning' : 'alert-info', 'receiver-state'],
+    attrs: { role: loud ? 'alert' : 'status' },
+    dataset: { out: 'receiver-state', value: r.state },
+  }, h('div', { class: 'alert-body' },
+    h('p', { class: 'alert-title', text: title }),
+    h('p', { text }),
+    h('p', { class: 'alert-details', text: facts }),
+    summary.warnings?.length ? h('ul', { class: 'warnings' }, summary.warnings.map((w) => warningItem(w))) : null));
+}
+
+const QUALITY_ROWS = [
+  ['satellites_used', 'Satellites used', 0],
+  ['hdop', 'HDOP', 2],
+  ['vdop', 'VDOP', 2],
+  ['pdop', 'PDOP', 2],
+  ['cn0_mean_dbhz', 'Mean C/N0 of the satellites used (dB-Hz)', 1],
+];
+
+/** The distributions of summary.quality, and the fix kinds when the core reports them. */
+export function renderQualityTable(summary) {
+  const q = summary.quality || {};
+  const present = QUALITY_ROWS.filter(([k]) => q[k]);
+  const kinds = summary.fix_kinds && Object.entries(summary.fix_kinds).filter(([, n]) => n > 0);
+  return h('div', {},
+    kinds?.length ? h('p', { class: 'fix-kinds', dataset: { out: 'fix-kinds' } }, 'Fix kinds: ', kinds.map(([k, n]) => `${k.replace(/_/g, ' ')} ${formatInt(n)}`).join(' \u00b7 ')) : null,
+    present.length ? dataTable({
+      className: 'quality-table',
+      caption: 'Over the fixed epochs that report each figure (GGA, GSA, GSV)',
+      first: 'Figure',
+      cols: ['Min', 'Median', '95 %', 'Max', 'Epochs'].map((c) => colHead(c)),
+      rows: present.map(([k, label, d]) => h('tr', { dataset: { out: `quality-${k}` } },
+        h('th', { scope: 'row', text: label }),
+        ['min', 'median', 'p95', 'max'].map((s) => h('td', { class: 'num', text: num(q[k][s], d) })),
+        h('td', { class: 'num', text: formatInt(q[k].n) }))),
+    }) : h('p', { class: 'missing', text: 'This log reports no satellites, DOPs or C/N0 (no GGA counts, GSA or GSV).' }));
+}
+
+const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
+
+/** The GST calibration: the share of epochs within k σ beside the Gaussian, with intervals. */
+export function renderCalibration(summary) {
+  const a = summary.receiver_accuracy;
+  if (!a) return h('p', { class: 'missing', dataset: { out: 'gst-none' }, text: 'No GST sentences in this log: the receiver did not state its own accuracy.' });
+  const cell = (axis, ax, k) => {
+    const w = ax[`within_${k}_sigma`], [lo, hi] = ax.interval[k - 1], g = ax.gaussian[k - 1];
+    const ok = lo <= g && g <= hi;
+    return h('td', { class: ['num', ok ? 'ok' : 'bad'], dataset: { out: `gst-${axis}-${k}`, value: ok ? 'inside' : 'outside' },
+      text: `${formatFixed(100 * w, 1)} % [${formatFixed(100 * lo, 0)}\u2013${formatFixed(100 * hi, 0)}]` });
+  };
+  return h('div', {},
+    dataTable({
+      className: 'gst-table',
+      caption: 'Share of epochs with |error| \u2264 k\u00b7\u03c3 (receiver\u2019s GST \u03c3), with its 95 % interval on the effective number of independent epochs; Gaussian: 68.3 %, 95.4 %, 99.7 %',
+      first: 'Axis',
+      cols: ['Mean \u03c3 (m)', 'Within 1 \u03c3', 'Within 2 \u03c3', 'Within 3 \u03c3', 'Epochs', 'Effective'].map((c) => colHead(c)),
+      rows: AXES.filter(([k]) => a[k]).map(([k, label]) => h('tr', { dataset: { out: `gst-${k}` } },
+        h('th', { scope: 'row', text: label }),
+        h('td', { class: 'num', text: num(a[k].mean_sigma_m, 3) }),
+        [1, 2, 3].map((n) => cell(k, a[k], n)),
+        h('td', { class: 'num', text: formatInt(a[k].n) }),
+        h('td', { class: 'num', text: num(a[k].n_eff, 0) }))),
+    }),
+    h('p', { class: 'chart-note', text: 'The receiver\u2019s \u03c3 is honest where the Gaussian share lies inside the interval; below it, the receiver claims more accuracy than it has.' }));
+}
+
+/** CSV of the per-epoch columns (the columns of `gpsnoise series --csv`, in its order). */
+export function epochsCsv(epochs) {
+  const keys = Object.keys(epochs);
+  const n = epochs[keys[0]]?.length ?? 0;
+  const cell = (v) => (typeof v === 'string' ? v : Number.isFinite(v) ? String(v) : '');
+  const lines = [keys.join(',')];
+  for (let i = 0; i < n; i++) lines.push(keys.map((k) => cell(epochs[k][i])).join(','));
+  return lines.join('\n') + '\n';
+}
+
+/** JSON of the columns ({column: [values]}, null where missing), as `gpsnoise series --json`. */
+export function epochsJson(epochs) {
+  const out = {};
+  for (const [k, v] of Object.entries(epochs)) out[k] = Array.from(v, (x) => (typeof x === 'number' && !Number.isFinite(x) ? null : x));
+  return JSON.stringify(out);
+}
+
+/** The export buttons; `base` is the log's name without its extension. */
+export function renderExport(epochs, base) {
+  if (!epochs || !Object.keys(epochs).length) return h('p', { class: 'missing', text: 'No per-epoch series to export.' });
+  const rows = epochs[Object.keys(epochs)[0]].length;
+  return h('div', { class: 'export-row' },
+    h('button', { type: 'button', class: 'btn', dataset: { out: 'export-csv' }, text: 'Download CSV',
+      on: { click: () => download(`${base}-series.csv`, 'text/csv', epochsCsv(epochs)) } }),
+    h('button', { type: 'button', class: 'btn', dataset: { out: 'export-json' }, text: 'Download JSON',
+      on: { click: () => download(`${base}-series.json`, 'application/json', epochsJson(epochs)) } }),
+    h('p', { class: 'chart-note', text: `${formatInt(rows)} rows, one per fixed epoch: time, position, errors, velocities, fix quality, satellites, DOPs, C/N0 and GST \u03c3 (the columns of gpsnoise series).` }));
+}
