@@ -65,9 +65,8 @@ export function createLogView(panel) {
         card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter),
         card('Horizontal error distribution', 'Share of fixed epochs whose horizontal error is within a distance: it crosses 50 % at CEP50 and 95 % at CEP95.', chartHosts.cdf)));
       panel.append(card('Velocity against time', 'North, east and up velocity, in metres per second.', chartHosts.velocity));
-      panel.append(h('div', { class: 'cards-2 even' },
-        card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)),
-        card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary))));
+      panel.append(card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)));
+      panel.append(card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary)));
       panel.append(card('Quality against time', 'Satellites used, HDOP/VDOP/PDOP and the mean C/N0 of the satellites used, per fixed epoch.', chartHosts.quality));
       const base = meta.kind === 'sample' ? 'sample' : String(meta.name || 'log').replace(/\.[^.]*$/, '');
       panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(result.epochs, base)));
@@ -131,8 +130,8 @@ export function createLogView(panel) {
   function qualityCharts(epochs, theme, group, startTod, interval, span) {
     const host = chartHosts.quality;
     const sets = [
-      ['Satellites used', 'Satellites', '', 0, [['satellites_used', 'Satellites', theme.north]]],
-      ['Dilution of precision', 'DOP', '', 2, [['hdop', 'HDOP', theme.north], ['vdop', 'VDOP', theme.up], ['pdop', 'PDOP', theme.east]]],
+      ['Satellites used', 'Satellites', 'count', 0, [['satellites_used', 'Satellites', theme.north]]],
+      ['Dilution of precision', 'DOP', 'ratio', 2, [['hdop', 'HDOP', theme.north], ['vdop', 'VDOP', theme.up], ['pdop', 'PDOP', theme.east]]],
       ['Mean C/N0 of the satellites used', 'C/N0', 'dB-Hz', 1, [['cn0_mean_dbhz', 'C/N0', theme.east]]],
     ];
     let drawn = 0;

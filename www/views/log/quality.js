@@ -77,7 +77,7 @@ export function renderCalibration(summary) {
   return h('div', {},
     dataTable({
       className: 'gst-table',
-      caption: 'Share of epochs with |error| \u2264 k\u00b7\u03c3 (receiver\u2019s GST \u03c3), with its 95 % interval on the effective number of independent epochs; Gaussian: 68.3 %, 95.4 %, 99.7 %',
+      caption: 'Share of epochs with |error| \u2264 k\u00b7\u03c3 [95 % interval]; Gaussian: 68.3 %, 95.4 %, 99.7 %',
       first: 'Axis',
       cols: ['Mean \u03c3 (m)', 'Within 1 \u03c3', 'Within 2 \u03c3', 'Within 3 \u03c3', 'Epochs', 'Effective'].map((c) => colHead(c)),
       rows: AXES.filter(([k]) => a[k]).map(([k, label]) => h('tr', { dataset: { out: `gst-${k}` } },
@@ -87,7 +87,7 @@ export function renderCalibration(summary) {
         h('td', { class: 'num', text: formatInt(a[k].n) }),
         h('td', { class: 'num', text: num(a[k].n_eff, 0) }))),
     }),
-    h('p', { class: 'chart-note', text: 'The receiver\u2019s \u03c3 is honest where the Gaussian share lies inside the interval; below it, the receiver claims more accuracy than it has.' }));
+    h('p', { class: 'chart-note', text: 'The interval accounts for the errors\u2019 correlation (the effective number of independent epochs). The receiver\u2019s \u03c3 is honest where the Gaussian share lies inside it; above it, the receiver claims more accuracy than it has.' }));
 }
 
 /** CSV of the per-epoch columns (the columns of `gpsnoise series --csv`, in its order). */
