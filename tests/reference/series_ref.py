@@ -12,7 +12,6 @@ snr_k; GST std_dev_latitude/longitude/altitude).
   python3 tests/reference/series_ref.py --check             exits 1 if an expected file is not current
 """
 import argparse
-import collections
 import os
 import sys
 
@@ -139,27 +138,7 @@ def series(path):
         elif cur is None or not cur.add(stype, dec):
             continue  # before the first epoch, or a duplicate: not used
         cur.quality.take(stype, talker_of(body), body)
-    # The time line as summary_ref builds it (dates anchored by the most common offset).
-    counter, counters, prev = 0, [], None
-    for e in epochs:
-        if prev is not None:
-            if e.tod < prev - 43200000:
-                counter += 1
-            elif e.tod > prev + 43200000:
-                counter -= 1
-        counters.append(counter)
-        prev = e.tod
-    offsets = collections.Counter()
-    for e, k in zip(epochs, counters):
-        d = e.date()
-        if d is not None:
-            offsets[(d - R.UNIX0).days - k] += 1
-    date_known = bool(offsets)
-    anchor = 0
-    if date_known:
-        best = max(offsets.values())
-        anchor = max(o for o, n in offsets.items() if n == best)
-    times = [(anchor + k) * 86400000 + e.tod for e, k in zip(epochs, counters)]
+    times, date_known = R.time_line(epochs)
     fixed = [(e, t) for e, t in zip(epochs, times) if e.position() is not None]
     rows = []
     if not fixed:
@@ -167,14 +146,7 @@ def series(path):
     lat = np.array([e.position()[0] for e, _ in fixed])
     lon = np.array([e.position()[1] for e, _ in fixed])
     hgt = np.array([np.nan if e.position()[2] is None else e.position()[2] for e, _ in fixed])
-    has_h = ~np.isnan(hgt)
-    if has_h.any():
-        rlat, rlon, rh = R.to_geodetic(R.to_ecef(lat[has_h], lon[has_h], hgt[has_h]).mean(axis=0))
-    else:
-        rlat, rlon, _ = R.to_geodetic(R.to_ecef(lat, lon, np.zeros_like(lat)).mean(axis=0))
-        rh = 0.0
-    d = R.to_ecef(lat, lon, np.where(has_h, hgt, rh)) - R.to_ecef(rlat, rlon, rh)[0]
-    enu = d @ R.enu_matrix(rlat, rlon).T
+    _, _, _, _, enu, has_h = R.reference_and_neu(lat, lon, hgt)
     for i, (e, t) in enumerate(fixed):
         v = e.velocity()
         rows.append([R.iso(t, date_known), (t - times[0]) / 1000, lat[i], lon[i],

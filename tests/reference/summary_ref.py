@@ -502,6 +502,54 @@ def to_geodetic(xyz):
     return float(lat), float(lon), float(h)
 
 
+def time_line(epochs):
+    """Each epoch's milliseconds on the log's time line (midnight crossings counted, dates
+    anchored by the most common offset, ties to the later), and whether a date anchored it."""
+    counter = 0
+    counters = []
+    prev = None
+    for e in epochs:
+        if prev is not None:
+            if e.tod < prev - 43200000:
+                counter += 1
+            elif e.tod > prev + 43200000:
+                counter -= 1
+        counters.append(counter)
+        prev = e.tod
+    offsets = collections.Counter()
+    for e, k in zip(epochs, counters):
+        d = e.date()
+        if d is not None:
+            offsets[(d - UNIX0).days - k] += 1
+    date_known = bool(offsets)
+    anchor = 0
+    if date_known:
+        best = max(offsets.values())
+        anchor = max(o for o, n in offsets.items() if n == best)
+    times = [(anchor + k) * 86400000 + e.tod for e, k in zip(epochs, counters)]
+    return times, date_known
+
+
+def reference_and_neu(lat, lon, hgt):
+    """The mean reference (of the fixes with a height, else horizontal at height 0) and every
+    fix's North/East/Up about it (at the reference height where a fix has none)."""
+    has_h = ~np.isnan(hgt)
+    if has_h.any():
+        mean = to_ecef(lat[has_h], lon[has_h], hgt[has_h]).mean(axis=0)
+        rlat, rlon, rh = to_geodetic(mean)
+        kind = "mean"
+    else:
+        mean = to_ecef(lat, lon, np.zeros_like(lat)).mean(axis=0)
+        rlat, rlon, _ = to_geodetic(mean)
+        rh = 0.0
+        kind = "mean_horizontal"
+    ref_xyz = to_ecef(rlat, rlon, rh)[0]
+    h_used = np.where(has_h, hgt, rh)
+    d = to_ecef(lat, lon, h_used) - ref_xyz
+    enu = d @ enu_matrix(rlat, rlon).T
+    return rlat, rlon, rh, kind, enu, has_h
+
+
 def summarise(path):
     with open(path, "rb") as fh:
         data = fh.read()
@@ -557,28 +605,7 @@ def summarise(path):
     }
 
     # ---- time line
-    counter = 0
-    counters = []
-    prev = None
-    for e in epochs:
-        if prev is not None:
-            if e.tod < prev - 43200000:
-                counter += 1
-            elif e.tod > prev + 43200000:
-                counter -= 1
-        counters.append(counter)
-        prev = e.tod
-    offsets = collections.Counter()
-    for e, k in zip(epochs, counters):
-        d = e.date()
-        if d is not None:
-            offsets[(d - UNIX0).days - k] += 1
-    date_known = bool(offsets)
-    anchor = 0
-    if date_known:
-        best = max(offsets.values())
-        anchor = max(o for o, n in offsets.items() if n == best)
-    times = [(anchor + k) * 86400000 + e.tod for e, k in zip(epochs, counters)]
+    times, date_known = time_line(epochs)
 
     res["date_known"] = date_known
     if times:
@@ -615,21 +642,8 @@ def summarise(path):
         lat = np.array([p[0] for p, _, _ in fixed])
         lon = np.array([p[1] for p, _, _ in fixed])
         hgt = np.array([np.nan if p[2] is None else p[2] for p, _, _ in fixed])
-        has_h = ~np.isnan(hgt)
-        if has_h.any():
-            mean = to_ecef(lat[has_h], lon[has_h], hgt[has_h]).mean(axis=0)
-            rlat, rlon, rh = to_geodetic(mean)
-            kind = "mean"
-        else:
-            mean = to_ecef(lat, lon, np.zeros_like(lat)).mean(axis=0)
-            rlat, rlon, _ = to_geodetic(mean)
-            rh = 0.0
-            kind = "mean_horizontal"
+        rlat, rlon, rh, kind, enu, has_h = reference_and_neu(lat, lon, hgt)
         res["reference"] = {"lat_deg": rlat, "lon_deg": rlon, "height_m": rh, "kind": kind}
-        ref_xyz = to_ecef(rlat, rlon, rh)[0]
-        h_used = np.where(has_h, hgt, rh)
-        d = to_ecef(lat, lon, h_used) - ref_xyz
-        enu = d @ enu_matrix(rlat, rlon).T
         n, e, u = enu[:, 0], enu[:, 1], enu[:, 2][has_h]
         r = np.sqrt(n * n + e * e)
         res["position"] = {
