@@ -96,7 +96,7 @@ impl Reason {
             Reason::BadAddress => "sentence address (talker + type) shorter than 3 characters or not upper-case letters and digits",
             Reason::Malformed => "a field needed (time, latitude, longitude, date, speed …) does not parse",
             Reason::Comment => "comment line starting with '#'",
-            Reason::UnusedType => "valid sentence of a type not used (satellites in view, text, proprietary …)",
+            Reason::UnusedType => "valid sentence of a type not used (text, proprietary …)",
             Reason::BeforeFirstEpoch => "sentence without time before the first time-stamped sentence",
             Reason::DuplicateInEpoch => "second sentence of the same type in one epoch (e.g. GP after GN): the first is kept",
             Reason::EstimatedFix => "estimated (dead-reckoning) position, GGA quality 6 or mode E: left out (include it with --include-estimated)",
@@ -361,12 +361,17 @@ pub enum WarningCode {
     /// Gaps were filled by linear interpolation: the bins above 1/(2·longest bridge) are biased
     /// low by about the bridged share of the segments (at most 1 %), weighted by the window.
     GapsBridged,
+    // quality (issue 10): what the receiver did (`quality::receiver`); `position_held` above is
+    // raised from the same definition.
+    /// The receiver moved (`receiver.state` = `moving`): the errors about the mean are the
+    /// vehicle's track, not the receiver's errors.
+    ReceiverMoving,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 34] = [
+    pub const ALL: [WarningCode; 35] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -402,6 +407,8 @@ impl WarningCode {
         WarningCode::NoDeterminedModel,
         // bridge
         WarningCode::GapsBridged,
+        // quality
+        WarningCode::ReceiverMoving,
     ];
 }
 
@@ -488,6 +495,8 @@ mod tests {
                 WarningCode::NoDeterminedModel => 32,
                 // bridge
                 WarningCode::GapsBridged => 33,
+                // quality
+                WarningCode::ReceiverMoving => 34,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
@@ -527,6 +536,8 @@ mod tests {
             "no_determined_model",
             // bridge
             "gaps_bridged",
+            // quality
+            "receiver_moving",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

@@ -14,6 +14,7 @@ pub mod analyze;
 pub mod calendar;
 pub mod codes;
 pub mod epochs;
+pub mod export;
 pub mod fit;
 pub mod geodesy;
 pub mod grid;
@@ -23,6 +24,7 @@ pub mod model;
 pub mod nmea;
 pub mod plan;
 pub mod psd;
+pub mod quality;
 pub mod series;
 pub mod sim;
 

@@ -26,13 +26,19 @@ USAGE:
       dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
       window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
-                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
+                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] [--gst SCALE] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
       --gga-rate 1), as many receivers do; RMC stays at every epoch. --north, --east and --up
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
-      standard deviation (m).
+      standard deviation (m). --gst SCALE adds a GST per epoch whose σ is SCALE times each
+      axis' true standard deviation (1: an honest receiver).
+  gpsnoise series FILE [--csv|--json] [--reference LAT,LON,H] [--ignore-checksums]
+      One row per fixed epoch (CSV by default; --json: columnar): UTC time, seconds from the
+      start, latitude, longitude, height and its kind, north/east/up errors about the summary's
+      reference, velocities, GGA fix quality, satellites used, HDOP/VDOP/PDOP, mean C/N0 of the
+      satellites used, and the receiver's own σ (GST) per axis; empty where the log lacks it.
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -105,6 +111,7 @@ fn main() -> ExitCode {
     let r = match cmd.to_str() {
         Some("summary") => summary(rest),
         Some("simulate") => simulate(rest),
+        Some("series") => series_cmd(rest),
         Some("psd") => spectra::psd(rest),
         Some("allan") => spectra::allan(rest),
         Some("plan") => spectra::plan(rest),
@@ -172,6 +179,14 @@ pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) ->
     }
 }
 
+/// Says on stderr what the receiver did when it matters (moving: the errors are its track;
+/// held), as the JSON's `summary.warnings` do.
+pub(crate) fn warn_receiver(s: &Summary) {
+    for w in &s.warnings {
+        eprintln!("gpsnoise: warning ({}): {}", serde_json::to_value(w.code).map_or(String::new(), |c| c.as_str().unwrap_or("").to_owned()), w.message);
+    }
+}
+
 fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
@@ -195,6 +210,7 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     read_input(&file, &mut reader)?;
     let log = reader.finish();
     let (s, _) = series::summarize(&log, opts.reference);
+    warn_receiver(&s);
     let mut out = std::io::stdout().lock();
     let written = if json {
         serde_json::to_writer_pretty(&mut out, &s).map_err(|e| e.to_string()).and_then(|_| writeln!(out).map_err(|e| e.to_string()))
@@ -218,6 +234,38 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             s.epochs,
             not_fixes.concat()
         ));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
+    use lexopt::prelude::*;
+    let mut p = lexopt::Parser::from_args(args);
+    let (mut file, mut json) = (None, false);
+    let mut opts = LogOptions::default();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Long("json") => json = true,
+            Long("csv") => json = false,
+            Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
+            Long("ignore-checksums") => opts.ignore_checksums = true,
+            Value(v) if file.is_none() => file = Some(v),
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    let file = file.ok_or("series: FILE missing (use - for stdin)")?;
+    let mut reader = epochs::Reader::new(opts.read_options());
+    read_input(&file, &mut reader)?;
+    let log = reader.finish();
+    let (s, ser) = series::summarize(&log, opts.reference);
+    warn_receiver(&s);
+    let table = gpsnoise::export::epoch_table(&log, &ser);
+    let mut out = std::io::stdout().lock();
+    if json {
+        serde_json::to_writer(&mut out, &table).map_err(|e| e.to_string())?;
+        writeln!(out).map_err(|e| e.to_string())?;
+    } else {
+        out.write_all(table.to_csv().as_bytes()).map_err(|e| e.to_string())?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -354,6 +402,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("north") => o.north = parse_gm1("--north", &value(&mut p)?)?,
             Long("east") => o.east = parse_gm1("--east", &value(&mut p)?)?,
             Long("up") => o.up = parse_gm1("--up", &value(&mut p)?)?,
+            Long("gst") => o.gst_scale = Some(parse_f64("--gst", &value(&mut p)?)?),
             _ => return Err(arg.unexpected().to_string()),
         }
     }
