@@ -500,7 +500,7 @@ mod tests {
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 34] = [
+        const FROZEN: [&str; 35] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
