@@ -1,22 +1,25 @@
 //! The whole identification of a log (`gpsnoise analyze`, wasm `analyze`): summary, spectra of
 //! every axis, first- and second-order fits of the position errors with their Table 1/2 forms,
 //! Bode diagrams, the velocity noise's flatness, and a simulation of each identified model
-//! compared with the data through their autocorrelations.
+//! compared with the data through their autocorrelations; beside the PSD fit, exact maximum
+//! likelihood ([`crate::ml`]) on the same grid, and which of the two an axis' model comes from
+//! ([`MethodUsed`], the one rule [`psd_undetermined`]).
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::codes::{Warning, WarningCode};
-use crate::fit::{self, Bode, FitOptions, Flatness, SeriesFit};
+use crate::codes::{Method, MethodReason, Warning, WarningCode, Why};
+use crate::fit::{self, Bode, FitOptions, Flatness, Gm1Fit, Kind, SeriesFit};
+use crate::ml::{self, MlFit, MlModel, MlOptions};
 use crate::grid::{self, AxisGrid};
-use crate::model::{AxisModel, ModelKind};
+use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
 use crate::{allan, sim, LogOptions};
 
 /// Options of [`analyze`].
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AnalyzeOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
@@ -25,6 +28,14 @@ pub struct AnalyzeOptions {
     pub fit: FitOptions,
     /// Seed of the simulations of the identified models.
     pub seed: u64,
+    /// Fit by maximum likelihood beside the PSD fit (default true; false for speed).
+    pub ml: bool,
+}
+
+impl Default for AnalyzeOptions {
+    fn default() -> Self {
+        AnalyzeOptions { reference: None, ignore_checksums: false, psd: PsdOptions::default(), fit: FitOptions::default(), seed: 0, ml: true }
+    }
 }
 
 impl AnalyzeOptions {
@@ -61,6 +72,8 @@ pub struct Curves {
     pub gm2: Vec<f64>,
     pub gm2_low: Vec<f64>,
     pub gm2_high: Vec<f64>,
+    /// The ML fit's selected model (empty without one).
+    pub ml: Vec<f64>,
 }
 
 /// The identified model simulated (seeded) beside the data, compared by autocorrelation.
@@ -84,6 +97,162 @@ pub struct AxisAnalysis {
     pub curves: Curves,
     pub bode: Bode,
     pub simulation: Option<Simulation>,
+    /// Maximum likelihood on the same grid (null when `ml` is off).
+    pub ml: Option<MlAxis>,
+    pub method_used: MethodUsed,
+}
+
+/// The ML fits of one axis, named as the PSD fit's: per order the variant (with or without a
+/// white floor) that AICc prefers ([`MlFit::preferred`]), all four in `models`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MlAxis {
+    pub gm1: Option<MlModel>,
+    pub gm2: Option<MlModel>,
+    pub selected: Option<ModelKind>,
+    /// The selected model with its white-floor choice.
+    pub selected_kind: Option<Kind>,
+    pub warnings: Vec<Warning>,
+    pub dt_s: f64,
+    pub n_used: usize,
+    pub n_gaps: usize,
+    pub n_missing: usize,
+    pub models: Vec<MlModel>,
+}
+
+impl From<MlFit> for MlAxis {
+    fn from(f: MlFit) -> Self {
+        MlAxis {
+            gm1: f.preferred(ModelKind::Gm1).cloned(),
+            gm2: f.preferred(ModelKind::Gm2).cloned(),
+            selected: f.selected.map(Kind::model),
+            selected_kind: f.selected,
+            dt_s: f.dt_s,
+            n_used: f.n_used,
+            n_gaps: f.n_gaps,
+            n_missing: f.n_missing,
+            warnings: f.warnings,
+            models: f.models,
+        }
+    }
+}
+
+impl MlAxis {
+    pub fn selected_model(&self) -> Option<&MlModel> {
+        self.selected_kind.and_then(|k| self.models.iter().find(|m| m.kind == k))
+    }
+}
+
+/// Which identification an axis' model comes from, of which kind, and why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MethodUsed {
+    /// Null when neither gives a model.
+    pub method: Option<Method>,
+    pub kind: Option<Kind>,
+    pub why: Why,
+}
+
+impl AxisAnalysis {
+    /// The model this axis' identification gives (any kind, white floor included) and the
+    /// method it comes from ([`MethodUsed`]): what the log filter takes.
+    pub fn model_used(&self) -> Option<(Method, AxisModel)> {
+        match self.method_used.method? {
+            Method::Psd => self.fit.selected_model().map(|m| (Method::Psd, m)),
+            Method::Ml => self.ml.as_ref()?.selected_model().map(|m| (Method::Ml, m.axis_model())),
+        }
+    }
+}
+
+/// Why a PSD fit's first-order β is not determined (None: determined), on a grid of interval
+/// `dt`: the one rule that decides whether the paper's method gives an axis' model.
+pub fn psd_undetermined(g: &Gm1Fit, dt: f64) -> Option<String> {
+    if !g.stats.converged {
+        return Some("the first-order fit did not converge".into());
+    }
+    if !(g.sigma_m.is_finite() && g.sigma_m > 0.0 && g.beta_per_s.is_finite() && g.beta_per_s > 0.0) {
+        return Some(format!("the first-order fit is degenerate (σ = {}, β = {})", g.sigma_m, g.beta_per_s));
+    }
+    if g.beta_per_s > 0.5 * std::f64::consts::PI / dt {
+        return Some(format!("β = {:.3e} /s is near the Nyquist frequency: no correlated error resolved", g.beta_per_s));
+    }
+    if !g.plateau_seen {
+        return Some(format!("β = {:.3e} /s rests on the segment length (the flat part of the spectrum below it is hardly seen): not identified", g.beta_per_s));
+    }
+    if g.beta_at_bound {
+        return Some(format!("β is held at a bound of the band the spectrum covers ({:.3e} /s): not identified", g.beta_per_s));
+    }
+    if !(g.beta_per_s_se / g.beta_per_s < 0.5) {
+        return Some(format!("β's standard error is {:.0} % of β: not determined", 100.0 * g.beta_per_s_se / g.beta_per_s));
+    }
+    None
+}
+
+/// Why the ML fit gives no determined model (None: it does): none selected, none with σ and
+/// τ_e determined, or the selected one did not converge or lies at the search's limit.
+fn ml_undetermined(f: &MlAxis) -> Option<String> {
+    let Some(m) = f.selected_model() else { return Some("ML selected no model".into()) };
+    let bad = |c: WarningCode| f.warnings.iter().chain(&m.warnings).any(|w| w.code == c);
+    if bad(WarningCode::NoDeterminedModel) {
+        return Some("no ML model has σ and τ_e determined".into());
+    }
+    if !m.converged || bad(WarningCode::AtSearchLimit) {
+        return Some(format!("the ML {} fit did not converge or lies at the search's limit", m.kind.code()));
+    }
+    None
+}
+
+/// The selected PSD model's kind, and its (σ, se) and (τ_e, se).
+fn psd_selected(f: &SeriesFit) -> Option<(Kind, [(f64, f64); 2])> {
+    let white = |w: bool, k: Kind, kw: Kind| if w { kw } else { k };
+    match f.selected? {
+        ModelKind::Gm1 => f.gm1.as_ref().map(|g| (white(g.with_white, Kind::Gm1, Kind::Gm1White), [(g.sigma_m, g.sigma_m_se), (g.tau_e_s, g.tau_e_s_se)])),
+        ModelKind::Gm2 => f.gm2.as_ref().map(|g| (white(g.with_white, Kind::Gm2, Kind::Gm2White), [(g.sigma_m, g.sigma_m_se), (g.tau_e_s, g.tau_e_s_se)])),
+    }
+}
+
+/// The method rule (module docs of [`MethodUsed`]): the PSD fit when its β is determined, else
+/// ML when it selected a determined model, else none.
+fn method_used(f: &SeriesFit, ml: Option<&MlAxis>, dt: f64) -> MethodUsed {
+    let psd_why = match &f.gm1 {
+        Some(g) => psd_undetermined(g, dt),
+        None => Some("no first-order PSD fit".into()),
+    };
+    let Some(psd_why) = psd_why else {
+        return MethodUsed {
+            method: Some(Method::Psd),
+            kind: psd_selected(f).map(|p| p.0),
+            why: Why { code: MethodReason::PsdDetermined, message: "the PSD fit's β is determined (converged, inside its band, plateau seen, standard error below half of β): the paper's method is used".into() },
+        };
+    };
+    let ml_why = ml.map_or(Some("ML was not run".into()), ml_undetermined);
+    match ml_why {
+        None => MethodUsed {
+            method: Some(Method::Ml),
+            kind: ml.and_then(|m| m.selected_kind),
+            why: Why { code: MethodReason::MlWherePsdNot, message: format!("the PSD fit is not determined ({psd_why}); ML selected a model with σ and τ_e determined") },
+        },
+        Some(ml_why) => MethodUsed { method: None, kind: None, why: Why { code: MethodReason::NoneDetermined, message: format!("the PSD fit is not determined ({psd_why}), nor is ML ({ml_why})") } },
+    }
+}
+
+/// A warning when the PSD and ML selected models' σ or τ_e differ by more than three combined
+/// standard errors (quantities without a finite standard error on either side are not compared).
+fn disagreement(f: &SeriesFit, ml: &MlAxis) -> Option<Warning> {
+    let (pk, psd) = psd_selected(f)?;
+    let m = ml.selected_model()?;
+    let mlv = [(m.sigma_m, m.sigma_m_se), (m.tau_e_s, m.tau_e_s_se)];
+    let parts: Vec<String> = [("σ", "m"), ("τ_e", "s")]
+        .iter()
+        .zip(psd.iter().zip(&mlv))
+        .filter_map(|(&(name, unit), (&(a, sa), &(b, sb)))| {
+            let combined = (sa * sa + sb * sb).sqrt();
+            (combined.is_finite() && (a - b).abs() > 3.0 * combined).then(|| {
+                format!("{name} {a:.4} ± {sa:.2} {unit} (PSD) against {b:.4} ± {sb:.2} {unit} (ML): they differ by {:.4} {unit}, {:.1} combined standard errors", (a - b).abs(), (a - b).abs() / combined)
+            })
+        })
+        .collect();
+    (!parts.is_empty()).then(|| {
+        Warning::new(WarningCode::PsdMlDisagree, format!("the PSD fit ({}) and the ML fit ({}) disagree beyond their errors: {}", pk.code(), m.kind.code(), parts.join("; ")))
+    })
 }
 
 /// Velocity noise of one axis.
@@ -236,7 +405,19 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
             sd_simulated: sd(&s),
         }
     });
-    Ok(AxisAnalysis { spectrum: facts(&p, off_grid), fit: f, curves, bode, simulation })
+    let ml = o.ml.then(|| {
+        let psd_models = FitModels::from(&f);
+        let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
+        MlAxis::from(ml::fit_ml(x, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts }))
+    });
+    if let Some(m) = ml.as_ref().and_then(|a| a.selected_model()) {
+        curves.ml = fit::log_model(m.kind, &m.theta, dt, &curves.omega_rad_s).into_iter().map(f64::exp).collect();
+    }
+    if let Some(w) = ml.as_ref().and_then(|m| disagreement(&f, m)) {
+        f.warnings.push(w);
+    }
+    let method_used = method_used(&f, ml.as_ref(), dt);
+    Ok(AxisAnalysis { spectrum: facts(&p, off_grid), fit: f, curves, bode, simulation, ml, method_used })
 }
 
 /// Analyses a read log.
@@ -285,12 +466,19 @@ pub fn analyze(bytes: &[u8], o: &AnalyzeOptions) -> Analysis {
     analyze_series(summary, &s, o)
 }
 
-/// Options of [`fit_series`]: the PSD and the fit.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// Options of [`fit_series`]: the PSD, the fit, and ML beside it (default true).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FitSeriesOptions {
     pub psd: PsdOptions,
     pub fit: FitOptions,
+    pub ml: bool,
+}
+
+impl Default for FitSeriesOptions {
+    fn default() -> Self {
+        FitSeriesOptions { psd: PsdOptions::default(), fit: FitOptions::default(), ml: true }
+    }
 }
 
 /// What `gpsnoise fit --json` prints and the wasm `fit` returns.
@@ -303,11 +491,13 @@ pub struct FitReport {
     pub fit: SeriesFit,
     pub curves: Curves,
     pub bode: Bode,
+    pub ml: Option<MlAxis>,
+    pub method_used: MethodUsed,
 }
 
 /// PSD and fits of one series (NaN = gap).
 pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
-    let ao = AnalyzeOptions { psd: o.psd.clone(), fit: o.fit.clone(), ..Default::default() };
+    let ao = AnalyzeOptions { psd: o.psd.clone(), fit: o.fit.clone(), ml: o.ml, ..Default::default() };
     let a = analyze_axis(x, dt, 0, &ao, 0)?;
     Ok(FitReport {
         dt_s: dt,
@@ -317,6 +507,8 @@ pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport,
         fit: a.fit,
         curves: a.curves,
         bode: a.bode,
+        ml: a.ml,
+        method_used: a.method_used,
     })
 }
 

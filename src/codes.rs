@@ -224,12 +224,19 @@ pub enum WarningCode {
     /// No model has σ and τ_e determined with a positive-definite information: the selection
     /// is made among the others.
     NoDeterminedModel,
+    // mlwire: the PSD fit beside maximum likelihood (`analyze::analyze_axis`, `fit::fit_kind`).
+    /// First order: β left the band and the refit with β held at the bound failed: the
+    /// unbounded fit is reported, β is not identified.
+    BoundRefitFailed,
+    /// The PSD fit's and the ML fit's selected models disagree beyond their errors: σ or τ_e
+    /// differ by more than three combined standard errors.
+    PsdMlDisagree,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 33] = [
+    pub const ALL: [WarningCode; 35] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -263,6 +270,9 @@ impl WarningCode {
         WarningCode::InformationSingular,
         WarningCode::ParameterFlat,
         WarningCode::NoDeterminedModel,
+        // mlwire
+        WarningCode::BoundRefitFailed,
+        WarningCode::PsdMlDisagree,
     ];
 }
 
@@ -288,6 +298,70 @@ impl Warning {
     pub fn about(model: ModelKind, code: WarningCode, text: impl fmt::Display) -> Self {
         Warning { code, message: format!("{model}: {text}"), model: Some(model) }
     }
+}
+
+// mlwire: which identification an axis' model comes from (`analyze::MethodUsed`).
+
+/// The identification method whose model an axis uses: the paper's PSD fit or exact maximum
+/// likelihood.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(into = "&'static str")]
+pub enum Method {
+    Psd,
+    Ml,
+}
+
+impl Method {
+    pub const ALL: [Method; 2] = [Method::Psd, Method::Ml];
+    pub fn code(self) -> &'static str {
+        match self {
+            Method::Psd => "psd",
+            Method::Ml => "ml",
+        }
+    }
+}
+
+impl From<Method> for &'static str {
+    fn from(m: Method) -> Self {
+        m.code()
+    }
+}
+
+/// Why an axis uses the method it uses (`analyze::MethodUsed::why`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(into = "&'static str")]
+pub enum MethodReason {
+    /// The PSD fit's β is determined (converged, inside its band, plateau seen, standard error
+    /// below half of β): the paper's method is used.
+    PsdDetermined,
+    /// The PSD fit's β is not determined, and ML selected a model with σ and τ_e determined.
+    MlWherePsdNot,
+    /// Neither the PSD fit nor ML (not run, or without a determined model) gives a model.
+    NoneDetermined,
+}
+
+impl MethodReason {
+    pub const ALL: [MethodReason; 3] = [MethodReason::PsdDetermined, MethodReason::MlWherePsdNot, MethodReason::NoneDetermined];
+    pub fn code(self) -> &'static str {
+        match self {
+            MethodReason::PsdDetermined => "psd_determined",
+            MethodReason::MlWherePsdNot => "ml_where_psd_not",
+            MethodReason::NoneDetermined => "none_determined",
+        }
+    }
+}
+
+impl From<MethodReason> for &'static str {
+    fn from(m: MethodReason) -> Self {
+        m.code()
+    }
+}
+
+/// A [`MethodReason`] with its message.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Why {
+    pub code: MethodReason,
+    pub message: String,
 }
 
 #[cfg(test)]
@@ -347,10 +421,13 @@ mod tests {
                 WarningCode::InformationSingular => 30,
                 WarningCode::ParameterFlat => 31,
                 WarningCode::NoDeterminedModel => 32,
+                // mlwire
+                WarningCode::BoundRefitFailed => 33,
+                WarningCode::PsdMlDisagree => 34,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 33] = [
+        const FROZEN: [&str; 35] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -384,6 +461,9 @@ mod tests {
             "information_singular",
             "parameter_flat",
             "no_determined_model",
+            // mlwire
+            "bound_refit_failed",
+            "psd_ml_disagree",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()
@@ -400,5 +480,16 @@ mod tests {
                 && !c.contains("__");
             assert!(snake, "code {c} is not snake_case");
         }
+    }
+
+    /// mlwire: the method codes are frozen like the warnings'.
+    #[test]
+    fn method_codes_are_frozen() {
+        let codes = |v: Vec<serde_json::Value>| v.into_iter().map(|c| c.as_str().expect("a string").to_owned()).collect::<Vec<_>>();
+        assert_eq!(codes(Method::ALL.iter().map(|c| serde_json::to_value(c).unwrap()).collect()), ["psd", "ml"]);
+        assert_eq!(
+            codes(MethodReason::ALL.iter().map(|c| serde_json::to_value(c).unwrap()).collect()),
+            ["psd_determined", "ml_where_psd_not", "none_determined"]
+        );
     }
 }

@@ -106,6 +106,15 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// The JSON spelling.
+    pub fn code(self) -> &'static str {
+        match self {
+            Kind::Gm1 => "gm1",
+            Kind::Gm1White => "gm1_white",
+            Kind::Gm2 => "gm2",
+            Kind::Gm2White => "gm2_white",
+        }
+    }
     pub fn n_params(self) -> usize {
         match self {
             Kind::Gm1 => 2,
@@ -300,6 +309,9 @@ pub struct RawFit {
     pub evaluations: usize,
     /// Index in θ of a parameter held at a bound.
     pub at_bound: Option<usize>,
+    /// β left the band and the refit with β held at the bound failed: this is the unbounded
+    /// fit ([`held_at_bound`]).
+    pub bound_refit_failed: bool,
 }
 
 /// Fits `kind` from the start `theta0`; None when no finite residuals.
@@ -365,6 +377,7 @@ pub fn fit_with(kind: Kind, bins: &FitBins, dt: f64, theta0: &[f64], fixed: Opti
         converged: report.termination.was_successful(),
         evaluations: report.number_of_evaluations,
         at_bound: fixed.map(|f| f.0),
+        bound_refit_failed: false,
     })
 }
 
@@ -411,20 +424,25 @@ pub fn fit_kind(kind: Kind, bins: &FitBins, dt: f64, variance: f64) -> Option<Ra
             let (lo, hi) = gm1_beta_bounds(bins, dt);
             let b = r.theta[1].exp();
             let bound = if b < lo { Some(lo) } else if b > hi { Some(hi) } else { None };
-            match bound {
-                Some(v) => {
-                    let mut t = r.theta.clone();
-                    t[1] = v.ln();
-                    fit_with(kind, bins, dt, &t, Some((1, v.ln()))).or(Some(r))
-                }
-                None => Some(r),
-            }
+            Some(match bound {
+                Some(v) => held_at_bound(r, v, |t| fit_with(kind, bins, dt, t, Some((1, v.ln())))),
+                None => r,
+            })
         }
         Kind::Gm2 | Kind::Gm2White => {
             let g1 = fit_kind(if kind.white() { Kind::Gm1White } else { Kind::Gm1 }, bins, dt, variance)?;
             fit_gm2_from(kind, bins, dt, &g1)
         }
     }
+}
+
+/// A first-order fit `r` whose β left the band, refitted by `refit` from θ with β at the bound
+/// `v`; when the refit fails, `r` itself marked `bound_refit_failed` (which [`fit_bins`] warns
+/// about and the PSD fit's rule in [`crate::analyze`] rejects): never silently the unbounded fit.
+fn held_at_bound(r: RawFit, v: f64, refit: impl FnOnce(&[f64]) -> Option<RawFit>) -> RawFit {
+    let mut t = r.theta.clone();
+    t[1] = v.ln();
+    refit(&t).unwrap_or(RawFit { bound_refit_failed: true, ..r })
 }
 
 /// The second-order fit started from a first-order one (of the same white-floor choice): the
@@ -470,6 +488,10 @@ pub struct Gm1Fit {
     /// β at least twice the lowest frequency fitted: the flat part below β is in the data.
     pub plateau_seen: bool,
     pub time_constant_s: f64,
+    /// Correlation time (the first lag where the autocorrelation is 1/e: 1/β) and its standard
+    /// error, as every model reports it ([`crate::ml::sigma_tau_se`]).
+    pub tau_e_s: f64,
+    pub tau_e_s_se: f64,
     /// S(ω) = psd_numerator/(ω² + psd_pole²): 2σ²β and β² (Table 1's first-order row).
     pub psd_numerator: f64,
     pub psd_beta_sq: f64,
@@ -515,8 +537,14 @@ pub struct Gm2Fit {
     pub with_white: bool,
     /// Real poles ω_n(ζ ± √(ζ² − 1)) when ζ ≥ 1 (overdamped), rad/s.
     pub poles_rad_s: Option<[f64; 2]>,
-    /// Standard deviation of the second-order part, √(b²/(4ζω_n³) + a²/(4ζω_n)).
+    /// Standard deviation of the second-order part, √(b²/(4ζω_n³) + a²/(4ζω_n)), with its
+    /// standard error (delta method).
     pub sigma_m: f64,
+    pub sigma_m_se: f64,
+    /// Correlation time: the first lag where the second-order part's autocorrelation is 1/e
+    /// ([`crate::ml::sigma_tau_se`]), with its standard error.
+    pub tau_e_s: f64,
+    pub tau_e_s_se: f64,
     /// S(ω) = (a²ω² + b²)/(ω⁴ + 2ω_n²(2ζ² − 1)ω² + ω_n⁴): [a², b², 2ω_n²(2ζ² − 1), ω_n⁴].
     pub psd_coefficients: [f64; 4],
     /// G(s) = (a s + b)/(s² + 2ζω_n s + ω_n²): [a, b, 2ζω_n, ω_n²].
@@ -537,6 +565,7 @@ pub fn gm1_from(r: &RawFit, dt_model_s: f64) -> Gm1Fit {
     let (s, b) = (r.theta[0].exp(), r.theta[1].exp());
     let (w, wse) = if r.kind.white() { (r.theta[2].exp(), r.theta[2].exp() * se_of(&r.cov, p, 2)) } else { (0.0, 0.0) };
     let psi = (-b * dt_model_s).exp();
+    let [_, (tau_e_s, tau_se)] = crate::ml::sigma_tau_se(r.kind, &r.theta, &r.cov);
     Gm1Fit {
         sigma_m: s,
         beta_per_s: b,
@@ -548,6 +577,8 @@ pub fn gm1_from(r: &RawFit, dt_model_s: f64) -> Gm1Fit {
         beta_at_bound: r.at_bound == Some(1),
         plateau_seen: true,
         time_constant_s: 1.0 / b,
+        tau_e_s,
+        tau_e_s_se: if r.at_bound == Some(1) { f64::NAN } else { tau_se },
         psd_numerator: 2.0 * s * s * b,
         psd_beta_sq: b * b,
         tf_gain: (2.0 * s * s * b).sqrt(),
@@ -570,6 +601,7 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
         let q = (z * z - 1.0).sqrt();
         [wn * (z - q), wn * (z + q)]
     });
+    let [(sigma_m, sigma_m_se), (tau_e_s, tau_e_s_se)] = crate::ml::sigma_tau_se(r.kind, &r.theta, &r.cov);
     Gm2Fit {
         a,
         b,
@@ -583,7 +615,10 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
         white_m_se: wse,
         with_white: r.kind.white(),
         poles_rad_s: poles,
-        sigma_m: (b * b / (4.0 * z * wn.powi(3)) + a * a / (4.0 * z * wn)).sqrt(),
+        sigma_m,
+        sigma_m_se,
+        tau_e_s,
+        tau_e_s_se,
         psd_coefficients: [a * a, b * b, 2.0 * wn * wn * (2.0 * z * z - 1.0), wn.powi(4)],
         tf_coefficients: [a, b, 2.0 * z * wn, wn * wn],
         stats: stats(r),
@@ -733,6 +768,12 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         let mut f = gm1_from(r, dt_model);
         if !r.converged {
             warnings.push(Warning::about(Gm1, W::NoConvergence, "the least-squares search did not converge"));
+        }
+        if r.bound_refit_failed {
+            warnings.push(Warning::about(Gm1, W::BoundRefitFailed, format!(
+                "β = {:.3e} /s left the band the bins cover and the refit with β held at its bound failed: the unbounded fit is shown, β is not identified",
+                f.beta_per_s
+            )));
         }
         if r.at_bound == Some(1) {
             let (lo, _) = gm1_beta_bounds(&out.bins, dt);
@@ -960,6 +1001,21 @@ pub fn curve(r: &RawFit, dt: f64, omega: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_failed_refit_at_the_bound_is_marked_not_silently_the_unbounded_fit() {
+        let r = RawFit { kind: Kind::Gm1, theta: vec![1.0, -20.0], cov: vec![0.0; 4], chi2: 5.0, n_bins: 20, aicc: 9.0, converged: true, evaluations: 10, at_bound: None, bound_refit_failed: false };
+        let lo = 1e-4f64;
+        // The refit starts from θ with β at the bound.
+        let failed = held_at_bound(r.clone(), lo, |t| {
+            assert_eq!(t, [1.0, lo.ln()]);
+            None
+        });
+        assert!(failed.bound_refit_failed);
+        assert_eq!((failed.theta.clone(), failed.at_bound), (r.theta.clone(), None));
+        let held = RawFit { theta: vec![1.2, lo.ln()], at_bound: Some(1), ..r.clone() };
+        assert_eq!(held_at_bound(r, lo, |_| Some(held.clone())), held);
+    }
 
     #[test]
     fn model_choice_is_auto_or_a_model_code() {

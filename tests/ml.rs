@@ -7,7 +7,7 @@ mod ml_common;
 
 use gpsnoise::fit::{Kind, ModelChoice};
 use gpsnoise::ml::{self, MlFit, MlModel, MlOptions, Order};
-use gpsnoise::codes::WarningCode;
+use gpsnoise::codes::{Method, MethodReason, WarningCode};
 use gpsnoise::model::{AxisModel, ModelKind};
 use gpsnoise::sim;
 use ml_common::{gappy, gm2_model};
@@ -245,6 +245,13 @@ fn issue_held_back_case_second_order_recovered_where_the_psd_fit_loses_beta() {
     let (lo, _) = gpsnoise::fit::gm1_beta_bounds(&r.fit.bins, 1.0);
     println!("PSD fit: gm1 σ {:.1} m, β {:.2e} /s (band from {lo:.2e}), at bound {}, plateau seen {}", g.sigma_m, g.beta_per_s, g.beta_at_bound, g.plateau_seen);
     assert!((g.beta_at_bound || g.beta_per_s < lo) && !g.plateau_seen);
+    // Below the bound only when the held refit failed, and then it says so.
+    let refit_failed = r.fit.warnings.iter().any(|w| w.code == WarningCode::BoundRefitFailed);
+    assert_eq!(refit_failed, !g.beta_at_bound, "{:?}", r.fit.warnings);
+    // So analyze's rule takes the ML fit's model, and ML beside the PSD fit is this record's.
+    println!("method used: {:?}", r.method_used);
+    assert_eq!((r.method_used.method, r.method_used.why.code), (Some(Method::Ml), MethodReason::MlWherePsdNot));
+    assert_eq!(r.method_used.kind, Some(m.kind));
     // The PSD fit's models (and the truth) as starting points change nothing: the automatic
     // starts found the maximum.
     let g2 = r.fit.gm2.as_ref().unwrap();
@@ -265,7 +272,7 @@ fn without_gaps_ml_and_psd_first_order_estimates_agree() {
     let f = fit(&x, ModelChoice::Only(ModelKind::Gm1), Some(false));
     let m = f.model(Kind::Gm1).unwrap();
     let (b_ml, b_ml_se) = gm1_beta(m);
-    let o = gpsnoise::analyze::FitSeriesOptions { fit: gpsnoise::fit::FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(false), ..Default::default() }, ..Default::default() };
+    let o = gpsnoise::analyze::FitSeriesOptions { fit: gpsnoise::fit::FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(false), ..Default::default() }, ml: false, ..Default::default() };
     let r = gpsnoise::analyze::fit_series(&x, 1.0, &o).unwrap();
     let g = r.fit.gm1.as_ref().unwrap();
     println!("ML σ {:.3} ± {:.3}, β {:.5} ± {:.5}; PSD σ {:.3} ± {:.3}, β {:.5} ± {:.5}", m.sigma_m, m.sigma_m_se, b_ml, b_ml_se, g.sigma_m, g.sigma_m_se, g.beta_per_s, g.beta_per_s_se);
@@ -274,6 +281,37 @@ fn without_gaps_ml_and_psd_first_order_estimates_agree() {
     assert!((m.sigma_m - g.sigma_m).abs() < 3.0 * m.sigma_m_se.hypot(g.sigma_m_se));
     // Both against the truth too.
     assert!((b_ml - beta).abs() < 3.0 * b_ml_se && (m.sigma_m - sigma).abs() < 3.0 * m.sigma_m_se);
+}
+
+/// The issue's test through `analyze`: a simulated log without gaps (all four models fitted on
+/// each axis, each side choosing its own) gives PSD and ML selected models whose σ and τ_e
+/// agree within three combined standard errors, raises no disagreement, and uses the PSD fit.
+#[test]
+fn without_gaps_analyze_gives_ml_and_psd_that_agree() {
+    let o = sim::SimOptions {
+        hours: 8.0,
+        north: AxisModel::gm1(3.0, 0.01),
+        east: AxisModel::Gm1 { sigma_m: 2.0, beta_per_s: 0.02, white_m: 0.2 },
+        up: AxisModel::gm1(6.0, 0.005),
+        ..Default::default()
+    };
+    let (bytes, _) = sim::simulate(&o);
+    let a = serde_json::to_value(gpsnoise::analyze::analyze(&bytes, &Default::default())).unwrap();
+    for axis in ["north", "east", "up"] {
+        let f = &a["fits"][axis];
+        let (psd, ml) = (&f[f["selected"].as_str().unwrap()], &f["ml"][f["ml"]["selected"].as_str().unwrap()]);
+        assert_eq!(ml["kind"], f["ml"]["selected_kind"]);
+        for q in ["sigma_m", "tau_e_s"] {
+            let v = |m: &Value, k: &str| m[k].as_f64().unwrap();
+            let (d, se) = ((v(psd, q) - v(ml, q)).abs(), v(psd, &format!("{q}_se")).hypot(v(ml, &format!("{q}_se"))));
+            println!("{axis} {q}: PSD {} ML {} ({}): |Δ| = {:.2} combined se", v(psd, q), v(ml, q), ml["kind"], d / se);
+            assert!(d < 3.0 * se, "{axis} {q}");
+        }
+        assert!(!f["warnings"].as_array().unwrap().iter().any(|w| w["code"] == "psd_ml_disagree"), "{axis}: {}", f["warnings"]);
+        assert_eq!((f["method_used"]["method"].as_str(), f["method_used"]["why"]["code"].as_str()), (Some("psd"), Some("psd_determined")), "{axis}");
+        // Its curve on the PSD chart's grid.
+        assert_eq!(f["curves"]["ml"].as_array().unwrap().len(), f["curves"]["omega_rad_s"].as_array().unwrap().len());
+    }
 }
 
 #[test]

@@ -59,10 +59,10 @@ use serde::{Deserialize, Serialize};
 use super::step::Gauss;
 use super::{smoother, AxisModel};
 use crate::analyze::{self, AnalyzeOptions};
-use crate::codes::{Warning, WarningCode as W};
-use crate::fit::{FitOptions, Gm1Fit};
+use crate::codes::{Method, Warning, WarningCode as W};
+use crate::fit::FitOptions;
 use crate::grid::{self, AxisGrid};
-use crate::model::{Gm1, ModelKind, TABLE2};
+use crate::model::{AxisModel as ErrorModel, Gm1, ModelKind, TABLE2};
 use crate::psd::PsdOptions;
 use crate::series::{Axis, Series, Summary};
 
@@ -164,8 +164,11 @@ impl FilterLogOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(into = "&'static str")]
 pub enum ModelSource {
-    /// From the log's identification.
+    /// From the log's identification, the PSD fit.
     Identified,
+    /// From the log's identification, maximum likelihood (where the PSD fit's β is not
+    /// determined: `analyze::MethodUsed`).
+    Ml,
     /// From the options.
     Given,
     /// The paper's fallback, [`TABLE2`].
@@ -176,6 +179,7 @@ impl ModelSource {
     pub fn code(self) -> &'static str {
         match self {
             ModelSource::Identified => "identified",
+            ModelSource::Ml => "ml",
             ModelSource::Given => "given",
             ModelSource::Table2 => "table2",
         }
@@ -264,29 +268,6 @@ pub struct FilterLog {
 const AXES: [Axis; 3] = [Axis::North, Axis::East, Axis::Up];
 const VEL: [Axis; 3] = [Axis::VelNorth, Axis::VelEast, Axis::VelUp];
 
-/// Why an identified first-order fit is not used (None: usable).
-fn flagged(g: &Gm1Fit, dt: f64) -> Option<String> {
-    if !g.stats.converged {
-        return Some("the first-order fit did not converge".into());
-    }
-    if !(g.sigma_m.is_finite() && g.sigma_m > 0.0 && g.beta_per_s.is_finite() && g.beta_per_s > 0.0) {
-        return Some(format!("the first-order fit is degenerate (σ = {}, β = {})", g.sigma_m, g.beta_per_s));
-    }
-    if g.beta_per_s > 0.5 * std::f64::consts::PI / dt {
-        return Some(format!("β = {:.3e} /s is near the Nyquist frequency: no correlated error resolved", g.beta_per_s));
-    }
-    if !g.plateau_seen {
-        return Some(format!("β = {:.3e} /s rests on the segment length (the flat part of the spectrum below it is hardly seen): not identified", g.beta_per_s));
-    }
-    if g.beta_at_bound {
-        return Some(format!("β is held at a bound of the band the spectrum covers ({:.3e} /s): not identified", g.beta_per_s));
-    }
-    if !(g.beta_per_s_se / g.beta_per_s < 0.5) {
-        return Some(format!("β's standard error is {:.0} % of β: not determined", 100.0 * g.beta_per_s_se / g.beta_per_s));
-    }
-    None
-}
-
 /// Reads, identifies (where the options give no model) and filters every axis of a log.
 pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
     let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums };
@@ -314,48 +295,56 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
     let has_vel = |i: usize| s.column(VEL[i]).iter().any(|v| v.is_finite());
     let need = present.iter().any(|&i| o.models.get(i).is_none() || (has_vel(i) && o.vel_sigma_mps.get(i).is_none()));
     let analysis = need.then(|| {
-        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed };
+        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed, ml: true };
         analyze::analyze_series(out.summary.clone(), s, &ao)
     });
     for &i in &present {
         let name = AXES[i].name();
         let mut warnings = Vec::new();
         // The axis on its own grid (an axis may be sampled more slowly than the log, e.g. 1 Hz
-        // heights in a 10 Hz log): its interval sets the Nyquist limit an identified β is held
-        // to, and the filter's step.
+        // heights in a 10 Hz log), the grid analyze identified it on: its interval is the
+        // filter's step.
         let on_grid = grid::axis_on_grid(&out.summary, s, AXES[i]);
-        let dt_own = on_grid.as_ref().map_or(dt, |g| g.dt_s);
         let (sigma_m, beta_per_s, source) = match o.models.get(i) {
             Some(m) => (m.sigma_m, m.beta_per_s, ModelSource::Given),
             None => {
                 let a = analysis.as_ref().expect("identified");
                 let why = match (a.fits.get(name), a.errors.get(name)) {
-                    (Some(f), _) => match &f.fit.gm1 {
-                        Some(g) => match flagged(g, dt_own) {
-                            None => {
-                                if f.fit.selected == Some(ModelKind::Gm2) {
-                                    warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
+                    // The axis' model by analyze's one rule (`method_used`); a second order falls
+                    // back to that method's first-order fit.
+                    (Some(f), _) => match f.model_used() {
+                        Some((method, m)) => {
+                            let (g1, source) = match method {
+                                Method::Psd => (f.fit.gm1.as_ref().map(|g| ErrorModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }), ModelSource::Identified),
+                                Method::Ml => (f.ml.as_ref().and_then(|ml| ml.gm1.as_ref()).map(|g| g.axis_model()), ModelSource::Ml),
+                            };
+                            match g1 {
+                                Some(ErrorModel::Gm1 { sigma_m, beta_per_s, white_m }) => {
+                                    if m.kind() == ModelKind::Gm2 {
+                                        warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
+                                    }
+                                    if white_m > 0.0 {
+                                        warnings.push(Warning::new(W::WhiteFloorLeftOut, format!(
+                                            "the fit has a white-noise floor of {white_m:.3} m, which the filter's model leaves out (it takes p + e as measured exactly)"
+                                        )));
+                                    }
+                                    if method == Method::Psd {
+                                        warnings.extend(
+                                            f.fit.warnings.iter().filter(|w| w.model == Some(ModelKind::Gm1)).map(|w| Warning { message: format!("identification: {}", w.message), ..w.clone() }),
+                                        );
+                                    }
+                                    Ok((sigma_m, beta_per_s, source))
                                 }
-                                if g.with_white && g.white_m > 0.0 {
-                                    warnings.push(Warning::new(W::WhiteFloorLeftOut, format!(
-                                        "the fit has a white-noise floor of {:.3} m, which the filter's model leaves out (it takes p + e as measured exactly)",
-                                        g.white_m
-                                    )));
-                                }
-                                warnings.extend(
-                                    f.fit.warnings.iter().filter(|w| w.model == Some(ModelKind::Gm1)).map(|w| Warning { message: format!("identification: {}", w.message), ..w.clone() }),
-                                );
-                                Ok((g.sigma_m, g.beta_per_s))
+                                _ => Err("no first-order fit".into()),
                             }
-                            Some(why) => Err(why),
-                        },
-                        None => Err("no first-order fit".into()),
+                        }
+                        None => Err(f.method_used.why.message.clone()),
                     },
                     (None, Some(e)) => Err(e.clone()),
                     (None, None) => Err("not identified".into()),
                 };
                 match why {
-                    Ok((s, b)) => (s, b, ModelSource::Identified),
+                    Ok(v) => v,
                     Err(why) => {
                         let Gm1 { sigma_m: s, beta_per_s: b } = TABLE2.axes()[i];
                         warnings.push(Warning::new(

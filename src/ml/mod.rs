@@ -218,6 +218,26 @@ pub struct MlModel {
     pub cov: Vec<f64>,
 }
 
+impl MlModel {
+    /// The fitted model (its white floor included).
+    pub fn axis_model(&self) -> AxisModel {
+        match self.order {
+            Order::Gm1 { beta_per_s, .. } => AxisModel::Gm1 { sigma_m: self.sigma_m, beta_per_s, white_m: self.white_m },
+            Order::Gm2 { a, b, zeta, omega_n_rad_s, .. } => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m: self.white_m },
+        }
+    }
+}
+
+/// σ and τ_e (module docs) of the model θ of `kind` (fit.rs's log-parameters, which the PSD fit
+/// shares) with their delta-method standard errors from Cov θ (`cov`, row-major; NaN in it
+/// gives NaN): `[(σ, se), (τ_e, se)]`, so that the PSD fit's models report what ML's do.
+pub fn sigma_tau_se(kind: Kind, theta: &[f64], cov: &[f64]) -> [(f64, f64); 2] {
+    let sigma = |t: &[f64]| model::ln_sigma(kind, t).exp();
+    let tau = |t: &[f64]| model::tau_e(kind, t);
+    let se = |g: &dyn Fn(&[f64]) -> f64| delta_sd(&gradient(g, theta, 1e-5), cov);
+    [(sigma(theta), se(&sigma)), (tau(theta), se(&tau))]
+}
+
 /// The maximum-likelihood fits of one record.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MlFit {
@@ -237,6 +257,15 @@ impl MlFit {
     }
     pub fn selected_model(&self) -> Option<&MlModel> {
         self.selected.and_then(|k| self.model(k))
+    }
+    /// The model of one order, with or without a white floor: the selected one when it is of
+    /// this order, else the one the selection's AICc rule prefers among this order's.
+    pub fn preferred(&self, order: ModelKind) -> Option<&MlModel> {
+        if let Some(m) = self.selected_model().filter(|m| m.kind.model() == order) {
+            return Some(m);
+        }
+        let pool: Vec<&MlModel> = self.models.iter().filter(|m| m.kind.model() == order).collect();
+        preferred(pool.iter().copied(), lowest_aicc(&pool)?)
     }
 }
 
@@ -276,9 +305,8 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
     let tiers: [&dyn Fn(&MlModel) -> bool; 3] = [&|m| has_errors(m) && m.sigma_m_se < 0.5 * m.sigma_m && m.tau_e_s_se < 0.5 * m.tau_e_s, &has_errors, &|_| true];
     for (t, ok) in tiers.iter().enumerate() {
         let pool: Vec<&MlModel> = out.models.iter().filter(|m| ok(m)).collect();
-        let Some(best) = pool.iter().map(|m| m.aicc).min_by(f64::total_cmp) else { continue };
-        // The fewest parameters within 2 of the lowest AICc.
-        out.selected = pool.iter().filter(|m| m.aicc <= best + 2.0).min_by(|a, b| a.n_params.cmp(&b.n_params).then(a.aicc.total_cmp(&b.aicc))).map(|m| m.kind);
+        let Some(best) = lowest_aicc(&pool) else { continue };
+        out.selected = preferred(pool.into_iter(), best).map(|m| m.kind);
         if t > 0 {
             out.warnings.push(Warning::new(
                 WarningCode::NoDeterminedModel,
@@ -288,6 +316,16 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
         break;
     }
     out
+}
+
+fn lowest_aicc(pool: &[&MlModel]) -> Option<f64> {
+    pool.iter().map(|m| m.aicc).min_by(f64::total_cmp)
+}
+
+/// The fewest parameters within 2 of the lowest AICc `best` (a difference below 2 is no
+/// evidence).
+fn preferred<'a>(pool: impl Iterator<Item = &'a MlModel>, best: f64) -> Option<&'a MlModel> {
+    pool.filter(|m| m.aicc <= best + 2.0).min_by(|a, b| a.n_params.cmp(&b.n_params).then(a.aicc.total_cmp(&b.aicc)))
 }
 
 fn has_errors(m: &MlModel) -> bool {

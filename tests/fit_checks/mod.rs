@@ -47,7 +47,7 @@ pub fn gm1_recovered_with_honest_errors(seeds: u64) {
             let x = sim::series(m, dt, n, 1000 + seed);
             // Through fit_series: the automatic segment length, lengthened while the plateau
             // below β is hardly seen.
-            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(white > 0.0), ..Default::default() }, ..Default::default() };
+            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(white > 0.0), ..Default::default() }, ml: false, ..Default::default() };
             let f = gpsnoise::analyze::fit_series(&x, dt, &o).unwrap().fit;
             let g = f.gm1.expect("gm1 fit");
             s.push((g.sigma_m, g.sigma_m_se));

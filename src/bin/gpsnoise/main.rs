@@ -50,12 +50,18 @@ USAGE:
   gpsnoise plan --figure [--eps-r R] [--at zero|peak]
       The curves of the paper's Fig. 1 (a)–(d) as JSON.
   gpsnoise fit --series FILE.csv --dt SECONDS | FILE.nmea --axis A [--model gm1|gm2|auto]
-               [--white yes|no|auto] [--dt-model S] [--omega-max W] [PSD options] [--json]
+               [--white yes|no|auto] [--dt-model S] [--omega-max W] [--method psd|ml|both]
+               [PSD options] [--json]
       First- and second-order Gauss–Markov fits to the series' PSD (sampled spectra, log bins,
-      Levenberg–Marquardt) with standard errors, model choice and warnings.
-  gpsnoise analyze FILE.nmea [--seed S] [--reference LAT,LON,H] [PSD and fit options] [--json]
+      Levenberg–Marquardt) with standard errors, model choice and warnings, and beside them
+      exact maximum likelihood on the same grid (gaps kept) with the method used. --method
+      (default both, so that the disagreement warning can be made): psd skips ML; ml prints
+      ML's table alone (the PSD fit is still made: its models start the ML search, and JSON
+      holds both).
+  gpsnoise analyze FILE.nmea [--seed S] [--reference LAT,LON,H] [PSD and fit options] [--no-ml] [--json]
       Summary, spectra and fits of every position axis (Table 1/2 forms, Bode diagram, a seeded
-      simulation of the model against the data) and the velocity noise's flatness.
+      simulation of the model against the data), ML beside the PSD fit with the method used
+      (--no-ml skips ML, for speed), and the velocity noise's flatness.
   gpsnoise kf --method hybrid|bryson-henrikson|augmented|naive --dt S --q Q --d D --v V --psi PSI
               [--x0 p,v,a] [--p0 pp,vv,aa] [--eps E] [--input FILE.csv]
       Filter one axis: reads z_pos,z_vel per step (CSV, header optional; stdin without --input)

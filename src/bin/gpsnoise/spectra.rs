@@ -451,12 +451,48 @@ fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> st
     Ok(())
 }
 
+/// PSD and ML side by side for one axis: per order the PSD fit and ML's preferred variant (the
+/// selected ones marked *), σ, white, τ_e with standard errors; then the method used and why.
+fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Option<&gpsnoise::analyze::MlAxis>, mu: &gpsnoise::analyze::MethodUsed, psd_rows: bool) -> std::io::Result<()> {
+    use gpsnoise::fit::Kind;
+    use gpsnoise::model::ModelKind;
+    writeln!(out, "{name}: PSD fit and maximum likelihood")?;
+    writeln!(out, "  {:<4} {:<10} {:<24} {:<24} {:<24}", "", "kind", "σ (m)", "white (m)", "τ_e (s)")?;
+    let row = |out: &mut dyn Write, who: &str, kind: Kind, selected: bool, v: [(f64, f64); 3]| {
+        let mark = if selected { "*" } else { " " };
+        let white = if kind.white() { se(v[1].0, v[1].1) } else { "–".into() };
+        writeln!(out, "  {who:<4} {:<10} {:<24} {white:<24} {:<24}", format!("{}{mark}", kind.code()), se(v[0].0, v[0].1), se(v[2].0, v[2].1))
+    };
+    let white = |w: bool, k: Kind, kw: Kind| if w { kw } else { k };
+    if psd_rows {
+        if let Some(g) = &f.gm1 {
+            row(out, "PSD", white(g.with_white, Kind::Gm1, Kind::Gm1White), f.selected == Some(ModelKind::Gm1), [(g.sigma_m, g.sigma_m_se), (g.white_m, g.white_m_se), (g.tau_e_s, g.tau_e_s_se)])?;
+        }
+        if let Some(g) = &f.gm2 {
+            row(out, "PSD", white(g.with_white, Kind::Gm2, Kind::Gm2White), f.selected == Some(ModelKind::Gm2), [(g.sigma_m, g.sigma_m_se), (g.white_m, g.white_m_se), (g.tau_e_s, g.tau_e_s_se)])?;
+        }
+    }
+    match ml {
+        Some(ml) => {
+            for m in [&ml.gm1, &ml.gm2].into_iter().flatten() {
+                row(out, "ML", m.kind, ml.selected_kind == Some(m.kind), [(m.sigma_m, m.sigma_m_se), (m.white_m, m.white_m_se), (m.tau_e_s, m.tau_e_s_se)])?;
+            }
+            for w in ml.warnings.iter().chain(ml.models.iter().filter(|m| [&ml.gm1, &ml.gm2].iter().any(|p| p.as_ref().is_some_and(|p| p.kind == m.kind))).flat_map(|m| &m.warnings)) {
+                writeln!(out, "  ML warning: {}", w.message)?;
+            }
+        }
+        None => writeln!(out, "  ML not run")?,
+    }
+    let method = mu.method.map_or("none", |m| m.code());
+    writeln!(out, "  method used: {method}{} ({}: {})", mu.kind.map_or(String::new(), |k| format!(" {}", k.code())), mu.why.code.code(), mu.why.message)
+}
+
 pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
     let mut po = psd::PsdOptions::default();
     let mut fo = gpsnoise::fit::FitOptions::default();
-    let mut json = false;
+    let (mut json, mut ml, mut psd_text) = (false, true, true);
     while let Some(arg) = next(&mut p)? {
         if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
@@ -466,19 +502,33 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
             n if psd_option(n, &mut p, &mut po)? => {}
             n if fit_option(n, &mut p, &mut fo)? => {}
             "json" => json = true,
+            "method" => {
+                (ml, psd_text) = match value(&mut p)?.as_str() {
+                    "both" => (true, true),
+                    "psd" => (false, true),
+                    "ml" => (true, false),
+                    v => return Err(format!("--method wants psd, ml or both, got {v:?}")),
+                }
+            }
             _ => return Err(unexpected(arg)),
         }
     }
     let file = file.ok_or("fit: --series FILE.csv (or FILE.nmea --axis A) missing")?;
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
-    let r = gpsnoise::analyze::fit_series(&input.x, input.dt_s, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo }).map_err(|e| format!("{}: {e}", input.what))?;
+    let r = gpsnoise::analyze::fit_series(&input.x, input.dt_s, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo, ml }).map_err(|e| format!("{}: {e}", input.what))?;
     write_out(|out| {
         if json {
             serde_json::to_writer(&mut *out, &r)?;
             writeln!(out)
         } else {
-            fit_text(out, &input.what, &r.fit)
+            if psd_text {
+                fit_text(out, &input.what, &r.fit)?;
+            }
+            if ml {
+                ml_text(out, &input.what, &r.fit, r.ml.as_ref(), &r.method_used, psd_text)?;
+            }
+            Ok(())
         }
     })?;
     Ok(ExitCode::SUCCESS)
@@ -493,6 +543,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
             Arg::Value(v) if file.is_none() => file = Some(v.clone()),
             Arg::Long(n) if n == "json" => json = true,
             Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
+            Arg::Long(n) if n == "no-ml" => o.ml = false,
             Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
             Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
@@ -515,6 +566,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         writeln!(out, "{}: {} fixed epochs, interval {} s", file.to_string_lossy(), a.summary.fixed_epochs, a.dt_s.map_or("–".into(), |d| d.to_string()))?;
         for (name, ax) in &a.fits {
             fit_text(out, name, &ax.fit)?;
+            ml_text(out, name, &ax.fit, ax.ml.as_ref(), &ax.method_used, true)?;
         }
         for (name, v) in &a.velocity_noise {
             writeln!(
