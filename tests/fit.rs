@@ -34,3 +34,9 @@ fn untrustworthy_fits_are_flagged() {
 fn fit_matches_curve_fit() {
     c::fit_matches_curve_fit();
 }
+
+#[test]
+fn ml_in_analyze_equals_the_stored_native_output() {
+    let a = gpsnoise::analyze::analyze(include_bytes!("data/logs/sim_10hz_rmc_1hz_gga.nmea"), &Default::default());
+    c::ml_in_analyze_equals_the_native_build(&serde_json::to_value(a).unwrap());
+}

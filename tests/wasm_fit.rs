@@ -95,4 +95,17 @@ fn binding_simulate_beside_equals_the_core_on_the_mixed_rate_log() {
     assert!(gpsnoise::wasm::simulate_beside(none, &[1.0; 10], 1.0, 0).unwrap().is_null(), "no model selected: null");
     let bad = js_sys::JSON::parse(r#"{"selected": "gm1", "gm1": {"sigma_m": 1, "beta_per_s": -1}}"#).unwrap();
     assert!(gpsnoise::wasm::simulate_beside(bad, &[1.0; 10], 1.0, 0).is_err(), "a bad model is an error");
+    // ML beside the PSD fit arrives through the binding, equal to the core in this build and
+    // to the native build's within the search's tolerance (fit_checks).
+    let got: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&a_js).unwrap())).unwrap();
+    let want = serde_json::to_value(&a).unwrap();
+    for axis in ["north", "east", "up"] {
+        assert_eq!(got["fits"][axis]["ml"], want["fits"][axis]["ml"], "{axis}: ML through the binding");
+        assert_eq!(got["fits"][axis]["method_used"], want["fits"][axis]["method_used"], "{axis}: the method used");
+        assert_eq!(got["fits"][axis]["curves"]["ml"], want["fits"][axis]["curves"]["ml"], "{axis}: ML's curve");
+    }
+    c::ml_in_analyze_equals_the_native_build(&got);
+    let off = gpsnoise::wasm::analyze(bytes, js_sys::JSON::parse(r#"{"ml": false}"#).unwrap()).unwrap();
+    let off: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&off).unwrap())).unwrap();
+    assert!(off["fits"]["north"]["ml"].is_null(), "ml: false skips ML");
 }

@@ -233,3 +233,28 @@ pub fn fit_matches_curve_fit() {
     assert!((fit::trigamma(1.0) / (pi2 / 6.0) - 1.0).abs() < 1e-11);
     assert!((fit::trigamma(0.5) / (pi2 / 2.0) - 1.0).abs() < 1e-11);
 }
+
+/// ML beside the PSD fit in `analyze` on the committed mixed-rate fixture against the native
+/// build's (tests/data/expected/ml/sim_10hz_rmc_1hz_gga.analyze_ml.json, the CLI's output): the
+/// same selected kind and method; the maximised ln L to 1e-9 relative; σ and τ_e and their
+/// standard errors within 1e-3 of a standard error. Not bit for bit, and not 1e-9 on the
+/// estimates: the search stops within 1e-4 in its log-parameters, and the native and the wasm
+/// build's sin/exp differ in the last bits, so the two searches stop at nearby points of a
+/// flat maximum (measured: up to 1e-8 relative on this fixture, 7e-6 on the 24 h sample).
+pub fn ml_in_analyze_equals_the_native_build(a: &serde_json::Value) {
+    let want: serde_json::Value = serde_json::from_str(include_str!("../data/expected/ml/sim_10hz_rmc_1hz_gga.analyze_ml.json")).unwrap();
+    for (axis, w) in want["fits"].as_object().unwrap() {
+        let f = &a["fits"][axis];
+        let ml = &f["ml"];
+        assert_eq!(ml["selected_kind"], w["selected_kind"], "{axis}");
+        assert_eq!(f["method_used"]["method"], w["method_used"], "{axis}");
+        let got = ml["models"].as_array().unwrap().iter().find(|m| m["kind"] == w["selected_kind"]).unwrap();
+        let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+        let (wm, l) = (&w["model"], v(&w["model"], "log_likelihood"));
+        assert!((v(got, "log_likelihood") - l).abs() <= 1e-9 * l.abs(), "{axis}: ln L {} vs {l}", v(got, "log_likelihood"));
+        for (k, se) in [("sigma_m", "sigma_m_se"), ("tau_e_s", "tau_e_s_se"), ("sigma_m_se", "sigma_m_se"), ("tau_e_s_se", "tau_e_s_se")] {
+            assert!((v(got, k) - v(wm, k)).abs() <= 1e-3 * v(wm, se), "{axis} {k}: {} vs {}", v(got, k), v(wm, k));
+        }
+        assert_eq!((&got["n_used"], &got["n_gaps"]), (&wm["n_used"], &wm["n_gaps"]), "{axis}");
+    }
+}

@@ -15,7 +15,7 @@ import { card, emptyState, selectField, numberField } from '../ui/widgets.js';
 import { formatInt, formatSci } from '../ui/format.js';
 import { countFinite } from '../charts/series.js';
 import { Computing } from '../ui/compute.js';
-import { AXES, renderParams, axisCard, renderVelocity } from './identify/tables.js';
+import { AXES, renderParams, renderMethods, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
 import { gridsText, segmentLengths } from './spectra/psd.js';
@@ -85,6 +85,7 @@ export function createIdentifyView(panel, ctx) {
 
     hosts = {
       table: h('div', { class: 'id-table' }),
+      methods: h('div', { class: 'id-table' }),
       axes: h('div', { class: 'id-axes' }),
       bode: h('div', { class: 'cards-2 even inner' }),
       velocity: h('div', {}),
@@ -99,6 +100,7 @@ export function createIdentifyView(panel, ctx) {
         h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, keyed.map(([k, l]) => [k, `${l.toLowerCase()} position`]))} \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
       card('Fit options', 'The spectrum is Welch\u2019s (Hann, 50 % overlap, mean removed per segment); longer segments resolve lower frequencies, which a small \u03b2 needs, at the cost of fewer segments to average.',
         els.form, els.formError, els.status),
+      card('PSD fit and maximum likelihood', 'Beside the paper\u2019s PSD fit, exact maximum likelihood of the same models on every sample of the same grid (gaps kept as gaps, the mean estimated inside the likelihood), each choosing its model by AICc. \u03c4_e, the lag where the autocorrelation falls to 1/e, compares models of either order. An axis uses the PSD fit when its \u03b2 is determined, else the ML model when that is determined.', hosts.methods),
       card('Parameters per axis (Table 2 form)', 'First-order model S(\u03c9) = 2\u03c3\u00b2\u03b2/(\u03c9\u00b2 + \u03b2\u00b2): \u03c3 and \u03b2 with their standard errors. The Cram\u00e9r\u2013Rao bound \u221a(2/(\u03b2T)) is the smallest sd(\u03b2\u0302)/\u03b2 any estimator reaches from a record of length T; a standard error far below it is not to be believed.',
         hosts.table, els.exports),
       hosts.axes,
@@ -171,6 +173,7 @@ export function createIdentifyView(panel, ctx) {
     // The axes the core analysed (or says why it could not).
     axes = AXES.filter(([k]) => data.fits?.[k] || data.errors?.[k]);
     renderParams(hosts.table, data, axes, usedOptions);
+    renderMethods(hosts.methods, data, axes);
     for (const [axis, label] of axes) hosts.axes.append(axisCard(data, axis, label, oneSided()));
     drawPsd();
     charts = [...simulationCharts(hosts.axes, data, axes), ...bodeCharts(hosts.bode, data, axes)];

@@ -13,7 +13,7 @@ import { chartTheme } from '../../ui/theme.js';
 import { XYChart, withAlpha } from '../../charts/xy-chart.js';
 import { TimeChart } from '../../charts/time-chart.js';
 import { prepareTimeSeries, f64 } from '../../charts/series.js';
-import { MODEL_NAME, sci } from './tables.js';
+import { KIND_NAME, MODEL_NAME, sci } from './tables.js';
 
 const TWO_PI = 2 * Math.PI;
 const Z95 = 1.96;
@@ -59,6 +59,11 @@ function psdTraces(axis, f, theme, one) {
       bandColor: withAlpha(color, selected ? 0.2 : 0.08),
     });
   }
+  const mlKind = f.ml?.selected_kind;
+  const ml = f64(c.ml);
+  if (mlKind && ml?.length) {
+    traces.push({ label: `maximum likelihood (${KIND_NAME[mlKind] || mlKind})`, group: 'ml', color: theme.text, style: 'dash', x: xs(cx), y: cut(ml.map((v) => k * v)) });
+  }
   return traces;
 }
 
@@ -86,8 +91,8 @@ export function psdCharts(root, data, axes, one) {
       yLabel: one ? 'P(f), one-sided (m\u00b2/Hz)' : 'S(\u03c9), two-sided (m\u00b2\u00b7s per rad/s)',
       formatX: (v) => `${formatSci(v, 4)} ${one ? 'Hz' : 'rad/s'}`, formatY: (v) => formatSci(v, 3),
       bandLabel: 'shaded: 95 % bands',
-      describe: `Log-log chart of the ${label.toLowerCase()} position error's power spectral density, log-binned with its 95 % band, and the fitted first- and second-order model spectra with their 95 % bands; the selected model is drawn bold.`,
-      note: `Points: the log-binned PSD (bias-corrected), shaded its 95 % band exp(y \u00b1 1.96 s); lines: the sampled model spectra fitted to them, shaded \u00b11.96 se of the fit. Bold: the selected model; dashed: the other.${traces.clipped ? ' Clipped to 10\u2074 beyond the binned PSD\u2019s range: a band (or curve) reaching the edge extends far beyond it (a parameter is not determined).' : ''}`,
+      describe: `Log-log chart of the ${label.toLowerCase()} position error's power spectral density, log-binned with its 95 % band, and the fitted first- and second-order model spectra with their 95 % bands; the selected model is drawn bold; the maximum-likelihood model's spectrum dashed.`,
+      note: `Points: the log-binned PSD (bias-corrected), shaded its 95 % band exp(y \u00b1 1.96 s); lines: the sampled model spectra fitted to them, shaded \u00b11.96 se of the fit. Bold: the selected model; dashed: the other, and the spectrum of the model maximum likelihood selected (fitted to the samples, not to these bins).${traces.clipped ? ' Clipped to 10\u2074 beyond the binned PSD\u2019s range: a band (or curve) reaching the edge extends far beyond it (a parameter is not determined).' : ''}`,
     }));
   }
   return out;

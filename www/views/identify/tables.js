@@ -76,6 +76,82 @@ export function renderParams(host, data, axes, usedOptions) {
   }
 }
 
+export const KIND_NAME = { gm1: 'GM1', gm1_white: 'GM1 + white', gm2: 'GM2', gm2_white: 'GM2 + white' };
+const METHOD_NAME = { psd: 'PSD fit', ml: 'maximum likelihood' };
+
+/** The selected PSD model of an axis' fit as ML's fields: { kind, sigma_m, …_se } or null. */
+function psdSelected(f) {
+  const g = f?.selected ? f[f.selected] : null;
+  return g ? { ...g, kind: g.with_white ? `${f.selected}_white` : f.selected } : null;
+}
+
+/** ML's selected model of an axis (fits[axis].ml.selected names the order, selected_kind the variant). */
+const mlSelected = (f) => (f?.ml?.selected ? f.ml[f.ml.selected] : null);
+
+/**
+ * PSD fit and maximum likelihood side by side: per axis the selected model of each (kind, σ, white
+ * floor, τ_e with standard errors) and the method the axis' model comes from (the core's
+ * method_used, the model the Filter view takes).
+ */
+export function renderMethods(host, data, axes) {
+  const rows = [];
+  const pm = (v, se, d = 4) => (fin(v) ? `${sci(v, d)}${fin(se) ? ` \u00b1 ${sci(se, 2)}` : ''}` : DASH);
+  for (const [axis, label] of axes) {
+    const f = data.fits?.[axis];
+    if (!f) continue;
+    const used = f.method_used?.method ?? null;
+    const th = h('th', { scope: 'row', attrs: { rowspan: '2' } }, h('span', { class: `key key-${axis}` }), ` ${label}`);
+    for (const [method, m] of [['psd', psdSelected(f)], ['ml', mlSelected(f)]]) {
+      const b = `${method}.${axis}`;
+      const isUsed = used === method;
+      const cells = [h('td', { text: METHOD_NAME[method] })];
+      if (!m) {
+        cells.push(h('td', { class: 'missing', attrs: { colspan: '4' }, dataset: { out: `${b}.kind`, value: '' }, text: method === 'ml' && !f.ml ? 'not run' : 'no model selected' }));
+      } else {
+        cells.push(
+          outCell(`${b}.kind`, m.kind, KIND_NAME[m.kind] || m.kind),
+          outCell(`${b}.sigma_m`, m.sigma_m, pm(m.sigma_m, m.sigma_m_se), { className: 'emph' }),
+          outCell(`${b}.white_m`, m.kind.endsWith('_white') ? m.white_m : 0, m.kind.endsWith('_white') ? pm(m.white_m, m.white_m_se, 3) : 'none'),
+          outCell(`${b}.tau_e_s`, m.tau_e_s, pm(m.tau_e_s, m.tau_e_s_se)));
+        // The standard errors as hooks of their own.
+        cells[2].dataset.se = String(m.sigma_m_se ?? '');
+        cells[4].dataset.se = String(m.tau_e_s_se ?? '');
+      }
+      cells.push(h('td', { class: isUsed ? 'id-used' : 'muted-num', dataset: method === 'psd' ? { out: `method.${axis}`, value: used ?? 'none' } : {}, text: isUsed ? '\u2714 used' : '' }));
+      rows.push(h('tr', { class: isUsed ? 'id-used-row' : null }, method === 'psd' ? th : null, ...cells));
+    }
+  }
+  const col = colHead;
+  host.append(dataTable({
+    className: 'spectra-table id-methods', caption: 'PSD fit and maximum likelihood, side by side: each one\u2019s selected model', first: 'Axis', cols: [
+      col('Method', 'The paper\u2019s PSD fit (log bins of Welch segments that never straddle a gap) or exact maximum likelihood (every sample, gaps as gaps)'),
+      col('Model', 'The selected model, with or without a white floor'),
+      col('\u03c3 (m)', 'Standard deviation of the correlated part, \u00b1 its standard error'),
+      col('White (m)', 'Standard deviation of the white floor, \u00b1 its standard error'),
+      col('\u03c4_e (s)', 'Correlation time: the first lag where the correlated part\u2019s autocorrelation falls to 1/e (1/\u03b2 for first order), \u00b1 its standard error'),
+      col('Used', 'The model the Filter view takes: the PSD fit when its \u03b2 is determined, else ML when it selected a determined model')],
+    rows }));
+}
+
+/** The method an axis' model comes from, stated with its reason (the core's method_used). */
+function methodBlock(axis, f) {
+  const mu = f.method_used || {};
+  const what = mu.method ? `${METHOD_NAME[mu.method]}, ${KIND_NAME[mu.kind] || mu.kind || 'no model'}` : 'none: neither method gives a determined model';
+  return h('div', { class: `id-method id-method-${mu.method ?? 'none'}`, attrs: { role: 'note' }, dataset: { out: `fit.${axis}.method_used`, value: mu.method ?? 'none', kind: mu.kind ?? '' } },
+    h('p', { class: 'id-method-title' }, 'Model used: ', h('strong', { text: what })),
+    h('p', { class: 'id-method-why', dataset: { out: `fit.${axis}.method_used.why`, value: mu.why?.code ?? '', code: mu.why?.code ?? '' }, text: mu.why?.message ?? '' }));
+}
+
+/** ML's own warnings (the fit's and its preferred models') as a list, or nothing. */
+function mlWarnings(axis, f) {
+  const ml = f.ml;
+  if (!ml) return null;
+  const kinds = new Set([ml.gm1?.kind, ml.gm2?.kind].filter(Boolean));
+  const list = [...(ml.warnings || []), ...(ml.models || []).filter((m) => kinds.has(m.kind)).flatMap((m) => m.warnings || [])];
+  if (!list.length) return null;
+  return h('ul', { class: 'id-ml-warnings' }, list.map((w, i) => warningItem(w, { out: `ml.${axis}.warnings.${i}`, prefix: 'ML' })));
+}
+
 function warningsBlock(axis, f) {
   const list = f?.warnings || [];
   if (!list.length) return h('p', { class: 'id-nowarn', text: 'No warnings: the fit is determined and its assumptions are not contradicted by the data.' });
@@ -101,6 +177,7 @@ export function axisCard(data, axis, label, oneSided) {
   const acfHost = h('div', { class: 'chart-host', dataset: { chart: `acf-${axis}` } });
   const tables = modelTables(axis, f);
   section.append(
+    methodBlock(axis, f),
     warningsBlock(axis, f),
     h('div', { class: 'cards-2 even inner id-axis-grid' },
       h('div', { class: 'chart-block' },
@@ -108,6 +185,7 @@ export function axisCard(data, axis, label, oneSided) {
         psdHost),
       h('div', { class: 'id-forms' }, tables.first),
       h('div', { class: 'id-forms' }, tables.second),
+      h('div', { class: 'id-forms' }, tables.ml, mlWarnings(axis, f)),
       h('div', { class: 'id-forms' }, tables.record)),
     h('h3', { class: 'subhead', text: 'The identified model simulated beside the data (Fig. 2d)' }),
     h('div', { class: 'cards-2 even inner' },
@@ -116,11 +194,9 @@ export function axisCard(data, axis, label, oneSided) {
   return section;
 }
 
-/** The first-order, second-order and record tables of one axis: { first, second, record }. */
-
-/** The first-order, second-order and record tables of one axis: { first, second, record }. */
+/** The first-order, second-order, maximum-likelihood and record tables of one axis. */
 function modelTables(axis, f) {
-  const out = { first: null, second: null, record: null };
+  const out = { first: null, second: null, ml: null, record: null };
   const g1 = f.gm1, g2 = f.gm2;
   const sel = (m) => (f.selected === m ? h('span', { class: 'badge badge-note id-badge', text: 'selected' }) : null);
   if (g1) {
@@ -166,12 +242,34 @@ function modelTables(axis, f) {
   }
   if (!g1) out.first = h('p', { class: 'missing', text: 'No first-order model could be fitted (see the warnings).' });
   if (!g2) out.second = h('p', { class: 'missing', text: 'No second-order model could be fitted (see the warnings).' });
+  out.ml = mlTable(axis, f);
   out.record = kvTable('id-kv', 'Record and spectrum', [
     kv('Record length T', outCell(`fit.${axis}.record_s`, f.record_s, `${formatSpan(f.record_s)}`)),
     kv('Segments \u00d7 length', h('td', { class: 'num', text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
     kv('Lowest frequency', h('td', { class: 'num', text: `${sci(f.spectrum?.resolution_rad_s)} rad/s` }), 'the resolution 2\u03c0/(segment length)'),
   ]);
   return out;
+}
+
+/** ML's models of one axis (per order the variant AICc prefers), the selected one marked. */
+function mlTable(axis, f) {
+  const ml = f.ml;
+  if (!ml) return h('p', { class: 'missing', text: 'Maximum likelihood was not run.' });
+  const rows = [];
+  const pm = (v, se, d = 4) => (fin(v) ? `${sci(v, d)}${fin(se) ? ` \u00b1 ${sci(se, 2)}` : ''}` : DASH);
+  for (const m of [ml.gm1, ml.gm2].filter(Boolean)) {
+    const b = `ml.${axis}.${m.kind.startsWith('gm2') ? 'gm2' : 'gm1'}`;
+    const sel = ml.selected_kind === m.kind ? h('span', { class: 'badge badge-note id-badge', text: 'selected' }) : null;
+    rows.push(
+      kv(h('span', {}, `${KIND_NAME[m.kind]} `, sel), outCell(`${b}.kind`, m.kind, `ln L ${sci(m.log_likelihood, 6)}`), `AICc ${sci(m.aicc, 6)}`),
+      kv(h('span', { class: 'hint-inline', text: '\u03c3, \u03c4_e' }), outCell(`${b}.sigma_m`, m.sigma_m, `${pm(m.sigma_m, m.sigma_m_se)} m, ${pm(m.tau_e_s, m.tau_e_s_se)} s`)),
+      m.beta_per_s != null
+        ? kv(h('span', { class: 'hint-inline', text: '\u03b2' }), outCell(`${b}.beta_per_s`, m.beta_per_s, `${pm(m.beta_per_s, m.beta_per_s_se)} /s`))
+        : kv(h('span', { class: 'hint-inline', text: 'poles' }), outCell(`${b}.poles_rad_s`, m.poles_rad_s ? m.poles_rad_s.join(',') : '', m.poles_rad_s ? `\u2212${sci(m.poles_rad_s[0])}, \u2212${sci(m.poles_rad_s[1])} rad/s` : `\u03b6 ${sci(m.zeta)}, \u03c9_n ${sci(m.omega_n_rad_s)} rad/s`)),
+      kv(h('span', { class: 'hint-inline', text: 'Cram\u00e9r\u2013Rao sd(\u03c4_e)/\u03c4_e' }), outCell(`${b}.cramer_rao.tau_e_rel_sd`, m.cramer_rao?.tau_e_rel_sd, `${sci(100 * (m.cramer_rao?.tau_e_rel_sd ?? NaN), 3)} %`, { className: 'muted-num' })));
+  }
+  rows.push(kv('Samples used / gaps', h('td', { class: 'num', text: `${formatInt(ml.n_used)} / ${formatInt(ml.n_gaps)}` }), 'gaps kept as gaps: nothing interpolated'));
+  return kvTable('id-kv', 'Maximum likelihood (every sample, exact)', rows);
 }
 
 /** The velocity noise of each axis (band-limited white noise?) into `host`. */
