@@ -262,11 +262,12 @@ function mlTable(axis, f) {
     const sel = ml.selected_kind === m.kind ? h('span', { class: 'badge badge-note id-badge', text: 'selected' }) : null;
     rows.push(
       kv(h('span', {}, `${KIND_NAME[m.kind]} `, sel), outCell(`${b}.kind`, m.kind, `ln L ${sci(m.log_likelihood, 6)}`), `AICc ${sci(m.aicc, 6)}`),
-      kv(h('span', { class: 'hint-inline', text: '\u03c3, \u03c4_e' }), outCell(`${b}.sigma_m`, m.sigma_m, `${pm(m.sigma_m, m.sigma_m_se)} m, ${pm(m.tau_e_s, m.tau_e_s_se)} s`)),
+      kv(h('span', { class: 'hint-inline', text: '\u03c3' }), outCell(`${b}.sigma_m`, m.sigma_m, `${pm(m.sigma_m, m.sigma_m_se)} m`)),
+      kv(h('span', { class: 'hint-inline', text: '\u03c4_e' }), outCell(`${b}.tau_e_s`, m.tau_e_s, `${pm(m.tau_e_s, m.tau_e_s_se)} s`)),
       m.beta_per_s != null
         ? kv(h('span', { class: 'hint-inline', text: '\u03b2' }), outCell(`${b}.beta_per_s`, m.beta_per_s, `${pm(m.beta_per_s, m.beta_per_s_se)} /s`))
-        : kv(h('span', { class: 'hint-inline', text: 'poles' }), outCell(`${b}.poles_rad_s`, m.poles_rad_s ? m.poles_rad_s.join(',') : '', m.poles_rad_s ? `\u2212${sci(m.poles_rad_s[0])}, \u2212${sci(m.poles_rad_s[1])} rad/s` : `\u03b6 ${sci(m.zeta)}, \u03c9_n ${sci(m.omega_n_rad_s)} rad/s`)),
-      kv(h('span', { class: 'hint-inline', text: 'Cram\u00e9r\u2013Rao sd(\u03c4_e)/\u03c4_e' }), outCell(`${b}.cramer_rao.tau_e_rel_sd`, m.cramer_rao?.tau_e_rel_sd, `${sci(100 * (m.cramer_rao?.tau_e_rel_sd ?? NaN), 3)} %`, { className: 'muted-num' })));
+        : kv(h('span', { class: 'hint-inline', text: 'poles (rad/s)' }), outCell(`${b}.poles_rad_s`, m.poles_rad_s ? m.poles_rad_s.join(',') : '', m.poles_rad_s ? `\u2212${sci(m.poles_rad_s[0], 3)}, \u2212${sci(m.poles_rad_s[1], 3)}` : `\u03b6 ${sci(m.zeta, 3)}, \u03c9_n ${sci(m.omega_n_rad_s, 3)}`)),
+      kv(h('span', { class: 'hint-inline', text: 'CRB sd(\u03c4_e)/\u03c4_e' }), outCell(`${b}.cramer_rao.tau_e_rel_sd`, m.cramer_rao?.tau_e_rel_sd, `${sci(100 * (m.cramer_rao?.tau_e_rel_sd ?? NaN), 3)} %`, { className: 'muted-num' })));
   }
   rows.push(kv('Samples used / gaps', h('td', { class: 'num', text: `${formatInt(ml.n_used)} / ${formatInt(ml.n_gaps)}` }), 'gaps kept as gaps: nothing interpolated'));
   return kvTable('id-kv', 'Maximum likelihood (every sample, exact)', rows);
