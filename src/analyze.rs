@@ -187,15 +187,24 @@ pub fn psd_undetermined(g: &Gm1Fit, dt: f64) -> Option<String> {
 }
 
 /// Why the ML fit gives no determined model (None: it does): none selected, none with σ and
-/// τ_e determined, or the selected one did not converge or lies at the search's limit.
+/// τ_e determined, or the selected one is not ([`ml_model_undetermined`]).
 fn ml_undetermined(f: &MlAxis) -> Option<String> {
     let Some(m) = f.selected_model() else { return Some("ML selected no model".into()) };
-    let bad = |c: WarningCode| f.warnings.iter().chain(&m.warnings).any(|w| w.code == c);
-    if bad(WarningCode::NoDeterminedModel) {
+    if f.warnings.iter().any(|w| w.code == WarningCode::NoDeterminedModel) {
         return Some("no ML model has σ and τ_e determined".into());
     }
-    if !m.converged || bad(WarningCode::AtSearchLimit) {
-        return Some(format!("the ML {} fit did not converge or lies at the search's limit", m.kind.code()));
+    ml_model_undetermined(m)
+}
+
+/// Why one ML model is not determined (None: it is): it did not converge, lies at the search's
+/// limit, or σ or τ_e has no standard error below half its value.
+pub fn ml_model_undetermined(m: &MlModel) -> Option<String> {
+    let k = m.kind.code();
+    if !m.converged || m.warnings.iter().any(|w| w.code == WarningCode::AtSearchLimit) {
+        return Some(format!("the ML {k} fit did not converge or lies at the search's limit"));
+    }
+    if !(m.sigma_m_se < 0.5 * m.sigma_m && m.tau_e_s_se < 0.5 * m.tau_e_s) {
+        return Some(format!("the ML {k} fit's σ or τ_e is not determined"));
     }
     None
 }

@@ -601,7 +601,7 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
         let q = (z * z - 1.0).sqrt();
         [wn * (z - q), wn * (z + q)]
     });
-    let [(sigma_m, sigma_m_se), (tau_e_s, tau_e_s_se)] = crate::ml::sigma_tau_se(r.kind, &r.theta, &r.cov);
+    let [(_, sigma_m_se), (tau_e_s, tau_e_s_se)] = crate::ml::sigma_tau_se(r.kind, &r.theta, &r.cov);
     Gm2Fit {
         a,
         b,
@@ -615,7 +615,7 @@ pub fn gm2_from(r: &RawFit) -> Gm2Fit {
         white_m_se: wse,
         with_white: r.kind.white(),
         poles_rad_s: poles,
-        sigma_m,
+        sigma_m: (b * b / (4.0 * z * wn.powi(3)) + a * a / (4.0 * z * wn)).sqrt(),
         sigma_m_se,
         tau_e_s,
         tau_e_s_se,

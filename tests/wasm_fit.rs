@@ -99,10 +99,29 @@ fn binding_simulate_beside_equals_the_core_on_the_mixed_rate_log() {
     // to the native build's within the search's tolerance (fit_checks).
     let got: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&a_js).unwrap())).unwrap();
     let want = serde_json::to_value(&a).unwrap();
+    // Equal but for the last bit that serde_json's parsing of JSON.stringify's text may change.
+    fn same(a: &serde_json::Value, b: &serde_json::Value, at: &str) {
+        use serde_json::Value::*;
+        match (a, b) {
+            (Number(x), Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                assert!((x - y).abs() <= 1e-14 * y.abs(), "{at}: {x} vs {y}");
+            }
+            (Array(x), Array(y)) => {
+                assert_eq!(x.len(), y.len(), "{at}");
+                x.iter().zip(y).enumerate().for_each(|(i, (x, y))| same(x, y, &format!("{at}[{i}]")));
+            }
+            (Object(x), Object(y)) => {
+                assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>(), "{at}");
+                x.iter().for_each(|(k, v)| same(v, &y[k], &format!("{at}.{k}")));
+            }
+            _ => assert_eq!(a, b, "{at}"),
+        }
+    }
     for axis in ["north", "east", "up"] {
-        assert_eq!(got["fits"][axis]["ml"], want["fits"][axis]["ml"], "{axis}: ML through the binding");
-        assert_eq!(got["fits"][axis]["method_used"], want["fits"][axis]["method_used"], "{axis}: the method used");
-        assert_eq!(got["fits"][axis]["curves"]["ml"], want["fits"][axis]["curves"]["ml"], "{axis}: ML's curve");
+        same(&got["fits"][axis]["ml"], &want["fits"][axis]["ml"], &format!("{axis}.ml"));
+        same(&got["fits"][axis]["method_used"], &want["fits"][axis]["method_used"], &format!("{axis}.method_used"));
+        same(&got["fits"][axis]["curves"]["ml"], &want["fits"][axis]["curves"]["ml"], &format!("{axis}.curves.ml"));
     }
     c::ml_in_analyze_equals_the_native_build(&got);
     let off = gpsnoise::wasm::analyze(bytes, js_sys::JSON::parse(r#"{"ml": false}"#).unwrap()).unwrap();

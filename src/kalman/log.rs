@@ -21,9 +21,13 @@
 //! stillness more); a receiver that walks or drives needs q of order 0.01–1 m²/s⁵, or the filter
 //! lags and its ±σ are too narrow.
 //!
+//! The identified model is the one `analyze` says the axis uses (`method_used`: the PSD fit
+//! when its β is determined, else maximum likelihood's determined model, source `ml`); of a
+//! second-order model the filter takes that method's first-order fit (warning `gm2_preferred`).
 //! Models that cannot be had fall back to the paper's Table 2 ([`crate::model::TABLE2`], with
-//! its velocity noise) with a warning: when identification fails, or its first-order fit is
-//! flagged (did not converge, β near Nyquist, β's standard error above half of β).
+//! its velocity noise) with a warning: when identification fails, or neither method gives a
+//! determined model ([`crate::analyze::psd_undetermined`], ML's rule), or ML's first-order fit
+//! behind a selected second order is not determined.
 //!
 //! # The filter through a real log
 //!
@@ -318,7 +322,9 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                                 Method::Psd => (f.fit.gm1.as_ref().map(|g| ErrorModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m }), ModelSource::Identified),
                                 Method::Ml => (f.ml.as_ref().and_then(|ml| ml.gm1.as_ref()).map(|g| g.axis_model()), ModelSource::Ml),
                             };
+                            let ml_gm1_why = f.ml.as_ref().and_then(|ml| ml.gm1.as_ref()).and_then(analyze::ml_model_undetermined);
                             match g1 {
+                                Some(_) if source == ModelSource::Ml && ml_gm1_why.is_some() => Err(format!("ML selected the second order, and {}", ml_gm1_why.unwrap_or_default())),
                                 Some(ErrorModel::Gm1 { sigma_m, beta_per_s, white_m }) => {
                                     if m.kind() == ModelKind::Gm2 {
                                         warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
