@@ -5,7 +5,7 @@
 
 Builds what the benchmarks use (scripts/build.sh: the CLI, pkg/ and site/, unless --no-build;
 the cargo benches of benches/*.rs), then runs N rounds (default 3). Each round runs every
-benchmark once, in the order read, psd, analyze, kalman, page, so that a slow spell of the shared
+benchmark once, in the order read, psd, analyze, kalman, ml, page, so that a slow spell of the shared
 machine falls on all of them alike. A driver (benches/<name>.py --json) times its peer, the wasm
 side and the native side on the same data (seeded, so the same in every round) and prints one
 JSON line; the page benchmark (benches/page.mjs, no peer) times the page in Chromium on the
@@ -29,8 +29,9 @@ import time
 import common
 
 DRIVERS = ["read", "psd", "analyze", "kalman"]
-ALL = DRIVERS + ["page"]
-CARGO_BENCHES = ["read", "psd", "kalman"]      # benches/*.rs, the native sides
+ALL = DRIVERS + ["ml", "page"]
+CARGO_BENCHES = ["read", "psd", "kalman", "ml"]  # benches/*.rs, the native sides
+ML_HOURS = {False: (24, 3), True: (1, 1)}      # --quick: (hours of the ML records, repeats)
 PAGE_LOG = {False: (1, 5), True: (0.1, 1)}     # --quick: (hours of the 20 Hz log, runs)
 
 
@@ -61,6 +62,21 @@ def run_page(quick):
     r = json.loads(common.sh("node", "benches/page.mjs", path, runs))
     name = f"page: a {os.path.getsize(path) / 1e6:.1f} MB log to the results shown (Chromium)"
     return {"benchmark": "page", "rows": [common.row(name, None, None, r["median_s"], None)], "details": r}
+
+
+def run_ml(quick):
+    """benches/ml.rs (native) writes its gap-riddled 1 Hz records and times ml::fit_ml on them;
+    benches/ml.mjs times the wasm fitMl on the same files (no peer). Both must have fitted the
+    same samples and selected the same model."""
+    hours, repeats = ML_HOURS[quick]
+    n = common.native("ml", repeats, hours, common.OUT)
+    names = [k for k in n if isinstance(n[k], dict)]
+    w = common.wasm("ml", *[os.path.join(common.OUT, f"ml_{k}.f64") for k in names], "--repeats", repeats)
+    rows = []
+    for k in names:
+        assert (w[k]["n_used"], w[k]["n_gaps"], w[k]["selected"]) == (n[k]["n_used"], n[k]["n_gaps"], n[k]["selected"]), f"ml {k}: the sides differ"
+        rows.append(common.row(f"ml: fit_ml, all four models, {hours:g} h at 1 Hz, {k} ({n[k]['n_gaps']} gaps)", None, None, w[k]["median_s"], n[k]["median_s"]))
+    return {"benchmark": "ml", "rows": rows, "details": {"native": n, "wasm": w}}
 
 
 def spread(values, unit):
@@ -121,7 +137,7 @@ def main():
         results = []
         for name in names:
             say(f"round {k + 1}/{rounds_n}: {name} ({time.perf_counter() - t0:.0f} s so far)")
-            results.append(run_page(a.quick) if name == "page" else run_driver(name, a.quick))
+            results.append(run_page(a.quick) if name == "page" else run_ml(a.quick) if name == "ml" else run_driver(name, a.quick))
         rounds.append(results)
     with open(os.path.join(common.OUT, "run.json"), "w") as fh:
         json.dump({"quick": a.quick, "rounds": rounds}, fh, indent=1)

@@ -1,4 +1,4 @@
-//! Binding of identification: `analyze`, `fit`, `simulateModel`, `simulateBeside`, `table2`.
+//! Binding of identification: `analyze`, `fit`, `fitMl`, `simulateModel`, `simulateBeside`, `table2`.
 //! The results are the objects `gpsnoise analyze --json` and `gpsnoise fit --json` print (their
 //! columns are short: bins, curves, Bode, thinned autocorrelations); simulated series are
 //! `Float64Array`s.
@@ -16,7 +16,7 @@ const TS_TYPES: &str = r#"
 /** Options of `analyze`: reading, PSD (see PsdOptions) and fit options, and the simulations' seed. */
 export interface AnalyzeOptions {
   reference?: { lat_deg: number; lon_deg: number; height_m: number }; ignore_checksums?: boolean;
-  psd?: PsdOptions; fit?: FitOptions; seed?: number;
+  psd?: PsdOptions; fit?: FitOptions; seed?: number; ml?: boolean;
 }
 export interface FitOptions { model?: "gm1" | "gm2" | "auto"; white?: boolean | null;
   bins?: { bins_per_decade?: number; k_min?: number; omega_max_rad_s?: number | null }; dt_model_s?: number | null }
@@ -47,6 +47,15 @@ pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_param_type = "AnalyzeOptio
 pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ psd?: PsdOptions; fit?: FitOptions } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: FitSeriesOptions = options(options_js)?;
     to_js(&analyze::fit_series(series, dt_s, &o).map_err(|e| JsError::new(&e))?)
+}
+
+/// Exact maximum likelihood of one series sampled every `dt_s` (NaN = gap): `ml::fit_ml`'s
+/// result (all four models unless the options narrow them: `{model, white, starts}`), the fit
+/// `analyze` makes on every axis (`fits[axis].ml` holds it by order).
+#[wasm_bindgen(js_name = fitMl)]
+pub fn fit_ml(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ model?: \"gm1\" | \"gm2\" | \"auto\"; white?: boolean | null; starts?: AxisModel[] } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
+    let o: crate::ml::MlOptions = options(options_js)?;
+    to_js(&crate::ml::fit_ml(series, dt_s, &o))
 }
 
 /// The paper's Table 2: `{north, east, up: {sigma_m, beta_per_s}, vel_sigma_mps}`, the models the
