@@ -283,37 +283,6 @@ fn without_gaps_ml_and_psd_first_order_estimates_agree() {
     assert!((b_ml - beta).abs() < 3.0 * b_ml_se && (m.sigma_m - sigma).abs() < 3.0 * m.sigma_m_se);
 }
 
-/// The test through `analyze`: a simulated log without gaps (all four models fitted on
-/// each axis, each side choosing its own) gives PSD and ML selected models whose σ and τ_e
-/// agree within three combined standard errors, raises no disagreement, and uses the PSD fit.
-#[test]
-fn without_gaps_analyze_gives_ml_and_psd_that_agree() {
-    let o = sim::SimOptions {
-        hours: 8.0,
-        north: AxisModel::gm1(3.0, 0.01),
-        east: AxisModel::Gm1 { sigma_m: 2.0, beta_per_s: 0.02, white_m: 0.2 },
-        up: AxisModel::gm1(6.0, 0.005),
-        ..Default::default()
-    };
-    let (bytes, _) = sim::simulate(&o);
-    let a = serde_json::to_value(gpsnoise::analyze::analyze(&bytes, &Default::default())).unwrap();
-    for axis in ["north", "east", "up"] {
-        let f = &a["fits"][axis];
-        let (psd, ml) = (&f[f["selected"].as_str().unwrap()], &f["ml"][f["ml"]["selected"].as_str().unwrap()]);
-        assert_eq!(ml["kind"], f["ml"]["selected_kind"]);
-        for q in ["sigma_m", "tau_e_s"] {
-            let v = |m: &Value, k: &str| m[k].as_f64().unwrap();
-            let (d, se) = ((v(psd, q) - v(ml, q)).abs(), v(psd, &format!("{q}_se")).hypot(v(ml, &format!("{q}_se"))));
-            println!("{axis} {q}: PSD {} ML {} ({}): |Δ| = {:.2} combined se", v(psd, q), v(ml, q), ml["kind"], d / se);
-            assert!(d < 3.0 * se, "{axis} {q}");
-        }
-        assert!(!f["warnings"].as_array().unwrap().iter().any(|w| w["code"] == "psd_ml_disagree"), "{axis}: {}", f["warnings"]);
-        assert_eq!((f["method_used"]["method"].as_str(), f["method_used"]["why"]["code"].as_str()), (Some("psd"), Some("psd_determined")), "{axis}");
-        // Its curve on the PSD chart's grid.
-        assert_eq!(f["curves"]["ml"].as_array().unwrap().len(), f["curves"]["omega_rad_s"].as_array().unwrap().len());
-    }
-}
-
 #[test]
 fn unusable_records_give_warnings_not_models() {
     let codes = |f: MlFit| {

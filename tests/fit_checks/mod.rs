@@ -84,7 +84,10 @@ pub fn gm2_recovered_with_honest_errors(seeds: u64) {
 }
 
 /// Simulated NMEA logs with known per-axis models: `analyze` recovers each within 3 se and
-/// prefers the first-order model when the truth is first order.
+/// prefers the first-order model when the truth is first order. And issue 15's test through
+/// `analyze`: on this log without gaps, the PSD and ML selected models (all four fitted, each
+/// side choosing its own) agree in σ and τ_e within three combined standard errors, no
+/// disagreement is raised, and the PSD fit is the method used.
 pub fn simulated_logs_are_identified() {
     let o = sim::SimOptions {
         hours: 8.0,
@@ -104,6 +107,17 @@ pub fn simulated_logs_are_identified() {
         assert_eq!(f.selected, Some(ModelKind::Gm1), "{name}: {:?}", f.warnings);
         let s = a.fits[name].simulation.as_ref().unwrap();
         assert!((s.sd_simulated / s.sd_data - 1.0).abs() < 0.5, "{name}: simulated sd {} vs data {}", s.sd_simulated, s.sd_data);
+        let psd = serde_json::to_value(&f.gm1).unwrap();
+        let ml = serde_json::to_value(a.fits[name].ml.as_ref().unwrap().selected_model().unwrap()).unwrap();
+        for q in ["sigma_m", "tau_e_s"] {
+            let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+            let (d, se) = ((v(&psd, q) - v(&ml, q)).abs(), v(&psd, &format!("{q}_se")).hypot(v(&ml, &format!("{q}_se"))));
+            assert!(d < 3.0 * se, "{name} {q}: PSD {} ML {} ({}): |Δ| = {:.2} combined se", v(&psd, q), v(&ml, q), ml["kind"], d / se);
+        }
+        assert!(!f.warnings.iter().any(|w| w.code == W::PsdMlDisagree), "{name}: {:?}", f.warnings);
+        let mu = &a.fits[name].method_used;
+        assert_eq!((mu.method, mu.why.code), (Some(gpsnoise::codes::Method::Psd), gpsnoise::codes::MethodReason::PsdDetermined), "{name}");
+        assert_eq!(a.fits[name].curves.ml.len(), a.fits[name].curves.omega_rad_s.len(), "{name}: ML's curve on the curves' grid");
     }
     // White velocity noise is found flat, with its σ.
     for name in ["north", "east"] {

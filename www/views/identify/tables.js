@@ -76,6 +76,9 @@ export function renderParams(host, data, axes, usedOptions) {
   }
 }
 
+/** "3.32 ± 0.26": a value with its standard error (the error left out when there is none). */
+const pm = (v, se, d = 4) => (fin(v) ? `${sci(v, d)}${fin(se) ? ` \u00b1 ${sci(se, 2)}` : ''}` : DASH);
+
 export const KIND_NAME = { gm1: 'GM1', gm1_white: 'GM1 + white', gm2: 'GM2', gm2_white: 'GM2 + white' };
 const METHOD_NAME = { psd: 'PSD fit', ml: 'maximum likelihood' };
 
@@ -95,7 +98,6 @@ const mlSelected = (f) => (f?.ml?.selected ? f.ml[f.ml.selected] : null);
  */
 export function renderMethods(host, data, axes) {
   const rows = [];
-  const pm = (v, se, d = 4) => (fin(v) ? `${sci(v, d)}${fin(se) ? ` \u00b1 ${sci(se, 2)}` : ''}` : DASH);
   for (const [axis, label] of axes) {
     const f = data.fits?.[axis];
     if (!f) continue;
@@ -256,7 +258,6 @@ function mlTable(axis, f) {
   const ml = f.ml;
   if (!ml) return h('p', { class: 'missing', text: 'Maximum likelihood was not run.' });
   const rows = [];
-  const pm = (v, se, d = 4) => (fin(v) ? `${sci(v, d)}${fin(se) ? ` \u00b1 ${sci(se, 2)}` : ''}` : DASH);
   for (const m of [ml.gm1, ml.gm2].filter(Boolean)) {
     const b = `ml.${axis}.${m.kind.startsWith('gm2') ? 'gm2' : 'gm1'}`;
     const sel = ml.selected_kind === m.kind ? h('span', { class: 'badge badge-note id-badge', text: 'selected' }) : null;
