@@ -126,7 +126,8 @@ function sameWarnings(got, want, what, { loose = false } = {}) {
   const mask = (s) => String(s).replace(/[-+]?\d+(\.\d+)?(e[-+]?\d+)?/gi, '#');
   want.forEach((w, i) => {
     if (got[i].message === w.message) return;
-    assert.ok((loose || w.model === 'gm2') && mask(got[i].message) === mask(w.message), `${what}: warning ${i} (${w.code}) shown "${got[i].message}", the CLI has "${w.message}"`);
+    // psd_ml_disagree quotes ML's estimates, which the two builds' searches end at nearby points of (docs/ml.md).
+    assert.ok((loose || w.model === 'gm2' || w.code === 'psd_ml_disagree') && mask(got[i].message) === mask(w.message), `${what}: warning ${i} (${w.code}) shown "${got[i].message}", the CLI has "${w.message}"`);
   });
 }
 
