@@ -366,12 +366,19 @@ pub enum WarningCode {
     /// The receiver moved (`receiver.state` = `moving`): the errors about the mean are the
     /// vehicle's track, not the receiver's errors.
     ReceiverMoving,
+    // mlwire: the PSD fit beside maximum likelihood (`analyze::analyze_axis`, `fit::fit_kind`).
+    /// First order: β left the band and the refit with β held at the bound failed: the
+    /// unbounded fit is reported, β is not identified.
+    BoundRefitFailed,
+    /// The PSD fit's and the ML fit's selected models disagree beyond their errors: σ or τ_e
+    /// differ by more than three combined standard errors.
+    PsdMlDisagree,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 35] = [
+    pub const ALL: [WarningCode; 37] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -409,6 +416,9 @@ impl WarningCode {
         WarningCode::GapsBridged,
         // quality
         WarningCode::ReceiverMoving,
+        // mlwire
+        WarningCode::BoundRefitFailed,
+        WarningCode::PsdMlDisagree,
     ];
 }
 
@@ -434,6 +444,70 @@ impl Warning {
     pub fn about(model: ModelKind, code: WarningCode, text: impl fmt::Display) -> Self {
         Warning { code, message: format!("{model}: {text}"), model: Some(model) }
     }
+}
+
+// mlwire: which identification an axis' model comes from (`analyze::MethodUsed`).
+
+/// The identification method whose model an axis uses: the paper's PSD fit or exact maximum
+/// likelihood.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(into = "&'static str")]
+pub enum Method {
+    Psd,
+    Ml,
+}
+
+impl Method {
+    pub const ALL: [Method; 2] = [Method::Psd, Method::Ml];
+    pub fn code(self) -> &'static str {
+        match self {
+            Method::Psd => "psd",
+            Method::Ml => "ml",
+        }
+    }
+}
+
+impl From<Method> for &'static str {
+    fn from(m: Method) -> Self {
+        m.code()
+    }
+}
+
+/// Why an axis uses the method it uses (`analyze::MethodUsed::why`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(into = "&'static str")]
+pub enum MethodReason {
+    /// The PSD fit's β is determined (converged, inside its band, plateau seen, standard error
+    /// below half of β): the paper's method is used.
+    PsdDetermined,
+    /// The PSD fit's β is not determined, and ML selected a model with σ and τ_e determined.
+    MlWherePsdNot,
+    /// Neither the PSD fit nor ML (not run, or without a determined model) gives a model.
+    NoneDetermined,
+}
+
+impl MethodReason {
+    pub const ALL: [MethodReason; 3] = [MethodReason::PsdDetermined, MethodReason::MlWherePsdNot, MethodReason::NoneDetermined];
+    pub fn code(self) -> &'static str {
+        match self {
+            MethodReason::PsdDetermined => "psd_determined",
+            MethodReason::MlWherePsdNot => "ml_where_psd_not",
+            MethodReason::NoneDetermined => "none_determined",
+        }
+    }
+}
+
+impl From<MethodReason> for &'static str {
+    fn from(m: MethodReason) -> Self {
+        m.code()
+    }
+}
+
+/// A [`MethodReason`] with its message.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Why {
+    pub code: MethodReason,
+    pub message: String,
 }
 
 #[cfg(test)]
@@ -497,10 +571,13 @@ mod tests {
                 WarningCode::GapsBridged => 33,
                 // quality
                 WarningCode::ReceiverMoving => 34,
+                // mlwire
+                WarningCode::BoundRefitFailed => 35,
+                WarningCode::PsdMlDisagree => 36,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 35] = [
+        const FROZEN: [&str; 37] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -538,6 +615,9 @@ mod tests {
             "gaps_bridged",
             // quality
             "receiver_moving",
+            // mlwire
+            "bound_refit_failed",
+            "psd_ml_disagree",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()
@@ -583,5 +663,16 @@ mod tests {
         // Every index is its position (the reader's tallies are indexed by it).
         assert!(Reason::ALL.iter().enumerate().all(|(i, r)| r.index() == i));
         assert!(Note::ALL.iter().enumerate().all(|(i, n)| *n as usize == i));
+    }
+
+    /// mlwire: the method codes are frozen like the warnings'.
+    #[test]
+    fn method_codes_are_frozen() {
+        let codes = |v: Vec<serde_json::Value>| v.into_iter().map(|c| c.as_str().expect("a string").to_owned()).collect::<Vec<_>>();
+        assert_eq!(codes(Method::ALL.iter().map(|c| serde_json::to_value(c).unwrap()).collect()), ["psd", "ml"]);
+        assert_eq!(
+            codes(MethodReason::ALL.iter().map(|c| serde_json::to_value(c).unwrap()).collect()),
+            ["psd_determined", "ml_where_psd_not", "none_determined"]
+        );
     }
 }

@@ -416,7 +416,8 @@ pub fn log_plan(x: &[f64], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, Str
     let (beta_per_s, beta_per_s_se, beta_source) = match o.beta_per_s {
         Some(b) => (positive("beta_per_s", Some(b))?, None, BetaSource::Given),
         None => {
-            let fo = crate::analyze::FitSeriesOptions { psd: o.psd.clone(), fit: o.fit.clone() };
+            // The first-order PSD fit is all the planner takes: no maximum likelihood.
+            let fo = crate::analyze::FitSeriesOptions { psd: o.psd.clone(), fit: o.fit.clone(), ml: false };
             let r = crate::analyze::fit_series(x, dt, &fo)?;
             let g = r.fit.gm1.ok_or("the record has no first-order fit: give β")?;
             let determined = g.stats.converged && !g.beta_at_bound && g.plateau_seen && g.beta_per_s_se.is_finite();

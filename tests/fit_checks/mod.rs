@@ -47,7 +47,7 @@ pub fn gm1_recovered_with_honest_errors(seeds: u64) {
             let x = sim::series(m, dt, n, 1000 + seed);
             // Through fit_series: the automatic segment length, lengthened while the plateau
             // below β is hardly seen.
-            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(white > 0.0), ..Default::default() }, ..Default::default() };
+            let o = gpsnoise::analyze::FitSeriesOptions { fit: FitOptions { model: ModelChoice::Only(ModelKind::Gm1), white: Some(white > 0.0), ..Default::default() }, ml: false, ..Default::default() };
             let f = gpsnoise::analyze::fit_series(&x, dt, &o).unwrap().fit;
             let g = f.gm1.expect("gm1 fit");
             s.push((g.sigma_m, g.sigma_m_se));
@@ -84,7 +84,10 @@ pub fn gm2_recovered_with_honest_errors(seeds: u64) {
 }
 
 /// Simulated NMEA logs with known per-axis models: `analyze` recovers each within 3 se and
-/// prefers the first-order model when the truth is first order.
+/// prefers the first-order model when the truth is first order. And issue 15's test through
+/// `analyze`: on this log without gaps, the PSD and ML selected models (all four fitted, each
+/// side choosing its own) agree in σ and τ_e within three combined standard errors, no
+/// disagreement is raised, and the PSD fit is the method used.
 pub fn simulated_logs_are_identified() {
     let o = sim::SimOptions {
         hours: 8.0,
@@ -104,6 +107,17 @@ pub fn simulated_logs_are_identified() {
         assert_eq!(f.selected, Some(ModelKind::Gm1), "{name}: {:?}", f.warnings);
         let s = a.fits[name].simulation.as_ref().unwrap();
         assert!((s.sd_simulated / s.sd_data - 1.0).abs() < 0.5, "{name}: simulated sd {} vs data {}", s.sd_simulated, s.sd_data);
+        let psd = serde_json::to_value(&f.gm1).unwrap();
+        let ml = serde_json::to_value(a.fits[name].ml.as_ref().unwrap().selected_model().unwrap()).unwrap();
+        for q in ["sigma_m", "tau_e_s"] {
+            let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+            let (d, se) = ((v(&psd, q) - v(&ml, q)).abs(), v(&psd, &format!("{q}_se")).hypot(v(&ml, &format!("{q}_se"))));
+            assert!(d < 3.0 * se, "{name} {q}: PSD {} ML {} ({}): |Δ| = {:.2} combined se", v(&psd, q), v(&ml, q), ml["kind"], d / se);
+        }
+        assert!(!f.warnings.iter().any(|w| w.code == W::PsdMlDisagree), "{name}: {:?}", f.warnings);
+        let mu = &a.fits[name].method_used;
+        assert_eq!((mu.method, mu.why.code), (Some(gpsnoise::codes::Method::Psd), gpsnoise::codes::MethodReason::PsdDetermined), "{name}");
+        assert_eq!(a.fits[name].curves.ml.len(), a.fits[name].curves.omega_rad_s.len(), "{name}: ML's curve on the curves' grid");
     }
     // White velocity noise is found flat, with its σ.
     for name in ["north", "east"] {
@@ -231,4 +245,29 @@ pub fn fit_matches_curve_fit() {
     let pi2 = std::f64::consts::PI.powi(2);
     assert!((fit::trigamma(1.0) / (pi2 / 6.0) - 1.0).abs() < 1e-11);
     assert!((fit::trigamma(0.5) / (pi2 / 2.0) - 1.0).abs() < 1e-11);
+}
+
+/// ML beside the PSD fit in `analyze` on the committed mixed-rate fixture against the native
+/// build's (tests/data/expected/ml/sim_10hz_rmc_1hz_gga.analyze_ml.json, the CLI's output): the
+/// same selected kind and method; the maximised ln L to 1e-9 relative; σ and τ_e and their
+/// standard errors within 1e-3 of a standard error. Not bit for bit, and not 1e-9 on the
+/// estimates: the search stops within 1e-4 in its log-parameters, and the native and the wasm
+/// build's sin/exp differ in the last bits, so the two searches stop at nearby points of a
+/// flat maximum (measured: up to 1e-8 relative on this fixture, 7e-6 on the 24 h sample).
+pub fn ml_in_analyze_equals_the_native_build(a: &serde_json::Value) {
+    let want: serde_json::Value = serde_json::from_str(include_str!("../data/expected/ml/sim_10hz_rmc_1hz_gga.analyze_ml.json")).unwrap();
+    for (axis, w) in want["fits"].as_object().unwrap() {
+        let f = &a["fits"][axis];
+        let ml = &f["ml"];
+        assert_eq!(ml["selected_kind"], w["selected_kind"], "{axis}");
+        assert_eq!(f["method_used"]["method"], w["method_used"], "{axis}");
+        let got = ml["models"].as_array().unwrap().iter().find(|m| m["kind"] == w["selected_kind"]).unwrap();
+        let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+        let (wm, l) = (&w["model"], v(&w["model"], "log_likelihood"));
+        assert!((v(got, "log_likelihood") - l).abs() <= 1e-9 * l.abs(), "{axis}: ln L {} vs {l}", v(got, "log_likelihood"));
+        for (k, se) in [("sigma_m", "sigma_m_se"), ("tau_e_s", "tau_e_s_se"), ("sigma_m_se", "sigma_m_se"), ("tau_e_s_se", "tau_e_s_se")] {
+            assert!((v(got, k) - v(wm, k)).abs() <= 1e-3 * v(wm, se), "{axis} {k}: {} vs {}", v(got, k), v(wm, k));
+        }
+        assert_eq!((&got["n_used"], &got["n_gaps"]), (&wm["n_used"], &wm["n_gaps"]), "{axis}");
+    }
 }
