@@ -187,9 +187,11 @@ pub enum WarningCode {
     // Filtering a log (`kalman::log::filter_log`); an identification warning about the
     // first-order fit the filter uses is passed on with its own code, its message prefixed
     // "identification: ".
-    /// Identification selected the second order; the filter uses the first-order fit.
+    /// Identification selected the second order but its slow pole is beyond what the record
+    /// shows; the filter uses the first-order fit.
     Gm2Preferred,
-    /// The first-order fit has a white-noise floor, which the filter's model leaves out.
+    /// No longer raised (the filter uses a white floor since issue 15; the code is frozen):
+    /// the first-order fit had a white-noise floor, which the filter's model left out.
     WhiteFloorLeftOut,
     /// The axis' error model could not be identified (or its fit is flagged): the paper's
     /// Table 2 model is used.

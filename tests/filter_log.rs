@@ -7,17 +7,19 @@
 mod kalman_common;
 
 use gpsnoise::codes::WarningCode;
-use gpsnoise::kalman::log::{self, FilterLogOptions, ModelSource, PerAxis};
-use gpsnoise::model::{AxisModel, Gm1};
+use gpsnoise::kalman::log::{self, ErrorModel, FilterLogOptions, ModelSource, PerAxis};
+use gpsnoise::model::AxisModel;
 use gpsnoise::sim::{self, SimOptions};
 
 #[test]
 fn log_filter_with_gaps_and_missing_velocity_equals_the_joint_gaussian() {
-    let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian();
-    eprintln!("log filter vs joint Gaussian: filtered {wf:.2e}, smoothed {ws:.2e}, position only {wp:.2e} (sd units / relative sd)");
-    assert!(wf < 1e-7, "filtered vs joint Gaussian: {wf:e}");
-    assert!(ws < 1e-6, "smoothed vs joint Gaussian: {ws:e}");
-    assert!(wp < 1e-7, "position-only filter vs joint Gaussian: {wp:e}");
+    for m in kalman_common::log_filter_models() {
+        let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian(m);
+        eprintln!("log filter ({m:?}) vs joint Gaussian: filtered {wf:.2e}, smoothed {ws:.2e}, position only {wp:.2e} (sd units / relative sd)");
+        assert!(wf < 1e-8, "{m:?}: filtered vs joint Gaussian: {wf:e}");
+        assert!(ws < 1e-8, "{m:?}: smoothed vs joint Gaussian: {ws:e}");
+        assert!(wp < 1e-8, "{m:?}: position-only filter vs joint Gaussian: {wp:e}");
+    }
 }
 
 /// Coverage of the truth by ±1σ and ±1.96σ, and RMS error, of one estimate column.
@@ -61,12 +63,8 @@ fn sim_opts(seed: u64, hours: f64) -> SimOptions {
 }
 
 fn given(o: &SimOptions, q: f64) -> FilterLogOptions {
-    let gm = |m: AxisModel| match m {
-        AxisModel::Gm1 { sigma_m, beta_per_s, .. } => Gm1 { sigma_m, beta_per_s },
-        _ => unreachable!(),
-    };
     FilterLogOptions {
-        models: PerAxis { north: Some(gm(o.north)), east: Some(gm(o.east)), up: Some(gm(o.up)) },
+        models: PerAxis { north: Some(o.north), east: Some(o.east), up: Some(o.up) },
         vel_sigma_mps: PerAxis { north: Some(o.vel_sigma_mps), east: Some(o.vel_sigma_mps), up: Some(o.vel_sigma_mps) },
         q,
         ..Default::default()
@@ -174,9 +172,10 @@ fn identification_supplies_the_models_and_a_failed_one_falls_back_to_table_2() {
     assert!(f.errors.is_empty(), "{:?}", f.errors);
     for (name, sigma, beta) in [("north", 3.0, 0.01), ("east", 2.0, 0.02), ("up", 6.0, 0.005)] {
         let m = f.axes[name].model.as_ref().unwrap();
-        eprintln!("{name}: identified σ {:.3} β {:.4} ({}), σ_v {:?}; warnings {:?}", m.sigma_m, m.beta_per_s, m.source, m.vel_sigma_mps, f.axes[name].warnings);
+        let ErrorModel::Gm1 { sigma_m, beta_per_s, .. } = m.error else { panic!("{name}: a first order is identified, not {:?}", m.error) };
+        eprintln!("{name}: identified σ {sigma_m:.3} β {beta_per_s:.4} ({}), σ_v {:?}; warnings {:?}", m.source, m.vel_sigma_mps, f.axes[name].warnings);
         assert_eq!(m.source, ModelSource::Identified, "{name}");
-        assert!((m.sigma_m / sigma - 1.0).abs() < 0.3 && (m.beta_per_s / beta - 1.0).abs() < 0.5, "{name}: σ {} β {}", m.sigma_m, m.beta_per_s);
+        assert!((sigma_m / sigma - 1.0).abs() < 0.3 && (beta_per_s / beta - 1.0).abs() < 0.5, "{name}: σ {sigma_m} β {beta_per_s}");
         assert_eq!(m.q_m2_s5, log::DEFAULT_Q);
         if name != "up" {
             assert_eq!(m.vel_source, Some(ModelSource::Identified));

@@ -5,15 +5,35 @@
 //! # The model of one axis
 //!
 //! The log's North/East/Up error series ([`crate::series::Series`], on its regular grid by
-//! [`crate::grid::axis_on_grid`]) are measurements of the receiver's true position p (relative to the
-//! reference) plus a first-order Gauss-Markov error e: z_pos = p + e, with σ, β from
-//! identification ([`crate::analyze::analyze_series`]: `fits[axis].fit.gm1`) or given by hand,
-//! discretised exactly at the axis' own grid interval Δt (longer than the log's for heights
-//! written more slowly than the positions): Ψ = e^{−βΔt}, V = σ²(1−Ψ²) (the driving noise
-//! variance; e's stationary variance is σ²). The velocity, where the log has it (north/east from
-//! RMC/VTG, up from PUBX,00), measures v with white noise of variance D = σ_v² (σ_v from the
-//! identified velocity noise, `velocity_noise[axis].flatness.sigma`, or by hand). Process model:
-//! constant white-noise jerk [p, v, a] with jerk PSD `q` (m²/s⁵).
+//! [`crate::grid::axis_on_grid`]) are measurements of the receiver's true position p (relative
+//! to the reference) plus a correlated error e and, when the error model has a white floor,
+//! white noise w. The error model is any [`crate::model::AxisModel`] (first or second order,
+//! with or without a white floor): the identification's selected fit
+//! ([`crate::analyze::analyze_series`], `fits[axis].fit`) or one given by hand, discretised
+//! exactly at the axis' own grid interval Δt (longer than the log's for heights written more
+//! slowly than the positions). With textbook symbols, per epoch k:
+//!
+//! ```text
+//! (1)  x(k+1) = Φ x(k) + w_x(k),  x = [p, v, a],  Φ, Q of the constant white-noise jerk (super)
+//! (2)  ξ(k+1) = Φ_e ξ(k) + w_e(k),  w_e ~ N(0, Q_e),  ξ(0) ~ N(0, P_e) (stationary)
+//! (3)  z_pos(k) = p(k) + e(k) + w(k),  e = cᵀξ,  w ~ N(0, W),  W = white_m²
+//! (4)  z_vel(k) = v(k) + d(k),  d ~ N(0, D),  D = σ_v²
+//! ```
+//!
+//! - **GM1** (σ, β): ξ = e, Φ_e = Ψ = e^{−βΔt}, Q_e = V = σ²(1−Ψ²) (the driving noise
+//!   variance), c = 1, P_e = σ² (as [`crate::sim`] draws it).
+//! - **GM2** (a, b, ζ, ω_n; eq. 9 of the paper, [`crate::model::Gm2`]): the state [ξ, ξ'] of
+//!   ξ'' + 2ζω_nξ' + ω_n²ξ = u in the basis of unit stationary covariance of [`crate::ml`]
+//!   (ξ/√P₁₁, ξ'/√P₂₂ with P₁₁ = 1/(4ζω_n³), P₂₂ = 1/(4ζω_n)): Φ_e = D⁻¹e^{AΔt}D with
+//!   e^{AΔt} in closed form ([`crate::fit::gm2_transition`]), D = diag(√P₁₁, √P₂₂);
+//!   Q_e = I − Φ_eΦ_eᵀ (stationarity: the Van Loan integral of [`crate::sim::Gm2Process`] in
+//!   this basis); c = [b√P₁₁, a√P₂₂] (e = bξ + aξ'); P_e = I. Two error states, one
+//!   combination cᵀξ measured.
+//!
+//! The velocity, where the log has it (north/east from RMC/VTG, up from PUBX,00), measures v
+//! with white noise of variance D (σ_v from the identified velocity noise,
+//! `velocity_noise[axis].flatness.sigma`, or by hand). Process model: constant white-noise
+//! jerk [p, v, a] with jerk PSD `q` (m²/s⁵).
 //!
 //! **Default q = 1e-4 m²/s⁵** ([`DEFAULT_Q`]), for a static or slowly moving receiver: the
 //! acceleration wanders by √q = 1 cm/s² in a second and about 10 cm/s² in 100 s. A static
@@ -22,28 +42,63 @@
 //! lags and its ±σ are too narrow.
 //!
 //! Models that cannot be had fall back to the paper's Table 2 ([`crate::model::TABLE2`], with
-//! its velocity noise) with a warning: when identification fails, or its first-order fit is
-//! flagged (did not converge, β near Nyquist, β's standard error above half of β).
+//! its velocity noise) with a warning: when identification fails, or it selects the first order
+//! and that fit is flagged (did not converge, β near Nyquist, β's standard error above half of
+//! β). A selected second order is used as it is (it is selected only with every parameter
+//! determined).
+//!
+//! # The augmented state and its exact update
+//!
+//! ```text
+//! (5)  x_a = [p, v, a, ξ] (4 states for GM1, 5 for GM2),  Φ_a = diag(Φ, Φ_e),  Q_a = diag(Q, Q_e)
+//! (6)  z = H x_a + n,  H = [[1, 0, 0, cᵀ], [0, 1, 0, 0ᵀ]],  n ~ N(0, R),  R = diag(W, D)
+//! (7)  Σ = H P⁻ Hᵀ + R,  K = P⁻ Hᵀ Σ⁻¹,  x⁺ = x⁻ + K(z − H x⁻),
+//!      P⁺ = (I − KH) P⁻ (I − KH)ᵀ + K R Kᵀ   (Joseph form, [`super::step::Gauss::update`])
+//! ```
+//!
+//! With a white floor (W > 0) this is the ordinary Kalman filter. Without one (W = 0) the
+//! position row is a perfect measurement and R is singular, but (7) stays exact: it needs Σ⁻¹,
+//! not R⁻¹, and Σ ≻ 0 whenever P⁻ ≻ 0 (H has full row rank). P⁻ ≻ 0 holds at every update:
+//!
+//! ```text
+//! (8)  P⁻(k) = Φ_a P⁺(k−1) Φ_aᵀ + Q_a ⪰ Q_a ≻ 0
+//! ```
+//!
+//! because Q ≻ 0 for q, Δt > 0, V > 0, and I − Φ_eΦ_eᵀ ≻ 0 for a stable second order (the
+//! spectral norm of Φ_e is below 1 in the stationary basis); at k = 0 and after a gap P⁻ is
+//! the prior or a prediction, positive definite too. (7) is then the conditional mean and
+//! covariance of the jointly Gaussian x_a and z, for any R ⪰ 0; the Joseph form equals
+//! P⁻ − KΣKᵀ for this gain and stays symmetric positive semi-definite. P⁺ is singular when
+//! W = 0 (h x_a = z_pos is known exactly, h = [1, 0, 0, cᵀ]: P⁺hᵀ = 0), which no step
+//! inverts: only Σ (here) and P⁻ (in the smoother, (8)) are. No pseudo-inverse is needed.
+//!
+//! **GM1 without a white floor** keeps the hybrid filter of [`super`] (measurement
+//! differencing y = z_pos(k) − Ψ z_pos(k−1) with H, R, S of its module docs, the position row
+//! alone when there is no velocity) between consecutive positions, and (7) at k = 0 and after
+//! a gap: the same estimates as (7) throughout in exact arithmetic (tests/filter_log.rs checks
+//! both against the joint Gaussian), and the same numbers as before second orders were
+//! filtered. With a white floor differencing would leave the noise w(k) − Ψw(k−1), correlated
+//! from one epoch to the next, so (7) is used at every epoch.
 //!
 //! # The filter through a real log
 //!
 //! Per grid epoch k (NaN = missing), after the time update from k−1 (none at k = 0, where the
-//! prior holds: p ~ N(0, P0_pp), v ~ N(0, P0_vv), a ~ N(0, P0_aa), e ~ N(0, σ²)):
-//! - position at k and at k−1: the differenced measurement of the hybrid, y = z_pos(k) −
-//!   Ψ z_pos(k−1) with the velocity z_vel(k) when there is one (2 rows, H, R, S of the module
-//!   docs), or alone (the general partition with n_n = 0: H's and R's first row, S's first
-//!   column);
-//! - position at k but not at k−1 (k = 0, or the first epoch after a gap): differencing needs
-//!   z_pos(k−1), so the filter **restarts** with the ordinary update of k = 0: z(k) = C_a x_a(k)
-//!   + [0; d], R0 = diag(0, D) (or the position row alone, R0 = 0). This is exact: the augmented
-//!   state carries e through the gap (its prediction decays by Ψ per epoch towards the
-//!   stationary variance), and z(k) is a perfect measurement of p + e;
-//! - velocity alone (no position): the ordinary update with H = [0, 1, 0, 0], R = D;
-//! - nothing: no update (the prediction is the estimate).
+//! prior holds: p ~ N(0, P0_pp), v ~ N(0, P0_vv), a ~ N(0, P0_aa), ξ ~ N(0, P_e)):
+//!
+//! ```text
+//! (9)  position and velocity: (7) with both rows; position alone: its row, R = W;
+//!      velocity alone: H = [0, 1, 0, 0ᵀ], R = D; nothing: no update (the prediction holds)
+//! ```
+//!
+//! (for GM1 without a white floor, a position that follows one is the hybrid's differenced
+//! update instead). A position after a gap in the positions counts as a **restart**: the
+//! augmented state has carried ξ through the gap (its prediction decays by Φ_e per epoch
+//! towards the stationary P_e) and the update is (7) again.
 //!
 //! Each forward posterior is E[x_a(k) | all measurements up to k], so the Rauch–Tung–Striebel
 //! backward pass ([`super::smoother::rts`]) smooths the whole log, gaps included. The naive
-//! filter (e treated as white with variance σ²) runs on the same epochs for comparison.
+//! filter (e + w treated as white with variance σ² + W, σ² the stationary variance of e) runs
+//! on the same epochs for comparison.
 //!
 //! # Errors against the mean
 //!
@@ -53,16 +108,16 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Matrix1, Matrix2, Matrix4, SMatrix, Vector1, Vector2};
+use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::step::Gauss;
-use super::{smoother, AxisModel};
+use super::{smoother, AxisModel as AxisModel3};
 use crate::analyze::{self, AnalyzeOptions};
 use crate::codes::{Warning, WarningCode as W};
 use crate::fit::{FitOptions, Gm1Fit};
 use crate::grid::{self, AxisGrid};
-use crate::model::{Gm1, ModelKind, TABLE2};
+use crate::model::{AxisModel, Gm1, Gm2, ModelKind, TABLE2};
 use crate::psd::PsdOptions;
 use crate::series::{Axis, Series, Summary};
 
@@ -102,8 +157,9 @@ impl<T: Copy> PerAxis<T> {
 pub struct FilterLogOptions {
     pub reference: Option<crate::geodesy::Geodetic>,
     pub ignore_checksums: bool,
-    /// Position error models by hand; an axis without one is identified.
-    pub models: PerAxis<Gm1>,
+    /// Position error models by hand (any [`AxisModel`]: first or second order, with a white
+    /// floor); an axis without one is identified.
+    pub models: PerAxis<AxisModel>,
     /// Velocity noise standard deviations by hand (m/s); an axis without one is identified.
     pub vel_sigma_mps: PerAxis<f64>,
     /// Jerk PSD (m²/s⁵).
@@ -146,9 +202,7 @@ impl FilterLogOptions {
         }
         for (i, name) in ["north", "east", "up"].into_iter().enumerate() {
             if let Some(m) = self.models.get(i) {
-                if !(m.sigma_m.is_finite() && m.sigma_m > 0.0 && m.beta_per_s.is_finite() && m.beta_per_s > 0.0) {
-                    return Err(format!("models.{name}: sigma_m and beta_per_s must be positive numbers"));
-                }
+                ErrorModel::new(&m, 1.0).map_err(|e| format!("models.{name}: {e}"))?;
             }
             if let Some(s) = self.vel_sigma_mps.get(i) {
                 if !(s.is_finite() && s > 0.0) {
@@ -194,16 +248,135 @@ impl std::fmt::Display for ModelSource {
     }
 }
 
-/// The model an axis was filtered with.
+/// The error model an axis was filtered with, discretised at its step `dt_s` (module docs,
+/// (2)–(3)). In JSON the fields decide the kind, as in [`AxisModel`]'s JSON: `beta_per_s` a
+/// first order, `zeta` a second; `white_m` is left out of a first order without a white
+/// floor (the JSON of the filter before it took white floors).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ErrorModel {
+    Gm1 {
+        sigma_m: f64,
+        beta_per_s: f64,
+        dt_s: f64,
+        /// Ψ = e^{−βΔt}.
+        psi: f64,
+        /// V = σ²(1−Ψ²), m².
+        v_m2: f64,
+        #[serde(skip_serializing_if = "no_white")]
+        white_m: f64,
+    },
+    Gm2 {
+        /// Stationary standard deviation of e (of the correlated part).
+        sigma_m: f64,
+        a: f64,
+        b: f64,
+        zeta: f64,
+        omega_n_rad_s: f64,
+        dt_s: f64,
+        /// Φ_e, row-major, in the basis of unit stationary covariance.
+        phi: [f64; 4],
+        /// Q_e = I − Φ_eΦ_eᵀ, row-major.
+        q_e: [f64; 4],
+        /// c = [b√P₁₁, a√P₂₂] (m): e = cᵀξ.
+        c_m: [f64; 2],
+        white_m: f64,
+    },
+}
+
+fn no_white(w: &f64) -> bool {
+    *w == 0.0
+}
+
+/// Φ_e, Q_e, c and P_e of (2)–(3), the first m×m (m = 1 or 2) entries used.
+struct ErrorBlock {
+    m: usize,
+    phi: [[f64; 2]; 2],
+    q: [[f64; 2]; 2],
+    c: [f64; 2],
+    p: [[f64; 2]; 2],
+}
+
+impl ErrorModel {
+    /// The model discretised at `dt_s` (module docs); an error names what is wrong.
+    pub fn new(m: &AxisModel, dt_s: f64) -> Result<ErrorModel, String> {
+        m.validate()?;
+        Ok(match *m {
+            AxisModel::Gm1 { sigma_m, beta_per_s, white_m } => {
+                if !(sigma_m > 0.0) {
+                    return Err("sigma_m must be a positive number".into());
+                }
+                let psi = (-beta_per_s * dt_s).exp();
+                ErrorModel::Gm1 { sigma_m, beta_per_s, dt_s, psi, v_m2: sigma_m * sigma_m * (1.0 - psi * psi), white_m }
+            }
+            AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m } => {
+                if a == 0.0 && b == 0.0 {
+                    return Err("a second-order model needs a or b non-zero".into());
+                }
+                let f = crate::ml::model::scaled_transition(zeta, omega_n_rad_s, dt_s);
+                let q = nalgebra::Matrix2::identity() - f * f.transpose();
+                let c = crate::ml::model::gm2_output(a, b, zeta, omega_n_rad_s);
+                ErrorModel::Gm2 {
+                    sigma_m: Gm2 { a, b, zeta, omega_n_rad_s }.variance().sqrt(),
+                    a,
+                    b,
+                    zeta,
+                    omega_n_rad_s,
+                    dt_s,
+                    phi: [f[(0, 0)], f[(0, 1)], f[(1, 0)], f[(1, 1)]],
+                    q_e: [q[(0, 0)], 0.5 * (q[(0, 1)] + q[(1, 0)]), 0.5 * (q[(0, 1)] + q[(1, 0)]), q[(1, 1)]],
+                    c_m: [c[0], c[1]],
+                    white_m,
+                }
+            }
+        })
+    }
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            ErrorModel::Gm1 { .. } => ModelKind::Gm1,
+            ErrorModel::Gm2 { .. } => ModelKind::Gm2,
+        }
+    }
+    /// Stationary standard deviation of the correlated part e (m).
+    pub fn sigma_m(&self) -> f64 {
+        match *self {
+            ErrorModel::Gm1 { sigma_m, .. } | ErrorModel::Gm2 { sigma_m, .. } => sigma_m,
+        }
+    }
+    pub fn white_m(&self) -> f64 {
+        match *self {
+            ErrorModel::Gm1 { white_m, .. } | ErrorModel::Gm2 { white_m, .. } => white_m,
+        }
+    }
+    pub fn dt_s(&self) -> f64 {
+        match *self {
+            ErrorModel::Gm1 { dt_s, .. } | ErrorModel::Gm2 { dt_s, .. } => dt_s,
+        }
+    }
+    /// The model as given (without its discretisation).
+    pub fn model(&self) -> AxisModel {
+        match *self {
+            ErrorModel::Gm1 { sigma_m, beta_per_s, white_m, .. } => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
+            ErrorModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m, .. } => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m },
+        }
+    }
+    fn block(&self) -> ErrorBlock {
+        match *self {
+            ErrorModel::Gm1 { sigma_m, psi, v_m2, .. } => {
+                ErrorBlock { m: 1, phi: [[psi, 0.0], [0.0, 0.0]], q: [[v_m2, 0.0], [0.0, 0.0]], c: [1.0, 0.0], p: [[sigma_m * sigma_m, 0.0], [0.0, 0.0]] }
+            }
+            ErrorModel::Gm2 { phi, q_e, c_m, .. } => {
+                ErrorBlock { m: 2, phi: [[phi[0], phi[1]], [phi[2], phi[3]]], q: [[q_e[0], q_e[1]], [q_e[2], q_e[3]]], c: c_m, p: [[1.0, 0.0], [0.0, 1.0]] }
+            }
+        }
+    }
+}
+
+/// The model an axis was filtered with: the error model and the velocity noise.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UsedModel {
-    pub sigma_m: f64,
-    pub beta_per_s: f64,
-    pub dt_s: f64,
-    /// Ψ = e^{−βΔt}.
-    pub psi: f64,
-    /// V = σ²(1−Ψ²), m².
-    pub v_m2: f64,
+    #[serde(flatten)]
+    pub error: ErrorModel,
     pub source: ModelSource,
     /// Velocity noise σ_v (m/s) and D = σ_v² (m²/s²); null when the axis has no velocity.
     pub vel_sigma_mps: Option<f64>,
@@ -287,6 +460,14 @@ fn flagged(g: &Gm1Fit, dt: f64) -> Option<String> {
     None
 }
 
+/// Why a selected second-order fit is not used (None: usable): its slowest decay (the slow
+/// pole, or ζω_n for complex poles) is slower than the record shows.
+fn flagged_gm2(m: &AxisModel, record_s: f64) -> Option<String> {
+    let AxisModel::Gm2 { zeta, omega_n_rad_s: wn, .. } = *m else { return None };
+    let slowest = crate::ml::model::poles(zeta, wn).map_or(zeta * wn, |p| p[0]);
+    (!(slowest * record_s >= 1.0)).then(|| format!("its slow pole {slowest:.3e} rad/s is a time constant longer than the record ({record_s:.0} s): not identified"))
+}
+
 /// Reads, identifies (where the options give no model) and filters every axis of a log.
 pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
     let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums };
@@ -325,44 +506,47 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         // to, and the filter's step.
         let on_grid = grid::axis_on_grid(&out.summary, s, AXES[i]);
         let dt_own = on_grid.as_ref().map_or(dt, |g| g.dt_s);
-        let (sigma_m, beta_per_s, source) = match o.models.get(i) {
-            Some(m) => (m.sigma_m, m.beta_per_s, ModelSource::Given),
+        let (model, source) = match o.models.get(i) {
+            Some(m) => (m, ModelSource::Given),
             None => {
                 let a = analysis.as_ref().expect("identified");
+                // The identification's selected model (with its white floor) unless flagged; a
+                // flagged second order gives way to the first-order fit.
                 let why = match (a.fits.get(name), a.errors.get(name)) {
-                    (Some(f), _) => match &f.fit.gm1 {
-                        Some(g) => match flagged(g, dt_own) {
-                            None => {
-                                if f.fit.selected == Some(ModelKind::Gm2) {
-                                    warnings.push(Warning::new(W::Gm2Preferred, "identification prefers the second-order model; the filter uses the first-order fit"));
+                    (Some(f), _) => {
+                        let gm2 = f.fit.selected_model().filter(|m| m.kind() == ModelKind::Gm2);
+                        let gm2_why = gm2.and_then(|m| flagged_gm2(&m, f.fit.record_s));
+                        match (gm2, &gm2_why, &f.fit.gm1) {
+                            (Some(m), None, _) => Ok(m),
+                            (_, _, Some(g)) => match flagged(g, dt_own) {
+                                None => {
+                                    if let Some(why) = &gm2_why {
+                                        warnings.push(Warning::new(W::Gm2Preferred, format!("identification prefers the second-order model, but {why}: the filter uses the first-order fit")));
+                                    }
+                                    Ok(AxisModel::Gm1 { sigma_m: g.sigma_m, beta_per_s: g.beta_per_s, white_m: g.white_m })
                                 }
-                                if g.with_white && g.white_m > 0.0 {
-                                    warnings.push(Warning::new(W::WhiteFloorLeftOut, format!(
-                                        "the fit has a white-noise floor of {:.3} m, which the filter's model leaves out (it takes p + e as measured exactly)",
-                                        g.white_m
-                                    )));
-                                }
-                                warnings.extend(
-                                    f.fit.warnings.iter().filter(|w| w.model == Some(ModelKind::Gm1)).map(|w| Warning { message: format!("identification: {}", w.message), ..w.clone() }),
-                                );
-                                Ok((g.sigma_m, g.beta_per_s))
-                            }
-                            Some(why) => Err(why),
-                        },
-                        None => Err("no first-order fit".into()),
-                    },
+                                Some(why) => Err(why),
+                            },
+                            (_, _, None) => Err("no first-order fit".into()),
+                        }
+                        .inspect(|m| {
+                            warnings.extend(
+                                f.fit.warnings.iter().filter(|w| w.model == Some(m.kind())).map(|w| Warning { message: format!("identification: {}", w.message), ..w.clone() }),
+                            )
+                        })
+                    }
                     (None, Some(e)) => Err(e.clone()),
                     (None, None) => Err("not identified".into()),
                 };
                 match why {
-                    Ok((s, b)) => (s, b, ModelSource::Identified),
+                    Ok(m) => (m, ModelSource::Identified),
                     Err(why) => {
                         let Gm1 { sigma_m: s, beta_per_s: b } = TABLE2.axes()[i];
                         warnings.push(Warning::new(
                             W::Table2Used,
                             format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {s} m, β = {b} /s) is used instead"),
                         ));
-                        (s, b, ModelSource::Table2)
+                        (AxisModel::gm1(s, b), ModelSource::Table2)
                     }
                 }
             }
@@ -417,13 +601,8 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                 None => vec![f64::NAN; z.len()],
             };
             let zv = if zv.len() == z.len() { zv } else { vec![f64::NAN; z.len()] };
-            let psi = (-beta_per_s * dt_axis).exp();
             let model = UsedModel {
-                sigma_m,
-                beta_per_s,
-                dt_s: dt_axis,
-                psi,
-                v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
+                error: ErrorModel::new(&model, dt_axis)?,
                 source,
                 vel_sigma_mps: vel.map(|v| v.0),
                 d_m2_s2: vel.map(|v| v.0 * v.0),
@@ -456,27 +635,66 @@ pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -
     if n > MAX_EPOCHS {
         return Err(format!("{n} epochs on the grid: more than the {MAX_EPOCHS} the filter takes"));
     }
+    match m.error {
+        ErrorModel::Gm1 { .. } => filter_augmented::<4>(z, zv, m, o),
+        ErrorModel::Gm2 { .. } => filter_augmented::<5>(z, zv, m, o),
+    }
+}
+
+/// The hybrid's differenced update of a GM1 error without a white floor (module docs):
+/// H, R, S of both rows and of the position row alone.
+struct Differencing<const N: usize> {
+    psi: f64,
+    h: SMatrix<f64, 2, N>,
+    r: Matrix2<f64>,
+    s: SMatrix<f64, N, 2>,
+}
+
+/// [`filter_axis`] with N = 3 + the error model's states (module docs, (5)–(9)).
+fn filter_augmented<const N: usize>(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -> Result<AxisFilterLog, String> {
+    let n = z.len();
+    let e = m.error.block();
+    assert_eq!(3 + e.m, N, "the error model's states");
     let d = m.d_m2_s2.unwrap_or(TABLE2.vel_sigma_mps * TABLE2.vel_sigma_mps);
-    let am = AxisModel { dt_s: m.dt_s, q: m.q_m2_s5, d, v: m.v_m2, psi: m.psi };
+    let dt = m.error.dt_s();
+    let w_var = m.error.white_m().powi(2);
+    let (sigma_m, psi) = (m.error.sigma_m(), e.phi[0][0]);
+    // The kinematic model of super (its v and Ψ only matter to the GM1 hybrid's matrices).
+    let am = AxisModel3 { dt_s: dt, q: m.q_m2_s5, d, v: e.q[0][0], psi };
     am.validate()?;
-    let (h, r, s) = am.hybrid_matrices(false);
-    let q_a = am.q_a();
     let q3 = am.q_matrix();
-    let e_var = m.sigma_m * m.sigma_m;
-    let mut g = Gauss::<4> { x: nalgebra::Vector4::zeros(), p: Matrix4::zeros() };
+    // (5): Φ_a, Q_a, the position row h and the prior.
+    let (mut phi_a, mut q_a) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
+    phi_a.fixed_view_mut::<3, 3>(0, 0).copy_from(&am.phi());
+    q_a.fixed_view_mut::<3, 3>(0, 0).copy_from(&q3);
+    let mut h_pos = SMatrix::<f64, 1, N>::zeros();
+    h_pos[0] = 1.0;
+    let mut g = Gauss::<N> { x: SVector::zeros(), p: SMatrix::zeros() };
     for i in 0..3 {
         g.p[(i, i)] = o.p0[i];
     }
-    g.p[(3, 3)] = e_var;
+    for i in 0..e.m {
+        h_pos[3 + i] = e.c[i];
+        for j in 0..e.m {
+            phi_a[(3 + i, 3 + j)] = e.phi[i][j];
+            q_a[(3 + i, 3 + j)] = e.q[i][j];
+            g.p[(3 + i, 3 + j)] = e.p[i][j];
+        }
+    }
+    let mut h_vel = SMatrix::<f64, 1, N>::zeros();
+    h_vel[1] = 1.0;
+    let mut c2 = SMatrix::<f64, 2, N>::zeros();
+    c2.set_row(0, &h_pos);
+    c2.set_row(1, &h_vel);
+    let r2 = Matrix2::new(w_var, 0.0, 0.0, d);
+    let diff = (e.m == 1 && w_var == 0.0).then(|| {
+        let (h, r, s) = am.hybrid_matrices(false);
+        Differencing::<N> { psi, h: SMatrix::from_fn(|i, j| h[(i, j)]), r, s: SMatrix::from_fn(|i, j| s[(i, j)]) }
+    });
+    let diff1 = diff.as_ref().map(|df| (df.h.fixed_view::<1, N>(0, 0).into_owned(), Matrix1::new(df.r[(0, 0)]), df.s.fixed_view::<N, 1>(0, 0).into_owned()));
+    // The naive filter: e + w as white noise of variance σ² + W.
+    let e_var = sigma_m * sigma_m + w_var;
     let mut naive = Gauss::<3> { x: nalgebra::Vector3::zeros(), p: nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(o.p0)) };
-    // The measurement matrices of each case.
-    let c_a = AxisModel::c_a();
-    let r0 = Matrix2::new(0.0, 0.0, 0.0, d);
-    let h_pos = SMatrix::<f64, 1, 4>::new(1.0, 0.0, 0.0, 1.0);
-    let h_vel = SMatrix::<f64, 1, 4>::new(0.0, 1.0, 0.0, 0.0);
-    let h1 = h.fixed_view::<1, 4>(0, 0).into_owned();
-    let r1 = Matrix1::new(r[(0, 0)]);
-    let s1 = s.fixed_view::<4, 1>(0, 0).into_owned();
     let nh = SMatrix::<f64, 2, 3>::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
     let nr = Matrix2::new(e_var, 0.0, 0.0, d);
     let nh_pos = SMatrix::<f64, 1, 3>::new(1.0, 0.0, 0.0);
@@ -485,7 +703,7 @@ pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -
     let mut a = AxisFilterLog { model: Some(m.clone()), epochs: n, ..Default::default() };
     let col = || Vec::with_capacity(n);
     (a.filtered_m, a.filtered_sd_m, a.velocity_mps, a.velocity_sd_mps) = (col(), col(), col(), col());
-    let mut fw: Vec<Gauss<4>> = if o.smoother { Vec::with_capacity(n) } else { Vec::new() };
+    let mut fw: Vec<Gauss<N>> = if o.smoother { Vec::with_capacity(n) } else { Vec::new() };
     let mut prev_pos = false;
     let mut started = false;
     let singular = |k: usize| format!("epoch {k}: innovation covariance not positive definite (check the model)");
@@ -493,31 +711,27 @@ pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -
         let (zp, zvk) = (z[k], zv[k]);
         let (has_p, has_v) = (zp.is_finite(), zvk.is_finite() && m.d_m2_s2.is_some());
         if k > 0 {
-            g.predict_cwnj(am.dt_s, am.psi, &q_a);
-            naive.predict_cwnj(am.dt_s, am.psi, &q3);
+            // The structured time update of super for the first order, the dense one else.
+            if N == 4 {
+                g.predict_cwnj(dt, psi, &q_a);
+            } else {
+                g.predict(&phi_a, &q_a);
+            }
+            naive.predict_cwnj(dt, psi, &q3);
         }
-        let ok = match (has_p, has_v) {
-            (true, _) if prev_pos => {
-                let y0 = zp - am.psi * z[k - 1];
-                if has_v {
-                    g.update_correlated(&Vector2::new(y0, zvk), &h, &r, &s).is_some()
-                } else {
-                    g.update_correlated(&Vector1::new(y0), &h1, &r1, &s1).is_some()
-                }
-            }
-            (true, _) => {
-                if started {
-                    a.restarts += 1;
-                }
-                started = true;
-                if has_v {
-                    g.update(&Vector2::new(zp, zvk), &c_a, &r0).is_some()
-                } else {
-                    g.update(&Vector1::new(zp), &h_pos, &Matrix1::new(0.0)).is_some()
-                }
-            }
-            (false, true) => g.update(&Vector1::new(zvk), &h_vel, &Matrix1::new(d)).is_some(),
-            (false, false) => true,
+        let restart = has_p && !prev_pos;
+        if restart {
+            a.restarts += started as usize;
+            started = true;
+        }
+        // (9), or the hybrid's differenced update between consecutive positions.
+        let ok = match (has_p, has_v, &diff, &diff1) {
+            (true, true, Some(df), _) if !restart => g.update_correlated(&Vector2::new(zp - df.psi * z[k - 1], zvk), &df.h, &df.r, &df.s).is_some(),
+            (true, false, Some(df), Some((h1, r1, s1))) if !restart => g.update_correlated(&Vector1::new(zp - df.psi * z[k - 1]), h1, r1, s1).is_some(),
+            (true, true, ..) => g.update(&Vector2::new(zp, zvk), &c2, &r2).is_some(),
+            (true, false, ..) => g.update(&Vector1::new(zp), &h_pos, &Matrix1::new(w_var)).is_some(),
+            (false, true, ..) => g.update(&Vector1::new(zvk), &h_vel, &Matrix1::new(d)).is_some(),
+            (false, false, ..) => true,
         };
         if !ok {
             return Err(singular(k));
@@ -547,14 +761,14 @@ pub fn filter_axis(z: &[f64], zv: &[f64], m: &UsedModel, o: &FilterLogOptions) -
         }
     }
     if o.smoother {
-        let (xs, ps) = smoother::rts(&fw, &am.phi_a(), &q_a)?;
+        let (xs, ps) = smoother::rts(&fw, &phi_a, &q_a)?;
         drop(fw);
         a.smoothed_m = xs.iter().map(|x| x[0]).collect();
         a.smoothed_velocity_mps = xs.iter().map(|x| x[1]).collect();
         a.smoothed_sd_m = ps.iter().map(|p| p[(0, 0)].max(0.0).sqrt()).collect();
         a.smoothed_velocity_sd_mps = ps.iter().map(|p| p[(1, 1)].max(0.0).sqrt()).collect();
     }
-    a.t_s = (0..n).map(|k| k as f64 * m.dt_s).collect();
+    a.t_s = (0..n).map(|k| k as f64 * dt).collect();
     a.raw_m = z.to_vec();
     a.raw_velocity_mps = zv.to_vec();
     // Errors against the mean of the raw positions, over the epochs with a position.

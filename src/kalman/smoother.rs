@@ -10,7 +10,7 @@
 //! Pˢ(k) = P⁺(k) + G(Pˢ(k+1) − P⁻(k+1))Gᵀ gives E[x_a(k) | z(0..N−1)] and its covariance
 //! (P⁻ is positive definite because Q_a is). Memory: 20 numbers per step.
 
-use nalgebra::{Matrix3, Matrix4};
+use nalgebra::{Matrix3, SMatrix, SVector};
 
 use super::step::Gauss;
 use super::{augmented, check_lengths, var3, AxisFilter, Estimates, Hybrid, Method, Setup};
@@ -57,9 +57,10 @@ pub fn smooth(forward: Method, setup: &Setup, z_pos: &[f64], z_vel: &[f64]) -> R
 
 /// The backward pass alone: from the forward posteriors x⁺(k), P⁺(k) of the augmented model
 /// (one per step, a step without a measurement holding its prediction), the smoothed means
-/// and covariances. Used by [`smooth`] and by the log filter (`super::log`, whose forward pass
-/// has gaps and restarts: RTS needs only that each forward posterior be E[x_a(k) | z(0..k)]).
-pub fn rts(fw: &[Gauss<4>], phi: &Matrix4<f64>, q: &Matrix4<f64>) -> Result<(Vec<nalgebra::Vector4<f64>>, Vec<Matrix4<f64>>), String> {
+/// and covariances, for any augmented state (N = 4: a first-order error, N = 5: a second).
+/// Used by [`smooth`] and by the log filter (`super::log`, whose forward pass has gaps and
+/// restarts: RTS needs only that each forward posterior be E[x_a(k) | z(0..k)]).
+pub fn rts<const N: usize>(fw: &[Gauss<N>], phi: &SMatrix<f64, N, N>, q: &SMatrix<f64, N, N>) -> Result<(Vec<SVector<f64, N>>, Vec<SMatrix<f64, N, N>>), String> {
     let n = fw.len();
     let mut xs = Vec::with_capacity(n);
     let mut ps = Vec::with_capacity(n);

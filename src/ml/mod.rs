@@ -118,7 +118,7 @@
 //! whose gain may never settle within a run: such evaluations cost a covariance step per sample.
 
 mod filter;
-mod model;
+pub(crate) mod model;
 mod optim;
 mod search;
 

@@ -56,14 +56,14 @@ impl FromTheta for StateSpace<2> {
 
 /// e^{Aτ} of [`gm2_transition`] in the basis ξ/√P₁₁, ξ'/√P₂₂: D⁻¹e^{Aτ}D with
 /// D = diag(√P₁₁, √P₂₂), √(P₂₂/P₁₁) = ω_n.
-fn scaled_transition(zeta: f64, wn: f64, tau: f64) -> Matrix2<f64> {
+pub(crate) fn scaled_transition(zeta: f64, wn: f64, tau: f64) -> Matrix2<f64> {
     let p = gm2_transition(zeta, wn, tau);
     Matrix2::new(p[(0, 0)], p[(0, 1)] * wn, p[(1, 0)] / wn, p[(1, 1)])
 }
 
 /// The output row of the second-order model in the scaled basis: [b√P₁₁, a√P₂₂] with
 /// P₁₁ = 1/(4ζω_n³), P₂₂ = 1/(4ζω_n); its squared norm is the stationary variance.
-fn gm2_output(a: f64, b: f64, zeta: f64, wn: f64) -> Vector2<f64> {
+pub(crate) fn gm2_output(a: f64, b: f64, zeta: f64, wn: f64) -> Vector2<f64> {
     Vector2::new(b / (4.0 * zeta * wn.powi(3)).sqrt(), a / (4.0 * zeta * wn).sqrt())
 }
 

@@ -298,64 +298,99 @@ pub fn scipy_riccati() -> (Vec<f64>, Vec<f64>) {
     (vec(&j["scipy_riccati"]["gain"]), vec(&j["scipy_riccati"]["p_post"]))
 }
 
-/// The augmented model [p, v, a, e] written out here (constant white-noise jerk, GM1 error).
-pub fn model_mats(dt: f64, q: f64, psi: f64, v: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+/// The augmented model [p, v, a, ξ] written out here: constant white-noise jerk and the error
+/// block (F_e, Q_e) of [`error_block`], block diagonal.
+pub fn model_mats(dt: f64, q: f64, fe: &DMatrix<f64>, qe: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
     let t = dt;
-    let mut f = DMatrix::zeros(4, 4);
+    let n = 3 + fe.nrows();
+    let mut f = DMatrix::zeros(n, n);
     f.view_mut((0, 0), (3, 3)).copy_from(&DMatrix::from_row_slice(3, 3, &[1.0, t, t * t / 2.0, 0.0, 1.0, t, 0.0, 0.0, 1.0]));
-    f[(3, 3)] = psi;
-    let mut qa = DMatrix::zeros(4, 4);
+    f.view_mut((3, 3), fe.shape()).copy_from(fe);
+    let mut qa = DMatrix::zeros(n, n);
     let qm = [t.powi(5) / 20.0, t.powi(4) / 8.0, t.powi(3) / 6.0, t.powi(4) / 8.0, t.powi(3) / 3.0, t * t / 2.0, t.powi(3) / 6.0, t * t / 2.0, t];
     qa.view_mut((0, 0), (3, 3)).copy_from(&(DMatrix::from_row_slice(3, 3, &qm) * q));
-    qa[(3, 3)] = v;
+    qa.view_mut((3, 3), qe.shape()).copy_from(qe);
     (f, qa)
 }
 
+/// The error model's block written out here, in its natural states (not the core's basis):
+/// F_e, Q_e, the stationary covariance P_e and the output row c (e = cᵀξ). GM1: ξ = e. GM2:
+/// ξ = [ξ, ξ'] of ξ'' + 2ζω_nξ' + ω_n²ξ = u (unit white u), F_e = e^{AΔt} and
+/// Q_e = ∫₀^Δt e^{As}BBᵀe^{Aᵀs} ds by Van Loan's block exponential (nalgebra's `exp`),
+/// P_e = diag(1/(4ζω_n³), 1/(4ζω_n)), c = [b, a].
+pub fn error_block(m: &gpsnoise::model::AxisModel, dt: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, Vec<f64>) {
+    use gpsnoise::model::AxisModel;
+    match *m {
+        AxisModel::Gm1 { sigma_m, beta_per_s, .. } => {
+            let psi = (-beta_per_s * dt).exp();
+            let s2 = sigma_m * sigma_m;
+            (DMatrix::from_element(1, 1, psi), DMatrix::from_element(1, 1, s2 * (1.0 - psi * psi)), DMatrix::from_element(1, 1, s2), vec![1.0])
+        }
+        AxisModel::Gm2 { a, b, zeta, omega_n_rad_s: w, .. } => {
+            let am = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w * w, -2.0 * zeta * w]);
+            let mut vl = DMatrix::zeros(4, 4);
+            vl.view_mut((0, 0), (2, 2)).copy_from(&(-&am * dt));
+            vl.view_mut((2, 2), (2, 2)).copy_from(&(am.transpose() * dt));
+            vl[(1, 3)] = dt;
+            let e = vl.exp();
+            let fe = e.view((2, 2), (2, 2)).transpose();
+            let qe = &fe * e.view((0, 2), (2, 2));
+            let qe = (&qe + qe.transpose()) * 0.5;
+            let pe = DMatrix::from_row_slice(2, 2, &[1.0 / (4.0 * zeta * w.powi(3)), 0.0, 0.0, 1.0 / (4.0 * zeta * w)]);
+            (fe, qe, pe, vec![b, a])
+        }
+    }
+}
+
 /// E[x(k) | the measurements up to `upto`] and its covariance for every k, from the joint
-/// Gaussian of the whole trajectory, with any measurement missing (NaN): position z = p + e
-/// (exact), velocity z = v + d, d ~ N(0, D).
-pub fn batch_masked(f: &DMatrix<f64>, q: &DMatrix<f64>, p0: &DMatrix<f64>, d: f64, z: &[f64], zv: &[f64], smoothed: bool) -> Vec<(DVector<f64>, DMatrix<f64>)> {
+/// Gaussian of the whole trajectory, with any measurement missing (NaN): position
+/// z = h x + w, w ~ N(0, W) (exact when W = 0), velocity z = v + d, d ~ N(0, D).
+#[allow(clippy::too_many_arguments)]
+pub fn batch_masked(f: &DMatrix<f64>, q: &DMatrix<f64>, p0: &DMatrix<f64>, h: &[f64], w: f64, d: f64, z: &[f64], zv: &[f64], smoothed: bool) -> Vec<(DVector<f64>, DMatrix<f64>)> {
     let n = z.len();
+    let ns = f.nrows();
     let mut covs = vec![p0.clone()];
     for k in 1..n {
         covs.push(f * &covs[k - 1] * f.transpose() + q);
     }
-    // Cov(x_i, x_j) for i ≥ j is F^{i−j} P_j.
+    // Cov(x_i, x_j) for i ≥ j is F^{i−j} P_j: a table, row i from row i − 1.
+    let mut table: Vec<Vec<DMatrix<f64>>> = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut row: Vec<DMatrix<f64>> = (0..i).map(|j| f * &table[i - 1][j]).collect();
+        row.push(covs[i].clone());
+        table.push(row);
+    }
     let cross = |i: usize, j: usize| -> DMatrix<f64> {
-        let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
-        let mut c = covs[lo].clone();
-        for _ in lo..hi {
-            c = f * c;
-        }
         if i >= j {
-            c
+            table[i][j].clone()
         } else {
-            c.transpose()
+            table[j][i].transpose()
         }
     };
     // Scalar measurements: (epoch, row of C, value, noise variance).
+    let mut vel_row = vec![0.0; ns];
+    vel_row[1] = 1.0;
     let mut meas = Vec::new();
     for k in 0..n {
         if z[k].is_finite() {
-            meas.push((k, [1.0, 0.0, 0.0, 1.0], z[k], 0.0));
+            meas.push((k, DMatrix::from_row_slice(1, ns, h), z[k], w));
         }
         if zv[k].is_finite() {
-            meas.push((k, [0.0, 1.0, 0.0, 0.0], zv[k], d));
+            meas.push((k, DMatrix::from_row_slice(1, ns, &vel_row), zv[k], d));
         }
     }
-    let row = |c: &[f64; 4]| DMatrix::from_row_slice(1, 4, c);
     (0..n)
         .map(|k| {
             let used: Vec<_> = meas.iter().filter(|m| smoothed || m.0 <= k).collect();
             let m = used.len();
             let mut szz = DMatrix::zeros(m, m);
-            let mut szx = DMatrix::zeros(m, 4);
+            let mut szx = DMatrix::zeros(m, ns);
             let mut zz = DVector::zeros(m);
             for (a, ma) in used.iter().enumerate() {
                 zz[a] = ma.2;
-                szx.row_mut(a).copy_from(&(row(&ma.1) * cross(ma.0, k)));
+                szx.row_mut(a).copy_from(&(&ma.1 * cross(ma.0, k)));
                 for (b, mb) in used.iter().enumerate() {
-                    szz[(a, b)] = (row(&ma.1) * cross(ma.0, mb.0) * row(&mb.1).transpose())[(0, 0)] + if a == b { ma.3 } else { 0.0 };
+                    szz[(a, b)] = (&ma.1 * cross(ma.0, mb.0) * mb.1.transpose())[(0, 0)] + if a == b { ma.3 } else { 0.0 };
                 }
             }
             let ch = szz.cholesky().expect("measurement covariance positive definite");
@@ -367,14 +402,9 @@ pub fn batch_masked(f: &DMatrix<f64>, q: &DMatrix<f64>, p0: &DMatrix<f64>, d: f6
         .collect()
 }
 
-pub fn used_model(sigma_m: f64, beta_per_s: f64, dt: f64, q: f64, vel_sigma: Option<f64>) -> gpsnoise::kalman::log::UsedModel {
-    let psi = (-beta_per_s * dt).exp();
+pub fn used_model(m: gpsnoise::model::AxisModel, dt: f64, q: f64, vel_sigma: Option<f64>) -> gpsnoise::kalman::log::UsedModel {
     gpsnoise::kalman::log::UsedModel {
-        sigma_m,
-        beta_per_s,
-        dt_s: dt,
-        psi,
-        v_m2: sigma_m * sigma_m * (1.0 - psi * psi),
+        error: gpsnoise::kalman::log::ErrorModel::new(&m, dt).unwrap(),
         source: gpsnoise::kalman::log::ModelSource::Given,
         vel_sigma_mps: vel_sigma,
         d_m2_s2: vel_sigma.map(|s| s * s),
@@ -383,14 +413,28 @@ pub fn used_model(sigma_m: f64, beta_per_s: f64, dt: f64, q: f64, vel_sigma: Opt
     }
 }
 
-/// The log filter (`gpsnoise::kalman::log::filter_axis`) on a short record with a gap in the
-/// positions (with and without velocity), stretches without velocity and a one-epoch gap,
-/// against [`batch_masked`]: the worst errors of the filtered and smoothed p, v and their sd
-/// (in sd, and relative), and of the filter with no velocity at all.
-pub fn log_filter_vs_joint_gaussian() -> [f64; 3] {
+/// The error models the log filter is checked with against the joint Gaussian: a first
+/// order without and with a white floor, a second order (real poles) without and with one,
+/// and a lightly damped second order (complex poles).
+pub fn log_filter_models() -> Vec<gpsnoise::model::AxisModel> {
+    use gpsnoise::model::AxisModel;
+    vec![
+        AxisModel::gm1(3.0, 0.01),
+        AxisModel::Gm1 { sigma_m: 3.0, beta_per_s: 0.01, white_m: 0.4 },
+        AxisModel::Gm2 { a: 0.5, b: 0.01, zeta: 2.5, omega_n_rad_s: 0.02, white_m: 0.0 },
+        AxisModel::Gm2 { a: 0.5, b: 0.01, zeta: 2.5, omega_n_rad_s: 0.02, white_m: 0.3 },
+        AxisModel::Gm2 { a: 1.0, b: 0.05, zeta: 0.4, omega_n_rad_s: 0.1, white_m: 0.0 },
+    ]
+}
+
+/// The log filter (`gpsnoise::kalman::log::filter_axis`) with error model `em` on a short
+/// record with a gap in the positions (with and without velocity), stretches without velocity
+/// and a one-epoch gap, against [`batch_masked`]: the worst errors of the filtered and
+/// smoothed p, v and their sd (in sd, and relative), and of the filter with no velocity at all.
+pub fn log_filter_vs_joint_gaussian(em: gpsnoise::model::AxisModel) -> [f64; 3] {
     use gpsnoise::kalman::log::{self, FilterLogOptions};
     let n = 120;
-    let (dt, q, sigma, beta, sv) = (1.0, 1e-3, 3.0, 0.01, 0.05);
+    let (dt, q, sv) = (1.0, 1e-3, 0.05);
     let mut z: Vec<f64> = (0..n).map(|k| 2.0 * (0.05 * k as f64).sin() + 0.3 * (0.7 * k as f64).cos()).collect();
     let mut zv: Vec<f64> = (0..n).map(|k| 0.04 * (1.3 * k as f64).sin() + 0.01).collect();
     for k in 40..50 {
@@ -400,20 +444,23 @@ pub fn log_filter_vs_joint_gaussian() -> [f64; 3] {
         zv[k] = f64::NAN;
     }
     z[100] = f64::NAN; // a one-epoch gap
-    let m = used_model(sigma, beta, dt, q, Some(sv));
+    let m = used_model(em, dt, q, Some(sv));
     let o = FilterLogOptions { q, ..Default::default() };
     let a = log::filter_axis(&z, &zv, &m, &o).unwrap();
     assert_eq!(a.restarts, 2, "restarts after the gap at 40..50 and at 100");
     assert_eq!((a.position_epochs, a.velocity_epochs), (n - 11, n - 30));
-    let (f, qa) = model_mats(dt, q, m.psi, m.v_m2);
-    let mut p0 = DMatrix::zeros(4, 4);
+    let (fe, qe, pe, c) = error_block(&em, dt);
+    let (f, qa) = model_mats(dt, q, &fe, &qe);
+    let ns = f.nrows();
+    let mut p0 = DMatrix::zeros(ns, ns);
     for i in 0..3 {
         p0[(i, i)] = o.p0[i];
     }
-    p0[(3, 3)] = sigma * sigma;
-    let d = sv * sv;
-    let bf = batch_masked(&f, &qa, &p0, d, &z, &zv, false);
-    let bs = batch_masked(&f, &qa, &p0, d, &z, &zv, true);
+    p0.view_mut((3, 3), pe.shape()).copy_from(&pe);
+    let h: Vec<f64> = [1.0, 0.0, 0.0].into_iter().chain(c).collect();
+    let (w, d) = (em.white_m().powi(2), sv * sv);
+    let bf = batch_masked(&f, &qa, &p0, &h, w, d, &z, &zv, false);
+    let bs = batch_masked(&f, &qa, &p0, &h, w, d, &z, &zv, true);
     let (mut wf, mut ws) = (0.0f64, 0.0f64);
     for k in 0..n {
         let (mf, cf) = &bf[k];
@@ -426,9 +473,9 @@ pub fn log_filter_vs_joint_gaussian() -> [f64; 3] {
     }
     // Without any velocity (an up axis without PUBX,00): position alone, also exact.
     let none = vec![f64::NAN; n];
-    let m = used_model(sigma, beta, dt, q, None);
+    let m = used_model(em, dt, q, None);
     let a = log::filter_axis(&z, &none, &m, &o).unwrap();
-    let bf = batch_masked(&f, &qa, &p0, d, &z, &none, false);
-    let w = (0..n).map(|k| (a.filtered_m[k] - bf[k].0[0]).abs() / bf[k].1[(0, 0)].sqrt()).fold(0.0, f64::max);
-    [wf, ws, w]
+    let bf = batch_masked(&f, &qa, &p0, &h, w, d, &z, &none, false);
+    let wp = (0..n).map(|k| (a.filtered_m[k] - bf[k].0[0]).abs() / bf[k].1[(0, 0)].sqrt()).fold(0.0, f64::max);
+    [wf, ws, wp]
 }

@@ -286,17 +286,8 @@ pub fn filter(args: Vec<OsString>) -> Result<ExitCode, String> {
     filter_io(args, &mut stdout.lock())
 }
 
-fn pair(name: &str, v: &str) -> Result<(f64, f64), String> {
-    let parts: Vec<&str> = v.split(',').collect();
-    if parts.len() != 2 {
-        return Err(format!("{name} wants SIGMA_M,BETA_PER_S, got {v:?}"));
-    }
-    Ok((number(name, parts[0])?, number(name, parts[1])?))
-}
-
 fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, String> {
     use gpsnoise::kalman::log::{self, FilterLogOptions};
-    use gpsnoise::model::Gm1;
     let mut p = lexopt::Parser::from_args(args);
     let mut o = FilterLogOptions::default();
     let mut file: Option<OsString> = None;
@@ -323,8 +314,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "no-smoother" => o.smoother = false,
             "no-naive" => o.naive = false,
             n if n.strip_prefix("model-").and_then(axis).is_some() => {
-                let (sigma_m, beta_per_s) = pair(&flag, &value(&mut p, &flag)?)?;
-                let m = Some(Gm1 { sigma_m, beta_per_s });
+                let m = Some(crate::parse_axis_model(&flag, &value(&mut p, &flag)?)?);
                 match axis(&n[6..]).unwrap() {
                     0 => o.models.north = m,
                     1 => o.models.east = m,
@@ -426,8 +416,8 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
     writeln!(w, "process model: constant white-noise jerk, q = {:e} m²/s⁵; prior variances p, v, a = {:?}", f.options.q, f.options.p0)?;
     writeln!(
         w,
-        "{:<6} {:>8} {:>10} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
-        "axis", "σ (m)", "β (1/s)", "source", "σ_v (m/s)", "epochs", "restarts", "raw (m)", "filter (m)", "smooth (m)", "naive (m)"
+        "{:<6} {:>4} {:>8} {:>10} {:>9} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
+        "axis", "kind", "σ (m)", "β (1/s)", "white (m)", "source", "σ_v (m/s)", "epochs", "restarts", "raw (m)", "filter (m)", "smooth (m)", "naive (m)"
     )?;
     for name in ["north", "east", "up"] {
         let Some(a) = f.axes.get(name) else { continue };
@@ -435,10 +425,13 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
         let opt = |x: Option<f64>, p: usize| x.map_or("–".to_owned(), |v| format!("{v:.p$}"));
         writeln!(
             w,
-            "{:<6} {:>8.3} {:>10.5} {:>10} {:>11} {:>9} {:>9}  {:>8.3} {:>10.3} {:>10} {:>9}",
+            "{:<6} {:>4} {:>8.3} {:>10} {:>9.3} {:>10} {:>11} {:>9} {:>9}  {:>8.3} {:>10.3} {:>10} {:>9}",
             name,
-            m.sigma_m,
-            m.beta_per_s,
+            m.error.kind(),
+            m.error.sigma_m(),
+            // A second order's parameters are in --json.
+            opt(match m.error { gpsnoise::kalman::log::ErrorModel::Gm1 { beta_per_s, .. } => Some(beta_per_s), _ => None }, 5),
+            m.error.white_m(),
             m.source,
             opt(m.vel_sigma_mps, 4),
             a.position_epochs,

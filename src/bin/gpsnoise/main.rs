@@ -23,13 +23,14 @@ USAGE:
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
-                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] > FILE.nmea
+                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M] | gm2:A,B,ZETA,OMEGA_N[,WHITE_M]]
+                   > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
       --gga-rate 1), as many receivers do; RMC stays at every epoch. --north, --east and --up
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
-      standard deviation (m).
+      standard deviation (m); gm2: a second-order one (eq. 9: a, b, zeta, omega_n in rad/s).
   gpsnoise psd FILE.nmea [--axis north|east|up|vel-north|vel-east|vel-up] [PSD options] [--json|--csv]
   gpsnoise psd --series FILE.csv --dt SECONDS [PSD options] [--json|--csv]
       Welch/Bartlett power spectral density of one error series (a log's axis on its time grid,
@@ -66,11 +67,12 @@ USAGE:
                      [--dt --q --d --v --psi --x0 --p0 --eps as for kf]
       The paper's section 4 simulation (seed 1, 20 000 steps, its parameters by default) with
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
-  gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
+  gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up MODEL]
                   [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
                   [--reference LAT,LON,H] [--ignore-checksums]
-      Filter every axis of a log: position with its first-order Gauss-Markov error (identified,
-      or by hand; the paper's Table 2 with a warning when identification fails), velocity with
+      Filter every axis of a log: position with its Gauss-Markov error, first or second order,
+      with its white floor (identified, or by hand: MODEL as for simulate's --north; the paper's
+      Table 2 with a warning when identification fails), velocity with
       white noise where the log has it (RMC/VTG, PUBX,00), the hybrid filter, the RTS smoother
       and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
       them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
@@ -297,13 +299,24 @@ fn parse_start(v: &str) -> Result<f64, String> {
     Ok(days * 86400.0 + f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + sec)
 }
 
-/// `SIGMA_M,BETA_PER_S[,WHITE_M]`: a first-order error model (plus white noise) of one axis.
-fn parse_gm1(flag: &str, v: &str) -> Result<AxisModel, String> {
-    let x: Vec<f64> = v.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}"))).collect::<Result<_, _>>()?;
-    let m = match x[..] {
-        [sigma_m, beta_per_s] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 },
-        [sigma_m, beta_per_s, white_m] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
-        _ => return Err(format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}")),
+/// What [`parse_axis_model`] reads.
+const AXIS_MODEL_SPELLING: &str = "SIGMA_M,BETA_PER_S[,WHITE_M] or gm2:A,B,ZETA,OMEGA_N_RAD_S[,WHITE_M]";
+
+/// `SIGMA_M,BETA_PER_S[,WHITE_M]` (a first-order error model of one axis) or
+/// `gm2:A,B,ZETA,OMEGA_N_RAD_S[,WHITE_M]` (a second-order one), plus white noise.
+fn parse_axis_model(flag: &str, v: &str) -> Result<AxisModel, String> {
+    let bad = || format!("{flag} wants {AXIS_MODEL_SPELLING}, got {v:?}");
+    let (gm2, list) = match v.strip_prefix("gm2:") {
+        Some(rest) => (true, rest),
+        None => (false, v),
+    };
+    let x: Vec<f64> = list.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+    let m = match (gm2, &x[..]) {
+        (false, &[sigma_m, beta_per_s]) => AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 },
+        (false, &[sigma_m, beta_per_s, white_m]) => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
+        (true, &[a, b, zeta, omega_n_rad_s]) => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m: 0.0 },
+        (true, &[a, b, zeta, omega_n_rad_s, white_m]) => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m },
+        _ => return Err(bad()),
     };
     m.validate().map_err(|e| format!("{flag}: {e}"))?;
     Ok(m)
@@ -320,9 +333,9 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
-            Long("north") => o.north = parse_gm1("--north", &value(&mut p)?)?,
-            Long("east") => o.east = parse_gm1("--east", &value(&mut p)?)?,
-            Long("up") => o.up = parse_gm1("--up", &value(&mut p)?)?,
+            Long("north") => o.north = parse_axis_model("--north", &value(&mut p)?)?,
+            Long("east") => o.east = parse_axis_model("--east", &value(&mut p)?)?,
+            Long("up") => o.up = parse_axis_model("--up", &value(&mut p)?)?,
             _ => return Err(arg.unexpected().to_string()),
         }
     }
