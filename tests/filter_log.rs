@@ -2,7 +2,9 @@
 //! restarts and position-only epochs against the exact conditional mean and covariance of the
 //! joint Gaussian; simulated NMEA logs with known models (coverage of the ±σ bands, smoother
 //! better than filter, naive filter overconfident, a gap, no vertical velocity); identification
-//! and its fallback; the committed receiver logs run without failing.
+//! and its fallback; the committed receiver logs run without failing; a second order and a
+//! white floor filtered with their model: smaller errors than the first-order approximation
+//! and a consistent NEES over seeds.
 
 mod kalman_common;
 
@@ -212,4 +214,86 @@ fn committed_receiver_logs_filter_without_failing() {
         eprintln!("{name}: {} axes filtered, errors {:?}", f.axes.len(), f.errors);
     }
     assert!(filtered >= 10, "only {filtered} axes filtered over the committed logs");
+}
+
+/// The first lag (s, on a 0.1 s grid) at which the second order's autocorrelation falls to 1/e,
+/// from the natural-state block of the joint-Gaussian check: ρ(τ) = c e^{Aτ} P_e cᵀ / c P_e cᵀ.
+fn gm2_tau_e(m: &AxisModel) -> f64 {
+    let (fe, _, pe, c) = kalman_common::error_block(m, 0.1);
+    let c = nalgebra::DVector::from_vec(c);
+    let var = (c.transpose() * &pe * &c)[(0, 0)];
+    let mut cov = pe.clone();
+    for k in 1.. {
+        cov = &fe * cov;
+        if (c.transpose() * &cov * &c)[(0, 0)] <= var / std::f64::consts::E {
+            return k as f64 * 0.1;
+        }
+    }
+    unreachable!()
+}
+
+#[test]
+fn a_second_order_error_and_a_white_floor_filtered_with_their_model_beat_the_first_order_and_are_consistent() {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    // North: a second order with real poles (0.0012 and 0.14 rad/s, the SA-era record
+    // scaled to a 2.7 m error); east: a first order (2 m) plus a 1.5 m white floor. Each filtered with its
+    // true model and with the first-order approximation the filter used before (north: GM1 of
+    // the same σ and correlation time; east: the white floor left out).
+    let gm2 = AxisModel::Gm2 { a: 0.8, b: 0.015, zeta: 5.4, omega_n_rad_s: 0.0128, white_m: 0.0 };
+    let (white, sigma_e, beta_e) = (1.5, 2.0, 0.01);
+    let sigma_n = gm2_sigma(&gm2);
+    let approx_n = AxisModel::gm1(sigma_n, 1.0 / gm2_tau_e(&gm2));
+    let runs = 40;
+    let checks = [600usize, 1800, 3599];
+    // Per axis and model: squared error sum, count, NEES sums at the check epochs (filter, smoother).
+    let mut sq = [[0.0f64; 2]; 2];
+    let mut cnt = 0.0;
+    let mut nees = [[[0.0f64; 3]; 2]; 2]; // [axis][filter, smoother][check]
+    let mut nees_approx = [[0.0f64; 3]; 2];
+    for seed in 0..runs {
+        let so = SimOptions { north: gm2, east: AxisModel::Gm1 { sigma_m: sigma_e, beta_per_s: beta_e, white_m: white }, ..sim_opts(500 + seed, 1.0) };
+        let (bytes, truth) = sim::simulate(&so);
+        let true_models = given(&so, 1e-8);
+        let approx = FilterLogOptions { models: PerAxis { north: Some(approx_n), east: Some(AxisModel::gm1(sigma_e, beta_e)), up: Some(so.up) }, ..true_models.clone() };
+        let (ft, fa) = (log::filter_log(&bytes, &true_models), log::filter_log(&bytes, &approx));
+        assert!(ft.errors.is_empty() && fa.errors.is_empty(), "{:?} {:?}", ft.errors, fa.errors);
+        for (i, name) in ["north", "east"].into_iter().enumerate() {
+            let (t, a) = (&ft.axes[name], &fa.axes[name]);
+            assert!(t.warnings.is_empty(), "{name}: {:?}", t.warnings);
+            let p = true_position(&t.raw_m, [&truth.north_m, &truth.east_m][i]);
+            for k in 60..t.epochs {
+                sq[i][0] += (t.filtered_m[k] - p[k]).powi(2);
+                sq[i][1] += (a.filtered_m[k] - p[k]).powi(2);
+            }
+            for (j, &k) in checks.iter().enumerate() {
+                nees[i][0][j] += ((t.filtered_m[k] - p[k]) / t.filtered_sd_m[k]).powi(2);
+                nees[i][1][j] += ((t.smoothed_m[k] - p[k]) / t.smoothed_sd_m[k]).powi(2);
+                nees_approx[i][j] += ((a.filtered_m[k] - p[k]) / a.filtered_sd_m[k]).powi(2);
+            }
+        }
+        cnt += (3600 - 60) as f64;
+    }
+    // Σ of `runs` independent χ²(1): inside the two-sided 99.9 % band of χ²(runs).
+    let chi = ChiSquared::new(runs as f64).unwrap();
+    let (lo, hi) = (chi.inverse_cdf(0.0005), chi.inverse_cdf(0.9995));
+    for (i, name) in ["north", "east"].into_iter().enumerate() {
+        let (rt, ra) = ((sq[i][0] / cnt).sqrt(), (sq[i][1] / cnt).sqrt());
+        eprintln!(
+            "{name}: RMS error {rt:.3} m with the true model, {ra:.3} m with the first-order approximation; NEES sums at epochs {checks:?} over {runs} runs (band {lo:.1}–{hi:.1}): filter {:.1?}, smoother {:.1?}, approximation {:.1?}",
+            nees[i][0], nees[i][1], nees_approx[i]
+        );
+        assert!(rt < [0.95, 0.97][i] * ra, "{name}: the true model's RMS error {rt:.3} m is not below the approximation's {ra:.3} m");
+        for (what, sums) in [("filter", nees[i][0]), ("smoother", nees[i][1])] {
+            for (j, s) in sums.iter().enumerate() {
+                assert!((lo..=hi).contains(s), "{name} {what}: NEES sum {s:.1} at epoch {} outside the χ²({runs}) band {lo:.1}–{hi:.1}", checks[j]);
+            }
+        }
+    }
+}
+
+/// The stationary standard deviation of a second order, from the natural-state block.
+fn gm2_sigma(m: &AxisModel) -> f64 {
+    let (_, _, pe, c) = kalman_common::error_block(m, 1.0);
+    let c = nalgebra::DVector::from_vec(c);
+    (c.transpose() * pe * c)[(0, 0)].sqrt()
 }
