@@ -139,7 +139,7 @@ fn wasm_log_filter_with_gaps_equals_the_joint_gaussian() {
 #[wasm_bindgen_test]
 fn binding_filter_log_returns_the_core_columns() {
     use gpsnoise::kalman::log::{self, FilterLogOptions, PerAxis};
-    use gpsnoise::model::Gm1;
+    use gpsnoise::model::AxisModel;
     let so = gpsnoise::sim::SimOptions { hours: 0.5, seed: 4, ..Default::default() };
     let (bytes, _) = gpsnoise::sim::simulate(&so);
     // Ten minutes cut out of the middle (GGA + RMC per epoch): a gap and a restart.
@@ -147,7 +147,7 @@ fn binding_filter_log_returns_the_core_columns() {
     let json = r#"{"models": {"north": {"sigma_m": 4.053, "beta_per_s": 0.0023}, "east": {"sigma_m": 3.023, "beta_per_s": 0.002},
                    "up": {"sigma_m": 10.93, "beta_per_s": 0.0016}}, "vel_sigma_mps": {"north": 0.03, "east": 0.03}, "q": 1e-6}"#;
     let got = gpsnoise::wasm::filter_log(&cut, js_sys::JSON::parse(json).unwrap()).unwrap();
-    let gm = |s, b| Some(Gm1 { sigma_m: s, beta_per_s: b });
+    let gm = |s, b| Some(AxisModel::gm1(s, b));
     let o = FilterLogOptions {
         models: PerAxis { north: gm(4.053, 0.0023), east: gm(3.023, 0.002), up: gm(10.93, 0.0016) },
         vel_sigma_mps: PerAxis { north: Some(0.03), east: Some(0.03), up: None },

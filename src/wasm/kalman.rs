@@ -41,10 +41,17 @@ type PerAxis<T> = { north?: T; east?: T; up?: T };
  *  the paper's Table 2 with a warning), jerk PSD q (m²/s⁵, default 1e-4), prior variances of
  *  p, v, a (default [1e4, 1, 0.01]), and the identification's psd/fit options. */
 export interface FilterLogOptions extends LogOptions {
-  models?: PerAxis<{ sigma_m: number; beta_per_s: number }>; vel_sigma_mps?: PerAxis<number>;
+  models?: PerAxis<AxisModel>; vel_sigma_mps?: PerAxis<number>;
   q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: object; seed?: number;
   smoother?: boolean; naive?: boolean }
-export interface FilterLogModel { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number;
+/** The error model an axis was filtered with, discretised at its step dt_s (the fields decide the
+ *  kind): a first order (white_m absent when it has no white floor) or a second order, with
+ *  Φ_e, Q_e (row-major) and c in the basis of unit stationary covariance. */
+export type FilterLogError =
+  | { sigma_m: number; beta_per_s: number; dt_s: number; psi: number; v_m2: number; white_m?: number }
+  | { sigma_m: number; a: number; b: number; zeta: number; omega_n_rad_s: number; dt_s: number;
+      phi: [number, number, number, number]; q_e: [number, number, number, number]; c_m: [number, number]; white_m: number };
+export type FilterLogModel = FilterLogError & {
   source: "identified" | "given" | "table2"; vel_sigma_mps: number | null; d_m2_s2: number | null;
   vel_source: "identified" | "given" | "table2" | null; q_m2_s5: number }
 /** One axis on the log's grid (t_s from the first epoch; NaN where the log has no value). The

@@ -149,3 +149,14 @@ export function outCell(path, value, text, { tag = 'td', className } = {}) {
     text: missing ? DASH : text,
   });
 }
+
+/** A length in the unit its size reads best in: "0.478 mm", "3.21 cm", "2.74 m", "4.48 km". */
+export function formatLength(m, digits = 3) {
+  if (m == null || !Number.isFinite(m)) return DASH;
+  const a = Math.abs(m);
+  if (a === 0) return '0 m';
+  if (a < 0.01) return `${formatSci(m * 1e3, digits)} mm`;
+  if (a < 1) return `${formatSci(m * 1e2, digits)} cm`;
+  if (a < 1e4) return `${formatSci(m, digits)} m`;
+  return `${formatSci(m / 1e3, digits)} km`;
+}

@@ -1,19 +1,22 @@
 // The "Filter" view: the Kalman filter (the hybrid of the Teaching view, derived right) and the
 // RTS smoother run on the analysed log, per axis, by the core's filterLog() in the worker on the
 // log's own bytes: the raw position error, the filtered and smoothed estimates with their ±σ
-// bands, the naive filter for comparison, the model used (σ, β, Ψ, V, D; identified, entered or
-// default) with inputs to override it, and the RMS about the mean for static logs.
+// bands, the naive filter for comparison, the model used (its kind, first or second order, with
+// its parameters, white floor and discrete matrices, D; identified, entered or default) with
+// inputs to override it, and the RMS about the mean for static logs.
 //
-// filterLog(bytes, options) (src/kalman/log.rs): options { models?: { north?: { sigma_m, beta_per_s },
-// east?, up? }, vel_sigma_mps?: { north?, … }, q?, reference?, ignore_checksums? } → { dt_s, errors,
-// axes: { north|east|up: { model: { sigma_m, beta_per_s, psi, v_m2, source, vel_sigma_mps, d_m2_s2,
-// vel_source, q_m2_s5 }, epochs, position_epochs, velocity_epochs, restarts, rms: { mean_m, raw_m,
+// filterLog(bytes, options) (src/kalman/log.rs): options { models?: { north?: { sigma_m, beta_per_s,
+// white_m? } | { a, b, zeta, omega_n_rad_s, white_m? }, east?, up? }, vel_sigma_mps?: { north?, … },
+// q?, reference?, ignore_checksums? } → { dt_s, errors, axes: { north|east|up: { model: { (first
+// order) sigma_m, beta_per_s, dt_s, psi, v_m2, white_m? | (second order) sigma_m, a, b, zeta,
+// omega_n_rad_s, dt_s, phi, q_e, c_m, white_m; source, vel_sigma_mps, d_m2_s2, vel_source,
+// q_m2_s5 }, epochs, position_epochs, velocity_epochs, restarts, rms: { mean_m, raw_m,
 // filtered_m, smoothed_m, naive_m }, warnings, t_s, raw_m, filtered_m, filtered_sd_m, smoothed_m,
 // smoothed_sd_m, naive_m, naive_sd_m, raw_velocity_mps, velocity_mps, … } } }. The worker
 // (work/kalman.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
 
 import { h, clear } from '../ui/dom.js';
-import { formatSci, formatInt, outCell, DASH } from '../ui/format.js';
+import { formatSci, formatInt, formatLength, outCell, DASH } from '../ui/format.js';
 import { card, emptyState, numberField, warningItem } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
@@ -26,8 +29,16 @@ const SOURCES = { identified: 'identified from this log', given: 'entered here',
 const RMS_LABELS = {
   mean_m: 'mean of the raw positions', raw_m: 'raw \u2212 mean', filtered_m: 'filtered \u2212 mean', smoothed_m: 'smoothed \u2212 mean', naive_m: 'naive \u2212 mean',
 };
-const modelV = (m) => m.v_m2;
 const modelD = (m) => m.d_m2_s2;
+// The kind of a used model: its fields decide (the core's ErrorModel JSON), as in AxisModel's.
+const kindOf = (m) => (m.zeta != null ? 'gm2' : 'gm1');
+const KINDS = { gm1: 'first order', gm2: 'second order' };
+// The override form's fields of each kind: [key, label, help, may be zero].
+const GM_FIELDS = {
+  gm1: [['sigma_m', 'σ (m)', 'Gauss\u2013Markov σ', false], ['beta_per_s', 'β (1/s)', null, false]],
+  gm2: [['a', 'a', 'G(s) = (as + b)/(s² + 2ζω_n s + ω_n²)', true], ['b', 'b', null, true], ['zeta', 'ζ', null, false], ['omega_n_rad_s', 'ω_n (rad/s)', null, false]],
+};
+const fieldId = (a, key) => `fv-${a}-${{ sigma_m: 'sigma', beta_per_s: 'beta', white_m: 'white' }[key] ?? key}`;
 
 const num = (v) => (v == null || v === '' || !Number.isFinite(Number(v)) ? null : Number(v));
 
@@ -65,12 +76,21 @@ export function createFilterView(panel, ctx) {
       form: h('form', { class: 'fv-form', attrs: { 'aria-label': 'Model overrides', novalidate: true } }),
     };
     const field = (id, label, help) => numberField(id, math(label), null, { help, min: '0' });
+    const kindSelect = (a) => h('div', { class: 'field' }, h('label', { attrs: { for: `fv-${a}-kind` }, text: 'Error model' }),
+      h('select', { id: `fv-${a}-kind`, name: `fv-${a}-kind` },
+        h('option', { value: '', text: 'the kind used' }),
+        ...Object.entries(KINDS).map(([k, t]) => h('option', { value: k, text: t }))));
     els.form.append(
       h('div', { class: 'fv-grid' },
         AXES.map(([a, label]) => h('fieldset', { class: 'fv-axis' },
           h('legend', { text: label }),
-          field(`fv-${a}-sigma`, 'σ (m)', 'Gauss\u2013Markov σ'),
-          field(`fv-${a}-beta`, 'β (1/s)', null),
+          kindSelect(a),
+          ...Object.entries(GM_FIELDS).flatMap(([k, fs]) => fs.map(([key, l, help]) => {
+            const f = field(fieldId(a, key), l, help);
+            f.dataset.kind = k;
+            return f;
+          })),
+          field(`fv-${a}-white`, 'white (m)', 'white-noise floor'),
           field(`fv-${a}-vel`, 'σ_{vel} (m/s)', 'velocity noise'))),
         numberField('fv-q', 'q (m\u00b2/s\u2075)', null, { help: 'jerk noise PSD of the motion', min: '0' })),
       h('div', { class: 'field-row' },
@@ -78,7 +98,7 @@ export function createFilterView(panel, ctx) {
         h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'fv-clear', text: 'Use the log\u2019s models' }),
         h('p', { class: 'field-error', id: 'fv-error', attrs: { 'aria-live': 'polite' } })));
     els.form.addEventListener('submit', (e) => { e.preventDefault(); onControls(); });
-    els.form.addEventListener('change', () => onControls());
+    els.form.addEventListener('change', (e) => { if (e.target.matches('select')) showKinds(); onControls(); });
     els.form.querySelector('#fv-clear').addEventListener('click', () => {
       for (const input of els.form.querySelectorAll('input')) input.value = '';
       onControls();
@@ -87,7 +107,7 @@ export function createFilterView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
-        h('p', { class: 'result-meta', text: 'Per axis: the position error is a first-order Gauss\u2013Markov process, the velocity error white; the hybrid filter (augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
+        h('p', { class: 'result-meta', text: 'Per axis: the position error is the identified Gauss\u2013Markov process (first or second order, with its white-noise floor), the velocity error white; the exact augmented filter (for a first order without a white floor the hybrid, augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
       card('The model', 'What each axis is filtered with. Leave a field empty to keep the identified (or default) value; fill it to override.', els.model, els.form, els.warnings),
       els.status,
       els.axes,
@@ -95,22 +115,39 @@ export function createFilterView(panel, ctx) {
     job.reset(['filter']);
   }
 
+  /** Shows the override fields of each axis' kind (chosen, else the one used). */
+  function showKinds() {
+    for (const [a] of AXES) {
+      const k = $(`fv-${a}-kind`)?.value || kindOf(data?.axes?.[a]?.model || {});
+      for (const el of els.form.querySelectorAll(`[data-kind]`)) if (el.querySelector(`[id^="fv-${a}-"]`)) el.hidden = el.dataset.kind !== k;
+    }
+  }
+
   function readOptions() {
     const o = {};
     for (const el of els.form.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
     const bad = (id, error) => ({ ok: false, field: $(id), error });
     const read = (id) => { const s = $(id).value.trim(); if (s === '') return undefined; const v = Number(s); return v > 0 && Number.isFinite(v) ? v : NaN; };
+    const readAny = (id) => { const s = $(id).value.trim(); if (s === '') return undefined; const v = Number(s); return v >= 0 && Number.isFinite(v) ? v : NaN; };
     for (const [a, label] of AXES) {
-      const sigma = read(`fv-${a}-sigma`), beta = read(`fv-${a}-beta`), vel = read(`fv-${a}-vel`);
-      if (Number.isNaN(sigma)) return bad(`fv-${a}-sigma`, `${label}: σ must be a positive number of metres.`);
-      if (Number.isNaN(beta)) return bad(`fv-${a}-beta`, `${label}: β must be a positive number per second.`);
+      const used = data?.axes?.[a]?.model || {};
+      const vel = read(`fv-${a}-vel`), white = readAny(`fv-${a}-white`);
       if (Number.isNaN(vel)) return bad(`fv-${a}-vel`, `${label}: the velocity σ must be a positive number (m/s).`);
-      if (sigma !== undefined || beta !== undefined) {
-        const m = data?.axes?.[a]?.model || {};
-        const s = sigma ?? num(m.sigma_m), b = beta ?? num(m.beta_per_s);
-        if (s == null) return bad(`fv-${a}-sigma`, `${label}: give σ as well as β.`);
-        if (b == null) return bad(`fv-${a}-beta`, `${label}: give β as well as σ.`);
-        (o.models ??= {})[a] = { sigma_m: s, beta_per_s: b };
+      if (Number.isNaN(white)) return bad(`fv-${a}-white`, `${label}: the white floor must be a number of metres, 0 or more.`);
+      const filled = (k) => GM_FIELDS[k].some(([key]) => $(fieldId(a, key)).value.trim() !== '');
+      const kind = $(`fv-${a}-kind`).value || (filled('gm2') ? 'gm2' : filled('gm1') ? 'gm1' : '');
+      if (kind || white !== undefined) {
+        const k = kind || kindOf(used);
+        const m = {};
+        for (const [key, l, , zero] of GM_FIELDS[k]) {
+          const v = (zero ? readAny : read)(fieldId(a, key));
+          const what = `${label}: ${l}`;
+          if (Number.isNaN(v)) return bad(fieldId(a, key), `${what} must be a ${zero ? 'number, 0 or more' : 'positive number'}.`);
+          m[key] = v ?? (kindOf(used) === k ? num(used[key]) : null);
+          if (m[key] == null) return bad(fieldId(a, key), `${what} is needed for a ${KINDS[k]} model.`);
+        }
+        m.white_m = white ?? num(used.white_m) ?? 0;
+        (o.models ??= {})[a] = m;
       }
       if (vel !== undefined) (o.vel_sigma_mps ??= {})[a] = vel;
     }
@@ -151,23 +188,39 @@ export function createFilterView(panel, ctx) {
     destroyCharts();
     clear(els.axes); clear(els.model); clear(els.warnings);
     const present = AXES.filter(([a]) => data.axes?.[a]);
-    // The model table.
+    // The model table: per axis its kind, σ and white floor (in the unit their size reads best
+    // in), its parameters and the discrete values the filter steps with.
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
+    const mspan = (a, key, label, v, text) => h('span', { class: 'fv-param' }, math(label), ' = ', outCell(`filter.${a}.model.${key}`, num(v), text, { tag: 'span' }));
+    const list = (v) => (Array.isArray(v) ? v.map((x) => formatSci(x, 4)).join(', ') : DASH);
     els.model.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data fv-model-table' },
       h('caption', {}, 'Models used', h('span', { class: 'visually-hidden', dataset: { out: 'filter.dt_s', value: String(data.dt_s ?? '') } })),
       h('thead', {}, h('tr', {},
         h('th', { scope: 'col', text: 'Axis' }),
-        ...['σ (m)', 'β (1/s)', 'Ψ = e^{−βΔt}', 'V (m²)', 'D (m²/s²)'].map((t) => h('th', { scope: 'col', class: 'num' }, math(t))),
+        h('th', { scope: 'col', text: 'Error model' }),
+        ...['σ', 'white'].map((t) => h('th', { scope: 'col', class: 'num' }, math(t))),
+        h('th', { scope: 'col', text: 'Parameters' }),
+        h('th', { scope: 'col', text: 'Discrete (per step Δt)' }),
+        h('th', { scope: 'col', class: 'num' }, math('D (m²/s²)')),
         h('th', { scope: 'col', text: 'Source' }))),
       h('tbody', {}, present.map(([a, label]) => {
         const m = data.axes[a].model || {};
+        const kind = kindOf(m);
         const vs = m.vel_source ? ` \u00b7 velocity noise ${SOURCES[m.vel_source] || m.vel_source}` : '';
+        const params = kind === 'gm1'
+          ? [mspan(a, 'beta_per_s', 'β', m.beta_per_s, `${formatSci(num(m.beta_per_s), 4)} /s`)]
+          : [mspan(a, 'zeta', 'ζ', m.zeta, formatSci(num(m.zeta), 4)), mspan(a, 'omega_n_rad_s', 'ω_n', m.omega_n_rad_s, `${formatSci(num(m.omega_n_rad_s), 4)} rad/s`),
+            mspan(a, 'a', 'a', m.a, formatSci(num(m.a), 4)), mspan(a, 'b', 'b', m.b, formatSci(num(m.b), 4))];
+        const discrete = kind === 'gm1'
+          ? [mspan(a, 'psi', 'Ψ = e^{−βΔt}', m.psi, num(m.psi) == null ? DASH : String(Number(num(m.psi).toPrecision(8)))), mspan(a, 'V', 'V', m.v_m2, `${formatSci(num(m.v_m2), 4)} m²`)]
+          : [h('span', { class: 'fv-param', text: `Φ_e = [${list(m.phi)}]` }), h('span', { class: 'fv-param', text: `Q_e = [${list(m.q_e)}]` }), h('span', { class: 'fv-param', text: `c = [${list(m.c_m)}] m` })];
         return h('tr', {},
           h('th', { scope: 'row', text: label }),
-          mcell(a, 'sigma_m', m.sigma_m, formatSci(num(m.sigma_m), 4)),
-          mcell(a, 'beta_per_s', m.beta_per_s, formatSci(num(m.beta_per_s), 4)),
-          mcell(a, 'psi', m.psi, num(m.psi) == null ? DASH : String(Number(num(m.psi).toPrecision(8)))),
-          mcell(a, 'V', modelV(m), formatSci(num(modelV(m)), 4)),
+          h('td', { dataset: { out: `filter.${a}.model.kind`, value: kind }, text: KINDS[kind] }),
+          mcell(a, 'sigma_m', m.sigma_m, formatLength(num(m.sigma_m))),
+          mcell(a, 'white_m', m.white_m ?? 0, formatLength(num(m.white_m ?? 0))),
+          h('td', { class: 'fv-params' }, params),
+          h('td', { class: 'fv-params' }, discrete),
           modelD(m) == null ? h('td', { class: 'missing', dataset: { out: `filter.${a}.model.D`, value: '' }, text: 'no velocity' }) : mcell(a, 'D', modelD(m), formatSci(num(modelD(m)), 4)),
           h('td', { dataset: { out: `filter.${a}.model.source`, value: String(m.source ?? '') }, text: `${SOURCES[m.source] || String(m.source ?? DASH)}${vs}` }));
       })))));
@@ -175,13 +228,15 @@ export function createFilterView(panel, ctx) {
       const m = data.axes?.[a]?.model;
       if (!m) continue;
       const set = (id, v) => { const el = $(id); if (el) el.placeholder = v == null ? '' : String(Number(Number(v).toPrecision(4))); };
-      set(`fv-${a}-sigma`, num(m.sigma_m)); set(`fv-${a}-beta`, num(m.beta_per_s));
+      for (const fs of Object.values(GM_FIELDS)) for (const [key] of fs) set(fieldId(a, key), num(m[key]));
+      set(`fv-${a}-white`, num(m.white_m ?? 0));
       set(`fv-${a}-vel`, m.vel_sigma_mps != null ? num(m.vel_sigma_mps) : modelD(m) != null ? Math.sqrt(num(modelD(m))) : null);
       if (m.q_m2_s5 != null) set('fv-q', num(m.q_m2_s5));
       // No velocity on this axis: nothing to override.
       const vel = $(`fv-${a}-vel`);
       if (vel) { const none = modelD(m) == null && m.vel_sigma_mps == null; vel.disabled = none; if (none) vel.placeholder = 'no velocity'; }
     }
+    showKinds();
     for (const [k, v] of Object.entries(data.errors || {})) els.warnings.append(h('li', { class: 'field-error', text: `${k}: ${v}` }));
     for (const [a, label] of present) (data.axes[a].warnings || []).forEach((w, i) => els.warnings.append(warningItem(w, { className: 'field-help', prefix: label, out: `filter.${a}.warnings.${i}` })));
     if (!present.length) { els.axes.append(h('p', { class: 'missing', text: 'No axis could be filtered.' })); return; }
