@@ -353,13 +353,6 @@ impl ErrorModel {
             ErrorModel::Gm1 { dt_s, .. } | ErrorModel::Gm2 { dt_s, .. } => dt_s,
         }
     }
-    /// The model as given (without its discretisation).
-    pub fn model(&self) -> AxisModel {
-        match *self {
-            ErrorModel::Gm1 { sigma_m, beta_per_s, white_m, .. } => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
-            ErrorModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m, .. } => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m },
-        }
-    }
     fn block(&self) -> ErrorBlock {
         match *self {
             ErrorModel::Gm1 { sigma_m, psi, v_m2, .. } => {

@@ -36,7 +36,7 @@ const KINDS = { gm1: 'first order', gm2: 'second order' };
 // The override form's fields of each kind: [key, label, help, may be zero].
 const GM_FIELDS = {
   gm1: [['sigma_m', 'σ (m)', 'Gauss\u2013Markov σ', false], ['beta_per_s', 'β (1/s)', null, false]],
-  gm2: [['a', 'a', 'G(s) = (as + b)/(s² + 2ζω_n s + ω_n²)', true], ['b', 'b', null, true], ['zeta', 'ζ', null, false], ['omega_n_rad_s', 'ω_n (rad/s)', null, false]],
+  gm2: [['a', 'a', 'G(s) = (as + b)/(s² + 2ζωₙs + ωₙ²)', true], ['b', 'b', null, true], ['zeta', 'ζ', null, false], ['omega_n_rad_s', 'ω_{n} (rad/s)', null, false]],
 };
 const fieldId = (a, key) => `fv-${a}-${{ sigma_m: 'sigma', beta_per_s: 'beta', white_m: 'white' }[key] ?? key}`;
 
@@ -209,11 +209,11 @@ export function createFilterView(panel, ctx) {
         const vs = m.vel_source ? ` \u00b7 velocity noise ${SOURCES[m.vel_source] || m.vel_source}` : '';
         const params = kind === 'gm1'
           ? [mspan(a, 'beta_per_s', 'β', m.beta_per_s, `${formatSci(num(m.beta_per_s), 4)} /s`)]
-          : [mspan(a, 'zeta', 'ζ', m.zeta, formatSci(num(m.zeta), 4)), mspan(a, 'omega_n_rad_s', 'ω_n', m.omega_n_rad_s, `${formatSci(num(m.omega_n_rad_s), 4)} rad/s`),
+          : [mspan(a, 'zeta', 'ζ', m.zeta, formatSci(num(m.zeta), 4)), mspan(a, 'omega_n_rad_s', 'ω_{n}', m.omega_n_rad_s, `${formatSci(num(m.omega_n_rad_s), 4)} rad/s`),
             mspan(a, 'a', 'a', m.a, formatSci(num(m.a), 4)), mspan(a, 'b', 'b', m.b, formatSci(num(m.b), 4))];
         const discrete = kind === 'gm1'
           ? [mspan(a, 'psi', 'Ψ = e^{−βΔt}', m.psi, num(m.psi) == null ? DASH : String(Number(num(m.psi).toPrecision(8)))), mspan(a, 'V', 'V', m.v_m2, `${formatSci(num(m.v_m2), 4)} m²`)]
-          : [h('span', { class: 'fv-param', text: `Φ_e = [${list(m.phi)}]` }), h('span', { class: 'fv-param', text: `Q_e = [${list(m.q_e)}]` }), h('span', { class: 'fv-param', text: `c = [${list(m.c_m)}] m` })];
+          : [h('span', { class: 'fv-param' }, math('Φ_{e}'), ` = [${list(m.phi)}]`), h('span', { class: 'fv-param' }, math('Q_{e}'), ` = [${list(m.q_e)}]`), h('span', { class: 'fv-param', text: `c = [${list(m.c_m)}] m` })];
         return h('tr', {},
           h('th', { scope: 'row', text: label }),
           h('td', { dataset: { out: `filter.${a}.model.kind`, value: kind }, text: KINDS[kind] }),

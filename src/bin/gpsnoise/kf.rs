@@ -522,6 +522,10 @@ mod tests {
         assert!(paper_sim_io(args("--steps 0"), &mut Vec::new()).unwrap_err().contains("steps"));
     }
 
+    fn err_of(a: &str) -> String {
+        filter_io(args(a), &mut Vec::new()).unwrap_err()
+    }
+
     #[test]
     fn filter_formats_and_errors() {
         let o = gpsnoise::sim::SimOptions { hours: 0.25, ..Default::default() };
@@ -546,11 +550,19 @@ mod tests {
         assert_eq!(v["axes"]["up"]["model"]["vel_sigma_mps"], serde_json::Value::Null);
         assert_eq!(v["options"]["q"], 1e-6);
         assert_eq!(v["axes"]["east"]["filtered_m"].as_array().unwrap().len(), 900);
+        // A second order and a white floor by hand: the filter uses them and says so.
+        let mut out = Vec::new();
+        filter_io(args(&format!("{p} --json --model-north gm2:0.8,0.015,5.4,0.0128,0.2 --model-east 3,0.002,0.5")), &mut out).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        let (n, e) = (&v["axes"]["north"]["model"], &v["axes"]["east"]["model"]);
+        assert_eq!((n["zeta"].as_f64(), n["white_m"].as_f64(), n["phi"].as_array().map(|a| a.len())), (Some(5.4), Some(0.2), Some(4)), "{n}");
+        assert_eq!((e["beta_per_s"].as_f64(), e["white_m"].as_f64()), (Some(0.002), Some(0.5)), "{e}");
+        assert!(err_of(&format!("{p} --model-north gm2:1,2,3")).contains("gm2:A,B,ZETA"));
         let mut out = Vec::new();
         filter_io(args(&format!("{p} {hand}")), &mut out).unwrap();
         let t = String::from_utf8(out).unwrap();
         assert!(t.contains("north") && t.contains("given") && t.contains("positions alone"), "{t}");
-        let err = |a: &str| filter_io(args(a), &mut Vec::new()).unwrap_err();
+        let err = err_of;
         assert!(err(&format!("{p} --model-north 4")).contains("SIGMA_M,BETA_PER_S"));
         assert!(err(&format!("{p} --q -1")).contains("q must be"));
         assert!(err(&format!("{p} --model-west 1,1")).contains("invalid option"));
