@@ -258,17 +258,8 @@ pub fn filter(args: Vec<OsString>) -> Result<ExitCode, String> {
     filter_io(args, &mut stdout.lock())
 }
 
-fn pair(name: &str, v: &str) -> Result<(f64, f64), String> {
-    let parts: Vec<&str> = v.split(',').collect();
-    if parts.len() != 2 {
-        return Err(format!("{name} wants SIGMA_M,BETA_PER_S, got {v:?}"));
-    }
-    Ok((number(name, parts[0])?, number(name, parts[1])?))
-}
-
 fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, String> {
     use gpsnoise::kalman::log::{self, FilterLogOptions};
-    use gpsnoise::model::Gm1;
     let mut p = lexopt::Parser::from_args(args);
     let mut o = FilterLogOptions::default();
     let mut file: Option<OsString> = None;
@@ -299,8 +290,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             "no-naive" => o.naive = false,
             "bridge-gaps" => o.psd.bridge_gaps_s = Some(number(&flag, &value(&mut p, &flag)?)?),
             n if n.strip_prefix("model-").and_then(axis).is_some() => {
-                let (sigma_m, beta_per_s) = pair(&flag, &value(&mut p, &flag)?)?;
-                let m = Some(Gm1 { sigma_m, beta_per_s });
+                let m = Some(crate::parse_axis_model(&flag, &value(&mut p, &flag)?)?);
                 match axis(&n[6..]).unwrap() {
                     0 => o.models.north = m,
                     1 => o.models.east = m,
@@ -403,8 +393,8 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
     writeln!(w, "process model: constant white-noise jerk, q = {:e} m²/s⁵; prior variances p, v, a = {:?}", f.options.q, f.options.p0)?;
     writeln!(
         w,
-        "{:<6} {:>8} {:>10} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
-        "axis", "σ (m)", "β (1/s)", "source", "σ_v (m/s)", "epochs", "restarts", "raw (m)", "filter (m)", "smooth (m)", "naive (m)"
+        "{:<6} {:>4} {:>8} {:>10} {:>9} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
+        "axis", "kind", "σ (m)", "β (1/s)", "white (m)", "source", "σ_v (m/s)", "epochs", "restarts", "raw (m)", "filter (m)", "smooth (m)", "naive (m)"
     )?;
     for name in ["north", "east", "up"] {
         let Some(a) = f.axes.get(name) else { continue };
@@ -412,10 +402,13 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
         let opt = |x: Option<f64>, p: usize| x.map_or("–".to_owned(), |v| format!("{v:.p$}"));
         writeln!(
             w,
-            "{:<6} {:>8.3} {:>10.5} {:>10} {:>11} {:>9} {:>9}  {:>8.3} {:>10.3} {:>10} {:>9}",
+            "{:<6} {:>4} {:>8.3} {:>10} {:>9.3} {:>10} {:>11} {:>9} {:>9}  {:>8.3} {:>10.3} {:>10} {:>9}",
             name,
-            m.sigma_m,
-            m.beta_per_s,
+            m.error.kind(),
+            m.error.sigma_m(),
+            // A second order's parameters are in --json.
+            opt(match m.error { gpsnoise::kalman::log::ErrorModel::Gm1 { beta_per_s, .. } => Some(beta_per_s), _ => None }, 5),
+            m.error.white_m(),
             m.source,
             opt(m.vel_sigma_mps, 4),
             a.position_epochs,
@@ -506,6 +499,10 @@ mod tests {
         assert!(paper_sim_io(args("--steps 0"), &mut Vec::new()).unwrap_err().contains("steps"));
     }
 
+    fn err_of(a: &str) -> String {
+        filter_io(args(a), &mut Vec::new()).unwrap_err()
+    }
+
     #[test]
     fn filter_formats_and_errors() {
         let o = gpsnoise::sim::SimOptions { hours: 0.25, ..Default::default() };
@@ -530,11 +527,19 @@ mod tests {
         assert_eq!(v["axes"]["up"]["model"]["vel_sigma_mps"], serde_json::Value::Null);
         assert_eq!(v["options"]["q"], 1e-6);
         assert_eq!(v["axes"]["east"]["filtered_m"].as_array().unwrap().len(), 900);
+        // A second order and a white floor by hand: the filter uses them and says so.
+        let mut out = Vec::new();
+        filter_io(args(&format!("{p} --json --model-north gm2:0.8,0.015,5.4,0.0128,0.2 --model-east 3,0.002,0.5")), &mut out).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        let (n, e) = (&v["axes"]["north"]["model"], &v["axes"]["east"]["model"]);
+        assert_eq!((n["zeta"].as_f64(), n["white_m"].as_f64(), n["phi"].as_array().map(|a| a.len())), (Some(5.4), Some(0.2), Some(4)), "{n}");
+        assert_eq!((e["beta_per_s"].as_f64(), e["white_m"].as_f64()), (Some(0.002), Some(0.5)), "{e}");
+        assert!(err_of(&format!("{p} --model-north gm2:1,2,3")).contains("gm2:A,B,ZETA"));
         let mut out = Vec::new();
         filter_io(args(&format!("{p} {hand}")), &mut out).unwrap();
         let t = String::from_utf8(out).unwrap();
         assert!(t.contains("north") && t.contains("given") && t.contains("positions alone"), "{t}");
-        let err = |a: &str| filter_io(args(a), &mut Vec::new()).unwrap_err();
+        let err = err_of;
         assert!(err(&format!("{p} --model-north 4")).contains("SIGMA_M,BETA_PER_S"));
         assert!(err(&format!("{p} --q -1")).contains("q must be"));
         assert!(err(&format!("{p} --model-west 1,1")).contains("invalid option"));

@@ -26,14 +26,16 @@ USAGE:
       dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
       window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
-                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M]] [--gst SCALE] > FILE.nmea
+                   [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M] | gm2:A,B,ZETA,OMEGA_N[,WHITE_M]]
+                   [--gst SCALE] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
       --gga-rate 1), as many receivers do; RMC stays at every epoch. --north, --east and --up
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
-      standard deviation (m). --gst SCALE adds a GST per epoch whose σ is SCALE times each
-      axis' true standard deviation (1: an honest receiver).
+      standard deviation (m); gm2: a second-order one (eq. 9: a, b, zeta, omega_n in rad/s).
+      --gst SCALE adds a GST per epoch whose σ is SCALE times each axis' true standard
+      deviation (1: an honest receiver).
   gpsnoise series FILE [--csv|--json] [--reference LAT,LON,H] [--ignore-checksums]
       One row per fixed epoch (CSV by default; --json: columnar): UTC time, seconds from the
       start, latitude, longitude, height and its kind, north/east/up errors about the summary's
@@ -90,11 +92,12 @@ USAGE:
       each filter and the RTS smoother: RMS errors, NEES, NIS, gains (table, per-step CSV, JSON).
       The band of a mean NEES over the run comes from R (default 100) Monte Carlo runs of the
       exact filter (seeds S+1…; successive NEES values are correlated); --band-runs 0: none.
-  gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up SIGMA,BETA]
+  gpsnoise filter FILE.nmea [--json|--csv] [--q Q] [--p0 pp,vv,aa] [--model-north|east|up MODEL]
                   [--vel-sigma-north|east|up S] [--no-smoother] [--no-naive] [--seed S]
                   [--reference LAT,LON,H] [--ignore-checksums] [--bridge-gaps S]
-      Filter every axis of a log: position with its first-order Gauss-Markov error (identified,
-      or by hand; the paper's Table 2 with a warning when identification fails), velocity with
+      Filter every axis of a log: position with its Gauss-Markov error, first or second order,
+      with its white floor (identified, or by hand: MODEL as for simulate's --north; the paper's
+      Table 2 with a warning when identification fails), velocity with
       white noise where the log has it (RMC/VTG, PUBX,00), the hybrid filter, the RTS smoother
       and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
       them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
@@ -382,13 +385,24 @@ fn parse_start(v: &str) -> Result<f64, String> {
     Ok(unix_s)
 }
 
-/// `SIGMA_M,BETA_PER_S[,WHITE_M]`: a first-order error model (plus white noise) of one axis.
-fn parse_gm1(flag: &str, v: &str) -> Result<AxisModel, String> {
-    let x: Vec<f64> = v.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}"))).collect::<Result<_, _>>()?;
-    let m = match x[..] {
-        [sigma_m, beta_per_s] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 },
-        [sigma_m, beta_per_s, white_m] => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
-        _ => return Err(format!("{flag} wants SIGMA_M,BETA_PER_S[,WHITE_M], got {v:?}")),
+/// What [`parse_axis_model`] reads.
+const AXIS_MODEL_SPELLING: &str = "SIGMA_M,BETA_PER_S[,WHITE_M] or gm2:A,B,ZETA,OMEGA_N_RAD_S[,WHITE_M]";
+
+/// `SIGMA_M,BETA_PER_S[,WHITE_M]` (a first-order error model of one axis) or
+/// `gm2:A,B,ZETA,OMEGA_N_RAD_S[,WHITE_M]` (a second-order one), plus white noise.
+fn parse_axis_model(flag: &str, v: &str) -> Result<AxisModel, String> {
+    let bad = || format!("{flag} wants {AXIS_MODEL_SPELLING}, got {v:?}");
+    let (gm2, list) = match v.strip_prefix("gm2:") {
+        Some(rest) => (true, rest),
+        None => (false, v),
+    };
+    let x: Vec<f64> = list.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+    let m = match (gm2, &x[..]) {
+        (false, &[sigma_m, beta_per_s]) => AxisModel::Gm1 { sigma_m, beta_per_s, white_m: 0.0 },
+        (false, &[sigma_m, beta_per_s, white_m]) => AxisModel::Gm1 { sigma_m, beta_per_s, white_m },
+        (true, &[a, b, zeta, omega_n_rad_s]) => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m: 0.0 },
+        (true, &[a, b, zeta, omega_n_rad_s, white_m]) => AxisModel::Gm2 { a, b, zeta, omega_n_rad_s, white_m },
+        _ => return Err(bad()),
     };
     m.validate().map_err(|e| format!("{flag}: {e}"))?;
     Ok(m)
@@ -405,9 +419,9 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
             Long("start") => o.start_unix_s = parse_start(&value(&mut p)?)?,
-            Long("north") => o.north = parse_gm1("--north", &value(&mut p)?)?,
-            Long("east") => o.east = parse_gm1("--east", &value(&mut p)?)?,
-            Long("up") => o.up = parse_gm1("--up", &value(&mut p)?)?,
+            Long("north") => o.north = parse_axis_model("--north", &value(&mut p)?)?,
+            Long("east") => o.east = parse_axis_model("--east", &value(&mut p)?)?,
+            Long("up") => o.up = parse_axis_model("--up", &value(&mut p)?)?,
             Long("gst") => o.gst_scale = Some(parse_f64("--gst", &value(&mut p)?)?),
             _ => return Err(arg.unexpected().to_string()),
         }
