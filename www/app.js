@@ -19,6 +19,10 @@ const els = {
   refError: $('#ref-error'),
   refClear: $('#ref-clear'),
   ignore: $('#ignore-checksums'),
+  estimated: $('#include-estimated'),
+  winFrom: $('#win-from'),
+  winTo: $('#win-to'),
+  windowError: $('#window-error'),
   progress: $('#progress'), progressBar: $('#progress-bar'), progressLabel: $('#progress-label'),
   alerts: $('#alerts'),
   tabs: $('#tabs'),
@@ -73,7 +77,22 @@ onThemeChange(() => views.refresh());
 function readOptions() {
   const raw = [els.lat, els.lon, els.height].map((el) => el.value.trim());
   const options = { ignore_checksums: els.ignore.checked };
-  [els.lat, els.lon, els.height].forEach((el) => el.removeAttribute('aria-invalid'));
+  if (els.estimated.checked) options.include_estimated = true;
+  [els.lat, els.lon, els.height, els.winFrom, els.winTo].forEach((el) => el.removeAttribute('aria-invalid'));
+  els.windowError.textContent = '';
+  // The window's ends: a number of seconds, or UTC text the core reads (calendar::parse_utc);
+  // refused here only when it is neither a number nor shaped like a date and time.
+  for (const [el, key] of [[els.winFrom, 'from'], [els.winTo, 'to']]) {
+    const v = el.value.trim();
+    if (v === '') continue;
+    if (/^[+-]?(\d+\.?\d*|\.\d+)$/.test(v)) options[key] = Number(v);
+    else if (/^\d{4}-\d{2}-\d{2}[T ]\d{2}:\d{2}/.test(v)) options[key] = v;
+    else {
+      el.setAttribute('aria-invalid', 'true');
+      els.windowError.textContent = `${key === 'from' ? 'From' : 'To'}: a number of seconds from the first fix, or a UTC time such as 2017-05-25T15:10:00Z.`;
+      return { ok: false, field: el, error: '', window: true };
+    }
+  }
   if (raw.every((v) => v === '')) return { ok: true, options };
   const empty = raw.findIndex((v) => v === '');
   const fields = [els.lat, els.lon, els.height];

@@ -10,7 +10,7 @@
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
 //               { type: 'paperSim'|'paperSimCsv', id, channel, options } (Teaching view and its CSV export; work/kalman.js)
-//               { type: 'filterLog', id, channel, log_id, options } (Filter view, on the last log's bytes;
+//               { type: 'filterLog'|'filterLogCsv', id, channel, log_id, options } (Filter view and its CSV, on the last log's bytes;
 //                 work/kalman.js)
 //               { type: 'identify', id, channel, log_id, options } (Identification view: analyze() on the
 //                 last log's bytes, with the real and simulated series; work/identify.js)
@@ -84,6 +84,7 @@ const HANDLERS = {
   paperSimCsv: (msg) => reply(msg, teachingCsv(callCore, clean(msg.options))),
   // Jobs on the last log's bytes (Filter, Identification).
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options) => filterLogDisplay(callCore, bytes, options)),
+  filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options) => callCore('filterLogCsv', bytes, options)),
   identify: (msg) => onLogBytes(msg, 'identification', (bytes, options) => identifyDisplay(callCore, bytes, options, (axis) => last.grid(`${axis}_m`))),
 };
 

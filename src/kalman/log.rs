@@ -441,6 +441,63 @@ pub struct FilterLog {
     pub errors: BTreeMap<&'static str, String>,
 }
 
+impl FilterLog {
+    /// One row per grid epoch: t_s, then per axis its columns (those switched off left out), empty
+    /// where an epoch has no value. `gpsnoise filter --csv` and wasm `filterLogCsv` (the Filter
+    /// view's export) write this.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let f = self;
+        type Col = fn(&AxisFilterLog) -> &Vec<f64>;
+        let cols: [(&str, Col); 12] = [
+            ("raw_m", |a| &a.raw_m),
+            ("raw_velocity_mps", |a| &a.raw_velocity_mps),
+            ("filtered_m", |a| &a.filtered_m),
+            ("filtered_sd_m", |a| &a.filtered_sd_m),
+            ("velocity_mps", |a| &a.velocity_mps),
+            ("velocity_sd_mps", |a| &a.velocity_sd_mps),
+            ("smoothed_m", |a| &a.smoothed_m),
+            ("smoothed_sd_m", |a| &a.smoothed_sd_m),
+            ("smoothed_velocity_mps", |a| &a.smoothed_velocity_mps),
+            ("smoothed_velocity_sd_mps", |a| &a.smoothed_velocity_sd_mps),
+            ("naive_m", |a| &a.naive_m),
+            ("naive_sd_m", |a| &a.naive_sd_m),
+        ];
+        let axes: Vec<(&str, &AxisFilterLog)> = ["north", "east", "up"].iter().filter_map(|n| f.axes.get(n).map(|a| (*n, a))).collect();
+        let n = axes.iter().map(|(_, a)| a.epochs).max().unwrap_or(0);
+        let mut head = vec!["t_s".to_owned()];
+        for (name, a) in &axes {
+            for (c, get) in &cols {
+                if !get(a).is_empty() {
+                    head.push(format!("{name}_{c}"));
+                }
+            }
+        }
+        writeln!(w, "{}", head.join(","))?;
+        let t = axes.first().map(|(_, a)| a.t_s.as_slice()).unwrap_or(&[]);
+        let mut row = String::new();
+        for k in 0..n {
+            use std::fmt::Write as _;
+            row.clear();
+            let _ = write!(row, "{}", t.get(k).copied().unwrap_or(f64::NAN));
+            for (_, a) in &axes {
+                for (_, get) in &cols {
+                    let v = get(a);
+                    if !v.is_empty() {
+                        let x = v.get(k).copied().unwrap_or(f64::NAN);
+                        if x.is_finite() {
+                            let _ = write!(row, ",{x}");
+                        } else {
+                            row.push(',');
+                        }
+                    }
+                }
+            }
+            writeln!(w, "{row}")?;
+        }
+        Ok(())
+    }
+}
+
 const AXES: [Axis; 3] = [Axis::North, Axis::East, Axis::Up];
 const VEL: [Axis; 3] = [Axis::VelNorth, Axis::VelEast, Axis::VelUp];
 

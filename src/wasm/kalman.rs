@@ -197,6 +197,15 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_optional_param_type = "PaperSimOptions
     Ok(out)
 }
 
+/// Filters every axis of a log as `gpsnoise filter --csv` writes it (the Filter view's export).
+#[wasm_bindgen(js_name = filterLogCsv)]
+pub fn filter_log_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<String, JsError> {
+    let o: log::FilterLogOptions = options(options_js)?;
+    let mut out = Vec::new();
+    log::filter_log(bytes, &o).write_csv(&mut out).map_err(|e| JsError::new(&e.to_string()))?;
+    String::from_utf8(out).map_err(|e| JsError::new(&e.to_string()))
+}
+
 /// Filters every axis of a log (`gpsnoise filter --json`), the per-epoch columns as
 /// Float64Arrays.
 #[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]

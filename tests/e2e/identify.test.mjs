@@ -199,8 +199,8 @@ function parseCsv(text) {
   return rows;
 }
 
-async function downloadText(page, name) {
-  const [dl] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name }).click()]);
+async function downloadText(page, kind) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.locator(`#view-identify [data-export="${kind}"]`).click()]);
   return readFileSync(await dl.path(), 'utf8');
 }
 
@@ -276,7 +276,7 @@ test('the Identification view of the sample: fits equal the CLI\'s, σ and β ne
     assert.equal(out.has('velocity.up.sigma'), false, 'no vertical velocity row');
 
     // Exports: a CSV row per axis and the JSON, both with the displayed full-precision values.
-    const rows = parseCsv(await downloadText(page, 'Download CSV'));
+    const rows = parseCsv(await downloadText(page, 'csv'));
     const head = rows[0];
     assert.deepEqual(rows.slice(1).map((r) => r[head.indexOf('axis')]), AXES, 'a CSV row per axis');
     for (const r of rows.slice(1)) {
@@ -288,7 +288,7 @@ test('the Identification view of the sample: fits equal the CLI\'s, σ and β ne
       assert.equal(r[head.indexOf('selected')], out.get(`fit.${axis}.selected`), `CSV ${axis} selected`);
       assert.equal(r[head.indexOf('warnings')], warningsShown(out, axis).map((w) => w.message).join(' | '), `CSV ${axis} warnings`);
     }
-    const json = JSON.parse(await downloadText(page, 'Download JSON'));
+    const json = JSON.parse(await downloadText(page, 'json'));
     for (const axis of AXES) {
       assert.equal(json.fits[axis].gm1.sigma_m, out.get(`fit.${axis}.gm1.sigma_m`), `JSON ${axis} σ`);
       assert.equal(json.fits[axis].gm1.beta_per_s_se, out.get(`fit.${axis}.gm1.beta_per_s_se`), `JSON ${axis} se(β)`);

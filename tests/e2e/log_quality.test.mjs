@@ -69,8 +69,8 @@ test('quality charts are drawn and the CSV export equals gpsnoise series --csv',
   assert.equal(await p.page.locator('#view-log [data-out="quality-satellites_used"]').count(), 1, 'the quality table has the satellites');
   assert.equal(await p.page.locator('#view-log [data-out="gst-none"]').count(), 1, 'no GST in this log, and the view says so');
 
-  const [dl] = await Promise.all([p.page.waitForEvent('download'), p.page.locator('#view-log [data-out="export-csv"]').click()]);
-  assert.equal(dl.suggestedFilename(), 'gpsd_quectel-l76k-nmea-series.csv');
+  const [dl] = await Promise.all([p.page.waitForEvent('download'), p.page.locator('#view-log [data-export="csv"]').click()]);
+  assert.equal(dl.suggestedFilename(), 'gpsd_quectel-l76k-nmea-log-series.csv');
   const page = readFileSync(await dl.path(), 'utf8').trimEnd().split('\n').map((l) => l.split(','));
   const cli = spawnSync(CLI, ['series', HELD, '--csv'], { encoding: 'utf8' });
   assert.equal(cli.status, 0, cli.stderr);

@@ -44,8 +44,14 @@ export function numberField(id, label, value, { help, step = 'any', min, max, pl
 /** A row of a key-value table: the label (with an optional hint under it) and the value's cell. */
 export const kv = (label, cell, hint) => h('tr', {}, h('th', { scope: 'row' }, label, hint ? h('span', { class: 'hint', text: hint }) : null), cell);
 
+/**
+ * A wide table's horizontal scroller (classes `table-scroll` and `className`): focusable, so that
+ * a keyboard can scroll it too, and a named region for screen readers.
+ */
+export const scroller = (className, ...children) => h('div', { class: ['table-scroll', className], attrs: { tabindex: '0', role: 'region', 'aria-label': 'table (scrolls sideways on a narrow screen)' } }, children);
+
 /** A key-value table (class "data kv" and `className`) of kv() rows, with a caption unless it is null, in its horizontal scroller. */
-export const kvTable = (className, caption, rows) => h('div', { class: 'table-scroll' }, h('table', { class: ['data kv', className] },
+export const kvTable = (className, caption, rows) => scroller(null, h('table', { class: ['data kv', className] },
   caption == null ? null : h('caption', {}, caption), h('tbody', {}, rows)));
 
 /** A column heading of a data table: its text (or nodes), what it means (the tooltip), its class. */
@@ -57,7 +63,7 @@ export const colHead = (text, title, className = 'num') => h('th', { scope: 'col
  * column `first`, the other column headings `cols` (colHead) and the body rows.
  */
 export function dataTable({ className, caption, first, cols, rows }) {
-  return h('div', { class: 'table-scroll' }, h('table', { class: ['data', className] },
+  return scroller(null, h('table', { class: ['data', className] },
     caption == null ? null : h('caption', {}, caption),
     h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: first }), cols)),
     h('tbody', {}, rows)));

@@ -17,11 +17,12 @@
 
 import { h, clear } from '../ui/dom.js';
 import { formatSci, formatInt, formatLength, outCell, DASH } from '../ui/format.js';
-import { card, emptyState, numberField, warningItem } from '../ui/widgets.js';
+import { card, emptyState, numberField, warningItem, scroller } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
+import { exportBar, fileStem, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 // The core's ModelSource codes (src/kalman/log.rs).
@@ -104,8 +105,20 @@ export function createFilterView(panel, ctx) {
       onControls();
     });
 
+    // The export: the filtered log as the core writes it (`gpsnoise filter --csv`, run again in
+    // the worker with the same options), the result's figures as JSON, the charts as PNG.
+    els.exports = exportBar({
+      label: 'Export the filtered log',
+      csv: async () => {
+        const v = await engine.request('filterLogCsv', { log_id: result.meta.log_id, options: data.options_asked }, { channel: 'filter-csv' });
+        if (!v?.cancelled) downloadCsvText(fileStem(result.meta, 'filter'), v);
+      },
+      json: () => downloadJsonDoc(fileStem(result.meta, 'filter'), { source: result.meta.kind === 'sample' ? 'sample' : result.meta.name, note: 'the per-epoch columns here are min/max-decimated for drawing; the CSV export holds every epoch', ...data, options_asked: undefined }),
+      png: () => downloadChartPngs(fileStem(result.meta, 'filter'), panel),
+    });
     panel.append(
       h('div', { class: 'result-head' },
+        els.exports,
         h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
         h('p', { class: 'result-meta', text: 'Per axis: the position error is the identified Gauss\u2013Markov process (first or second order, with its white-noise floor), the velocity error white; the exact augmented filter (for a first order without a white floor the hybrid, augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
       card('The model', 'What each axis is filtered with. Leave a field empty to keep the identified (or default) value; fill it to override.', els.model, els.form, els.warnings),
@@ -168,12 +181,14 @@ export function createFilterView(panel, ctx) {
     els.status.classList.remove('field-error');
     job.track(engine.request('filterLog', { log_id: result.meta.log_id, options: r.options }, { channel: 'filter-log' }),
       (v) => {
-        data = v;
+        data = { ...v, options_asked: r.options };
         els.status.textContent = '';
         draw();
+        els.exports.enable(true);
       },
       (message) => {
         data = null;
+        els.exports.enable(false);
         els.status.textContent = `Could not filter this log: ${message}`;
         els.status.classList.add('field-error');
         destroyCharts(); clear(els.axes); clear(els.model);
@@ -193,7 +208,7 @@ export function createFilterView(panel, ctx) {
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
     const mspan = (a, key, label, v, text) => h('span', { class: 'fv-param' }, math(label), ' = ', outCell(`filter.${a}.model.${key}`, num(v), text, { tag: 'span' }));
     const list = (v) => (Array.isArray(v) ? v.map((x) => formatSci(x, 4)).join(', ') : DASH);
-    els.model.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data fv-model-table' },
+    els.model.append(scroller(null, h('table', { class: 'data fv-model-table' },
       h('caption', {}, 'Models used', h('span', { class: 'visually-hidden', dataset: { out: 'filter.dt_s', value: String(data.dt_s ?? '') } })),
       h('thead', {}, h('tr', {},
         h('th', { scope: 'col', text: 'Axis' }),

@@ -18,6 +18,7 @@ import { Computing } from '../ui/compute.js';
 import { AXES, renderParams, renderMethods, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
+import { exportBar, fileStem, downloadChartPngs } from '../ui/export.js';
 import { bridgeGapsInput, gridsText, segmentLengths } from './spectra/psd.js';
 
 const MIN_SAMPLES = 16;
@@ -91,9 +92,7 @@ export function createIdentifyView(panel, ctx) {
       bode: h('div', { class: 'cards-2 even inner' }),
       velocity: h('div', {}),
     };
-    els.exports = h('div', { class: 'field-row id-export' },
-      h('button', { type: 'button', class: 'btn btn-small', text: 'Download CSV', disabled: true, on: { click: () => exportCsv() } }),
-      h('button', { type: 'button', class: 'btn btn-small', text: 'Download JSON', disabled: true, on: { click: () => exportJson() } }));
+    els.exports = exportBar({ label: 'Export the fits', csv: () => exportCsv(), json: () => exportJson(), png: () => downloadChartPngs(fileStem(result.meta, 'identify'), panel) });
 
     panel.append(
       h('div', { class: 'result-head' },
@@ -169,7 +168,7 @@ export function createIdentifyView(panel, ctx) {
     if (!hosts) return;
     destroyCharts();
     for (const host of Object.values(hosts)) clear(host);
-    els.exports.querySelectorAll('button').forEach((b) => { b.disabled = !data; });
+    els.exports.enable(!!data);
     if (!data) {
       hosts.table.append(h('p', { class: 'missing field-error', text: `Could not identify: ${error}` }));
       return;
@@ -196,7 +195,7 @@ export function createIdentifyView(panel, ctx) {
   // ------------------------------------------------------------------ export
 
   const exportRows = () => axes.map(([axis]) => ({ axis, fit: data.fits?.[axis], error: data.errors?.[axis] }));
-  const baseName = () => `gpsnoise-models-${(result.meta.kind === 'sample' ? 'sample' : result.meta.name).replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_')}`;
+  const baseName = () => fileStem(result.meta, 'identify');
   const exportCsv = () => { if (data) downloadCsv(baseName(), exportRows()); };
   const exportJson = () => { if (data) downloadJson(baseName(), { meta: result.meta, options: usedOptions, data, rows: exportRows() }); };
 

@@ -9,6 +9,7 @@ import { renderReceiver, renderQualityTable, renderCalibration, renderExport } f
 import { TimeChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
 import { ScatterChart } from '../charts/scatter-chart.js';
 import { CdfChart } from '../charts/distribution-chart.js';
+import { fileStem } from '../ui/export.js';
 import { prepareTimeSeries, prepareScatter, radialCdf } from '../charts/series.js';
 import { chartTheme } from '../ui/theme.js';
 
@@ -58,6 +59,7 @@ export function createLogView(panel) {
       velocity: h('div', { class: 'chart-host' }),
       quality: h('div', { class: 'chart-host' }),
     };
+    for (const [key, el] of Object.entries(chartHosts)) el.dataset.chart = key; // names the PNG exports
     const hasFix = summary.fixed_epochs > 0;
     if (hasFix) {
       panel.append(card('Position error against time', 'North, east and up errors about the reference, in metres.', chartHosts.position));
@@ -68,8 +70,7 @@ export function createLogView(panel) {
       panel.append(card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)));
       panel.append(card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary)));
       panel.append(card('Quality against time', 'Satellites used, HDOP/VDOP/PDOP and the mean C/N0 of the satellites used, per fixed epoch.', chartHosts.quality));
-      const base = meta.kind === 'sample' ? 'sample' : String(meta.name || 'log').replace(/\.[^.]*$/, '');
-      panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(result.epochs, base)));
+      panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(result.epochs, fileStem(meta, 'log'), panel)));
     } else {
       panel.append(card('Charts', null, h('p', { class: 'missing', text: 'No fixed epochs in this log, so there is nothing to plot. The log health above shows what was read.' })));
     }

@@ -7,7 +7,7 @@
 // (the core's planLog on each axis' grid).
 
 import { h, clear } from '../ui/dom.js';
-import { card, selectField, numberField, kv, kvTable } from '../ui/widgets.js';
+import { card, selectField, numberField, kv, kvTable, scroller } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart } from '../charts/xy-chart.js';
 import { chartTheme } from '../ui/theme.js';
@@ -313,7 +313,7 @@ export function createPlannerView(panel, ctx) {
     const any = Object.values(res).find((r) => r && r.psd);
     const wantR = any?.psd.eps_r, wantA = any?.beta.beta_accuracy;
     const betaText = (r) => `${formatSci(r.beta_per_s, 3)} /s${r.beta_per_s_se != null ? ` \u00b1 ${formatSci(r.beta_per_s_se, 2)}` : ''}${r.beta_source === 'fitted_undetermined' ? ' (not determined by this log)' : ''}`;
-    logOut.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data planner-log' },
+    logOut.append(scroller(null, h('table', { class: 'data planner-log' },
       h('caption', { text: `The loaded log with \u03b5_b = ${any?.psd.eps_b ?? '\u2014'}, \u03b5_r = ${wantR ?? '\u2014'}, wanted sd(\u03b2\u0302)/\u03b2 = ${wantA == null ? '\u2014' : `${formatSci(100 * wantA, 3)} %`}` }),
       h('thead', {}, h('tr', {}, h('th', { scope: 'col', text: '' }), cols.map(([, label]) => h('th', { scope: 'col', class: 'num', text: label })))),
       h('tbody', {},
@@ -392,7 +392,7 @@ export function createPlannerView(panel, ctx) {
         outCell(`${base}.record_s`, r.record_s, formatSpan(r.record_s), { className: 'emph' }),
         outCell(`${base}.ratio`, r.record_s / 2700, `${formatSci(r.record_s / 2700, 3)}\u00d7`)));
     });
-    paperOut.append(h('div', { class: 'table-scroll' }, h('table', { class: 'data' },
+    paperOut.append(scroller(null, h('table', { class: 'data' },
       h('caption', { text: 'First-order model with Table 2\u2019s \u03b2, \u03b5_b = 0.01, \u03b5_r = 0.2' }),
       h('thead', {}, h('tr', {},
         h('th', { scope: 'col', text: 'Axis' }), h('th', { scope: 'col', text: 'SR at' }),

@@ -12,6 +12,7 @@ import { f64, countFinite } from '../charts/series.js';
 import { KINDS, bridgeGapsInput, densityLabel, gridsText, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
 import { chartTheme } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
+import { exportBar, fileStem, csvText, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
 export const AXES = [
   { key: 'north_m', group: 'north', label: 'North', kind: 'position' },
@@ -111,8 +112,10 @@ export function createSpectraView(panel, ctx) {
     };
     const maxLag = selectField('sp-maxlag', 'Largest lag', [['auto', 'auto'], [600, '10 min'], [3600, '1 h'], [10800, '3 h'], [43200, '12 h']], 'auto');
 
+    els.exports = exportBar({ label: 'Export the spectra', csv: exportCsv, json: exportJson, png: () => downloadChartPngs(fileStem(result.meta, 'spectra'), panel) });
     panel.append(
       h('div', { class: 'result-head' },
+        els.exports,
         h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
         h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated unless you bridge short gaps, and then the table counts every sample filled)` })),
       card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
@@ -158,6 +161,34 @@ export function createSpectraView(panel, ctx) {
 
   const onControls = (part) => job.changed(part);
 
+  // ------------------------------------------------------------------ export
+
+  /** Rows of `part`'s results, one per array index, the series' key first; `cols` [name, field]. */
+  function rowsOf(part, cols) {
+    const rows = [];
+    for (const [key, r] of Object.entries(data[part]?.results || {})) {
+      if (!r || r.error || r.empty) continue;
+      const arrays = cols.map(([, get]) => get(r));
+      const n = arrays[0]?.length ?? 0;
+      for (let i = 0; i < n; i++) rows.push([key, ...arrays.map((a) => a?.[i])]);
+    }
+    return rows;
+  }
+  /** Three files: the PSD (both conventions, with its band), the Allan deviation and the autocorrelation. */
+  function exportCsv() {
+    const stem = fileStem(result.meta, 'spectra');
+    downloadCsvText(`${stem}-psd`, csvText(['series', 'omega_rad_s', 'freq_hz', 'S_two_sided_per_rad_s', 'S_ci_low', 'S_ci_high', 'P_one_sided_per_hz'],
+      rowsOf('psd', [['omega', (r) => r.omega_rad_s], ['f', (r) => r.freq_hz], ['s', (r) => r.psd], ['lo', (r) => r.ci_low], ['hi', (r) => r.ci_high], ['p', (r) => r.psd_one_sided_per_hz]])));
+    downloadCsvText(`${stem}-allan`, csvText(['series', 'tau_s', 'adev', 'ci_low', 'ci_high', 'n', 'edf'],
+      rowsOf('allan', [['tau', (r) => r.tau_s], ['adev', (r) => r.adev], ['lo', (r) => r.ci_low], ['hi', (r) => r.ci_high], ['n', (r) => r.n], ['edf', (r) => r.edf]])));
+    downloadCsvText(`${stem}-acf`, csvText(['series', 'lag_s', 'acf'], rowsOf('acf', [['lag', (r) => r.lag_s], ['acf', (r) => r.acf]])));
+  }
+  /** Everything the core returned for each part and series (the conventions, segments, bands). */
+  function exportJson() {
+    const stem = fileStem(result.meta, 'spectra');
+    downloadJsonDoc(stem, { source: result.meta.kind === 'sample' ? 'sample' : result.meta.name, core_version: result.meta.version, ...Object.fromEntries(Object.entries(data).map(([part, v]) => [part, v.results])) });
+  }
+
   /** Ask the worker for the parts (psd, allan, acf) of the current log. */
   function request(parts) {
     const asked = [...parts].map((part) => [part, optionsFor(part)]);
@@ -170,7 +201,7 @@ export function createSpectraView(panel, ctx) {
       if (!ok) continue;
       const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options }, { channel: `spectra-${part}` });
       job.track(ask,
-        (r) => { data[part] = r; delete errors[part]; draw(part); },
+        (r) => { data[part] = r; delete errors[part]; draw(part); els.exports.enable(true); },
         (message) => { errors[part] = message; draw(part); });
     }
     return !refused; // false: the settled state is 'error'

@@ -1,6 +1,7 @@
 // The Identification view's exports: the table of fits as CSV (one row per axis) and as JSON.
 
 import { download } from '../../ui/widgets.js';
+import { csvCell, jsonable } from '../../ui/export.js';
 
 const CSV_COLUMNS = [
   ['axis', (a) => a.axis],
@@ -23,23 +24,6 @@ const CSV_COLUMNS = [
   ['error', (a) => a.error ?? ''],
   ['warnings', (a) => (a.fit?.warnings || []).map((w) => w.message).join(' | ')],
 ];
-
-function csvCell(v) {
-  if (v == null) return '';
-  if (typeof v === 'number') return Number.isFinite(v) ? String(v) : '';
-  const s = String(v);
-  return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
-}
-
-/** A plain copy with non-finite numbers as null (JSON has no NaN). */
-function jsonable(v) {
-  if (v == null) return null;
-  if (typeof v === 'number') return Number.isFinite(v) ? v : null;
-  if (ArrayBuffer.isView(v)) return Array.from(v, (x) => (Number.isFinite(x) ? x : null));
-  if (Array.isArray(v)) return v.map(jsonable);
-  if (typeof v === 'object') return Object.fromEntries(Object.entries(v).map(([k, x]) => [k, jsonable(x)]));
-  return v;
-}
 
 /** The fits of `rows` ({ axis, fit, error }) as CSV, one row per axis. */
 export function downloadCsv(name, rows) {

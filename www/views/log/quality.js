@@ -5,7 +5,8 @@
 
 import { h } from '../../ui/dom.js';
 import { formatFixed, formatInt } from '../../ui/format.js';
-import { colHead, dataTable, download, warningItem } from '../../ui/widgets.js';
+import { colHead, dataTable, downloadBlob, warningItem } from '../../ui/widgets.js';
+import { exportBar, downloadCsvText, downloadChartPngs } from '../../ui/export.js';
 
 const STATE_TEXT = {
   static: ['Static receiver', 'It neither moved nor held its position: the errors about the mean are its errors.'],
@@ -107,14 +108,17 @@ export function epochsJson(epochs) {
   return JSON.stringify(out);
 }
 
-/** The export buttons; `base` is the log's name without its extension. */
-export function renderExport(epochs, base) {
+/** The export controls (ui/export.js): the per-epoch columns as CSV and JSON, the charts as PNG; `stem` names the files. */
+export function renderExport(epochs, stem, chartsRoot) {
   if (!epochs || !Object.keys(epochs).length) return h('p', { class: 'missing', text: 'No per-epoch series to export.' });
   const rows = epochs[Object.keys(epochs)[0]].length;
-  return h('div', { class: 'export-row' },
-    h('button', { type: 'button', class: 'btn', dataset: { out: 'export-csv' }, text: 'Download CSV',
-      on: { click: () => download(`${base}-series.csv`, 'text/csv', epochsCsv(epochs)) } }),
-    h('button', { type: 'button', class: 'btn', dataset: { out: 'export-json' }, text: 'Download JSON',
-      on: { click: () => download(`${base}-series.json`, 'application/json', epochsJson(epochs)) } }),
+  const bar = exportBar({
+    label: 'Export the series',
+    csv: () => downloadCsvText(`${stem}-series`, epochsCsv(epochs)),
+    json: () => downloadBlob(`${stem}-series.json`, new Blob([epochsJson(epochs)], { type: 'application/json' })),
+    png: () => downloadChartPngs(stem, chartsRoot),
+  });
+  bar.enable(true);
+  return h('div', {}, bar,
     h('p', { class: 'chart-note', text: `${formatInt(rows)} rows, one per fixed epoch: time, position, errors, velocities, fix quality, satellites, DOPs, C/N0 and GST \u03c3 (the columns of gpsnoise series).` }));
 }

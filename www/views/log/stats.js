@@ -2,7 +2,7 @@
 
 import { h } from '../../ui/dom.js';
 import { fieldCell, formatFixed, getPath, lengthUnit } from '../../ui/format.js';
-import { kv, kvTable } from '../../ui/widgets.js';
+import { kv, kvTable, scroller } from '../../ui/widgets.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 
@@ -28,7 +28,7 @@ function axisTable(summary, group, unit, caption, base) {
   const withN = AXES.some(([axis]) => Number.isFinite(getPath(summary, `${group}.${axis}.n`)));
   const largest = Math.max(0, ...AXES.flatMap(([axis]) => cols.map(([stat]) => Math.abs(getPath(summary, `${group}.${axis}.${stat}_${unit}`)))).filter(Number.isFinite));
   const { k, unit: unitLabel } = lengthUnit(largest, base);
-  return h('div', { class: 'table-scroll stats-axes-scroll' }, h('table', { class: 'data stats-axes' },
+  return scroller('stats-axes-scroll', h('table', { class: 'data stats-axes' },
     h('caption', { text: caption }),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col', text: 'Axis' }),
@@ -49,6 +49,12 @@ function axisTable(summary, group, unit, caption, base) {
 /** A key-value table of Summary fields: rows of [label, path, kind, { hint, display, className }]. */
 function fieldTable(summary, caption, rows) {
   return kvTable(null, caption, rows.map(([label, path, kind, opts]) => kv(label, fieldCell(summary, path, kind, opts), opts?.hint)));
+}
+
+/** "120 s (2017-05-25 15:12:20 UTC) … end" from a summary's window. */
+function windowText(w) {
+  const end = (sec, utc, open) => (sec == null ? open : `${sec} s${utc ? ` (${utcText(utc)})` : ''}`);
+  return `${end(w.from_s, w.from_utc, 'start')} \u2026 ${end(w.to_s, w.to_utc, 'end')}`;
 }
 
 export function renderStats(summary) {
@@ -88,6 +94,10 @@ export function renderStats(summary) {
         ['End', 'end_utc', 'text', { className: 'mono', display: utcText(summary.end_utc) }],
         ['Duration', 'duration_s', 'seconds'],
         ['Date known', 'date_known', 'bool', { hint: 'from RMC or ZDA' }],
+        ...(summary.window ? [
+          ['Window', 'window.from_s', 'text', { hint: 'from … to, seconds from the first fix', display: windowText(summary.window) }],
+          ['Cut by the window', 'window.fixed_epochs_cut', 'count', { hint: `fixed epochs (${summary.window.epochs_before} epochs before, ${summary.window.epochs_after} after)` }],
+        ] : []),
       ]),
     ),
   );
