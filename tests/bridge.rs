@@ -193,7 +193,7 @@ fn a_gap_riddled_record_regains_its_low_frequencies() {
     }
     // What the PSD fit (analyze's automatic segments) makes of each.
     for (name, bridge_gaps_s) in [("gaps kept", None), ("bridged ≤ 6 s", Some(6.0))] {
-        let o = gpsnoise::analyze::FitSeriesOptions { psd: PsdOptions { bridge_gaps_s, ..Default::default() }, fit: Default::default() };
+        let o = gpsnoise::analyze::FitSeriesOptions { psd: PsdOptions { bridge_gaps_s, ..Default::default() }, fit: Default::default(), ml: false };
         let r = gpsnoise::analyze::fit_series(&x, 1.0, &o).unwrap();
         let j = serde_json::to_value(&r).unwrap();
         let (s, f) = (&j["spectrum"], &j["fit"]);

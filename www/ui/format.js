@@ -43,8 +43,8 @@ export function formatSignificant(x, digits = 3) {
 
 /**
  * A length in metres in the unit its size calls for, with `digits` significant digits: metres
- * from 1 m (4.31 m, 707 m), centimetres from 1 cm (48.3 cm), millimetres below (4.80 mm,
- * 0.480 mm). A cm-level receiver's CEP reads "1.23 cm", never "0.00 m".
+ * from 1 m (4.31 m, 707 m), kilometres from 10 km, centimetres from 1 cm (48.3 cm), millimetres
+ * below (4.80 mm, 0.480 mm). A cm-level receiver's CEP reads "1.23 cm", never "0.00 m".
  */
 export function formatLength(m, digits = 3) {
   return scaled(m, digits, 'm');
@@ -61,7 +61,7 @@ export function formatSpeed(mps, digits = 3) {
  */
 export function lengthUnit(x, base = 'm') {
   const a = Math.abs(x);
-  const [k, prefix] = !(a > 0) || a >= 1 ? [1, ''] : a >= 0.01 ? [100, 'c'] : [1000, 'm'];
+  const [k, prefix] = a >= 1e4 && base === 'm' ? [1e-3, 'k'] : !(a > 0) || a >= 1 ? [1, ''] : a >= 0.01 ? [100, 'c'] : [1000, 'm'];
   return { k, unit: prefix + base };
 }
 
@@ -186,15 +186,4 @@ export function outCell(path, value, text, { tag = 'td', className } = {}) {
     dataset: { out: path, value: rawValue(missing ? null : value) },
     text: missing ? DASH : text,
   });
-}
-
-/** A length in the unit its size reads best in: "0.478 mm", "3.21 cm", "2.74 m", "4.48 km". */
-export function formatLength(m, digits = 3) {
-  if (m == null || !Number.isFinite(m)) return DASH;
-  const a = Math.abs(m);
-  if (a === 0) return '0 m';
-  if (a < 0.01) return `${formatSci(m * 1e3, digits)} mm`;
-  if (a < 1) return `${formatSci(m * 1e2, digits)} cm`;
-  if (a < 1e4) return `${formatSci(m, digits)} m`;
-  return `${formatSci(m / 1e3, digits)} km`;
 }
