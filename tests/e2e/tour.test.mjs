@@ -41,7 +41,7 @@ for (const width of [1400, 390]) {
         const { sw, cw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, cw: document.documentElement.clientWidth }));
         assert.ok(sw <= cw, `${view} at ${width} px: the page scrolls sideways (${sw} > ${cw})`);
         const exports = await page.locator(`#view-${view} [data-export]`).count();
-        if (!process.env.NO_EXPORT_CHECK) assert.ok(exports > 0, `${view}: an export control`);
+        assert.ok(exports > 0, `${view}: an export control`);
         const violations = await page.evaluate(async (sel) => {
           // eslint-disable-next-line no-undef
           const r = await axe.run(sel, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa'] } });

@@ -141,8 +141,15 @@ export function createSpectraView(panel, ctx) {
       detrend: value('sp-detrend'), confidence: Number(value('sp-confidence')),
     };
     if (value('sp-segmode') === 'count') {
-      const n = Math.floor(Number(value('sp-count')));
-      if (n >= 1) o.n_segments = n;
+      // Refused where typed, as the other fields: never silently another number of segments.
+      const field = panel.querySelector('#sp-count');
+      const text = field?.value.trim() ?? '';
+      const n = Number(text);
+      field?.removeAttribute('aria-invalid');
+      if (text !== '') {
+        if (!(Number.isInteger(n) && n >= 1)) return { ok: false, field, error: `The number of segments must be a whole number of at least 1, not ${text}.` };
+        o.n_segments = n;
+      }
     } else if (value('sp-nperseg') !== 'auto') {
       o.nperseg = Number(value('sp-nperseg'));
     }
