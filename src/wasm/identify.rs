@@ -35,32 +35,57 @@ export interface AxisFit {
 /** The spectrum a fit was made on (the `psd` facts without its columns). */
 export interface SpectrumFacts { convention: string; nperseg: number; noverlap: number; window: "hann" | "rect";
   n_segments: number; n_runs: number; n_samples_used: number; dof: number; eps_r: number; resolution_rad_s: number;
-  variance: number; off_grid: number }
+  variance: number; off_grid: number; nperseg_limited_by: SegmentLimit;
+  /** What bridging filled: absent unless `psd.bridge_gaps_s` was given. */
+  bridged?: Bridged }
 export interface FitStats { chi2: number; n_bins: number; n_params: number; aicc: number; converged: boolean }
 /** A fitted first-order model; `_se` standard errors (NaN when not determined). */
 export interface Gm1Fit { sigma_m: number; beta_per_s: number; sigma_m_se: number; beta_per_s_se: number;
   white_m: number; white_m_se: number; with_white: boolean; beta_at_bound: boolean; plateau_seen: boolean;
   time_constant_s: number; psd_numerator: number; psd_beta_sq: number; tf_gain: number;
+  /** Correlation time: where the autocorrelation falls to 1/e (1/β), with its standard error. */
+  tau_e_s: number; tau_e_s_se: number;
   discrete: { dt_s: number; psi: number; gain_m: number; paper_eq12_gain: number }; stats: FitStats }
 /** A fitted second-order model (b s + a)/(s² + 2ζω_n s + ω_n²); `poles_rad_s` null when complex. */
 export interface Gm2Fit { a: number; b: number; zeta: number; omega_n_rad_s: number; a_se: number; b_se: number;
   zeta_se: number; omega_n_rad_s_se: number; white_m: number; white_m_se: number; with_white: boolean;
-  poles_rad_s: [number, number] | null; sigma_m: number;
+  poles_rad_s: [number, number] | null; sigma_m: number; sigma_m_se: number; tau_e_s: number; tau_e_s_se: number;
   psd_coefficients: [number, number, number, number]; tf_coefficients: [number, number, number, number]; stats: FitStats }
 /** Both fits of one series, the selection (AICc) and why a fit cannot be trusted. */
 export interface SeriesFit { gm1: Gm1Fit | null; gm2: Gm2Fit | null; selected: ModelKind | null; warnings: Warning[];
   bins: { omega_rad_s: number[]; y: number[]; s: number[]; dof: number[] }; record_s: number;
   beta_rel_sd_bound: number | null }
 export interface FitCurves { omega_rad_s: number[]; gm1: number[]; gm1_low: number[]; gm1_high: number[];
-  gm2: number[]; gm2_low: number[]; gm2_high: number[] }
+  gm2: number[]; gm2_low: number[]; gm2_high: number[];
+  /** The ML fit's selected model on the same ω (empty without one). */
+  ml: number[] }
+/** The kind of a model with its white-floor choice. */
+export type MlKind = "gm1" | "gm1_white" | "gm2" | "gm2_white";
+/** One model fitted by exact maximum likelihood (docs/ml.md); `_se` from the observed information. */
+export type MlModel = { kind: MlKind; sigma_m: number; sigma_m_se: number; white_m: number; white_m_se: number;
+  tau_e_s: number; tau_e_s_se: number; mean_m: number; mean_m_se: number; log_likelihood: number; aicc: number;
+  n_params: number; n_used: number; n_gaps: number;
+  cramer_rao: { sigma_m_sd: number; tau_e_s_sd: number; tau_e_rel_sd: number; tau_e_rel_sd_ar1: number };
+  converged: boolean; evaluations: number; warnings: Warning[] }
+  & ({ beta_per_s: number; beta_per_s_se: number }
+    | { a: number; a_se: number; b: number; b_se: number; zeta: number; zeta_se: number; omega_n_rad_s: number;
+        omega_n_rad_s_se: number; poles_rad_s: [number, number] | null; poles_rad_s_se: [number, number] | null });
+/** The ML fits of one axis, named as the PSD fit's (per order the variant AICc prefers), all four in `models`. */
+export interface MlAxis { gm1: MlModel | null; gm2: MlModel | null; selected: ModelKind | null; selected_kind: MlKind | null;
+  warnings: Warning[]; dt_s: number; n_used: number; n_gaps: number; n_missing: number; models: MlModel[] }
+/** Which identification an axis' model comes from, of which kind, and why (the one rule: docs/ml.md). */
+export interface MethodUsed { method: "psd" | "ml" | null; kind: MlKind | null;
+  why: { code: "psd_determined" | "ml_where_psd_not" | "none_determined"; message: string } }
 export interface Bode { omega_rad_s: number[]; magnitude_db: number[]; phase_deg: number[] }
 /** The object `gpsnoise fit --json` prints. */
 export interface FitReport { dt_s: number; n_samples: number; record_s: number; spectrum: SpectrumFacts; fit: SeriesFit;
-  curves: FitCurves; bode: Bode }
+  curves: FitCurves; bode: Bode; ml: MlAxis | null; method_used: MethodUsed }
 /** One axis of `analyze`: its fits, curves, Bode and the seeded simulation of the selected model. */
 export interface AxisAnalysis extends SeriesFit { spectrum: SpectrumFacts; curves: FitCurves; bode: Bode;
   simulation: { model: ModelKind; seed: number; lag_s: number[]; acf_data: number[]; acf_simulated: number[];
-    sd_data: number; sd_simulated: number } | null }
+    sd_data: number; sd_simulated: number } | null;
+  /** Maximum likelihood on the same grid (null when `ml` is off). */
+  ml: MlAxis | null; method_used: MethodUsed }
 /** Is a velocity axis white (flat spectrum)? Its slope, level and σ. */
 export interface VelocityNoise { spectrum: SpectrumFacts; slope_db_per_decade: number; slope_db_per_decade_se: number;
   flat: boolean; level: number; sigma_from_level: number; sigma: number; n_bins: number }

@@ -79,7 +79,11 @@ export interface FilterLogAxis { model: FilterLogModel; epochs: number; position
   filtered_sd_m: Float64Array; velocity_mps: Float64Array; velocity_sd_mps: Float64Array;
   smoothed_m: Float64Array; smoothed_sd_m: Float64Array; smoothed_velocity_mps: Float64Array;
   smoothed_velocity_sd_mps: Float64Array; naive_m: Float64Array; naive_sd_m: Float64Array }
-export interface FilterLog { summary: Summary; dt_s: number | null; options: Echoed<FilterLogOptions>;
+/** The options a filtered log repeats: every field, null where unset, except the PSD's
+ *  `bridge_gaps_s`, which is absent unless given. */
+export type FilterLogEcho = Echoed<Omit<FilterLogOptions, "psd">> & {
+  psd: Echoed<Omit<PsdOptions, "bridge_gaps_s">> & { bridge_gaps_s?: number } };
+export interface FilterLog { summary: Summary; dt_s: number | null; options: FilterLogEcho;
   axes: PerAxis<FilterLogAxis>; errors: Record<string, string> }
 "#;
 
