@@ -234,6 +234,123 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     Ok(())
 }
 
+/// The error sources of one log, drawn in a fixed order from one generator: a process per
+/// position axis (North, East, Up) and white velocity errors per horizontal axis.
+pub struct ErrorSource {
+    north: AxisProcess,
+    east: AxisProcess,
+    up: AxisProcess,
+    vel_sigma_mps: f64,
+}
+
+/// One epoch's injected errors: position North/East/Up (m), velocity North/East (m/s).
+#[derive(Clone, Copy, Debug)]
+pub struct EpochErrors {
+    pub neu_m: [f64; 3],
+    pub vel_ne_mps: [f64; 2],
+}
+
+impl ErrorSource {
+    /// The processes of `o`'s axes at step `dt_s`, their starts drawn from `rng`.
+    pub fn new(o: &SimOptions, dt_s: f64, rng: &mut ChaCha8Rng) -> Self {
+        let north = AxisProcess::new(o.north, dt_s, rng);
+        let east = AxisProcess::new(o.east, dt_s, rng);
+        let up = AxisProcess::new(o.up, dt_s, rng);
+        ErrorSource { north, east, up, vel_sigma_mps: o.vel_sigma_mps }
+    }
+    /// The current epoch's errors; steps every process once.
+    pub fn next(&mut self, rng: &mut ChaCha8Rng) -> EpochErrors {
+        let neu_m = [self.north.next(rng), self.east.next(rng), self.up.next(rng)];
+        let (un, ue): (f64, f64) = (StandardNormal.sample(rng), StandardNormal.sample(rng));
+        EpochErrors { neu_m, vel_ne_mps: [self.vel_sigma_mps * un, self.vel_sigma_mps * ue] }
+    }
+}
+
+/// The UTC time of an epoch as NMEA writes it (to the centisecond).
+#[derive(Clone, Copy, Debug)]
+pub struct Stamp {
+    /// Centiseconds since 1970-01-01T00:00:00Z.
+    pub t_cs: i64,
+}
+
+impl Stamp {
+    /// Epoch `k` at step `dt_s` from `start_unix_s`: exact for steps of whole centiseconds.
+    pub fn of_epoch(start_unix_s: f64, k: usize, dt_s: f64) -> Self {
+        let step_cs = (dt_s * 100.0).round() as i64;
+        let t_cs = if step_cs > 0 && (dt_s * 100.0 - step_cs as f64).abs() < 1e-9 {
+            (start_unix_s * 100.0).round() as i64 + k as i64 * step_cs
+        } else {
+            ((start_unix_s + k as f64 * dt_s) * 100.0).round() as i64
+        };
+        Stamp { t_cs }
+    }
+    /// Seconds since 1970 of the stamp.
+    pub fn unix_s(self) -> f64 {
+        self.t_cs as f64 / 100.0
+    }
+    fn time_of_day(self) -> String {
+        let cs = self.t_cs.rem_euclid(8_640_000);
+        format!("{:02}{:02}{:02}.{:02}", cs / 360_000, cs / 6000 % 60, cs / 100 % 60, cs % 100)
+    }
+}
+
+/// What a written fix says of its own kind: the GGA quality digit and the RMC mode indicator.
+#[derive(Clone, Copy, Debug)]
+pub struct FixKind {
+    pub gga_quality: u8,
+    pub rmc_mode: u8,
+}
+
+/// An autonomous GPS fix (GGA quality 1, RMC mode A).
+pub const GPS_FIX: FixKind = FixKind { gga_quality: 1, rmc_mode: b'A' };
+
+/// One written epoch: the position, the horizontal velocity (North, East, m/s), and whether the
+/// GGA (the sentence with the height) and a GST with σ North/East/Up are written with the RMC.
+pub struct Fix {
+    pub stamp: Stamp,
+    pub position: Geodetic,
+    pub vel_ne_mps: [f64; 2],
+    pub kind: FixKind,
+    pub gga: bool,
+    pub gst_sigma_m: Option<[f64; 3]>,
+}
+
+/// Appends the epoch's GGA (when asked), RMC and GST (when asked), with valid checksums. The GGA
+/// has an altitude above the geoid with separation 0, so the height is ellipsoidal.
+pub fn write_fix(out: &mut Vec<u8>, f: &Fix) {
+    let hms = f.stamp.time_of_day();
+    let g = f.position;
+    if f.gga {
+        let s = out.len();
+        let _ = write!(out, "$GPGGA,{hms},");
+        push_angle(out, g.lat_deg, 2, b'N', b'S');
+        out.push(b',');
+        push_angle(out, g.lon_deg, 3, b'E', b'W');
+        let _ = write!(out, ",{},10,0.9,{:.3},M,0.0,M,,", f.kind.gga_quality, g.height_m);
+        finish_sentence(out, s);
+    }
+    let [vn, ve] = f.vel_ne_mps;
+    let speed_kn = vn.hypot(ve) / KNOT_MPS;
+    // + 0.0 turns the −0.0 of a standing receiver (no velocity) into 0.
+    let mut course = ve.atan2(vn).to_degrees() + 0.0;
+    if course < 0.0 {
+        course += 360.0;
+    }
+    let (y, mo, d) = calendar::civil_from_days(f.stamp.t_cs.div_euclid(8_640_000));
+    let s = out.len();
+    let _ = write!(out, "$GPRMC,{hms},A,");
+    push_angle(out, g.lat_deg, 2, b'N', b'S');
+    out.push(b',');
+    push_angle(out, g.lon_deg, 3, b'E', b'W');
+    let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,{}", y % 100, f.kind.rmc_mode as char);
+    finish_sentence(out, s);
+    if let Some([sn, se, su]) = f.gst_sigma_m {
+        let s = out.len();
+        let _ = write!(out, "$GPGST,{hms},,,,,{sn:.3},{se:.3},{su:.3}");
+        finish_sentence(out, s);
+    }
+}
+
 /// Writes the log; returns the NMEA bytes and the true errors (of every epoch, also the heights
 /// of epochs without a GGA).
 pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
@@ -241,62 +358,27 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
     let n = (o.hours * 3600.0 * o.rate_hz).round().max(0.0) as usize;
     let gga_every = o.gga_rate_hz.map_or(1, |g| (o.rate_hz / g).round().max(1.0) as usize);
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
-    let mut gn = AxisProcess::new(o.north, dt, &mut rng);
-    let mut ge = AxisProcess::new(o.east, dt, &mut rng);
-    let mut gu = AxisProcess::new(o.up, dt, &mut rng);
+    let mut errors = ErrorSource::new(o, dt, &mut rng);
     let frame = LocalFrame::new(o.truth);
     let mut out = Vec::with_capacity(n * 150);
     let mut truth = Truth::default();
-    let start_cs = (o.start_unix_s * 100.0).round() as i64;
-    let step_cs = (dt * 100.0).round() as i64;
+    let gst_sigma_m = o.gst_scale.map(|k| [o.north, o.east, o.up].map(|m| k * m.sd_m()));
     for k in 0..n {
-        let (en, ee, eu) = (gn.next(&mut rng), ge.next(&mut rng), gu.next(&mut rng));
-        let (un, ue): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
-        let (vn, ve) = (o.vel_sigma_mps * un, o.vel_sigma_mps * ue);
-        truth.north_m.push(en);
-        truth.east_m.push(ee);
-        truth.up_m.push(eu);
-        truth.vel_north_mps.push(vn);
-        truth.vel_east_mps.push(ve);
-        let g = frame.geodetic_at([en, ee, eu]);
-        // Time in centiseconds (exact for rates that divide 100 Hz).
-        let t_cs = if step_cs > 0 && (dt * 100.0 - step_cs as f64).abs() < 1e-9 {
-            start_cs + k as i64 * step_cs
-        } else {
-            ((o.start_unix_s + k as f64 * dt) * 100.0).round() as i64
+        let e = errors.next(&mut rng);
+        truth.north_m.push(e.neu_m[0]);
+        truth.east_m.push(e.neu_m[1]);
+        truth.up_m.push(e.neu_m[2]);
+        truth.vel_north_mps.push(e.vel_ne_mps[0]);
+        truth.vel_east_mps.push(e.vel_ne_mps[1]);
+        let fix = Fix {
+            stamp: Stamp::of_epoch(o.start_unix_s, k, dt),
+            position: frame.geodetic_at(e.neu_m),
+            vel_ne_mps: e.vel_ne_mps,
+            kind: GPS_FIX,
+            gga: k % gga_every == 0,
+            gst_sigma_m,
         };
-        let day = t_cs.div_euclid(8_640_000);
-        let cs = t_cs.rem_euclid(8_640_000);
-        let (hh, mm, ss, cc) = (cs / 360_000, cs / 6000 % 60, cs / 100 % 60, cs % 100);
-        let (y, mo, d) = calendar::civil_from_days(day);
-        // GGA: altitude above the geoid with separation 0, so the height is ellipsoidal.
-        if k % gga_every == 0 {
-            let s = out.len();
-            let _ = write!(out, "$GPGGA,{hh:02}{mm:02}{ss:02}.{cc:02},");
-            push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
-            out.push(b',');
-            push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
-            let _ = write!(out, ",1,10,0.9,{:.3},M,0.0,M,,", g.height_m);
-            finish_sentence(&mut out, s);
-        }
-        let speed_kn = vn.hypot(ve) / KNOT_MPS;
-        let mut course = ve.atan2(vn).to_degrees();
-        if course < 0.0 {
-            course += 360.0;
-        }
-        let s = out.len();
-        let _ = write!(out, "$GPRMC,{hh:02}{mm:02}{ss:02}.{cc:02},A,");
-        push_angle(&mut out, g.lat_deg, 2, b'N', b'S');
-        out.push(b',');
-        push_angle(&mut out, g.lon_deg, 3, b'E', b'W');
-        let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,A", y % 100);
-        finish_sentence(&mut out, s);
-        if let Some(k) = o.gst_scale {
-            let s = out.len();
-            let [sn, se, su] = [o.north, o.east, o.up].map(|m| k * m.sd_m());
-            let _ = write!(out, "$GPGST,{hh:02}{mm:02}{ss:02}.{cc:02},,,,,{sn:.3},{se:.3},{su:.3}");
-            finish_sentence(&mut out, s);
-        }
+        write_fix(&mut out, &fix);
     }
     (out, truth)
 }

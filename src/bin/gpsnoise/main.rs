@@ -11,6 +11,7 @@ use gpsnoise::series::{self, Summary};
 use gpsnoise::model::AxisModel;
 use gpsnoise::{calendar, epochs, sim, LogOptions};
 
+mod drive;
 mod kf;
 mod spectra;
 
@@ -35,7 +36,18 @@ USAGE:
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
       standard deviation (m); gm2: a second-order one (eq. 9: a, b, zeta, omega_n in rad/s).
       --gst SCALE adds a GST per epoch whose σ is SCALE times each axis' true standard
-      deviation (1: an honest receiver).
+      deviation (1: an honest receiver). --out FILE writes the log there instead of stdout.
+  gpsnoise simulate --drive [--truth-out FILE] [--errors-out FILE] [--out FILE] [--truth-rate HZ]
+                   [--truth-time-offset S] [--truth-outage START_S,DURATION_S] [--lever-arm ALONG_M,CROSS_M]
+                   [the options of simulate; --hours defaults to 1]
+      A simulated drive (a seeded vehicle path: 0–25 m/s, bounded accelerations, turn rates and
+      jerk, stops): the rover's log with the error models of simulate added in the local frame,
+      and with --truth-out the exact path at --truth-rate (10 Hz), from 2 s before the log to 2 s
+      after, RTK-fixed; --truth-time-offset S: the truth's clock is late by S seconds;
+      --truth-outage: no truth from START_S (seconds from the log's first epoch) for DURATION_S;
+      --lever-arm: the rover's antenna is ALONG_M ahead and CROSS_M to the right of the truth's
+      point. --errors-out: the injected errors per rover epoch as CSV (t_s, north_m, east_m,
+      up_m, vel_north_mps, vel_east_mps, and the lever arm's lever_north_m, lever_east_m).
   gpsnoise series FILE [--csv|--json] [--reference LAT,LON,H] [--ignore-checksums]
       One row per fixed epoch (CSV by default; --json: columnar): UTC time, seconds from the
       start, latitude, longitude, height and its kind, north/east/up errors about the summary's
@@ -412,9 +424,17 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
     let mut o = sim::SimOptions::default();
+    let (mut d, mut hours_given) = (drive::Flags::default(), false);
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
-            Long("hours") => o.hours = parse_f64("--hours", &value(&mut p)?)?,
+            Long(name) if drive::Flags::is_flag(name) => {
+                let name = name.to_owned();
+                d.set(&name, &mut p)?
+            }
+            Long("hours") => {
+                o.hours = parse_f64("--hours", &value(&mut p)?)?;
+                hours_given = true
+            }
             Long("rate") => o.rate_hz = parse_f64("--rate", &value(&mut p)?)?,
             Long("gga-rate") => o.gga_rate_hz = Some(parse_f64("--gga-rate", &value(&mut p)?)?),
             Long("seed") => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
@@ -426,9 +446,12 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             _ => return Err(arg.unexpected().to_string()),
         }
     }
+    if d.drive() {
+        return drive::run(o, hours_given, d);
+    }
+    d.static_only()?;
     sim::validate(&o)?;
     let (bytes, _) = sim::simulate(&o);
-    let mut out = std::io::stdout().lock();
-    out.write_all(&bytes).and_then(|_| out.flush()).map_err(|e| format!("writing the log: {e}"))?;
+    d.write_log(&bytes)?;
     Ok(ExitCode::SUCCESS)
 }
