@@ -310,13 +310,9 @@ pub fn validate(o: &DriveOptions) -> Result<(), String> {
 pub struct Injected {
     /// Seconds from the rover's first epoch.
     pub t_s: Vec<f64>,
-    /// The receiver's errors (the error processes) in the local North/East/Up at the path.
-    pub north_m: Vec<f64>,
-    pub east_m: Vec<f64>,
-    pub up_m: Vec<f64>,
-    /// The white velocity errors (the antenna's velocity beside them is the vehicle's + ω × arm).
-    pub vel_north_mps: Vec<f64>,
-    pub vel_east_mps: Vec<f64>,
+    /// The receiver's errors (the error processes) in the local North/East/Up at the path, and
+    /// the white velocity errors (the antenna's velocity beside them is the vehicle's + ω × arm).
+    pub errors: sim::Truth,
     /// The lever arm's North/East at the epoch (the rover's fix is path + lever arm + error).
     pub lever_north_m: Vec<f64>,
     pub lever_east_m: Vec<f64>,
@@ -326,12 +322,13 @@ impl Injected {
     /// One row per rover epoch, full precision (Rust's shortest round-trip form).
     pub fn to_csv(&self) -> String {
         use std::fmt::Write as _;
+        let e = &self.errors;
         let mut s = String::from("t_s,north_m,east_m,up_m,vel_north_mps,vel_east_mps,lever_north_m,lever_east_m\n");
         for i in 0..self.t_s.len() {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{},{},{},{}",
-                self.t_s[i], self.north_m[i], self.east_m[i], self.up_m[i], self.vel_north_mps[i], self.vel_east_mps[i], self.lever_north_m[i], self.lever_east_m[i]
+                self.t_s[i], e.north_m[i], e.east_m[i], e.up_m[i], e.vel_north_mps[i], e.vel_east_mps[i], self.lever_north_m[i], self.lever_east_m[i]
             );
         }
         s
@@ -384,18 +381,10 @@ pub fn simulate(o: &DriveOptions) -> Drive {
             gst_sigma_m,
         };
         sim::write_fix(&mut log, &fix);
-        for (col, x) in [
-            (&mut inj.t_s, t),
-            (&mut inj.north_m, e.neu_m[0]),
-            (&mut inj.east_m, e.neu_m[1]),
-            (&mut inj.up_m, e.neu_m[2]),
-            (&mut inj.vel_north_mps, e.vel_ne_mps[0]),
-            (&mut inj.vel_east_mps, e.vel_ne_mps[1]),
-            (&mut inj.lever_north_m, lever[0]),
-            (&mut inj.lever_east_m, lever[1]),
-        ] {
-            col.push(x);
-        }
+        inj.t_s.push(t);
+        inj.errors.push(&e);
+        inj.lever_north_m.push(lever[0]);
+        inj.lever_east_m.push(lever[1]);
     }
 
     let tdt = 1.0 / o.truth_rate_hz;

@@ -174,13 +174,23 @@ impl Gm1Process {
 }
 
 /// The true errors of a simulated log, per epoch (for tests and teaching).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Truth {
     pub north_m: Vec<f64>,
     pub east_m: Vec<f64>,
     pub up_m: Vec<f64>,
     pub vel_north_mps: Vec<f64>,
     pub vel_east_mps: Vec<f64>,
+}
+
+impl Truth {
+    pub fn push(&mut self, e: &EpochErrors) {
+        self.north_m.push(e.neu_m[0]);
+        self.east_m.push(e.neu_m[1]);
+        self.up_m.push(e.neu_m[2]);
+        self.vel_north_mps.push(e.vel_ne_mps[0]);
+        self.vel_east_mps.push(e.vel_ne_mps[1]);
+    }
 }
 
 fn push_angle(out: &mut Vec<u8>, deg: f64, width: usize, pos: u8, neg: u8) {
@@ -365,11 +375,7 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
     let gst_sigma_m = o.gst_scale.map(|k| [o.north, o.east, o.up].map(|m| k * m.sd_m()));
     for k in 0..n {
         let e = errors.next(&mut rng);
-        truth.north_m.push(e.neu_m[0]);
-        truth.east_m.push(e.neu_m[1]);
-        truth.up_m.push(e.neu_m[2]);
-        truth.vel_north_mps.push(e.vel_ne_mps[0]);
-        truth.vel_east_mps.push(e.vel_ne_mps[1]);
+        truth.push(&e);
         let fix = Fix {
             stamp: Stamp::of_epoch(o.start_unix_s, k, dt),
             position: frame.geodetic_at(e.neu_m),

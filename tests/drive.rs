@@ -148,14 +148,14 @@ fn rover_holds_path_plus_lever_arm_plus_the_injected_errors() {
             worst_lever = worst_lever.max((lever[0] - inj.lever_north_m[k]).abs()).max((lever[1] - inj.lever_east_m[k]).abs());
         }
         let got = [e[0] - inj.lever_north_m[k], e[1] - inj.lever_east_m[k], e[2]];
-        let want = [inj.north_m[k], inj.east_m[k], inj.up_m[k]];
+        let want = [inj.errors.north_m[k], inj.errors.east_m[k], inj.errors.up_m[k]];
         for i in 0..3 {
             worst = worst.max((got[i] - want[i]).abs());
         }
         let w = m.yaw_rate_rad_s;
         let turn = m.body_to_ne(-cross * w, along * w);
         let dv = [rover.vel_north_mps[k] - truth.vel_north_mps[j] - turn[0], rover.vel_east_mps[k] - truth.vel_east_mps[j] - turn[1]];
-        worst_v = worst_v.max((dv[0] - inj.vel_north_mps[k]).abs()).max((dv[1] - inj.vel_east_mps[k]).abs());
+        worst_v = worst_v.max((dv[0] - inj.errors.vel_north_mps[k]).abs()).max((dv[1] - inj.errors.vel_east_mps[k]).abs());
     }
     // Two fixes each at 1e-6 minute (0.93 mm a side) and 1 mm of height.
     assert!(worst < 2.5e-3, "worst {worst} m");
@@ -186,17 +186,17 @@ fn injected_errors_have_their_models_statistics() {
             let m = mean(x);
             x.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum::<f64>() / (x.len() as f64 - 1.0) / var(x)
         };
-        for (name, x, s2, beta) in [("north", &inj.north_m, 4.0, 0.1), ("east", &inj.east_m, 2.25, 0.05), ("up", &inj.up_m, 10.0, 0.02)] {
+        for (name, x, s2, beta) in [("north", &inj.errors.north_m, 4.0, 0.1), ("east", &inj.errors.east_m, 2.25, 0.05), ("up", &inj.errors.up_m, 10.0, 0.02)] {
             let rel = var(x) / s2 - 1.0;
             let bound = 4.0 * (2.0 / (beta * t)).sqrt();
             assert!(rel.abs() < bound, "seed {seed} {name}: s²/σ² − 1 = {rel:.3}, bound {bound:.3}");
         }
-        for (name, x, beta) in [("north", &inj.north_m, 0.1f64), ("east", &inj.east_m, 0.05)] {
+        for (name, x, beta) in [("north", &inj.errors.north_m, 0.1f64), ("east", &inj.errors.east_m, 0.05)] {
             let psi = (-beta).exp();
             let r = rho1(x);
             assert!((r - psi).abs() < 4.0 * ((1.0 - psi * psi) / n).sqrt() + 0.01, "seed {seed} {name}: rho1 {r:.4} vs {psi:.4}");
         }
-        for v in [&inj.vel_north_mps, &inj.vel_east_mps] {
+        for v in [&inj.errors.vel_north_mps, &inj.errors.vel_east_mps] {
             let rel = var(v).sqrt() / 0.05 - 1.0;
             assert!(rel.abs() < 4.0 / (2.0 * n).sqrt(), "seed {seed}: velocity sd off by {rel:.4}");
             assert!(rho1(v).abs() < 4.0 / n.sqrt(), "seed {seed}: velocity errors correlated");
@@ -230,4 +230,52 @@ fn validate_names_the_bad_option() {
         let e = drive::validate(&bad).unwrap_err();
         assert!(e.contains(word), "{e}");
     }
+}
+
+#[test]
+fn cli_writes_the_drive_of_its_flags() {
+    // `gpsnoise simulate --drive` with every drive flag writes the bytes of the same options
+    // through the library, and an --errors-out CSV whose numbers parse back to the injected
+    // values bit for bit; the drive's flags without --drive are refused.
+    let dir = std::env::temp_dir().join(format!("gpsnoise-drive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let [log, truth, errors] = ["log.nmea", "truth.nmea", "errors.csv"].map(|f| dir.join(f));
+    let run = |args: &[&std::ffi::OsStr]| std::process::Command::new(env!("CARGO_BIN_EXE_gpsnoise")).args(args).output().unwrap();
+    let args: Vec<&std::ffi::OsStr> = ["simulate", "--drive", "--hours", "0.02", "--rate", "2", "--seed", "4", "--north", "1,0.1,0.2"]
+        .iter()
+        .map(std::ffi::OsStr::new)
+        .chain(["--lever-arm", "0.5,0.1", "--truth-rate", "20", "--truth-time-offset", "0.1", "--truth-outage", "10,2"].iter().map(std::ffi::OsStr::new))
+        .chain([("--out", &log), ("--truth-out", &truth), ("--errors-out", &errors)].into_iter().flat_map(|(f, p)| [std::ffi::OsStr::new(f), p.as_os_str()]))
+        .collect();
+    let out = run(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let o = DriveOptions {
+        rover: SimOptions { hours: 0.02, rate_hz: 2.0, seed: 4, north: AxisModel::Gm1 { sigma_m: 1.0, beta_per_s: 0.1, white_m: 0.2 }, ..SimOptions::default() },
+        truth_rate_hz: 20.0,
+        truth_time_offset_s: 0.1,
+        truth_outage: Some(Outage { start_s: 10.0, duration_s: 2.0 }),
+        lever_arm_along_m: 0.5,
+        lever_arm_cross_m: 0.1,
+    };
+    let d = drive::simulate(&o);
+    assert_eq!(std::fs::read(&log).unwrap(), d.log);
+    assert_eq!(std::fs::read(&truth).unwrap(), d.truth);
+    let csv = std::fs::read_to_string(&errors).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("t_s,north_m,east_m,up_m,vel_north_mps,vel_east_mps,lever_north_m,lever_east_m"));
+    let inj = &d.injected;
+    let e = &inj.errors;
+    let mut n = 0;
+    for (k, line) in lines.enumerate() {
+        let got: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let want = [inj.t_s[k], e.north_m[k], e.east_m[k], e.up_m[k], e.vel_north_mps[k], e.vel_east_mps[k], inj.lever_north_m[k], inj.lever_east_m[k]];
+        assert_eq!(got, want, "row {k}");
+        n += 1;
+    }
+    assert_eq!(n, 144);
+    let refused = run(&["simulate", "--truth-out", "x.nmea"].map(std::ffi::OsStr::new));
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("need --drive"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
