@@ -54,7 +54,9 @@ import summary_ref as R  # noqa: E402
 
 BIN = os.path.join(R.ROOT, "target", "release", "gpsnoise")
 F9K = os.path.join(R.LOG_DIR, "google_MTV_ublox-F9K_20200206.nmea")
-SPAN = os.path.join(R.ROOT, "..", "shared", "data", "nmea", "moving", "google_MTV_SPAN_reference_20200206.gga")
+# The SPAN truth of the F9K drive is not committed: ../shared, as scripts/check-shared.py finds it.
+SHARED = os.environ.get("GPSNOISE_SHARED", os.path.join(R.ROOT, "..", "shared", "data", "nmea"))
+SPAN = os.path.join(SHARED, "moving", "google_MTV_SPAN_reference_20200206.gga")
 MIN_SPEED_MPS = 3.0
 HOLD_HEADING_BELOW_MPS = 0.5
 _GEO = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
