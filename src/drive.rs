@@ -26,7 +26,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Uniform};
 
 use crate::geodesy::LocalFrame;
-use crate::sim::{self, Fix, FixKind, SimOptions, Stamp, GPS_FIX};
+use crate::sim::{self, Fix, SimOptions, Stamp, GPS_FIX, RTK_FIXED};
 
 /// The bounds every drawn path keeps (the tests check them on the path itself).
 pub struct Limits {
@@ -342,9 +342,6 @@ pub struct Drive {
     pub injected: Injected,
 }
 
-/// A truth's fixes: RTK fixed (GGA quality 4, RMC mode R).
-pub const RTK_FIXED: FixKind = FixKind { gga_quality: 4, rmc_mode: b'R' };
-
 /// Simulates the drive of `o` (validated).
 pub fn simulate(o: &DriveOptions) -> Drive {
     let r = &o.rover;
@@ -376,7 +373,7 @@ pub fn simulate(o: &DriveOptions) -> Drive {
             stamp,
             position: at.geodetic_at([lever[0] + e.neu_m[0], lever[1] + e.neu_m[1], e.neu_m[2]]),
             vel_ne_mps: [v[0] + turn[0] + e.vel_ne_mps[0], v[1] + turn[1] + e.vel_ne_mps[1]],
-            kind: GPS_FIX,
+            quality: GPS_FIX,
             gga: k % gga_every == 0,
             gst_sigma_m,
         };
@@ -399,7 +396,7 @@ pub fn simulate(o: &DriveOptions) -> Drive {
             continue;
         }
         let (neu, m) = walker.at(t - o.truth_time_offset_s);
-        let fix = Fix { stamp, position: origin.geodetic_at(neu), vel_ne_mps: m.vel_ne_mps(), kind: RTK_FIXED, gga: true, gst_sigma_m: None };
+        let fix = Fix { stamp, position: origin.geodetic_at(neu), vel_ne_mps: m.vel_ne_mps(), quality: RTK_FIXED, gga: true, gst_sigma_m: None };
         sim::write_fix(&mut truth, &fix);
     }
     Drive { log, truth, injected: inj }

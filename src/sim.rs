@@ -304,15 +304,18 @@ impl Stamp {
     }
 }
 
-/// What a written fix says of its own kind: the GGA quality digit and the RMC mode indicator.
+/// What a written fix says of its own kind (read back as a [`crate::codes::FixKind`]): the GGA
+/// quality digit and the RMC mode indicator.
 #[derive(Clone, Copy, Debug)]
-pub struct FixKind {
+pub struct FixQuality {
     pub gga_quality: u8,
     pub rmc_mode: u8,
 }
 
 /// An autonomous GPS fix (GGA quality 1, RMC mode A).
-pub const GPS_FIX: FixKind = FixKind { gga_quality: 1, rmc_mode: b'A' };
+pub const GPS_FIX: FixQuality = FixQuality { gga_quality: 1, rmc_mode: b'A' };
+/// An RTK-fixed one (GGA quality 4, RMC mode R), as a truth writes.
+pub const RTK_FIXED: FixQuality = FixQuality { gga_quality: 4, rmc_mode: b'R' };
 
 /// One written epoch: the position, the horizontal velocity (North, East, m/s), and whether the
 /// GGA (the sentence with the height) and a GST with σ North/East/Up are written with the RMC.
@@ -320,7 +323,7 @@ pub struct Fix {
     pub stamp: Stamp,
     pub position: Geodetic,
     pub vel_ne_mps: [f64; 2],
-    pub kind: FixKind,
+    pub quality: FixQuality,
     pub gga: bool,
     pub gst_sigma_m: Option<[f64; 3]>,
 }
@@ -336,7 +339,7 @@ pub fn write_fix(out: &mut Vec<u8>, f: &Fix) {
         push_angle(out, g.lat_deg, 2, b'N', b'S');
         out.push(b',');
         push_angle(out, g.lon_deg, 3, b'E', b'W');
-        let _ = write!(out, ",{},10,0.9,{:.3},M,0.0,M,,", f.kind.gga_quality, g.height_m);
+        let _ = write!(out, ",{},10,0.9,{:.3},M,0.0,M,,", f.quality.gga_quality, g.height_m);
         finish_sentence(out, s);
     }
     let [vn, ve] = f.vel_ne_mps;
@@ -352,7 +355,7 @@ pub fn write_fix(out: &mut Vec<u8>, f: &Fix) {
     push_angle(out, g.lat_deg, 2, b'N', b'S');
     out.push(b',');
     push_angle(out, g.lon_deg, 3, b'E', b'W');
-    let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,{}", y % 100, f.kind.rmc_mode as char);
+    let _ = write!(out, ",{speed_kn:.4},{course:.3},{d:02}{mo:02}{:02},,,{}", y % 100, f.quality.rmc_mode as char);
     finish_sentence(out, s);
     if let Some([sn, se, su]) = f.gst_sigma_m {
         let s = out.len();
@@ -380,7 +383,7 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
             stamp: Stamp::of_epoch(o.start_unix_s, k, dt),
             position: frame.geodetic_at(e.neu_m),
             vel_ne_mps: e.vel_ne_mps,
-            kind: GPS_FIX,
+            quality: GPS_FIX,
             gga: k % gga_every == 0,
             gst_sigma_m,
         };
