@@ -21,11 +21,13 @@ truth whose RMC fail their checksums has no velocity, as the project's reader sa
       (pyproj inverse of the interpolated ECEF). Truth velocity: its RMC (interpolated linearly,
       North/East) where it has one, else central differences of its positions in the local
       frame; heading = atan2(v_east, v_north), speed = |v|.
-  T5. Offsets, on the epochs whose truth speed is above 3 m/s: along = e_N cos(psi) +
-      e_E sin(psi), cross = -e_N sin(psi) + e_E cos(psi) (cross positive to the right);
-      least squares along = L_along + v * dt (dt: the log's time offset against the truth) and
-      cross = L_cross (along_mean_m: the along-track mean alone, no time offset); removed from every epoch: e_NE -= (L_along + v dt) t_hat + L_cross r_hat,
-      with the heading held through standstills (below 0.5 m/s the last heading before).
+  T5. Offsets, on the epochs whose truth speed is at least 3 m/s (only the log's RTK-fixed ones
+      when at least 10 of them are: the issue's rule): along = e_N cos(psi) + e_E sin(psi),
+      cross = -e_N sin(psi) + e_E cos(psi) (cross positive to the right); least squares
+      along = L_along - v * tau, tau the log's time offset (positive: the log's stamps are
+      late against the truth's), cross = L_cross (along_mean_m: the along-track mean alone).
+      Removed from every matched epoch: e_NE -= (L_along - v tau) t_hat + L_cross r_hat, with
+      the heading held through slow stretches (below 0.5 m/s the last heading before).
   T6. Statistics of the errors: mean, std (n - 1), RMS per axis; CEP50/95 = numpy.percentile of
       the horizontal error, 2DRMS, vertical 95 % = percentile 95 of |up|.
 
@@ -58,6 +60,7 @@ F9K = os.path.join(R.LOG_DIR, "google_MTV_ublox-F9K_20200206.nmea")
 SHARED = os.environ.get("GPSNOISE_SHARED", os.path.join(R.ROOT, "..", "shared", "data", "nmea"))
 SPAN = os.path.join(SHARED, "moving", "google_MTV_SPAN_reference_20200206.gga")
 MIN_SPEED_MPS = 3.0
+MIN_FIXED_EPOCHS = 10
 HOLD_HEADING_BELOW_MPS = 0.5
 _GEO = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
 COL = {c: i for i, c in enumerate(S.COLUMNS)}
@@ -192,32 +195,35 @@ def heading(tv, hold_below_mps=HOLD_HEADING_BELOW_MPS):
     return psi[idx]
 
 
-def offsets(e, tv, min_speed=MIN_SPEED_MPS):
-    """T5: lever arm (along, cross) and time offset from the epochs above min_speed."""
+def offsets(e, tv, kinds, min_speed=MIN_SPEED_MPS):
+    """T5: lever arm (along, cross) and time offset from the epochs at min_speed or faster."""
     speed = np.hypot(tv[:, 0], tv[:, 1])
-    use = (speed > min_speed) & ~np.isnan(e[:, 0])
+    use = (speed >= min_speed) & ~np.isnan(e[:, 0])
+    fixed = use & (np.array(kinds) == "rtk_fixed")
+    on = "rtk_fixed" if fixed.sum() >= MIN_FIXED_EPOCHS else "all"
+    if on == "rtk_fixed":
+        use = fixed
     psi = np.arctan2(tv[:, 1], tv[:, 0])
     along = e[:, 0] * np.cos(psi) + e[:, 1] * np.sin(psi)
     cross = -e[:, 0] * np.sin(psi) + e[:, 1] * np.cos(psi)
     n = int(use.sum())
     if n < 3:
-        return {"n": n, "along_track_m": None, "cross_track_m": None, "time_s": None}
-    a = np.column_stack([np.ones(n), speed[use]])
-    (la, dt), *_ = np.linalg.lstsq(a, along[use], rcond=None)
-    lc = float(np.mean(cross[use]))
-    return {"n": n, "along_track_m": float(la), "cross_track_m": lc, "time_s": float(dt),
+        return {"n": n, "on": on, "along_track_m": None, "cross_track_m": None, "time_s": None}
+    a = np.column_stack([np.ones(n), -speed[use]])
+    (la, tau), *_ = np.linalg.lstsq(a, along[use], rcond=None)
+    return {"n": n, "on": on, "along_track_m": float(la), "cross_track_m": float(np.mean(cross[use])), "time_s": float(tau),
             "along_mean_m": float(np.mean(along[use])),
-            "along_sd_m": float(np.std(along[use] - speed[use] * dt, ddof=1)),
+            "along_sd_m": float(np.std(along[use] + speed[use] * tau, ddof=1)),
             "cross_sd_m": float(np.std(cross[use], ddof=1)), "min_speed_mps": min_speed}
 
 
 def remove_offsets(e, tv, off):
-    """T5's removal (every matched epoch; speeds below the threshold too)."""
+    """T5's removal (every matched epoch; slower ones too)."""
     if off["along_track_m"] is None:
         return e
     speed = np.hypot(tv[:, 0], tv[:, 1])
     psi = heading(tv)
-    along = off["along_track_m"] + speed * off["time_s"]
+    along = off["along_track_m"] - speed * off["time_s"]
     out = e.copy()
     out[:, 0] -= along * np.cos(psi) - off["cross_track_m"] * np.sin(psi)
     out[:, 1] -= along * np.sin(psi) + off["cross_track_m"] * np.cos(psi)
@@ -239,7 +245,7 @@ def against(log_path, truth_path, keep_offsets=False):
     date_from = date_truth(truth, log)
     al = align(log, truth)
     ok, e, ve = errors(log, al)
-    off = offsets(e, al["vel"])
+    off = offsets(e, al["vel"], log["kind"])
     e_out = e if keep_offsets else remove_offsets(e, al["vel"], off)
     kinds = {}
     for k, m in zip(log["kind"], ok):
@@ -254,11 +260,6 @@ def against(log_path, truth_path, keep_offsets=False):
                   "velocity": al["velocity"], "offsets": dict(off, removed=not keep_offsets), "fix_kinds": kinds},
         "position": stats(e_out[ok]) if ok.any() else None,
     }
-    fixed = [i for i, (k, m) in enumerate(zip(log["kind"], ok)) if m and k == "rtk_fixed"]
-    if fixed:
-        sub = np.full_like(e, np.nan)
-        sub[fixed] = e[fixed]
-        res["truth"]["offsets_rtk_fixed"] = offsets(sub, al["vel"])
     return res, {"log": log, "align": al, "matched": ok, "raw": e, "errors": e_out, "vel_errors": ve}
 
 
@@ -314,10 +315,10 @@ def drive_checks(tmp):
     res, d = against(log, truth)
     off = res["truth"]["offsets"]
     # Truth late by 0.04 s: its stamp T holds the path at T - 0.04, so the rover leads it by
-    # v * 0.04 along-track: the log's time offset against the truth is +0.04 s.
+    # v * 0.04 along-track: the log's stamps are early, tau = -0.04 s.
     ok("lever arm", abs(off["along_track_m"] + 0.47) < 0.01 and abs(off["cross_track_m"] - 0.12) < 0.01,
        "along %.4f m (-0.47), cross %.4f m (0.12), n %d" % (off["along_track_m"], off["cross_track_m"], off["n"]))
-    ok("time offset", abs(off["time_s"] - 0.04) < 2e-3, "%.4f s (0.04)" % off["time_s"])
+    ok("time offset", abs(off["time_s"] + 0.04) < 2e-3, "%.4f s (-0.04)" % off["time_s"])
     resid = d["errors"][:, :2] - np.column_stack([inj["north_m"], inj["east_m"]])
     ok("after removal", np.max(np.abs(resid)) < 0.02, "largest |recovered - injected| %.4f m" % np.max(np.abs(resid)))
 
@@ -359,6 +360,8 @@ def check_pair(ok, name, log, truth):
     o, ro = t.get("offsets") or {}, res["truth"]["offsets"]
     dl = max(abs((o.get("along_track_m") or np.nan) - ro["along_track_m"]), abs((o.get("cross_track_m") or np.nan) - ro["cross_track_m"]))
     ok(name + " lever arm", dl < 0.01, "CLI along %s cross %s, reference %.4f %.4f" % (o.get("along_track_m"), o.get("cross_track_m"), ro["along_track_m"], ro["cross_track_m"]))
+    dt = abs((o.get("time_s") if o.get("time_s") is not None else np.nan) - ro["time_s"])
+    ok(name + " time offset", dt < 1e-3, "CLI %s s, reference %.5f s" % (o.get("time_s"), ro["time_s"]))
     p, rp = s.get("position") or {}, res["position"]
     dev = max(abs(p.get(k, np.nan) - rp[k]) for k in ("cep50_m", "cep95_m", "drms2_m"))
     ok(name + " statistics", dev < 0.01, "CEP50 CLI %s reference %.4f; largest difference %.2e m" % (p.get("cep50_m"), rp["cep50_m"], dev))
@@ -369,16 +372,21 @@ def check_pair(ok, name, log, truth):
     ok(name + " series rows", len(rows) == res["truth"]["matched"] and "truth_bound_m" in head, "%d rows, truth_bound_m %s" % (len(rows), "truth_bound_m" in head))
     t_ms = d["log"]["t_ms"]
     at = {int(m): i for i, m in enumerate(t_ms)}
-    worst = 0.0
+    # Largest difference beyond the bound, apart at epochs slower than the offsets' speed (where
+    # the heading the offsets are turned by is held, from a speed that is a choice).
+    speed = np.hypot(d["align"]["vel"][:, 0], d["align"]["vel"][:, 1])
+    worst = {True: 0.0, False: 0.0}
     for r in rows:
         i = at.get(ms_of_iso(r["utc"])[0])
         if i is None or not d["matched"][i]:
-            worst = np.inf
+            worst[True] = np.inf
             break
         for k, c in (("north_m", 0), ("east_m", 1), ("up_m", 2)):
             if r[k]:
-                worst = max(worst, abs(float(r[k]) - d["errors"][i, c]) - d["align"]["bound"][i])
-    ok(name + " per-epoch errors", worst < 0.01, "largest difference beyond the bound %.2e m" % worst)
+                fast = bool(speed[i] >= MIN_SPEED_MPS)
+                worst[fast] = max(worst[fast], abs(float(r[k]) - d["errors"][i, c]) - d["align"]["bound"][i])
+    ok(name + " per-epoch errors", max(worst.values()) < 0.01,
+       "largest difference beyond the bound %.2e m at %.0f m/s or faster, %.2e m slower" % (worst[True], MIN_SPEED_MPS, worst[False]))
 
 
 def cli_checks(tmp):
