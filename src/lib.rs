@@ -13,6 +13,8 @@ pub mod allan;
 pub mod analyze;
 pub mod calendar;
 pub mod codes;
+// compare (issue 13): receivers side by side.
+pub mod compare;
 pub mod epochs;
 pub mod export;
 pub mod fit;

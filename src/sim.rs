@@ -129,6 +129,19 @@ pub struct SimOptions {
     /// Write a GST at every epoch whose σ per axis is this factor times the axis' true standard
     /// deviation (1: an honest receiver; 0.5: one that claims twice its accuracy).
     pub gst_scale: Option<f64>,
+    /// An error component shared by every log simulated with the same one (receivers side by
+    /// side that see the same slowly varying errors): added to each axis' error.
+    pub shared: Option<Shared>,
+}
+
+/// A shared error component: per axis an independent process of `model`, drawn from its own
+/// `seed`, so that logs with the same `Shared` (at the same start and rate) carry the same one
+/// beside their own errors (`seed` of [`SimOptions`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shared {
+    pub seed: u64,
+    pub model: AxisModel,
 }
 
 impl Default for SimOptions {
@@ -147,6 +160,7 @@ impl Default for SimOptions {
             // 2012-03-01T00:00:00Z
             start_unix_s: 1_330_560_000.0,
             gst_scale: None,
+            shared: None,
         }
     }
 }
@@ -225,6 +239,9 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     for (name, g) in [("north", o.north), ("east", o.east), ("up", o.up)] {
         g.validate().map_err(|e| format!("{name}: {e}"))?;
     }
+    if let Some(sh) = &o.shared {
+        sh.model.validate().map_err(|e| format!("shared: {e}"))?;
+    }
     if o.gst_scale.is_some_and(|g| !(g.is_finite() && g > 0.0)) {
         return Err("gst_scale must be a positive number".into());
     }
@@ -244,13 +261,21 @@ pub fn simulate(o: &SimOptions) -> (Vec<u8>, Truth) {
     let mut gn = AxisProcess::new(o.north, dt, &mut rng);
     let mut ge = AxisProcess::new(o.east, dt, &mut rng);
     let mut gu = AxisProcess::new(o.up, dt, &mut rng);
+    let mut shared = o.shared.map(|sh| {
+        let mut r = ChaCha8Rng::seed_from_u64(sh.seed);
+        let p: [AxisProcess; 3] = std::array::from_fn(|_| AxisProcess::new(sh.model, dt, &mut r));
+        (r, p)
+    });
     let frame = LocalFrame::new(o.truth);
     let mut out = Vec::with_capacity(n * 150);
     let mut truth = Truth::default();
     let start_cs = (o.start_unix_s * 100.0).round() as i64;
     let step_cs = (dt * 100.0).round() as i64;
     for k in 0..n {
-        let (en, ee, eu) = (gn.next(&mut rng), ge.next(&mut rng), gu.next(&mut rng));
+        let (mut en, mut ee, mut eu) = (gn.next(&mut rng), ge.next(&mut rng), gu.next(&mut rng));
+        if let Some((r, [sn, se, su])) = shared.as_mut() {
+            (en, ee, eu) = (en + sn.next(r), ee + se.next(r), eu + su.next(r));
+        }
         let (un, ue): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
         let (vn, ve) = (o.vel_sigma_mps * un, o.vel_sigma_mps * ue);
         truth.north_m.push(en);

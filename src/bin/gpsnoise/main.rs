@@ -11,6 +11,8 @@ use gpsnoise::series::{self, Summary};
 use gpsnoise::model::AxisModel;
 use gpsnoise::{calendar, epochs, sim, LogOptions};
 
+mod batch;
+mod compare;
 mod kf;
 mod spectra;
 
@@ -19,15 +21,18 @@ gpsnoise — GPS receiver error analysis (GPS Noise Lab)
 
 USAGE:
   gpsnoise summary FILE [--reference LAT,LON,H] [--ignore-checksums] [--include-estimated] [--json]
+  gpsnoise summary FILE… --jsonl [same options]
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
       Every command that reads a log takes --ignore-checksums, --include-estimated (take
       dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
       window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
+      --jsonl reads many files in parallel on all cores and prints one line per file in input
+      order, {\"file\": …, \"summary\": …} or {\"file\": …, \"error\": …}; exit 1 when a file could not be read.
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
                    [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M] | gm2:A,B,ZETA,OMEGA_N[,WHITE_M]]
-                   [--gst SCALE] > FILE.nmea
+                   [--gst SCALE] [--shared SEED:MODEL] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
@@ -35,7 +40,9 @@ USAGE:
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
       standard deviation (m); gm2: a second-order one (eq. 9: a, b, zeta, omega_n in rad/s).
       --gst SCALE adds a GST per epoch whose σ is SCALE times each axis' true standard
-      deviation (1: an honest receiver).
+      deviation (1: an honest receiver). --shared SEED:MODEL (MODEL as for --north) adds to
+      every axis an error component drawn from its own SEED: logs simulated with the same
+      --shared (and --start, --rate) share it, as receivers side by side share slow errors.
   gpsnoise series FILE [--csv|--json] [--reference LAT,LON,H] [--ignore-checksums]
       One row per fixed epoch (CSV by default; --json: columnar): UTC time, seconds from the
       start, latitude, longitude, height and its kind, north/east/up errors about the summary's
@@ -129,6 +136,7 @@ fn main() -> ExitCode {
         Some("kf") => kf::kf(rest),
         Some("paper-sim") => kf::paper_sim(rest),
         Some("filter") => kf::filter(rest),
+        Some("compare") => compare::compare(rest),
         Some("--help" | "-h" | "help") => {
             print!("{USAGE}");
             Ok(ExitCode::SUCCESS)
@@ -199,22 +207,30 @@ pub(crate) fn warn_receiver(s: &Summary) {
 fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
-    let mut file = None;
-    let mut json = false;
+    let mut files = Vec::new();
+    let (mut json, mut jsonl) = (false, false);
     let mut opts = LogOptions::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
             Long("json") => json = true,
+            Long("jsonl") => jsonl = true,
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
             Long("ignore-checksums") => opts.ignore_checksums = true,
             Long("include-estimated") => opts.include_estimated = true,
             Long("from") => opts.from = Some(time_bound("--from", &value(&mut p)?)?),
             Long("to") => opts.to = Some(time_bound("--to", &value(&mut p)?)?),
-            Value(v) if file.is_none() => file = Some(v),
+            Value(v) => files.push(v),
             _ => return Err(arg.unexpected().to_string()),
         }
     }
-    let file = file.ok_or("summary: FILE missing (use - for stdin)")?;
+    if jsonl {
+        return batch::summary_jsonl(&files, &opts);
+    }
+    let file = match <[_; 1]>::try_from(files) {
+        Ok([f]) => f,
+        Err(v) if v.is_empty() => return Err("summary: FILE missing (use - for stdin)".into()),
+        Err(_) => return Err("summary: several files need --jsonl (one JSON line per file)".into()),
+    };
     let mut reader = epochs::Reader::new(opts.read_options());
     read_input(&file, &mut reader)?;
     let log = reader.finish();
@@ -408,6 +424,13 @@ fn parse_axis_model(flag: &str, v: &str) -> Result<AxisModel, String> {
     Ok(m)
 }
 
+/// `SEED:MODEL` of `simulate --shared` (MODEL as for `--north`).
+fn parse_shared(v: &str) -> Result<sim::Shared, String> {
+    let (seed, model) = v.split_once(':').ok_or_else(|| format!("--shared wants SEED:{AXIS_MODEL_SPELLING}, got {v:?}"))?;
+    let seed = seed.trim().parse().map_err(|_| format!("--shared: the seed must be a non-negative integer, got {seed:?}"))?;
+    Ok(sim::Shared { seed, model: parse_axis_model("--shared", model)? })
+}
+
 fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
@@ -423,6 +446,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("east") => o.east = parse_axis_model("--east", &value(&mut p)?)?,
             Long("up") => o.up = parse_axis_model("--up", &value(&mut p)?)?,
             Long("gst") => o.gst_scale = Some(parse_f64("--gst", &value(&mut p)?)?),
+            Long("shared") => o.shared = Some(parse_shared(&value(&mut p)?)?),
             _ => return Err(arg.unexpected().to_string()),
         }
     }

@@ -79,13 +79,13 @@ fn load(src: Source) -> Result<Input, String> {
 }
 
 /// An argument owned, so that the parser can be asked for its value.
-enum Arg {
+pub(crate) enum Arg {
     Long(String),
     Value(OsString),
     Other(String),
 }
 
-fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
+pub(crate) fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
     Ok(p.next().map_err(|e| e.to_string())?.map(|a| match a {
         lexopt::Arg::Long(s) => Arg::Long(s.to_owned()),
         lexopt::Arg::Value(v) => Arg::Value(v),
@@ -93,7 +93,7 @@ fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
     }))
 }
 
-fn unexpected(a: Arg) -> String {
+pub(crate) fn unexpected(a: Arg) -> String {
     match a {
         Arg::Long(s) => format!("invalid option '--{s}'"),
         Arg::Value(v) => format!("unexpected argument {:?}", v),
@@ -124,7 +124,7 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
     Ok(true)
 }
 
-fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+pub(crate) fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
     let mut out = std::io::stdout().lock();
     match f(&mut out).and_then(|_| out.flush()) {
         // A reader that stops early (`| head`) is not an error.
@@ -134,7 +134,7 @@ fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()
 }
 
 /// The PSD options shared by psd, fit and analyze; false when `name` is not one.
-fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Result<bool, String> {
+pub(crate) fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Result<bool, String> {
     match name {
             "nperseg" => o.nperseg = Some(value(p)?.parse().map_err(|_| "--nperseg wants a whole number of samples")?),
             "segments" => o.n_segments = Some(value(p)?.parse().map_err(|_| "--segments wants a whole number")?),
@@ -400,7 +400,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
+pub(crate) fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
     match name {
         "model" => {
             let v = value(p)?;
@@ -425,7 +425,7 @@ fn se(v: f64, s: f64) -> String {
     format!("{} ± {}", sig(v), sig(s))
 }
 
-fn sig(v: f64) -> String {
+pub(crate) fn sig(v: f64) -> String {
     if !v.is_finite() {
         "–".into()
     } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
