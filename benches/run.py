@@ -5,7 +5,7 @@
 
 Builds what the benchmarks use (scripts/build.sh: the CLI, pkg/ and site/, unless --no-build;
 the cargo benches of benches/*.rs), then runs N rounds (default 3). Each round runs every
-benchmark once, in the order read, psd, analyze, kalman, ml, page, so that a slow spell of the shared
+benchmark once, in the order read, psd, analyze, kalman, batch, ml, page, so that a slow spell of the shared
 machine falls on all of them alike. A driver (benches/<name>.py --json) times its peer, the wasm
 side and the native side on the same data (seeded, so the same in every round) and prints one
 JSON line; the page benchmark (benches/page.mjs, no peer) times the page in Chromium on the
@@ -28,7 +28,7 @@ import time
 
 import common
 
-DRIVERS = ["read", "psd", "analyze", "kalman"]
+DRIVERS = ["read", "psd", "analyze", "kalman", "batch"]
 ALL = DRIVERS + ["ml", "page"]
 CARGO_BENCHES = ["read", "psd", "kalman", "ml"]  # benches/*.rs, the native sides
 ML_HOURS = {False: (24, 3), True: (1, 1)}      # --quick: (hours of the ML records, repeats)
