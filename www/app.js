@@ -187,6 +187,7 @@ async function analyse(src) {
     if (res.cancelled || seq !== runSeq) return;
     hideProgress();
     views.update(res);
+    compareLogs(src, opts.options, seq);
     els.srStatus.textContent = `Analysed ${name}: ${formatInt(res.summary.fixed_epochs)} fixed epochs of ${formatInt(res.summary.epochs)}.`;
     reportProblems(res, name);
     document.body.dataset.state = 'done';
@@ -199,6 +200,24 @@ async function analyse(src) {
   } finally {
     if (seq === runSeq) els.views.removeAttribute('aria-busy');
   }
+}
+
+// Several logs at once (issue 13): the Compare view shows them side by side (its tab appears),
+// the other views the first one.
+function compareLogs(src, options, seq) {
+  const files = src.files || [];
+  const cmp = views.view('compare');
+  views.available('compare', files.length > 1);
+  if (files.length < 2) { cmp.show(null); return; }
+  alerts.show({ kind: 'info', id: 'several', title: `${files.length} logs loaded`, message: `The Compare view shows them side by side; the other views show the first, ${files[0].name}.` });
+  cmp.computing(files.length);
+  engine.request('compare', { files, options }).then((v) => {
+    if (seq === runSeq && !v?.cancelled) cmp.show(v);
+  }, (err) => {
+    if (seq !== runSeq) return;
+    cmp.failed();
+    alerts.show({ kind: 'error', title: 'Could not compare the logs', message: err.message });
+  });
 }
 
 function reportProblems({ summary }, name) {
@@ -222,14 +241,14 @@ function reportProblems({ summary }, name) {
 
 // ---------------------------------------------------------------- input
 
-function selectFile(file) {
-  if (!file) return;
-  analyse({ kind: 'file', file, id: ++sourceSeq });
+/** One log, or several (the first in every view, all of them in the Compare view). */
+function selectFiles(files) {
+  if (!files.length) return;
+  analyse({ kind: 'file', file: files[0], files, id: ++sourceSeq });
 }
 
 els.fileInput.addEventListener('change', () => {
-  const file = els.fileInput.files?.[0];
-  if (file) selectFile(file);
+  selectFiles([...(els.fileInput.files || [])]);
   els.fileInput.value = ''; // choosing the same file again still triggers a run
 });
 
@@ -263,6 +282,5 @@ document.addEventListener('drop', (e) => {
     alerts.show({ kind: 'warning', title: 'Nothing to read', message: 'Drop a log file (not text or a link).' });
     return;
   }
-  selectFile(files[0]);
-  if (files.length > 1) alerts.show({ kind: 'info', title: `${files.length} files dropped`, message: `Only the first, ${files[0].name}, is analysed.` });
+  selectFiles([...files]);
 });

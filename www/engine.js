@@ -94,6 +94,7 @@ export class Engine {
    *   'planFigure' { options } | 'planMonteCarlo' { options } → their objects
    *   'paperSim' { options } → the simulation for the Teaching view (work/kalman.js)
    *   'filterLog' { log_id, options } → the filtered log for the Filter view (work/kalman.js)
+   *   'compare' { files: [File, …], options } → { comparison, logs } for the Compare view (work/compare.js)
    * Resolves with the worker's value, or { cancelled: true } when a newer job of `channel` came first.
    */
   request(type, payload = {}, { channel = type } = {}) {

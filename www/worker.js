@@ -14,6 +14,8 @@
 //                 work/kalman.js)
 //               { type: 'identify', id, channel, log_id, options } (Identification view: analyze() on the
 //                 last log's bytes, with the real and simulated series; work/identify.js)
+//               { type: 'compare', id, channel, files: [File, …], options } (Compare view: the core's compare()
+//                 of several logs, with each log's PSD and Allan deviation per position axis; work/compare.js)
 // Messages out: { type: 'ready', version, table2 } (table2: the core's table2()) | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'reading'|'finishing', loaded, total }
 //               { type: 'result', id, summary, series, meta } (run; meta.log_id = the run's id)
@@ -24,6 +26,7 @@
 
 import { teachingCsv, teachingSim, filterLogDisplay } from './work/kalman.js';
 import { identifyDisplay } from './work/identify.js';
+import { compareDisplay } from './work/compare.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 
@@ -85,6 +88,10 @@ const HANDLERS = {
   // Jobs on the last log's bytes (Filter, Identification).
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options) => filterLogDisplay(callCore, bytes, options)),
   filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options) => callCore('filterLogCsv', bytes, options)),
+  compare: async (msg) => {
+    const value = await compareDisplay(callCore, readLog, msg.files || [], clean(msg.options), () => newest(msg));
+    if (value && newest(msg)) reply(msg, value);
+  },
   identify: (msg) => onLogBytes(msg, 'identification', (bytes, options) => identifyDisplay(callCore, bytes, options, (axis) => last.grid(`${axis}_m`))),
 };
 
@@ -244,6 +251,18 @@ async function onLogBytes(msg, what, display) {
 function reply(msg, value) {
   const transfer = [];
   post({ type: 'result', id: msg.id, value: pack(value, transfer) }, transfer);
+}
+
+/** A whole log in memory read through LogReader: { summary, series } (the reader freed). */
+function readLog(bytes, options) {
+  const reader = new wasm.LogReader(options || undefined);
+  try {
+    reader.feed(bytes);
+    const out = reader.finish();
+    return { summary: plain(out.summary), series: out.series };
+  } finally {
+    try { reader.free(); } catch { /* already freed */ }
+  }
 }
 
 function callCore(name, ...args) {

@@ -9,10 +9,13 @@ use wasm_bindgen::prelude::*;
 
 use crate::{epochs, series, sim, LogOptions};
 
+// compare (issue 13)
+mod compare;
 mod identify;
 mod kalman;
 mod spectra;
 
+pub use compare::*;
 pub use identify::*;
 pub use kalman::*;
 pub use spectra::*;
@@ -107,7 +110,9 @@ export interface SimOptions { hours?: number; rate_hz?: number; gst_scale?: numb
   /** GGA (height) sentences per second, dividing rate_hz; default: one per epoch. */
   gga_rate_hz?: number; seed?: number; vel_sigma_mps?: number;
   north?: { sigma_m: number; beta_per_s: number }; east?: { sigma_m: number; beta_per_s: number };
-  up?: { sigma_m: number; beta_per_s: number }; start_unix_s?: number }
+  up?: { sigma_m: number; beta_per_s: number }; start_unix_s?: number;
+  /** An error component shared by the logs simulated with the same one (its own seed): receivers side by side. */
+  shared?: { seed: number; model: AxisModel } }
 "#;
 
 #[wasm_bindgen(start)]

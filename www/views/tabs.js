@@ -10,6 +10,7 @@ import { createPlannerView } from './planner.js';
 import { createIdentifyView } from './identify.js'; // Identification (issue 4)
 import { createFilterView } from './filter.js'; // Kalman: Filter and Teaching views
 import { createTeachingView } from './teaching.js';
+import { createCompareView } from './compare.js'; // issue 13: several logs side by side
 
 export const VIEWS = [
   { id: 'log', label: 'Log', create: createLogView },
@@ -19,11 +20,13 @@ export const VIEWS = [
   // Kalman (issue 5): the filter on the log, and the paper's simulation for teaching.
   { id: 'filter', label: 'Filter', create: createFilterView },
   { id: 'teaching', label: 'Teaching', create: createTeachingView },
+  // Several logs (issue 13): its tab is hidden until more than one log is loaded (available()).
+  { id: 'compare', label: 'Compare', create: createCompareView, hidden: true },
 ];
 
 export function mountViews(tablist, panels, ctx) {
   const controllers = new Map();
-  const tabs = [];
+  const allTabs = [];
   for (const view of VIEWS) {
     const tabId = `tab-${view.id}`, panelId = `view-${view.id}`;
     const live = typeof view.create === 'function';
@@ -35,8 +38,9 @@ export function mountViews(tablist, panels, ctx) {
         title: live ? null : `${view.soon} \u2014 coming in a later version`,
       },
     }, view.label, live ? null : h('span', { class: 'tab-soon', text: 'soon' }));
+    tab.hidden = Boolean(view.hidden);
     tab.addEventListener('click', () => { if (live && current !== view.id) select(view.id); });
-    tabs.push(tab);
+    allTabs.push(tab);
     tablist.append(tab);
     if (live) {
       const panel = h('section', { id: panelId, class: 'view', attrs: { role: 'tabpanel', 'aria-labelledby': tabId, tabindex: '-1' }, hidden: true });
@@ -46,6 +50,7 @@ export function mountViews(tablist, panels, ctx) {
   }
 
   tablist.addEventListener('keydown', (e) => {
+    const tabs = allTabs.filter((t) => !t.hidden);
     const i = tabs.indexOf(document.activeElement);
     if (i < 0) return;
     let j = null;
@@ -68,7 +73,7 @@ export function mountViews(tablist, panels, ctx) {
       tab.setAttribute('aria-selected', String(on));
       panel.hidden = !on;
     }
-    tabs.forEach((t) => t.setAttribute('tabindex', t.getAttribute('aria-selected') === 'true' ? '0' : '-1'));
+    allTabs.forEach((t) => t.setAttribute('tabindex', t.getAttribute('aria-selected') === 'true' ? '0' : '-1'));
     if (previous && previous !== id) controllers.get(previous)?.ctl.visible?.(false);
     controllers.get(id)?.ctl.refresh?.();
     controllers.get(id)?.ctl.visible?.(true);
@@ -81,5 +86,14 @@ export function mountViews(tablist, panels, ctx) {
     clear: () => each((c) => c.clear()),
     refresh: () => each((c) => c.refresh?.()),
     get current() { return current; },
+    /** A view's controller (e.g. the Compare view's show()). */
+    view: (id) => controllers.get(id)?.ctl,
+    /** Shows or hides a view's tab; hiding the current view selects the first. */
+    available(id, on) {
+      const c = controllers.get(id);
+      if (!c) return;
+      c.tab.hidden = !on;
+      if (!on && current === id) select(VIEWS[0].id);
+    },
   };
 }
