@@ -48,7 +48,10 @@ export function createCompareView(panel, ctx) {
       h('p', { class: 'card-sub', dataset: { out: 'compare.first_note' } },
         `${c.logs.length} logs, compared and not pooled. The other views (Log, Spectra, Planner, Identification, Filter) show the first, ${first}, until pooling several logs of one receiver is available there.`),
       exports,
-      receiversTable(c), modelsTable(c)));
+      h('h3', { class: 'chart-title', text: 'Receivers' }), receiversTable(c),
+      h('h3', { class: 'chart-title', text: 'Error models' }),
+      h('p', { class: 'field-help', text: 'Each log\u2019s own identification, as the Identification view makes it: the PSD fit, or ML where the PSD fit is not determined.' }),
+      modelsTable(c)));
     const charted = h('div', { class: 'compare-charts' });
     const pick = selectField('cmp-axis', 'Axis', AXES, axis, 'Each log on its own time grid, with the core\u2019s default spectrum options.');
     pick.querySelector('select').addEventListener('change', (e) => { axis = e.target.value; drawCharts(charted); });
@@ -61,7 +64,7 @@ export function createCompareView(panel, ctx) {
     const cols = [['Rate', 'sampling rate'], ['Span', 'first to last epoch'], ['Fixed epochs', 'epochs with a position fix'], ['Fix kinds', 'fixed epochs by kind'],
       ['CEP50', 'median horizontal error'], ['CEP95', '95th percentile of the horizontal error'], ['Vertical 95 %', '95th percentile of |up|'], ['Receiver state', 'what the receiver did (docs/receiver.md)']];
     return dataTable({
-      className: 'compare-table', caption: 'Receivers', first: 'Log',
+      className: 'compare-table', first: 'Log',
       cols: [colHead('Talkers, sentences', 'the accepted sentences, most frequent first', null), ...cols.map(([t, title]) => colHead(t, title))],
       rows: c.logs.map((r, i) => h('tr', {},
         h('th', { scope: 'row' }, swatch(i), ` ${r.file}`),
@@ -97,7 +100,7 @@ export function createCompareView(panel, ctx) {
       }
     });
     return dataTable({
-      className: 'compare-table', caption: 'Error models (each log\u2019s own identification, as the Identification view makes it)', first: 'Log \u00b7 axis',
+      className: 'compare-table', first: 'Log \u00b7 axis',
       cols: [colHead('Model (method)', 'the model used and where it comes from: the PSD fit, or ML where the PSD fit is not determined', null),
         colHead('\u03c3 (m)', 'standard deviation of the correlated part \u00b1 its standard error'), colHead('\u03b2 (1/s)', 'first-order models only'),
         colHead('\u03c4_e (s)', 'correlation time: where the autocorrelation falls to 1/e'), colHead('white (m)', 'the white floor')],
@@ -112,9 +115,10 @@ export function createCompareView(panel, ctx) {
     return h('div', {}, c.pairs.map((p, k) => {
       const base = `compare.pairs.${k}`;
       const [fa, fb] = [c.logs[p.a].file, c.logs[p.b].file];
-      return dataTable({
+      return [h('h3', { class: 'chart-title', text: `${fa} \u2212 ${fb}` }),
+        h('p', { class: 'field-help', text: `${formatInt(p.common_epochs)} common epochs every ${formatSci(p.interval_s, 3)} s, ${p.start_utc} to ${p.end_utc}${p.horizontal ? `; horizontal difference 50 % ${formatLength(p.horizontal.p50_m)}, 95 % ${formatLength(p.horizontal.p95_m)}` : ''}.` }),
+        dataTable({
         className: 'compare-table',
-        caption: `${fa} \u2212 ${fb}: ${formatInt(p.common_epochs)} common epochs every ${formatSci(p.interval_s, 3)} s${p.horizontal ? `; horizontal difference 50 % ${formatLength(p.horizontal.p50_m)}, 95 % ${formatLength(p.horizontal.p95_m)}` : ''}`,
         first: 'Axis',
         cols: [colHead('Mean (m)', 'mean of the difference'), colHead('Std (m)', 'standard deviation (n \u2212 1)'), colHead('RMS (m)', 'root mean square'),
           colHead('r', 'correlation of the two errors'), colHead('95 % interval', 'Fisher\u2019s interval on the effective number of pairs'), colHead('n_eff', 'effective number of independent pairs, from the fitted correlation times')],
@@ -129,7 +133,7 @@ export function createCompareView(panel, ctx) {
             outCell(`${base}.correlation.${key}.ci_low`, r?.ci_low, r?.ci_low == null ? DASH : `[${r.ci_low.toFixed(3)}, ${r.ci_high.toFixed(3)}]`),
             outCell(`${base}.correlation.${key}.n_eff`, r?.n_eff, r?.n_eff == null ? DASH : formatInt(Math.round(r.n_eff))));
         }),
-      });
+      })];
     }));
   }
 
