@@ -10,9 +10,10 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean } from './harness.mjs';
+import { ROOT, startSiteAndBrowser, openPage, assertClean, browser, baseUrl } from './harness.mjs';
 
 startSiteAndBrowser();
 
@@ -121,3 +122,31 @@ test('three logs at once: the Compare view is the CLI\'s compare, its charts ove
     await s.context.close();
   }
 });
+
+const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js', { paths: [ROOT] });
+
+for (const width of [1400, 390]) {
+  test(`the Compare view at ${width} px: no sideways scroll, no serious accessibility violation`, { timeout: 600000 }, async () => {
+    // axe-core is injected by Playwright, which needs the CSP bypassed for that one script (tour.test.mjs).
+    const context = await browser.newContext({ viewport: { width, height: 900 }, bypassCSP: true });
+    const page = await context.newPage();
+    try {
+      await page.goto(baseUrl);
+      await page.waitForFunction(() => document.body.dataset.engine === 'ready', null, { timeout: 30000 });
+      await page.setInputFiles('#file-input', files);
+      await page.waitForFunction(() => document.querySelector('#view-compare')?.dataset.state === 'done', null, { timeout: 300000 });
+      await page.getByRole('tab', { name: 'Compare' }).click();
+      const { sw, cw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, cw: document.documentElement.clientWidth }));
+      assert.ok(sw <= cw, `the page scrolls sideways (${sw} > ${cw})`);
+      await page.addScriptTag({ path: AXE });
+      const violations = await page.evaluate(async () => {
+        // eslint-disable-next-line no-undef
+        const r = await axe.run('#view-compare', { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa'] } });
+        return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
+      });
+      assert.deepEqual(violations, []);
+    } finally {
+      await context.close();
+    }
+  });
+}
