@@ -109,6 +109,13 @@ USAGE:
       and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
       them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
       RMS about the mean of the raw positions (the errors of a static receiver).
+  gpsnoise compare LOG1 LOG2 … [--reference LAT,LON,H] [--seed S] [PSD and fit options] [--no-ml] [--json]
+      Logs of different receivers side by side, not pooled: per log the receiver (talkers,
+      sentences, rate, state), span, fixed epochs, fix kinds, CEP50/95, vertical 95 % and per axis
+      σ, β and τ_e ± se of the model its own analysis uses (as analyze). Logs with 10 or more
+      common UTC epochs also get, in the frame of the first log's mean (or --reference), the
+      statistics of their difference per axis and the correlation of their errors with a 95 %
+      interval on the effective number of independent pairs (from the fitted τ_e).
   gpsnoise --version | --help
 ";
 
