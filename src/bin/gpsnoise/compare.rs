@@ -7,8 +7,7 @@ use gpsnoise::analyze::AnalyzeOptions;
 use gpsnoise::compare::{self, Comparison, Member};
 
 use super::batch::{par_map_ordered, read_log};
-use super::spectra::{fit_option, next, psd_option, sig, unexpected, write_out, Arg};
-use super::value;
+use super::spectra::{analyze_option, next, sig, unexpected, write_out, Arg};
 
 pub(crate) fn compare(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
@@ -18,15 +17,7 @@ pub(crate) fn compare(args: Vec<OsString>) -> Result<ExitCode, String> {
         match &arg {
             Arg::Value(v) => files.push(v.clone()),
             Arg::Long(n) if n == "json" => json = true,
-            Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
-            Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
-            Arg::Long(n) if n == "from" => o.from = Some(super::time_bound("--from", &value(&mut p)?)?),
-            Arg::Long(n) if n == "to" => o.to = Some(super::time_bound("--to", &value(&mut p)?)?),
-            Arg::Long(n) if n == "no-ml" => o.ml = false,
-            Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
-            Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
-            Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
-            Arg::Long(n) if fit_option(n, &mut p, &mut o.fit)? => {}
+            Arg::Long(n) if analyze_option(n, &mut p, &mut o)? => {}
             _ => return Err(unexpected(arg)),
         }
     }

@@ -134,7 +134,7 @@ pub(crate) fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -
 }
 
 /// The PSD options shared by psd, fit and analyze; false when `name` is not one.
-pub(crate) fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Result<bool, String> {
+fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Result<bool, String> {
     match name {
             "nperseg" => o.nperseg = Some(value(p)?.parse().map_err(|_| "--nperseg wants a whole number of samples")?),
             "segments" => o.n_segments = Some(value(p)?.parse().map_err(|_| "--segments wants a whole number")?),
@@ -400,7 +400,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-pub(crate) fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
+fn fit_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::fit::FitOptions) -> Result<bool, String> {
     match name {
         "model" => {
             let v = value(p)?;
@@ -556,6 +556,22 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// An option of `analyze` (and `compare`) other than `--json`: reading, `--no-ml`, `--seed`, the
+/// PSD's and the fit's; false when `name` is none of them.
+pub(crate) fn analyze_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::analyze::AnalyzeOptions) -> Result<bool, String> {
+    match name {
+        "ignore-checksums" => o.ignore_checksums = true,
+        "include-estimated" => o.include_estimated = true,
+        "from" => o.from = Some(super::time_bound("--from", &value(p)?)?),
+        "to" => o.to = Some(super::time_bound("--to", &value(p)?)?),
+        "no-ml" => o.ml = false,
+        "reference" => o.reference = Some(super::parse_reference(&value(p)?)?),
+        "seed" => o.seed = value(p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
+        _ => return Ok(psd_option(name, p, &mut o.psd)? || fit_option(name, p, &mut o.fit)?),
+    }
+    Ok(true)
+}
+
 pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = gpsnoise::analyze::AnalyzeOptions::default();
@@ -564,15 +580,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         match &arg {
             Arg::Value(v) if file.is_none() => file = Some(v.clone()),
             Arg::Long(n) if n == "json" => json = true,
-            Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
-            Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
-            Arg::Long(n) if n == "from" => o.from = Some(super::time_bound("--from", &value(&mut p)?)?),
-            Arg::Long(n) if n == "to" => o.to = Some(super::time_bound("--to", &value(&mut p)?)?),
-            Arg::Long(n) if n == "no-ml" => o.ml = false,
-            Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
-            Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
-            Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
-            Arg::Long(n) if fit_option(n, &mut p, &mut o.fit)? => {}
+            Arg::Long(n) if analyze_option(n, &mut p, &mut o)? => {}
             _ => return Err(unexpected(arg)),
         }
     }
