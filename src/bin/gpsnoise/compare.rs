@@ -70,13 +70,19 @@ fn code<T: serde::Serialize>(v: &T) -> String {
 fn text(c: &Comparison) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
-    let _ = writeln!(o, "{:<3} {:<28} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9}  {:<8} receiver", "log", "file", "rate Hz", "span s", "fixed", "CEP50 m", "CEP95 m", "V95 m", "state");
+    // The table names each log by its file name; the paths come first.
+    let names: Vec<&str> = c.logs.iter().map(|r| std::path::Path::new(&r.file).file_name().and_then(|n| n.to_str()).unwrap_or(&r.file)).collect();
+    let w = names.iter().map(|n| n.chars().count()).max().unwrap_or(0).max(4);
+    for (i, r) in c.logs.iter().enumerate() {
+        let _ = writeln!(o, "log {}: {}", i + 1, r.file);
+    }
+    let _ = writeln!(o, "\n{:<3} {:<w$} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9}  {:<8} receiver", "log", "file", "rate Hz", "span s", "fixed", "CEP50 m", "CEP95 m", "V95 m", "state");
     for (i, r) in c.logs.iter().enumerate() {
         let _ = writeln!(
             o,
-            "{:<3} {:<28} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9}  {:<8} {} ({})",
+            "{:<3} {:<w$} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9}  {:<8} {} ({})",
             i + 1,
-            r.file,
+            names[i],
             opt(r.receiver.rate_hz, 3),
             opt(r.duration_s, 0),
             r.fixed_epochs,
