@@ -14,6 +14,8 @@ pub mod analyze;
 pub mod calendar;
 pub mod codes;
 pub mod drive;
+// compare (issue 13): receivers side by side.
+pub mod compare;
 pub mod epochs;
 pub mod export;
 pub mod fit;

@@ -129,6 +129,19 @@ pub struct SimOptions {
     /// Write a GST at every epoch whose σ per axis is this factor times the axis' true standard
     /// deviation (1: an honest receiver; 0.5: one that claims twice its accuracy).
     pub gst_scale: Option<f64>,
+    /// An error component shared by every log simulated with the same one (receivers side by
+    /// side that see the same slowly varying errors): added to each axis' error.
+    pub shared: Option<Shared>,
+}
+
+/// A shared error component: per axis an independent process of `model`, drawn from its own
+/// `seed`, so that logs with the same `Shared` (at the same start and rate) carry the same one
+/// beside their own errors (`seed` of [`SimOptions`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shared {
+    pub seed: u64,
+    pub model: AxisModel,
 }
 
 impl Default for SimOptions {
@@ -147,6 +160,7 @@ impl Default for SimOptions {
             // 2012-03-01T00:00:00Z
             start_unix_s: 1_330_560_000.0,
             gst_scale: None,
+            shared: None,
         }
     }
 }
@@ -235,6 +249,9 @@ pub fn validate(o: &SimOptions) -> Result<(), String> {
     for (name, g) in [("north", o.north), ("east", o.east), ("up", o.up)] {
         g.validate().map_err(|e| format!("{name}: {e}"))?;
     }
+    if let Some(sh) = &o.shared {
+        sh.model.validate().map_err(|e| format!("shared: {e}"))?;
+    }
     if o.gst_scale.is_some_and(|g| !(g.is_finite() && g > 0.0)) {
         return Err("gst_scale must be a positive number".into());
     }
@@ -251,6 +268,8 @@ pub struct ErrorSource {
     east: AxisProcess,
     up: AxisProcess,
     vel_sigma_mps: f64,
+    /// The shared component ([`Shared`]): its own generator and one process per axis.
+    shared: Option<(ChaCha8Rng, [AxisProcess; 3])>,
 }
 
 /// One epoch's injected errors: position North/East/Up (m), velocity North/East (m/s).
@@ -266,11 +285,21 @@ impl ErrorSource {
         let north = AxisProcess::new(o.north, dt_s, rng);
         let east = AxisProcess::new(o.east, dt_s, rng);
         let up = AxisProcess::new(o.up, dt_s, rng);
-        ErrorSource { north, east, up, vel_sigma_mps: o.vel_sigma_mps }
+        let shared = o.shared.map(|sh| {
+            let mut r = ChaCha8Rng::seed_from_u64(sh.seed);
+            let p: [AxisProcess; 3] = std::array::from_fn(|_| AxisProcess::new(sh.model, dt_s, &mut r));
+            (r, p)
+        });
+        ErrorSource { north, east, up, vel_sigma_mps: o.vel_sigma_mps, shared }
     }
     /// The current epoch's errors; steps every process once.
     pub fn next(&mut self, rng: &mut ChaCha8Rng) -> EpochErrors {
-        let neu_m = [self.north.next(rng), self.east.next(rng), self.up.next(rng)];
+        let mut neu_m = [self.north.next(rng), self.east.next(rng), self.up.next(rng)];
+        if let Some((r, p)) = self.shared.as_mut() {
+            for (x, q) in neu_m.iter_mut().zip(p) {
+                *x += q.next(r);
+            }
+        }
         let (un, ue): (f64, f64) = (StandardNormal.sample(rng), StandardNormal.sample(rng));
         EpochErrors { neu_m, vel_ne_mps: [self.vel_sigma_mps * un, self.vel_sigma_mps * ue] }
     }

@@ -12,6 +12,8 @@ use gpsnoise::model::AxisModel;
 use gpsnoise::{calendar, epochs, sim, LogOptions};
 
 mod drive;
+mod batch;
+mod compare;
 mod kf;
 mod spectra;
 
@@ -20,15 +22,18 @@ gpsnoise — GPS receiver error analysis (GPS Noise Lab)
 
 USAGE:
   gpsnoise summary FILE [--reference LAT,LON,H] [--ignore-checksums] [--include-estimated] [--json]
+  gpsnoise summary FILE… --jsonl [same options]
       Read an NMEA 0183 log (FILE, or - for stdin) and print what was kept, what was dropped
       and why, and the North/East/Up error statistics about the reference (default: the mean
       of the fixed positions; LAT,LON in degrees, H ellipsoidal height in metres).
       Every command that reads a log takes --ignore-checksums, --include-estimated (take
       dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
       window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
+      --jsonl reads many files in parallel on all cores and prints one line per file in input
+      order, {\"file\": …, \"summary\": …} or {\"file\": …, \"error\": …}; exit 1 when a file could not be read.
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
                    [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M] | gm2:A,B,ZETA,OMEGA_N[,WHITE_M]]
-                   [--gst SCALE] > FILE.nmea
+                   [--gst SCALE] [--shared SEED:MODEL] > FILE.nmea
       Write a synthetic static log (GGA+RMC) with first-order Gauss-Markov position errors and
       white velocity errors, by default the paper's Table 2 (24 h, 1 Hz, seed 1). --gga-rate
       writes the GGA sentences (the heights) at a lower rate that divides --rate (e.g. --rate 10
@@ -36,7 +41,10 @@ USAGE:
       give an axis another first-order model: sigma (m), beta (1/s) and optionally a white-noise
       standard deviation (m); gm2: a second-order one (eq. 9: a, b, zeta, omega_n in rad/s).
       --gst SCALE adds a GST per epoch whose σ is SCALE times each axis' true standard
-      deviation (1: an honest receiver). --out FILE writes the log there instead of stdout.
+      deviation (1: an honest receiver). --shared SEED:MODEL (MODEL as for --north) adds to
+      every axis an error component drawn from its own SEED: logs simulated with the same
+      --shared (and --start, --rate) share it, as receivers side by side share slow errors.
+      --out FILE writes the log there instead of stdout.
   gpsnoise simulate --drive [--truth-out FILE] [--errors-out FILE] [--out FILE] [--truth-rate HZ]
                    [--truth-time-offset S] [--truth-outage START_S,DURATION_S] [--lever-arm ALONG_M,CROSS_M]
                    [the options of simulate; --hours defaults to 1]
@@ -114,6 +122,13 @@ USAGE:
       and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
       them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
       RMS about the mean of the raw positions (the errors of a static receiver).
+  gpsnoise compare LOG1 LOG2 … [--reference LAT,LON,H] [--seed S] [PSD and fit options] [--no-ml] [--json]
+      Logs of different receivers side by side, not pooled: per log the receiver (talkers,
+      sentences, rate, state), span, fixed epochs, fix kinds, CEP50/95, vertical 95 % and per axis
+      σ, β and τ_e ± se of the model its own analysis uses (as analyze). Logs with 10 or more
+      common UTC epochs also get, in the frame of the first log's mean (or --reference), the
+      statistics of their difference per axis and the correlation of their errors with a 95 %
+      interval on the effective number of independent pairs (from the fitted τ_e).
   gpsnoise --version | --help
 ";
 
@@ -141,6 +156,7 @@ fn main() -> ExitCode {
         Some("kf") => kf::kf(rest),
         Some("paper-sim") => kf::paper_sim(rest),
         Some("filter") => kf::filter(rest),
+        Some("compare") => compare::compare(rest),
         Some("--help" | "-h" | "help") => {
             print!("{USAGE}");
             Ok(ExitCode::SUCCESS)
@@ -211,22 +227,30 @@ pub(crate) fn warn_receiver(s: &Summary) {
 fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
-    let mut file = None;
-    let mut json = false;
+    let mut files = Vec::new();
+    let (mut json, mut jsonl) = (false, false);
     let mut opts = LogOptions::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
             Long("json") => json = true,
+            Long("jsonl") => jsonl = true,
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
             Long("ignore-checksums") => opts.ignore_checksums = true,
             Long("include-estimated") => opts.include_estimated = true,
             Long("from") => opts.from = Some(time_bound("--from", &value(&mut p)?)?),
             Long("to") => opts.to = Some(time_bound("--to", &value(&mut p)?)?),
-            Value(v) if file.is_none() => file = Some(v),
+            Value(v) => files.push(v),
             _ => return Err(arg.unexpected().to_string()),
         }
     }
-    let file = file.ok_or("summary: FILE missing (use - for stdin)")?;
+    if jsonl {
+        return batch::summary_jsonl(&files, &opts);
+    }
+    let file = match <[_; 1]>::try_from(files) {
+        Ok([f]) => f,
+        Err(v) if v.is_empty() => return Err("summary: FILE missing (use - for stdin)".into()),
+        Err(_) => return Err("summary: several files need --jsonl (one JSON line per file)".into()),
+    };
     let mut reader = epochs::Reader::new(opts.read_options());
     read_input(&file, &mut reader)?;
     let log = reader.finish();
@@ -420,6 +444,13 @@ fn parse_axis_model(flag: &str, v: &str) -> Result<AxisModel, String> {
     Ok(m)
 }
 
+/// `SEED:MODEL` of `simulate --shared` (MODEL as for `--north`).
+fn parse_shared(v: &str) -> Result<sim::Shared, String> {
+    let (seed, model) = v.split_once(':').ok_or_else(|| format!("--shared wants SEED:{AXIS_MODEL_SPELLING}, got {v:?}"))?;
+    let seed = seed.trim().parse().map_err(|_| format!("--shared: the seed must be a non-negative integer, got {seed:?}"))?;
+    Ok(sim::Shared { seed, model: parse_axis_model("--shared", model)? })
+}
+
 fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     use lexopt::prelude::*;
     let mut p = lexopt::Parser::from_args(args);
@@ -443,6 +474,7 @@ fn simulate(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             Long("east") => o.east = parse_axis_model("--east", &value(&mut p)?)?,
             Long("up") => o.up = parse_axis_model("--up", &value(&mut p)?)?,
             Long("gst") => o.gst_scale = Some(parse_f64("--gst", &value(&mut p)?)?),
+            Long("shared") => o.shared = Some(parse_shared(&value(&mut p)?)?),
             _ => return Err(arg.unexpected().to_string()),
         }
     }

@@ -79,13 +79,13 @@ fn load(src: Source) -> Result<Input, String> {
 }
 
 /// An argument owned, so that the parser can be asked for its value.
-enum Arg {
+pub(crate) enum Arg {
     Long(String),
     Value(OsString),
     Other(String),
 }
 
-fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
+pub(crate) fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
     Ok(p.next().map_err(|e| e.to_string())?.map(|a| match a {
         lexopt::Arg::Long(s) => Arg::Long(s.to_owned()),
         lexopt::Arg::Value(v) => Arg::Value(v),
@@ -93,7 +93,7 @@ fn next(p: &mut lexopt::Parser) -> Result<Option<Arg>, String> {
     }))
 }
 
-fn unexpected(a: Arg) -> String {
+pub(crate) fn unexpected(a: Arg) -> String {
     match a {
         Arg::Long(s) => format!("invalid option '--{s}'"),
         Arg::Value(v) => format!("unexpected argument {:?}", v),
@@ -124,7 +124,7 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
     Ok(true)
 }
 
-fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+pub(crate) fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
     let mut out = std::io::stdout().lock();
     match f(&mut out).and_then(|_| out.flush()) {
         // A reader that stops early (`| head`) is not an error.
@@ -425,7 +425,7 @@ fn se(v: f64, s: f64) -> String {
     format!("{} ± {}", sig(v), sig(s))
 }
 
-fn sig(v: f64) -> String {
+pub(crate) fn sig(v: f64) -> String {
     if !v.is_finite() {
         "–".into()
     } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
@@ -556,6 +556,22 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// An option of `analyze` (and `compare`) other than `--json`: reading, `--no-ml`, `--seed`, the
+/// PSD's and the fit's; false when `name` is none of them.
+pub(crate) fn analyze_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnoise::analyze::AnalyzeOptions) -> Result<bool, String> {
+    match name {
+        "ignore-checksums" => o.ignore_checksums = true,
+        "include-estimated" => o.include_estimated = true,
+        "from" => o.from = Some(super::time_bound("--from", &value(p)?)?),
+        "to" => o.to = Some(super::time_bound("--to", &value(p)?)?),
+        "no-ml" => o.ml = false,
+        "reference" => o.reference = Some(super::parse_reference(&value(p)?)?),
+        "seed" => o.seed = value(p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
+        _ => return Ok(psd_option(name, p, &mut o.psd)? || fit_option(name, p, &mut o.fit)?),
+    }
+    Ok(true)
+}
+
 pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = gpsnoise::analyze::AnalyzeOptions::default();
@@ -564,15 +580,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         match &arg {
             Arg::Value(v) if file.is_none() => file = Some(v.clone()),
             Arg::Long(n) if n == "json" => json = true,
-            Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
-            Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
-            Arg::Long(n) if n == "from" => o.from = Some(super::time_bound("--from", &value(&mut p)?)?),
-            Arg::Long(n) if n == "to" => o.to = Some(super::time_bound("--to", &value(&mut p)?)?),
-            Arg::Long(n) if n == "no-ml" => o.ml = false,
-            Arg::Long(n) if n == "reference" => o.reference = Some(super::parse_reference(&value(&mut p)?)?),
-            Arg::Long(n) if n == "seed" => o.seed = value(&mut p)?.parse().map_err(|_| "--seed wants a non-negative integer")?,
-            Arg::Long(n) if psd_option(n, &mut p, &mut o.psd)? => {}
-            Arg::Long(n) if fit_option(n, &mut p, &mut o.fit)? => {}
+            Arg::Long(n) if analyze_option(n, &mut p, &mut o)? => {}
             _ => return Err(unexpected(arg)),
         }
     }
