@@ -16,6 +16,7 @@ use crate::grid::{self, AxisGrid};
 use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
+use crate::units;
 use crate::{allan, sim, LogOptions};
 
 /// Options of [`analyze`].
@@ -190,13 +191,13 @@ pub fn psd_undetermined(g: &Gm1Fit, dt: f64) -> Option<String> {
         return Some(format!("the first-order fit is degenerate (σ = {}, β = {})", g.sigma_m, g.beta_per_s));
     }
     if g.beta_per_s > 0.5 * std::f64::consts::PI / dt {
-        return Some(format!("β = {:.3e} /s is near the Nyquist frequency: no correlated error resolved", g.beta_per_s));
+        return Some(format!("β = {} is near the Nyquist frequency: no correlated error resolved", units::rate(g.beta_per_s, "/s")));
     }
     if !g.plateau_seen {
-        return Some(format!("β = {:.3e} /s rests on the segment length (the flat part of the spectrum below it is hardly seen): not identified", g.beta_per_s));
+        return Some(format!("β = {} rests on the segment length (the flat part of the spectrum below it is hardly seen): not identified", units::rate(g.beta_per_s, "/s")));
     }
     if g.beta_at_bound {
-        return Some(format!("β is held at a bound of the band the spectrum covers ({:.3e} /s): not identified", g.beta_per_s));
+        return Some(format!("β is held at a bound of the band the spectrum covers ({}): not identified", units::rate(g.beta_per_s, "/s")));
     }
     if !(g.beta_per_s_se / g.beta_per_s < 0.5) {
         return Some(format!("β's standard error is {:.0} % of β: not determined", 100.0 * g.beta_per_s_se / g.beta_per_s));
@@ -267,13 +268,14 @@ fn disagreement(f: &SeriesFit, ml: &MlAxis) -> Option<Warning> {
     let (pk, psd) = psd_selected(f)?;
     let m = ml.selected_model()?;
     let mlv = [(m.sigma_m, m.sigma_m_se), (m.tau_e_s, m.tau_e_s_se)];
-    let parts: Vec<String> = [("σ", "m"), ("τ_e", "s")]
+    let quantities: [(&str, fn(f64) -> String); 2] = [("σ", units::length), ("τ_e", units::time)];
+    let parts: Vec<String> = quantities
         .iter()
         .zip(psd.iter().zip(&mlv))
-        .filter_map(|(&(name, unit), (&(a, sa), &(b, sb)))| {
+        .filter_map(|(&(name, q), (&(a, sa), &(b, sb)))| {
             let combined = (sa * sa + sb * sb).sqrt();
             (combined.is_finite() && (a - b).abs() > 3.0 * combined).then(|| {
-                format!("{name} {a:.4} ± {sa:.2} {unit} (PSD) against {b:.4} ± {sb:.2} {unit} (ML): they differ by {:.4} {unit}, {:.1} combined standard errors", (a - b).abs(), (a - b).abs() / combined)
+                format!("{name} {} ± {} (PSD) against {} ± {} (ML): they differ by {}, {:.1} combined standard errors", q(a), q(sa), q(b), q(sb), q((a - b).abs()), (a - b).abs() / combined)
             })
         })
         .collect();
@@ -377,11 +379,11 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     if let Some(mv) = model_var {
         if mv < 0.5 * var_total {
             f.warnings.push(Warning::new(WarningCode::ModelExplainsLittle, format!(
-                "the model's variance ({:.3e} m²) is {:.0} % of the record's ({:.3e} m²): most of the error varies more slowly than a segment ({:.0} s) and is not described; use longer segments or a longer record without gaps",
-                mv,
+                "the model's variance ({}) is {:.0} % of the record's ({}): most of the error varies more slowly than a segment ({}) and is not described; use longer segments or a longer record without gaps",
+                units::rate(mv, "m²"),
                 100.0 * mv / var_total,
-                var_total,
-                p.nperseg as f64 * dt
+                units::rate(var_total, "m²"),
+                units::time(p.nperseg as f64 * dt)
             )));
         }
     }

@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use crate::codes::{Warning, WarningCode as W};
 use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{log_chi2_bias, Psd};
+use crate::units;
 
 /// ψ'(x), the trigamma function (recurrence to x ≥ 10, then the asymptotic series: relative
 /// error below 1e-11).
@@ -771,44 +772,45 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         }
         if r.bound_refit_failed {
             warnings.push(Warning::about(Gm1, W::BoundRefitFailed, format!(
-                "β = {:.3e} /s left the band the bins cover and the refit with β held at its bound failed: the unbounded fit is shown, β is not identified",
-                f.beta_per_s
+                "β = {} left the band the bins cover and the refit with β held at its bound failed: the unbounded fit is shown, β is not identified",
+                units::rate(f.beta_per_s, "/s")
             )));
         }
         if r.at_bound == Some(1) {
             let (lo, _) = gm1_beta_bounds(&out.bins, dt);
             if (f.beta_per_s - lo).abs() <= 1e-9 * lo {
                 warnings.push(Warning::about(Gm1, W::BetaAtLowerBound, format!(
-                    "β is held at its lower bound {:.3e} /s (a tenth of the lowest frequency fitted): the spectrum does not flatten in the band, so the time constant is longer than {:.0} s and only 2σ²β = {:.4e} m²/s (the in-band level, as for a random walk) is determined",
-                    lo,
-                    1.0 / lo,
-                    f.psd_numerator
+                    "β is held at its lower bound {} (a tenth of the lowest frequency fitted): the spectrum does not flatten in the band, so the time constant is longer than {} and only 2σ²β = {} (the in-band level, as for a random walk) is determined",
+                    units::rate(lo, "/s"),
+                    units::time(1.0 / lo),
+                    units::rate(f.psd_numerator, "m²/s")
                 )));
             } else {
-                warnings.push(Warning::about(Gm1, W::BetaAtUpperBound, format!("β is held at its upper bound {:.3e} /s (ten times Nyquist): the spectrum is flat, white noise", f.beta_per_s)));
+                warnings.push(Warning::about(Gm1, W::BetaAtUpperBound, format!("β is held at its upper bound {} (ten times Nyquist): the spectrum is flat, white noise", units::rate(f.beta_per_s, "/s"))));
             }
         }
         if f.beta_per_s > 0.5 * nyq {
             warnings.push(Warning::about(
                 Gm1,
                 W::BetaNearNyquist,
-                format!("β = {:.3e} /s is near or above the Nyquist frequency {:.3e} rad/s: the spectrum is flat, no correlated component is resolved", f.beta_per_s, nyq),
+                format!("β = {} is near or above the Nyquist frequency {}: the spectrum is flat, no correlated component is resolved", units::rate(f.beta_per_s, "/s"), units::rate(nyq, "rad/s")),
             ));
         }
         let w_lo = out.bins.omega_rad_s[0].max(resolution_rad_s);
         f.plateau_seen = f.beta_per_s >= 2.0 * w_lo;
         if !f.plateau_seen {
             warnings.push(Warning::about(Gm1, W::PlateauNotSeen, format!(
-                "β = {:.3e} /s is below twice the lowest frequency fitted ({:.3e} rad/s): the flat part of the spectrum below β is hardly seen, so β rests on the segment length; use longer segments",
-                f.beta_per_s, w_lo
+                "β = {} is below twice the lowest frequency fitted ({}): the flat part of the spectrum below β is hardly seen, so β rests on the segment length; use longer segments",
+                units::rate(f.beta_per_s, "/s"),
+                units::rate(w_lo, "rad/s")
             )));
         }
         if f.time_constant_s > record_s / 10.0 {
             warnings.push(Warning::about(Gm1, W::RecordTooShort, format!(
-                "the time constant 1/β = {:.0} s exceeds a tenth of the record ({:.0} s): β is poorly determined (record at least {:.0} s)",
-                f.time_constant_s,
-                record_s,
-                10.0 * f.time_constant_s
+                "the time constant 1/β = {} exceeds a tenth of the record ({}): β is poorly determined (record at least {})",
+                units::time(f.time_constant_s),
+                units::time(record_s),
+                units::time(10.0 * f.time_constant_s)
             )));
         }
         if !f.beta_at_bound && !(f.beta_per_s_se / f.beta_per_s < 0.5) {
@@ -839,7 +841,7 @@ pub fn fit_bins(bins: FitBins, dt: f64, variance: f64, record_s: f64, resolution
         }
         if let Some([_, p2]) = f.poles_rad_s {
             if p2 > 2.0 * nyq {
-                warnings.push(Warning::about(Gm2, W::FastPoleAboveNyquist, format!("the fast pole {:.3e} rad/s lies above the Nyquist frequency: it only shapes the aliased tail", p2)));
+                warnings.push(Warning::about(Gm2, W::FastPoleAboveNyquist, format!("the fast pole {} lies above the Nyquist frequency: it only shapes the aliased tail", units::rate(p2, "rad/s"))));
             }
         }
         out.gm2 = Some(f);

@@ -27,6 +27,7 @@ pub mod psd;
 pub mod quality;
 pub mod series;
 pub mod sim;
+pub mod units;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -673,10 +673,11 @@ pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
         let mean_segment_share = share_sum / kf;
         let note = (!bridges.is_empty()).then(|| {
             Warning::new(WarningCode::GapsBridged, format!(
-                "{} gaps ({samples} samples, the longest {max_gap_s} s) were filled by linear interpolation, which keeps only what varies slowly across a gap: the bins above 1/(2·{max_gap_s} s) ({biased_above_rad_s:.4e} rad/s) are biased low by about the bridged share of the segments weighted by the window, {:.3} % on average unweighted (at most {:.3} % in one; a bridge at a Hann segment's centre weighs up to 8/3 of its count, at its ends nothing)",
+                "{} gaps ({samples} samples, the longest {max_gap_s} s) were filled by linear interpolation, which keeps only what varies slowly across a gap: the bins above 1/(2·{max_gap_s} s) ({}) are biased low by about the bridged share of the segments weighted by the window, {} % on average unweighted (at most {} % in one; a bridge at a Hann segment's centre weighs up to 8/3 of its count, at its ends nothing)",
                 bridges.len(),
-                100.0 * mean_segment_share,
-                100.0 * share_max
+                crate::units::rate(biased_above_rad_s, "rad/s"),
+                crate::units::significant(100.0 * mean_segment_share, 3),
+                crate::units::significant(100.0 * share_max, 3)
             ))
         });
         Bridged {

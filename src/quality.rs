@@ -15,6 +15,7 @@ use crate::codes::{Warning, WarningCode};
 use crate::epochs::Log;
 use crate::nmea::Sentence;
 use crate::series::{percentile, Series};
+use crate::units;
 
 /// GNSS system of a satellite: the NMEA 4.10 system IDs (1 GPS, 2 GLONASS, 3 Galileo, 4 BeiDou,
 /// 5 QZSS, 6 NavIC), 0 when unknown.
@@ -253,9 +254,9 @@ impl Receiver {
     pub fn warnings(&self) -> Vec<Warning> {
         match self.state {
             ReceiverState::Moving => vec![Warning::new(WarningCode::ReceiverMoving, format!(
-                "the receiver moved (median speed {} m/s, extent {} m): the errors about the mean are the vehicle's track, not the receiver's errors",
-                self.median_speed_mps.map_or("–".into(), |v| format!("{v:.2}")),
-                self.extent_m.map_or("–".into(), |v| format!("{v:.0}"))
+                "the receiver moved (median speed {}, extent {}): the errors about the mean are the vehicle's track, not the receiver's errors",
+                self.median_speed_mps.map_or("–".into(), units::speed),
+                self.extent_m.map_or("–".into(), units::length)
             ))],
             ReceiverState::Held => vec![Warning::new(WarningCode::PositionHeld, format!(
                 "the receiver held its position: {:.0} % of fixed epochs repeat the previous position exactly (a static-navigation or position-pinning mode); the error is piecewise constant, not a Gauss–Markov process, and a fit describes only its steps",

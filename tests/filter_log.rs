@@ -15,12 +15,15 @@ use gpsnoise::sim::{self, SimOptions};
 
 #[test]
 fn log_filter_with_gaps_and_missing_velocity_equals_the_joint_gaussian() {
-    for m in kalman_common::log_filter_models() {
-        let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian(m);
-        eprintln!("log filter ({m:?}) vs joint Gaussian: filtered {wf:.2e}, smoothed {ws:.2e}, position only {wp:.2e} (sd units / relative sd)");
-        assert!(wf < 1e-8, "{m:?}: filtered vs joint Gaussian: {wf:e}");
-        assert!(ws < 1e-8, "{m:?}: smoothed vs joint Gaussian: {ws:e}");
-        assert!(wp < 1e-8, "{m:?}: position-only filter vs joint Gaussian: {wp:e}");
+    // q = 0 too: no jerk, one trajectory of constant acceleration (log.rs, (8) with q = 0).
+    for q in [1e-3, 0.0] {
+        for m in kalman_common::log_filter_models() {
+            let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian(m, q);
+            eprintln!("log filter ({m:?}, q = {q}) vs joint Gaussian: filtered {wf:.2e}, smoothed {ws:.2e}, position only {wp:.2e} (sd units / relative sd)");
+            assert!(wf < 1e-8, "{m:?}, q = {q}: filtered vs joint Gaussian: {wf:e}");
+            assert!(ws < 1e-8, "{m:?}, q = {q}: smoothed vs joint Gaussian: {ws:e}");
+            assert!(wp < 1e-8, "{m:?}, q = {q}: position-only filter vs joint Gaussian: {wp:e}");
+        }
     }
 }
 

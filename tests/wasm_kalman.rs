@@ -130,9 +130,11 @@ fn binding_paper_sim_has_every_filter_with_consistent_nees() {
 
 #[wasm_bindgen_test]
 fn wasm_log_filter_with_gaps_equals_the_joint_gaussian() {
-    for m in kalman_common::log_filter_models() {
-        let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian(m);
-        assert!(wf < 1e-8 && ws < 1e-8 && wp < 1e-8, "wasm log filter ({m:?}) vs joint Gaussian: filtered {wf:e}, smoothed {ws:e}, position only {wp:e}");
+    for q in [1e-3, 0.0] {
+        for m in kalman_common::log_filter_models() {
+            let [wf, ws, wp] = kalman_common::log_filter_vs_joint_gaussian(m, q);
+            assert!(wf < 1e-8 && ws < 1e-8 && wp < 1e-8, "wasm log filter ({m:?}, q = {q}) vs joint Gaussian: filtered {wf:e}, smoothed {ws:e}, position only {wp:e}");
+        }
     }
 }
 

@@ -39,7 +39,9 @@
 //! acceleration wanders by √q = 1 cm/s² in a second and about 10 cm/s² in 100 s. A static
 //! receiver truly has q = 0, and a smaller q lets the filter average longer (it trusts the
 //! stillness more); a receiver that walks or drives needs q of order 0.01–1 m²/s⁵, or the filter
-//! lags and its ±σ are too narrow.
+//! lags and its ±σ are too narrow. **q = 0 is allowed**: the motion is then one trajectory of
+//! constant acceleration through the whole record (p, v, a from the prior, learnt ever more
+//! closely), and the filter and smoother stay exact (end of (8)).
 //!
 //! The identified model is the one `analyze` says the axis uses (`method_used`: the PSD fit
 //! when its β is determined, else maximum likelihood's determined model, source `ml`); of a
@@ -75,6 +77,16 @@
 //! P⁻ − KΣKᵀ for this gain and stays symmetric positive semi-definite. P⁺ is singular when
 //! W = 0 (h x_a = z_pos is known exactly, h = [1, 0, 0, cᵀ]: P⁺hᵀ = 0), which no step
 //! inverts: only Σ (here) and P⁻ (in the smoother, (8)) are. No pseudo-inverse is needed.
+//!
+//! **With q = 0** Q is zero and (8) only gives P⁻ ⪰ Q_a = diag(0, Q_e), yet both inverses stay
+//! defined. Σ: the position row of H Q_a Hᵀ is cᵀQ_e c = V > 0 for GM1 (cᵀ(I − Φ_eΦ_eᵀ)c > 0
+//! for GM2), the velocity row adds D > 0, and H Q_a Hᵀ has no cross term (the velocity row
+//! does not see ξ), so Σ ⪰ diag(cᵀQ_e c + W, D) ≻ 0 whatever P⁺ is. P⁻, by induction: if
+//! P⁻(k) ≻ 0, an update with W = 0 leaves P⁺ singular only along hᵀ (one exact row: the null
+//! space of P⁺ is span hᵀ; with W > 0 P⁺ ≻ 0), and uᵀP⁻(k+1)u = 0 would need u = [u_x, 0]
+//! (Q_e ≻ 0) with Φ_aᵀu = [Φᵀu_x, 0] ∥ hᵀ = [1, 0, 0, c]: impossible, c ≠ 0. So P⁻ ≻ 0 at
+//! every step, though no longer bounded below: its kinematic block shrinks as the trajectory
+//! is learnt (a conditioning the smoother's Cholesky reports, per axis, should it fail).
 //!
 //! **GM1 without a white floor** keeps the hybrid filter of [`super`] (measurement
 //! differencing y = z_pos(k) − Ψ z_pos(k−1) with H, R, S of its module docs, the position row
@@ -116,7 +128,7 @@ use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::step::Gauss;
-use super::{smoother, AxisModel as AxisModel3};
+use super::{smoother, AxisModel as AxisModel3, Method as Filter};
 use crate::analyze::{self, AnalyzeOptions};
 use crate::codes::{Method, Warning, WarningCode as W};
 use crate::fit::FitOptions;
@@ -124,6 +136,7 @@ use crate::grid::{self, AxisGrid};
 use crate::model::{AxisModel, Gm1, Gm2, ModelKind, TABLE2};
 use crate::psd::PsdOptions;
 use crate::series::{Axis, Series, Summary};
+use crate::units;
 
 /// Default jerk PSD of the log filter (m²/s⁵): see the module docs.
 pub const DEFAULT_Q: f64 = 1e-4;
@@ -204,8 +217,8 @@ impl Default for FilterLogOptions {
 
 impl FilterLogOptions {
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.q.is_finite() && self.q > 0.0) {
-            return Err(format!("q must be a positive number, got {}", self.q));
+        if !(self.q.is_finite() && self.q >= 0.0) {
+            return Err(format!("q must be a number, 0 or more (m²/s⁵), got {}", self.q));
         }
         if self.p0.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(format!("p0 must be three positive variances, got {:?}", self.p0));
@@ -408,6 +421,9 @@ pub struct AgainstMean {
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct AxisFilterLog {
     pub model: Option<UsedModel>,
+    /// The filter that ran: `hybrid` (a first order without a white floor: differencing
+    /// between consecutive positions) or `augmented` (the exact update (7) at every epoch).
+    pub filter: Option<Filter>,
     pub epochs: usize,
     pub position_epochs: usize,
     pub velocity_epochs: usize,
@@ -506,7 +522,7 @@ const VEL: [Axis; 3] = [Axis::VelNorth, Axis::VelEast, Axis::VelUp];
 fn flagged_gm2(m: &AxisModel, record_s: f64) -> Option<String> {
     let AxisModel::Gm2 { zeta, omega_n_rad_s: wn, .. } = *m else { return None };
     let slowest = crate::ml::model::poles(zeta, wn).map_or(zeta * wn, |p| p[0]);
-    (!(slowest * record_s >= 1.0)).then(|| format!("its slow pole {slowest:.3e} rad/s is a time constant longer than the record ({record_s:.0} s): not identified"))
+    (!(slowest * record_s >= 1.0)).then(|| format!("its slow pole {} is a time constant longer than the record ({}): not identified", units::rate(slowest, "rad/s"), units::time(record_s)))
 }
 
 /// Reads, identifies (where the options give no model) and filters every axis of a log.
@@ -597,7 +613,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                         let Gm1 { sigma_m: s, beta_per_s: b } = TABLE2.axes()[i];
                         warnings.push(Warning::new(
                             W::Table2Used,
-                            format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {s} m, β = {b} /s) is used instead"),
+                            format!("identification of the {name} error failed ({why}): the paper's Table 2 model (σ = {}, β = {}) is used instead", units::length(s), units::rate(b, "/s")),
                         ));
                         (AxisModel::gm1(s, b), ModelSource::Table2)
                     }
@@ -622,7 +638,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
                         }
                         other => {
                             let why = match other {
-                                Some(vn) => format!("its standard deviation is {:.2e} m/s, too small to be noise (a receiver that reports 0 when still?)", vn.flatness.sigma),
+                                Some(vn) => format!("its standard deviation is {}, too small to be noise (a receiver that reports 0 when still?)", units::speed(vn.flatness.sigma)),
                                 None => a.errors.get(VEL[i].name()).cloned().unwrap_or_else(|| "not identified".into()),
                             };
                             let v = TABLE2.vel_sigma_mps;
@@ -755,7 +771,8 @@ fn filter_augmented<const N: usize>(z: &[f64], zv: &[f64], m: &UsedModel, o: &Fi
     let nh_pos = SMatrix::<f64, 1, 3>::new(1.0, 0.0, 0.0);
     let nh_vel = SMatrix::<f64, 1, 3>::new(0.0, 1.0, 0.0);
 
-    let mut a = AxisFilterLog { model: Some(m.clone()), epochs: n, ..Default::default() };
+    let filter = if diff.is_some() { Filter::Hybrid } else { Filter::Augmented };
+    let mut a = AxisFilterLog { model: Some(m.clone()), filter: Some(filter), epochs: n, ..Default::default() };
     let col = || Vec::with_capacity(n);
     (a.filtered_m, a.filtered_sd_m, a.velocity_mps, a.velocity_sd_mps) = (col(), col(), col(), col());
     let mut fw: Vec<Gauss<N>> = if o.smoother { Vec::with_capacity(n) } else { Vec::new() };

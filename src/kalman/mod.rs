@@ -153,7 +153,11 @@ impl AxisModel {
     pub fn validate(&self) -> Result<(), String> {
         let pos = |name: &str, x: f64| if x.is_finite() && x > 0.0 { Ok(()) } else { Err(format!("{name} must be a positive number, got {x}")) };
         pos("dt", self.dt_s)?;
-        pos("q", self.q)?;
+        // q = 0 (no jerk: a trajectory of constant acceleration, a static receiver among them)
+        // is allowed: the filters stay defined (log.rs, (8)).
+        if !(self.q.is_finite() && self.q >= 0.0) {
+            return Err(format!("q must be a number, 0 or more, got {}", self.q));
+        }
         pos("d", self.d)?;
         pos("v", self.v)?;
         if !(self.psi.is_finite() && (0.0..1.0).contains(&self.psi)) {

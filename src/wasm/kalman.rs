@@ -72,7 +72,7 @@ export type FilterLogModel = FilterLogError & {
 /** One axis on the log's grid (t_s from the first epoch; NaN where the log has no value). The
  *  smoothed and naive columns are empty when switched off. `rms`: RMS about the mean of the raw
  *  positions (the errors of a static receiver). */
-export interface FilterLogAxis { model: FilterLogModel; epochs: number; position_epochs: number;
+export interface FilterLogAxis { model: FilterLogModel; filter: "hybrid" | "augmented"; epochs: number; position_epochs: number;
   velocity_epochs: number; restarts: number; warnings: Warning[];
   rms: { mean_m: number; raw_m: number; filtered_m: number; smoothed_m: number | null; naive_m: number | null };
   t_s: Float64Array; raw_m: Float64Array; raw_velocity_mps: Float64Array; filtered_m: Float64Array;

@@ -431,10 +431,11 @@ pub fn log_filter_models() -> Vec<gpsnoise::model::AxisModel> {
 /// record with a gap in the positions (with and without velocity), stretches without velocity
 /// and a one-epoch gap, against [`batch_masked`]: the worst errors of the filtered and
 /// smoothed p, v and their sd (in sd, and relative), and of the filter with no velocity at all.
-pub fn log_filter_vs_joint_gaussian(em: gpsnoise::model::AxisModel) -> [f64; 3] {
+/// `q` the jerk PSD: 0 (a trajectory of constant acceleration) is allowed.
+pub fn log_filter_vs_joint_gaussian(em: gpsnoise::model::AxisModel, q: f64) -> [f64; 3] {
     use gpsnoise::kalman::log::{self, FilterLogOptions};
     let n = 120;
-    let (dt, q, sv) = (1.0, 1e-3, 0.05);
+    let (dt, sv) = (1.0, 0.05);
     let mut z: Vec<f64> = (0..n).map(|k| 2.0 * (0.05 * k as f64).sin() + 0.3 * (0.7 * k as f64).cos()).collect();
     let mut zv: Vec<f64> = (0..n).map(|k| 0.04 * (1.3 * k as f64).sin() + 0.01).collect();
     for k in 40..50 {
@@ -447,6 +448,8 @@ pub fn log_filter_vs_joint_gaussian(em: gpsnoise::model::AxisModel) -> [f64; 3] 
     let m = used_model(em, dt, q, Some(sv));
     let o = FilterLogOptions { q, ..Default::default() };
     let a = log::filter_axis(&z, &zv, &m, &o).unwrap();
+    let hybrid = matches!(em, gpsnoise::model::AxisModel::Gm1 { white_m, .. } if white_m == 0.0);
+    assert_eq!(a.filter, Some(if hybrid { gpsnoise::kalman::Method::Hybrid } else { gpsnoise::kalman::Method::Augmented }), "the filter named");
     assert_eq!(a.restarts, 2, "restarts after the gap at 40..50 and at 100");
     assert_eq!((a.position_epochs, a.velocity_epochs), (n - 11, n - 30));
     let (fe, qe, pe, c) = error_block(&em, dt);
