@@ -117,6 +117,21 @@ const runKey = (src, options) => `${src.id}|${JSON.stringify(options)}`;
 
 els.form.addEventListener('submit', (e) => { e.preventDefault(); onOptionsChange(); });
 els.form.addEventListener('change', onOptionsChange);
+/**
+ * The reference fields' placeholders: the loaded log's reference (the summary's, the mean position
+ * unless one was entered), or a neutral hint before a log is loaded.
+ */
+function showReference(ref) {
+  const ok = ref && Number.isFinite(ref.lat_deg);
+  els.lat.placeholder = ok ? ref.lat_deg.toFixed(7) : 'lat';
+  els.lon.placeholder = ok ? ref.lon_deg.toFixed(7) : 'lon';
+  els.height.placeholder = ok ? ref.height_m.toFixed(3) : 'height';
+}
+showReference(null);
+
+// The skip link moves focus to the results (the selected view's panel), not only the scroll.
+$('#skip-link').addEventListener('click', (e) => { e.preventDefault(); views.focusPanel(); });
+
 els.refClear.addEventListener('click', () => {
   [els.lat, els.lon, els.height].forEach((el) => { el.value = ''; });
   onOptionsChange();
@@ -187,6 +202,7 @@ async function analyse(src) {
     if (res.cancelled || seq !== runSeq) return;
     hideProgress();
     views.update(res);
+    showReference(res.summary.reference);
     els.srStatus.textContent = `Analysed ${name}: ${formatInt(res.summary.fixed_epochs)} fixed epochs of ${formatInt(res.summary.epochs)}.`;
     reportProblems(res, name);
     document.body.dataset.state = 'done';
@@ -194,6 +210,7 @@ async function analyse(src) {
     if (seq !== runSeq) return;
     hideProgress();
     views.clear();
+    showReference(null);
     document.body.dataset.state = 'error';
     if (!err.fatal) alerts.show({ kind: 'error', title: `Could not analyse ${name}`, message: err.message });
   } finally {

@@ -37,6 +37,14 @@ export function formatElapsed(t, incr = 1, span = Infinity) {
   return `${neg ? '\u2212' : ''}${hh}:${String(mm).padStart(2, '0')}:${secs}`;
 }
 
+/**
+ * The elapsed-time x axis of a chart spanning `span` seconds: tick steps and h:mm:ss labels
+ * (uPlot axis options). The Log view's time charts and the Filter view's charts share it.
+ */
+export function elapsedAxis(span) {
+  return { incrs: TIME_INCRS, space: 70, values: (u, splits, ai, space, incr) => splits.map((v) => formatElapsed(v, incr, span)) };
+}
+
 /** UTC time of day for an elapsed time, given the time of day (s) of the first epoch. */
 function clockOf(t, startTod) {
   if (startTod == null || !Number.isFinite(t)) return '';
@@ -132,9 +140,7 @@ export class TimeChart {
           ...baseAxis(theme),
           label: 'Time since first epoch',
           labelSize: 18,
-          incrs: TIME_INCRS,
-          space: 70,
-          values: (u, splits, ai, space, incr) => splits.map((v) => formatElapsed(v, incr, span)),
+          ...elapsedAxis(span),
         },
         {
           ...baseAxis(theme),

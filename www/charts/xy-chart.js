@@ -55,7 +55,8 @@ function mergeX(xs) {
  * opts: {
  *   xLabel, yLabel, xLog = true, yLog = true, theme, describe, height,
  *   traces: [{ label, group, color, x, y, lo?, hi?, bandColor?, style: 'line'|'thin'|'bold'|'points'|'dash', unit? }],
- *   formatX(v) → string, formatY(v) → string (read-out), hint?, note?
+ *   formatX(v) → string, formatY(v) → string (read-out), hint?, note?,
+ *   xAxis? (uPlot axis options replacing the x axis' ticks and labels, e.g. charts/time-chart's elapsedAxis)
  * }
  * x, y, lo, hi: arrays (or Float64Arrays) of one length per trace; non-finite values (and, on a log
  * axis, values ≤ 0) are not drawn.
@@ -164,7 +165,7 @@ export class XYChart {
         y: { distr: yLog ? 3 : 1, log: 10 },
       },
       axes: [
-        { ...baseAxis(theme), label: xLabel, labelSize: 18, space: 60, values: vals(xLog) },
+        { ...baseAxis(theme), label: xLabel, labelSize: 18, space: 60, values: vals(xLog), ...this.opts.xAxis },
         { ...baseAxis(theme), label: yLabel, labelSize: 18, size: axisSize, values: vals(yLog) },
       ],
       series: this.series,

@@ -20,13 +20,29 @@ import { formatSci, formatInt, formatLength, outCell, DASH } from '../ui/format.
 import { card, emptyState, numberField, warningItem, scroller } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
+import { elapsedAxis, formatElapsed } from '../charts/time-chart.js';
 import { chartTheme, kalmanColors } from '../ui/theme.js';
 import { Computing } from '../ui/compute.js';
 import { exportBar, fileStem, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 // The core's ModelSource codes (src/kalman/log.rs).
-const SOURCES = { identified: 'identified from this log', given: 'entered here', table2: 'default (the paper\u2019s Table 2)' };
+const SOURCES = { identified: 'identified from this log', ml: 'identified from this log (maximum likelihood)', given: 'entered here', table2: 'default (the paper\u2019s Table 2)' };
+// Why an axis has its model, from the core's ModelSource code (src/kalman/log.rs: the PSD fit when
+// its β is determined, else maximum likelihood's determined model, else Table 2).
+const WHY_SOURCE = {
+  identified: 'the PSD fit of this log (the paper\u2019s method; its \u03b2 is determined)',
+  ml: 'maximum likelihood on this log, because the PSD fit\u2019s \u03b2 is not determined',
+  given: 'the values entered below',
+  table2: 'the paper\u2019s Table 2, because identification of this log failed',
+};
+// Warnings (codes of src/codes.rs) that say why a model may not describe the log, shown with it.
+const MODEL_CODES = ['table2_used', 'gm2_preferred', 'position_held', 'receiver_moving', 'velocity_not_identified'];
+// The filters the core reports it ran (AxisFilterLog.filter, kalman::Method codes).
+const FILTERS = { hybrid: 'hybrid', augmented: 'augmented' };
+// The drawn ±σ bands are clipped to the raw positions' range widened by this share of it on each
+// side: predictions through a long gap reach kilometres and would flatten everything else.
+const BAND_MARGIN = 0.25;
 const RMS_LABELS = {
   mean_m: 'mean of the raw positions', raw_m: 'raw \u2212 mean', filtered_m: 'filtered \u2212 mean', smoothed_m: 'smoothed \u2212 mean', naive_m: 'naive \u2212 mean',
 };
@@ -71,6 +87,7 @@ export function createFilterView(panel, ctx) {
     }
     els = {
       status: h('p', { class: 'spectra-status', attrs: { 'aria-live': 'polite' } }),
+      verdict: h('div', { class: 'fv-verdict', id: 'fv-verdict' }),
       warnings: h('ul', { class: 'tv-notes' }),
       model: h('div', { class: 'fv-model' }),
       axes: h('div', { class: 'chart-stack' }),
@@ -93,7 +110,7 @@ export function createFilterView(panel, ctx) {
           })),
           field(`fv-${a}-white`, 'white (m)', 'white-noise floor'),
           field(`fv-${a}-vel`, 'σ_{vel} (m/s)', 'velocity noise'))),
-        numberField('fv-q', 'q (m\u00b2/s\u2075)', null, { help: 'jerk noise PSD of the motion', min: '0' })),
+        numberField('fv-q', 'q (m\u00b2/s\u2075)', null, { help: 'jerk noise PSD of the motion; 0: no jerk, one path of constant acceleration (a static receiver)', min: '0' })),
       h('div', { class: 'field-row' },
         h('button', { type: 'submit', class: 'btn btn-small', text: 'Filter with these values' }),
         h('button', { type: 'button', class: 'btn btn-small btn-quiet', id: 'fv-clear', text: 'Use the log\u2019s models' }),
@@ -121,6 +138,7 @@ export function createFilterView(panel, ctx) {
         els.exports,
         h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
         h('p', { class: 'result-meta', text: 'Per axis: the position error is the identified Gauss\u2013Markov process (first or second order, with its white-noise floor), the velocity error white; the exact augmented filter (for a first order without a white floor the hybrid, augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
+      els.verdict,
       card('The model', 'What each axis is filtered with. Leave a field empty to keep the identified (or default) value; fill it to override.', els.model, els.form, els.warnings),
       els.status,
       els.axes,
@@ -164,8 +182,8 @@ export function createFilterView(panel, ctx) {
       }
       if (vel !== undefined) (o.vel_sigma_mps ??= {})[a] = vel;
     }
-    const q = read('fv-q');
-    if (Number.isNaN(q)) return bad('fv-q', 'q must be a positive number (m²/s⁵).');
+    const q = readAny('fv-q');
+    if (Number.isNaN(q)) return bad('fv-q', 'q must be a number, 0 or more (m²/s⁵); 0 means no jerk: a static receiver, or one path of constant acceleration.');
     if (q !== undefined) o.q = q;
     return { ok: true, options: o };
   }
@@ -198,11 +216,58 @@ export function createFilterView(panel, ctx) {
 
   // ------------------------------------------------------------------ drawing
 
+  /**
+   * The notice at the top of the view when an axis' filtered or smoothed spread about the mean
+   * exceeds the raw one (the core's rms): what it means, the model used, why (its ModelSource
+   * and the warnings of MODEL_CODES) and the filter that ran.
+   */
+  function verdict(present) {
+    const above = (r, k) => Number.isFinite(r?.[k]) && r[k] > r.raw_m;
+    const worse = present.filter(([a]) => above(data.axes[a].rms, 'filtered_m') || above(data.axes[a].rms, 'smoothed_m'));
+    if (!worse.length) return [];
+    const lines = worse.map(([a, label]) => {
+      const ax = data.axes[a];
+      const { rms: r, model: m = {} } = ax;
+      const est = [['filtered', 'filtered_m'], ['smoothed', 'smoothed_m']].filter(([, k]) => above(r, k)).map(([t, k]) => `${t} ${formatLength(r[k])}`).join(', ');
+      const why = (ax.warnings || []).filter((w) => MODEL_CODES.includes(w.code));
+      return h('li', { dataset: { out: `filter.${a}.worse_than_raw`, value: 'true' } },
+        h('strong', { text: `${label}: ` }),
+        `RMS about the mean ${est}, against ${formatLength(r.raw_m)} raw. Model: ${KINDS[kindOf(m)]}, from ${WHY_SOURCE[m.source] ?? m.source}; filter: ${FILTERS[ax.filter] ?? ax.filter}.`,
+        why.length ? h('ul', {}, why.map((w) => warningItem(w))) : null);
+    });
+    return [h('div', { class: 'alert alert-warning', attrs: { role: 'note' } },
+      h('div', { class: 'alert-body' },
+        h('p', { class: 'alert-title', text: `Worse than the raw positions on ${worse.map(([, l]) => l).join(' and ')}` }),
+        h('p', { text: 'The filtered estimates spread more about the mean than the raw positions do: the error model used does not describe this log (a receiver that holds its position in steps, or a failed identification replaced by a default model), so these estimates are less accurate than the raw positions. Use the raw positions, or enter a model below.' }),
+        h('ul', { class: 'fv-verdict-axes' }, lines)))];
+  }
+
+  const noVelocity = (ax) => (ax.warnings || []).some((w) => w.code === 'no_velocity');
+
+  /**
+   * The ±σ band of `mid` (every column the same length) clipped for drawing to `range`, and how far
+   * the unclipped band reaches: { lo, hi, reach: [min, max], clipped }.
+   */
+  function clippedBand(mid, sd, [rlo, rhi]) {
+    const lo = new Float64Array(mid.length), hi = new Float64Array(mid.length);
+    let min = Infinity, max = -Infinity, clipped = false;
+    for (let i = 0; i < mid.length; i++) {
+      const a = mid[i] - sd[i], b = mid[i] + sd[i];
+      if (a < min) min = a;
+      if (b > max) max = b;
+      if (a < rlo || b > rhi) clipped = true;
+      lo[i] = Math.min(Math.max(a, rlo), rhi);
+      hi[i] = Math.min(Math.max(b, rlo), rhi);
+    }
+    return { lo, hi, reach: [min, max], clipped };
+  }
+
   function draw() {
     if (!els || !data) return;
     destroyCharts();
-    clear(els.axes); clear(els.model); clear(els.warnings);
+    clear(els.axes); clear(els.model); clear(els.warnings); clear(els.verdict);
     const present = AXES.filter(([a]) => data.axes?.[a]);
+    els.verdict.append(...verdict(present));
     // The model table: per axis its kind, σ and white floor (in the unit their size reads best
     // in), its parameters and the discrete values the filter steps with.
     const mcell = (a, key, v, text) => outCell(`filter.${a}.model.${key}`, num(v), text);
@@ -271,6 +336,7 @@ export function createFilterView(panel, ctx) {
       els.axes.append(card(`${label} position`, `${formatInt(ax.epochs ?? ax.n)} grid epochs${counts ? ` (${counts})` : ''}. Raw error about the reference, the filtered and smoothed estimates with \u00b1\u03c3 bands, and the naive filter (error treated as white).`,
         host,
         h('div', { dataset: { out: `filter.${a}.epochs`, value: String(ax.epochs ?? ax.n) }, hidden: true }),
+        noVelocity(ax) ? h('p', { class: 'fv-explain', dataset: { out: `filter.${a}.no_velocity`, code: 'no_velocity' }, text: `No ${a === 'up' ? 'vertical' : 'horizontal'} velocity in this log: ${label.toLowerCase()} is filtered from its positions alone, and then nothing tells the receiver\u2019s motion from a slowly varying error, so the filtered positions follow the raw ones.` }) : null,
         rms.length ? h('table', { class: 'data kv fv-rms' },
           h('caption', { text: 'RMS (m)' }),
           h('tbody', {}, rms.map(([k, v]) => h('tr', {},
@@ -279,26 +345,49 @@ export function createFilterView(panel, ctx) {
         velHost));
       if (!s || !s.x?.length) { host.append(h('p', { class: 'missing', text: 'No epochs on this axis.' })); continue; }
       const c = s.cols;
-      const band = (mid, sd) => (c[mid] && c[sd] ? { lo: c[mid].map((v, i) => v - c[sd][i]), hi: c[mid].map((v, i) => v + c[sd][i]) } : {});
+      const filterName = `filtered (${FILTERS[ax.filter] ?? ax.filter})`;
+      // The time axis as in the Log view: h:mm:ss since the first epoch.
+      const span = s.x.length ? s.x[s.x.length - 1] - s.x[0] : 0;
+      const time = { xLabel: 'Time since first epoch', xName: 't', xAxis: elapsedAxis(span), formatX: (v) => formatElapsed(v, 1, span) };
+      // Bands clipped to the raw positions' range, widened by BAND_MARGIN on each side.
+      const raw = (c.raw_m || []).filter(Number.isFinite);
+      const [r0, r1] = raw.length ? [Math.min(...raw), Math.max(...raw)] : [-1, 1];
+      const range = [r0 - BAND_MARGIN * Math.max(r1 - r0, 1e-3), r1 + BAND_MARGIN * Math.max(r1 - r0, 1e-3)];
+      const reach = [Infinity, -Infinity];
+      let clipped = false;
+      const band = (mid, sd) => {
+        if (!(c[mid] && c[sd])) return {};
+        const b = clippedBand(c[mid], c[sd], range);
+        reach[0] = Math.min(reach[0], b.reach[0]); reach[1] = Math.max(reach[1], b.reach[1]);
+        clipped ||= b.clipped;
+        return { lo: b.lo, hi: b.hi };
+      };
       const traces = [];
       if (c.raw_m) traces.push({ label: 'raw', group: 'raw', color: colors.meas, x: s.x, y: c.raw_m, style: 'thin' });
       if (c.naive_m) traces.push({ label: 'naive filter', group: 'naive', color: colors.naive, x: s.x, y: c.naive_m, style: 'dash', ...band('naive_m', 'naive_sd_m'), bandColor: withAlpha(colors.naive, 0.14) });
-      if (c.filtered_m) traces.push({ label: 'filtered (hybrid)', group: 'filtered', color: colors.hybrid, x: s.x, y: c.filtered_m, style: 'line', ...band('filtered_m', 'filtered_sd_m'), bandColor: withAlpha(colors.hybrid, 0.16) });
+      if (c.filtered_m) traces.push({ label: filterName, group: 'filtered', color: colors.hybrid, x: s.x, y: c.filtered_m, style: 'line', ...band('filtered_m', 'filtered_sd_m'), bandColor: withAlpha(colors.hybrid, 0.16) });
       if (c.smoothed_m) traces.push({ label: 'smoothed (RTS)', group: 'smoothed', color: colors.rts, x: s.x, y: c.smoothed_m, style: 'line', ...band('smoothed_m', 'smoothed_sd_m'), bandColor: withAlpha(colors.rts, 0.2) });
+      const drawn = s.decimated ? `${formatInt(s.points)} epochs drawn as ${formatInt(s.shown)} points (smallest and largest of each bucket).` : `All ${formatInt(s.points)} epochs are drawn.`;
+      const clipNote = clipped
+        ? ` The \u00b1\u03c3 bands are clipped to ${formatLength(range[0])} \u2026 ${formatLength(range[1])} (the raw range widened by a quarter on each side); they really reach ${formatLength(reach[0])} \u2026 ${formatLength(reach[1])}, where the filter predicts through gaps.`
+        : '';
       charts.push(new XYChart(host, {
-        theme, traces, xLog: false, yLog: false, xLabel: 'Time since first epoch (s)', xName: 't', yLabel: `${label} (m)`, height: 300,
-        formatX: (v) => `${formatSci(v, 5)} s`, formatY: (v) => formatSci(v, 4), bandLabel: 'shaded: \u00b1\u03c3',
-        note: s.decimated ? `${formatInt(s.points)} epochs drawn as ${formatInt(s.shown)} points (smallest and largest of each bucket).` : `All ${formatInt(s.points)} epochs are drawn.`,
+        theme, traces, xLog: false, yLog: false, ...time, yLabel: `${label} (m)`, height: 300,
+        formatY: (v) => formatSci(v, 4), bandLabel: clipped ? 'shaded: \u00b1\u03c3 (clipped)' : 'shaded: \u00b1\u03c3',
+        note: drawn + clipNote,
         describe: `Chart of the ${label.toLowerCase()} position error: raw, filtered, smoothed and naive, with plus and minus one sigma bands.`,
       }));
+      host.dataset.out = `filter.${a}.band_clipped`;
+      host.dataset.value = clipped ? JSON.stringify({ drawn: range, reach }) : '';
       if (c.velocity_mps && c.raw_velocity_mps && c.raw_velocity_mps.some(Number.isFinite)) {
+        const vband = (mid, sd) => ({ lo: c[mid].map((v, i) => v - c[sd][i]), hi: c[mid].map((v, i) => v + c[sd][i]) });
         const vt = [{ label: 'measured', group: 'raw', color: colors.meas, x: s.x, y: c.raw_velocity_mps, style: 'thin' }];
-        vt.push({ label: 'filtered (hybrid)', group: 'filtered', color: colors.hybrid, x: s.x, y: c.velocity_mps, style: 'line', ...band('velocity_mps', 'velocity_sd_mps'), bandColor: withAlpha(colors.hybrid, 0.16) });
-        if (c.smoothed_velocity_mps) vt.push({ label: 'smoothed (RTS)', group: 'smoothed', color: colors.rts, x: s.x, y: c.smoothed_velocity_mps, style: 'line', ...band('smoothed_velocity_mps', 'smoothed_velocity_sd_mps'), bandColor: withAlpha(colors.rts, 0.2) });
+        vt.push({ label: filterName, group: 'filtered', color: colors.hybrid, x: s.x, y: c.velocity_mps, style: 'line', ...vband('velocity_mps', 'velocity_sd_mps'), bandColor: withAlpha(colors.hybrid, 0.16) });
+        if (c.smoothed_velocity_mps) vt.push({ label: 'smoothed (RTS)', group: 'smoothed', color: colors.rts, x: s.x, y: c.smoothed_velocity_mps, style: 'line', ...vband('smoothed_velocity_mps', 'smoothed_velocity_sd_mps'), bandColor: withAlpha(colors.rts, 0.2) });
         velHost.append(h('h3', { class: 'chart-title', text: `${label} velocity (m/s)` }));
         charts.push(new XYChart(velHost, {
-          theme, traces: vt, xLog: false, yLog: false, xLabel: 'Time since first epoch (s)', xName: 't', yLabel: `${label} velocity (m/s)`, height: 240,
-          formatX: (v) => `${formatSci(v, 5)} s`, formatY: (v) => formatSci(v, 4), bandLabel: 'shaded: \u00b1\u03c3',
+          theme, traces: vt, xLog: false, yLog: false, ...time, yLabel: `${label} velocity (m/s)`, height: 240,
+          formatY: (v) => formatSci(v, 4), bandLabel: 'shaded: \u00b1\u03c3',
           describe: `Chart of the ${label.toLowerCase()} velocity: measured, filtered and smoothed, with plus and minus one sigma bands.`,
         }));
       }

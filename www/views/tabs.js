@@ -45,9 +45,17 @@ export function mountViews(tablist, panels, ctx) {
     }
   }
 
+  // WAI-ARIA tabs: one tab in the Tab sequence (roving tabindex), arrow keys, Home and End move
+  // between tabs, and Tab goes on into the selected tab's panel (which follows the file form in
+  // the page, so the browser's own order would not).
   tablist.addEventListener('keydown', (e) => {
     const i = tabs.indexOf(document.activeElement);
     if (i < 0) return;
+    if (e.key === 'Tab' && !e.shiftKey && !e.altKey && !e.ctrlKey && !e.metaKey) {
+      e.preventDefault();
+      focusPanel();
+      return;
+    }
     let j = null;
     if (e.key === 'ArrowRight') j = (i + 1) % tabs.length;
     else if (e.key === 'ArrowLeft') j = (i - 1 + tabs.length) % tabs.length;
@@ -60,6 +68,8 @@ export function mountViews(tablist, panels, ctx) {
   });
 
   let current = null;
+  /** Focus the selected view's panel (programmatically focusable: tabindex −1). */
+  function focusPanel() { controllers.get(current)?.panel.focus(); }
   function select(id) {
     const previous = current;
     current = id;
@@ -81,5 +91,6 @@ export function mountViews(tablist, panels, ctx) {
     clear: () => each((c) => c.clear()),
     refresh: () => each((c) => c.refresh?.()),
     get current() { return current; },
+    focusPanel,
   };
 }

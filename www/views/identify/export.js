@@ -3,6 +3,24 @@
 import { download } from '../../ui/widgets.js';
 import { csvCell, jsonable } from '../../ui/export.js';
 
+// Maximum likelihood (fits.<axis>.ml, the core's MlAxis): per model kind its parameters with their
+// standard errors, AICc, and whether ML selected it.
+const ML_PARAMS = {
+  gm1: ['sigma_m', 'beta_per_s'], gm1_white: ['sigma_m', 'beta_per_s'],
+  gm2: ['sigma_m', 'a', 'b', 'zeta', 'omega_n_rad_s'], gm2_white: ['sigma_m', 'a', 'b', 'zeta', 'omega_n_rad_s'],
+};
+const mlModel = (a, kind) => (a.fit?.ml?.models || []).find((m) => m.kind === kind);
+const ML_COLUMNS = [
+  ['ml_selected', (a) => a.fit?.ml?.selected ?? ''],
+  ...Object.entries(ML_PARAMS).flatMap(([kind, params]) => [
+    ...[...params, 'white_m', 'tau_e_s'].flatMap((p) => [
+      [`ml_${kind}_${p}`, (a) => mlModel(a, kind)?.[p]], [`ml_${kind}_${p}_se`, (a) => mlModel(a, kind)?.[`${p}_se`]],
+    ]),
+    [`ml_${kind}_aicc`, (a) => mlModel(a, kind)?.aicc],
+    [`ml_${kind}_selected`, (a) => (mlModel(a, kind) ? a.fit.ml.selected === kind : '')],
+  ]),
+];
+
 const CSV_COLUMNS = [
   ['axis', (a) => a.axis],
   ['selected', (a) => a.fit?.selected ?? ''],
@@ -21,6 +39,9 @@ const CSV_COLUMNS = [
   ['gm2_pole_slow_rad_s', (a) => a.fit?.gm2?.poles_rad_s?.[0]], ['gm2_pole_fast_rad_s', (a) => a.fit?.gm2?.poles_rad_s?.[1]],
   ['gm2_chi2', (a) => a.fit?.gm2?.stats?.chi2], ['gm2_aicc', (a) => a.fit?.gm2?.stats?.aicc],
   ['beta_rel_sd_bound', (a) => a.fit?.beta_rel_sd_bound], ['record_s', (a) => a.fit?.record_s],
+  ...ML_COLUMNS,
+  ['method_used', (a) => a.fit?.method_used?.method ?? ''], ['method_used_kind', (a) => a.fit?.method_used?.kind ?? ''],
+  ['method_used_why', (a) => a.fit?.method_used?.why?.code ?? ''],
   ['error', (a) => a.error ?? ''],
   ['warnings', (a) => (a.fit?.warnings || []).map((w) => w.message).join(' | ')],
 ];
