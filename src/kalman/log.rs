@@ -732,7 +732,7 @@ fn filter_augmented<const N: usize>(z: &[f64], zv: &[f64], m: &UsedModel, o: &Fi
     let (sigma_m, psi) = (m.error.sigma_m(), e.phi[0][0]);
     // The kinematic model of super (its v and Ψ only matter to the GM1 hybrid's matrices).
     let am = AxisModel3 { dt_s: dt, q: m.q_m2_s5, d, v: e.q[0][0], psi };
-    am.validate()?;
+    am.validate_zero_q()?;
     let q3 = am.q_matrix();
     // (5): Φ_a, Q_a, the position row h and the prior.
     let (mut phi_a, mut q_a) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());

@@ -149,12 +149,21 @@ impl AxisModel {
     /// Section 4 of the paper: q = 0.001², D = 0.01², V = 0.03², Ψ = 0.999925, Δt = 0.05 s.
     pub const PAPER: AxisModel = AxisModel { dt_s: 0.05, q: 1e-6, d: 1e-4, v: 9e-4, psi: 0.999925 };
 
-    /// Checks the parameters; the message names the bad one.
+    /// Checks the parameters; the message names the bad one. q must be positive (the paper's
+    /// simulation draws the jerk through Q's Cholesky factor); the log filter also takes q = 0
+    /// ([`Self::validate_zero_q`]).
     pub fn validate(&self) -> Result<(), String> {
+        if !(self.q > 0.0) {
+            return Err(format!("q must be a positive number, got {}", self.q));
+        }
+        self.validate_zero_q()
+    }
+
+    /// [`Self::validate`] allowing q = 0 (no jerk: one trajectory of constant acceleration, a
+    /// static receiver among them), with which the log filter stays defined (log.rs, (8)).
+    pub fn validate_zero_q(&self) -> Result<(), String> {
         let pos = |name: &str, x: f64| if x.is_finite() && x > 0.0 { Ok(()) } else { Err(format!("{name} must be a positive number, got {x}")) };
         pos("dt", self.dt_s)?;
-        // q = 0 (no jerk: a trajectory of constant acceleration, a static receiver among them)
-        // is allowed: the filters stay defined (log.rs, (8)).
         if !(self.q.is_finite() && self.q >= 0.0) {
             return Err(format!("q must be a number, 0 or more, got {}", self.q));
         }

@@ -54,12 +54,13 @@ function mergeX(xs) {
 /**
  * opts: {
  *   xLabel, yLabel, xLog = true, yLog = true, theme, describe, height,
- *   traces: [{ label, group, color, x, y, lo?, hi?, bandColor?, style: 'line'|'thin'|'bold'|'points'|'dash', unit? }],
+ *   traces: [{ label, group, color, x, y, lo?, hi?, bandColor?, bandTrue?: { lo, hi }, style: 'line'|'thin'|'bold'|'points'|'dash', unit? }],
  *   formatX(v) → string, formatY(v) → string (read-out), hint?, note?,
  *   xAxis? (uPlot axis options replacing the x axis' ticks and labels, e.g. charts/time-chart's elapsedAxis)
  * }
  * x, y, lo, hi: arrays (or Float64Arrays) of one length per trace; non-finite values (and, on a log
- * axis, values ≤ 0) are not drawn.
+ * axis, values ≤ 0) are not drawn. bandTrue: the band's real edges when lo/hi are clipped for
+ * drawing (the read-out gives these).
  */
 export class XYChart {
   constructor(host, opts) {
@@ -131,7 +132,8 @@ export class XYChart {
         this.data.push(column(t, t.hi));
         this.series.push({ ...edge, label: `${t.label} lower` });
         this.data.push(column(t, t.lo));
-        this.bands.push({ series: [hiIdx, hiIdx + 1], fill: t.bandColor || withAlpha(t.color, 0.16) });
+        const read = t.bandTrue ? { hi: column(t, t.bandTrue.hi), lo: column(t, t.bandTrue.lo) } : null;
+        this.bands.push({ series: [hiIdx, hiIdx + 1], fill: t.bandColor || withAlpha(t.color, 0.16), read });
       }
       const style = t.style || 'line';
       const s = {
@@ -214,7 +216,7 @@ export class XYChart {
       if (j !== i) text += ` (at ${fx(this.x[j])})`;
       const band = this.bands.find((b) => b.series[1] + 1 === si);
       if (band) {
-        const hi = this.data[band.series[0]][j], lo = this.data[band.series[1]][j];
+        const hi = (band.read?.hi ?? this.data[band.series[0]])[j], lo = (band.read?.lo ?? this.data[band.series[1]])[j];
         if (hi != null && lo != null) text += ` [${fy(lo)}, ${fy(hi)}]`;
       }
       parts.push(text);

@@ -246,20 +246,22 @@ export function createFilterView(panel, ctx) {
 
   /**
    * The ±σ band of `mid` (every column the same length) clipped for drawing to `range`, and how far
-   * the unclipped band reaches: { lo, hi, reach: [min, max], clipped }.
+   * the unclipped band reaches: { lo, hi, bandTrue: { lo, hi } (unclipped, for the read-out), reach: [min, max], clipped }.
    */
   function clippedBand(mid, sd, [rlo, rhi]) {
     const lo = new Float64Array(mid.length), hi = new Float64Array(mid.length);
+    const tlo = new Float64Array(mid.length), thi = new Float64Array(mid.length);
     let min = Infinity, max = -Infinity, clipped = false;
     for (let i = 0; i < mid.length; i++) {
       const a = mid[i] - sd[i], b = mid[i] + sd[i];
       if (a < min) min = a;
       if (b > max) max = b;
       if (a < rlo || b > rhi) clipped = true;
+      tlo[i] = a; thi[i] = b;
       lo[i] = Math.min(Math.max(a, rlo), rhi);
       hi[i] = Math.min(Math.max(b, rlo), rhi);
     }
-    return { lo, hi, reach: [min, max], clipped };
+    return { lo, hi, bandTrue: { lo: tlo, hi: thi }, reach: [min, max], clipped };
   }
 
   function draw() {
@@ -336,7 +338,7 @@ export function createFilterView(panel, ctx) {
       els.axes.append(card(`${label} position`, `${formatInt(ax.epochs ?? ax.n)} grid epochs${counts ? ` (${counts})` : ''}. Raw error about the reference, the filtered and smoothed estimates with \u00b1\u03c3 bands, and the naive filter (error treated as white).`,
         host,
         h('div', { dataset: { out: `filter.${a}.epochs`, value: String(ax.epochs ?? ax.n) }, hidden: true }),
-        noVelocity(ax) ? h('p', { class: 'fv-explain', dataset: { out: `filter.${a}.no_velocity`, code: 'no_velocity' }, text: `No ${a === 'up' ? 'vertical' : 'horizontal'} velocity in this log: ${label.toLowerCase()} is filtered from its positions alone, and then nothing tells the receiver\u2019s motion from a slowly varying error, so the filtered positions follow the raw ones.` }) : null,
+        noVelocity(ax) ? h('p', { class: 'fv-explain', dataset: { out: `filter.${a}.no_velocity`, code: 'no_velocity' }, text: `No ${a === 'up' ? 'vertical' : 'horizontal'} velocity in this log: ${label.toLowerCase()} is filtered from its positions alone. Only q (how little the receiver may accelerate) then tells its motion from a slowly varying error, so unless q is small the filtered positions follow the raw ones.` }) : null,
         rms.length ? h('table', { class: 'data kv fv-rms' },
           h('caption', { text: 'RMS (m)' }),
           h('tbody', {}, rms.map(([k, v]) => h('tr', {},
@@ -360,7 +362,7 @@ export function createFilterView(panel, ctx) {
         const b = clippedBand(c[mid], c[sd], range);
         reach[0] = Math.min(reach[0], b.reach[0]); reach[1] = Math.max(reach[1], b.reach[1]);
         clipped ||= b.clipped;
-        return { lo: b.lo, hi: b.hi };
+        return { lo: b.lo, hi: b.hi, bandTrue: b.bandTrue };
       };
       const traces = [];
       if (c.raw_m) traces.push({ label: 'raw', group: 'raw', color: colors.meas, x: s.x, y: c.raw_m, style: 'thin' });
