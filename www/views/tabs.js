@@ -49,10 +49,18 @@ export function mountViews(tablist, panels, ctx) {
     }
   }
 
+  // WAI-ARIA tabs: one tab in the Tab sequence (roving tabindex), arrow keys, Home and End move
+  // between tabs, and Tab goes on into the selected tab's panel (which follows the file form in
+  // the page, so the browser's own order would not).
   tablist.addEventListener('keydown', (e) => {
     const tabs = allTabs.filter((t) => !t.hidden);
     const i = tabs.indexOf(document.activeElement);
     if (i < 0) return;
+    if (e.key === 'Tab' && !e.shiftKey && !e.altKey && !e.ctrlKey && !e.metaKey) {
+      e.preventDefault();
+      focusPanel();
+      return;
+    }
     let j = null;
     if (e.key === 'ArrowRight') j = (i + 1) % tabs.length;
     else if (e.key === 'ArrowLeft') j = (i - 1 + tabs.length) % tabs.length;
@@ -65,6 +73,8 @@ export function mountViews(tablist, panels, ctx) {
   });
 
   let current = null;
+  /** Focus the selected view's panel (programmatically focusable: tabindex −1). */
+  function focusPanel() { controllers.get(current)?.panel.focus(); }
   function select(id) {
     const previous = current;
     current = id;
@@ -95,5 +105,6 @@ export function mountViews(tablist, panels, ctx) {
       c.tab.hidden = !on;
       if (!on && current === id) select(VIEWS[0].id);
     },
+    focusPanel,
   };
 }
