@@ -52,6 +52,14 @@ impl Default for AnalyzeOptions {
 }
 
 impl AnalyzeOptions {
+    /// Refuses options no axis can be analysed with (the spectrum's and the fit's), so that a
+    /// bad option is one error, not one per axis.
+    pub fn validate(&self) -> Result<(), String> {
+        self.log_options().validate()?;
+        psd::validate(&self.psd).map_err(|e| e.to_string())?;
+        self.fit.validate()
+    }
+
     pub fn log_options(&self) -> LogOptions {
         LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums, include_estimated: self.include_estimated, from: self.from, to: self.to }
     }
@@ -342,6 +350,7 @@ fn sd(x: &[f64]) -> f64 {
 
 /// Analyses one position series on its grid (NaN = gap).
 pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
+    o.validate()?;
     let mut p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
     let record_s = x.len() as f64 * dt;
     let mut f = fit::fit_psd(&p, record_s, &o.fit);

@@ -679,6 +679,23 @@ impl Default for FitOptions {
     }
 }
 
+impl FitOptions {
+    /// Refuses options no fit can be made with.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |v: Option<f64>| v.is_none_or(|v| v.is_finite() && v > 0.0);
+        if !positive(self.bins.omega_max_rad_s) {
+            return Err(format!("omega_max_rad_s must be a positive number of rad/s, not {}", self.bins.omega_max_rad_s.unwrap_or_default()));
+        }
+        if !positive(self.dt_model_s) {
+            return Err(format!("dt_model_s must be a positive number of seconds, not {}", self.dt_model_s.unwrap_or_default()));
+        }
+        if self.bins.bins_per_decade == 0 {
+            return Err("bins_per_decade must be at least 1 for a fit".into());
+        }
+        Ok(())
+    }
+}
+
 /// The fits of one series.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SeriesFit {

@@ -20,6 +20,18 @@ pub struct Geodetic {
     pub height_m: f64,
 }
 
+impl Geodetic {
+    /// Refuses a position off the globe: latitude beyond ±90°, longitude beyond ±360°, or a
+    /// coordinate that is not a number.
+    pub fn validate(&self) -> Result<(), String> {
+        let ok = self.lat_deg.abs() <= 90.0 && self.lon_deg.abs() <= 360.0 && self.height_m.is_finite();
+        if !ok {
+            return Err(format!("reference out of range (latitude within ±90°, longitude within ±360°): {}, {}, {}", self.lat_deg, self.lon_deg, self.height_m));
+        }
+        Ok(())
+    }
+}
+
 /// Earth-centred, earth-fixed coordinates, m.
 pub type Ecef = [f64; 3];
 

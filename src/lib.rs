@@ -15,6 +15,7 @@ pub mod calendar;
 pub mod codes;
 pub mod epochs;
 pub mod export;
+pub mod fuzzing;
 pub mod fit;
 pub mod geodesy;
 pub mod grid;
@@ -49,6 +50,11 @@ pub struct LogOptions {
 }
 
 impl LogOptions {
+    /// Refuses a reference off the globe.
+    pub fn validate(&self) -> Result<(), String> {
+        self.reference.as_ref().map_or(Ok(()), geodesy::Geodetic::validate)
+    }
+
     pub fn read_options(&self) -> epochs::ReadOptions {
         epochs::ReadOptions {
             checksums: if self.ignore_checksums { nmea::ChecksumPolicy::Ignore } else { nmea::ChecksumPolicy::Verify },

@@ -435,7 +435,9 @@ fn bridged_runs(rs: &[(usize, usize)], max_gap: usize, l: usize, step: usize) ->
     (out, bridges, refused)
 }
 
-fn validate(o: &PsdOptions) -> Result<(), PsdError> {
+/// Refuses options no spectrum can be made with ([`welch`] checks them first; callers that
+/// run several spectra check them once, before reading).
+pub fn validate(o: &PsdOptions) -> Result<(), PsdError> {
     if o.nperseg.is_some() && o.n_segments.is_some() {
         return Err(PsdError::BadOption("give nperseg or n_segments, not both".into()));
     }

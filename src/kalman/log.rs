@@ -210,6 +210,9 @@ impl FilterLogOptions {
         if self.p0.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(format!("p0 must be three positive variances, got {:?}", self.p0));
         }
+        self.reference.as_ref().map_or(Ok(()), crate::geodesy::Geodetic::validate)?;
+        crate::psd::validate(&self.psd).map_err(|e| format!("psd: {e}"))?;
+        self.fit.validate().map_err(|e| format!("fit: {e}"))?;
         for (i, name) in ["north", "east", "up"].into_iter().enumerate() {
             if let Some(m) = self.models.get(i) {
                 ErrorModel::new(&m, 1.0).map_err(|e| format!("models.{name}: {e}"))?;

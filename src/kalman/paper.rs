@@ -32,7 +32,7 @@ pub const NIS_BAND95: [f64; 2] = [0.0506, 7.3778];
 /// 20 000 steps (1000 s at 20 Hz), x0 = 0, P0 = diag(1, 0.01, 0.0001), ε = 1e-9 m², every filter
 /// and the smoother.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PaperSimOptions {
     pub seed: u64,
     pub steps: usize,

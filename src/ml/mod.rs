@@ -145,6 +145,13 @@ pub struct MlOptions {
     pub starts: Vec<AxisModel>,
 }
 
+impl MlOptions {
+    /// Refuses a starting model that is no model.
+    pub fn validate(&self) -> Result<(), String> {
+        self.starts.iter().try_for_each(|m| m.validate().map_err(|e| format!("starts: {e}")))
+    }
+}
+
 /// The order-specific parameters, with standard errors.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]

@@ -100,6 +100,7 @@ export interface Analysis { summary: Summary; dt_s: number | null;
 #[wasm_bindgen(unchecked_return_type = "Analysis")]
 pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "AnalyzeOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: AnalyzeOptions = options(options_js)?;
+    o.validate().map_err(|e| JsError::new(&e))?;
     to_js(&analyze::analyze(bytes, &o))
 }
 
@@ -117,6 +118,7 @@ pub fn fit(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_ty
 #[wasm_bindgen(js_name = fitMl)]
 pub fn fit_ml(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_param_type = "{ model?: \"gm1\" | \"gm2\" | \"auto\"; white?: boolean | null; starts?: AxisModel[] } | undefined")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: crate::ml::MlOptions = options(options_js)?;
+    o.validate().map_err(|e| JsError::new(&e))?;
     to_js(&crate::ml::fit_ml(series, dt_s, &o))
 }
 

@@ -205,6 +205,7 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_optional_param_type = "PaperSimOptions
 #[wasm_bindgen(js_name = filterLogCsv)]
 pub fn filter_log_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<String, JsError> {
     let o: log::FilterLogOptions = options(options_js)?;
+    o.validate().map_err(|e| JsError::new(&e))?;
     let mut out = Vec::new();
     log::filter_log(bytes, &o).write_csv(&mut out).map_err(|e| JsError::new(&e.to_string()))?;
     String::from_utf8(out).map_err(|e| JsError::new(&e.to_string()))
@@ -215,6 +216,7 @@ pub fn filter_log_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type
 #[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]
 pub fn filter_log(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: log::FilterLogOptions = options(options_js)?;
+    o.validate().map_err(|e| JsError::new(&e))?;
     let mut f = log::filter_log(bytes, &o);
     // Take the columns out so that serde does not make them into JS arrays first.
     let mut cols: Vec<(&'static str, Vec<(&'static str, Vec<f64>)>)> = Vec::new();

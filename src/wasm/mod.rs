@@ -36,7 +36,9 @@ pub(crate) fn options<T: serde::de::DeserializeOwned + Default>(v: JsValue) -> R
 /// null is null, a misspelt field under `deny_unknown_fields` is an error). `what` names the
 /// argument in the error ("bad <what>: …").
 pub(crate) fn from_json<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
-    let text: String = js_sys::JSON::stringify(&v).map_err(|_| JsError::new(&format!("bad {what}: not a JSON object")))?.into();
+    // JSON.stringify throws on a cycle or a BigInt and gives undefined (no string) for
+    // undefined or a function.
+    let text = js_sys::JSON::stringify(&v).ok().and_then(|s| s.as_string()).ok_or_else(|| JsError::new(&format!("bad {what}: not a JSON object")))?;
     serde_json::from_str(&text).map_err(|e| JsError::new(&format!("bad {what}: {e}")))
 }
 
@@ -127,6 +129,7 @@ pub fn version() -> String {
 #[wasm_bindgen(unchecked_return_type = "Summary")]
 pub fn summarize(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let opts: LogOptions = options(options_js)?;
+    opts.validate().map_err(|e| JsError::new(&e))?;
     let (summary, _) = crate::summarize_bytes(bytes, &opts);
     to_js(&summary)
 }
@@ -180,6 +183,7 @@ impl LogReader {
     #[wasm_bindgen(constructor)]
     pub fn new(#[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<LogReader, JsError> {
         let opts: LogOptions = options(options_js)?;
+        opts.validate().map_err(|e| JsError::new(&e))?;
         Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts })
     }
 

@@ -137,6 +137,9 @@ fn kf_io(args: Vec<OsString>, stdin: &mut dyn Read, out: &mut dyn Write) -> Resu
     };
     read.map_err(|e| format!("{name}: {e}"))?;
     let (zp, zv) = parse_measurements(&text).map_err(|e| format!("{name}: {e}"))?;
+    if zp.is_empty() {
+        return Err(format!("{name}: no measurements: the input is empty"));
+    }
     let e = kalman::run(method, &setup, &zp, &zv)?;
     let mut w = BufWriter::new(out);
     write_estimates(&mut w, &e).and_then(|_| w.flush()).map_err(|e| format!("writing the estimates: {e}"))?;
@@ -320,6 +323,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     .map_err(|e| format!("{fname}: {e}"))?;
     let f = log::filter_log(&bytes, &o);
     crate::warn_receiver(&f.summary);
+    crate::usable(&file, &f.summary)?;
     let mut w = BufWriter::new(out);
     let written = match format {
         Format::Json => serde_json::to_writer(&mut w, &f).map_err(|e| e.to_string()).and_then(|_| writeln!(w).map_err(|e| e.to_string())),

@@ -160,9 +160,7 @@ pub(crate) fn parse_reference(v: &str) -> Result<Geodetic, String> {
         lon_deg: parse_f64("longitude", parts[1])?,
         height_m: parse_f64("height", parts[2])?,
     };
-    if g.lat_deg.abs() > 90.0 || g.lon_deg.abs() > 360.0 {
-        return Err(format!("--reference out of range: {v:?}"));
-    }
+    g.validate().map_err(|e| format!("--{e}"))?;
     Ok(g)
 }
 
@@ -227,10 +225,17 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         write!(out, "{}", text(&s)).map_err(|e| e.to_string())
     };
     written?;
+    usable(&file, &s)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses a log with nothing to analyse, every command alike: an empty input, or one without a
+/// position fix (saying how many lines and epochs it had, and which sentences were not fixes).
+pub(crate) fn usable(file: &std::ffi::OsStr, s: &Summary) -> Result<(), String> {
     if s.lines == 0 {
         return Err(format!("{}: the input is empty", file.to_string_lossy()));
     }
-    if !series::usable(&s) {
+    if !series::usable(s) {
         use gpsnoise::codes::Reason;
         let not_fixes: Vec<String> = [Reason::SimulatedFix, Reason::ManualFix, Reason::EstimatedFix, Reason::ModeNotValid]
             .iter()
@@ -244,7 +249,7 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
             not_fixes.concat()
         ));
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
@@ -268,6 +273,7 @@ fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     let log = reader.finish();
     let (s, ser) = series::summarize(&log, opts.reference);
     warn_receiver(&s);
+    usable(&file, &s)?;
     let table = gpsnoise::export::epoch_table(&log, &ser);
     let mut out = std::io::stdout().lock();
     if json {

@@ -58,6 +58,9 @@ fn load(src: Source) -> Result<Input, String> {
                 std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?
             };
             let x = read_series_csv(&text).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
+            if x.is_empty() {
+                return Err(format!("{}: no samples: the input is empty", file.to_string_lossy()));
+            }
             Ok(Input { x, dt_s, what: file.to_string_lossy().into_owned(), unit: "x" })
         }
         Source::Log { file, axis, opts } => {
@@ -65,9 +68,7 @@ fn load(src: Source) -> Result<Input, String> {
             read_input(&file, &mut reader)?;
             let log = reader.finish();
             let (s, ser) = series::summarize(&log, opts.reference);
-            if !series::usable(&s) {
-                return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
-            }
+            super::usable(&file, &s)?;
             let grid::AxisGrid { values: x, dt_s, off_grid: off } = grid::axis_on_grid(&s, &ser, axis).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
             let mut what = format!("{} {} error", file.to_string_lossy(), axis.name());
             if off > 0 {
@@ -577,11 +578,11 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
     }
     let file = file.ok_or("analyze: FILE missing (use - for stdin)")?;
+    o.validate()?;
     let mut reader = epochs::Reader::new(o.log_options().read_options());
     read_input(&file, &mut reader)?;
     let log = reader.finish();
     let (s, ser) = series::summarize(&log, o.reference);
-    let usable = series::usable(&s);
     crate::warn_receiver(&s);
     let a = gpsnoise::analyze::analyze_series(s, &ser, &o);
     write_out(|out| {
@@ -609,9 +610,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
         Ok(())
     })?;
-    if !usable {
-        return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
-    }
+    crate::usable(&file, &a.summary)?;
     Ok(ExitCode::SUCCESS)
 }
 
