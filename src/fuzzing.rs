@@ -1,7 +1,7 @@
 //! The properties the fuzz targets assert (issue 14; docs/fuzzing.md), one function per target,
 //! each taking arbitrary bytes. `fuzz/fuzz_targets/*.rs` call them under libFuzzer, and
-//! `tests/fuzz_replay.rs` calls them on every file of the corpora (`fuzz/corpus/<target>/`) and
-//! of the regressions (`tests/data/fuzz/`) as an ordinary test. Each returns normally or panics:
+//! `tests/fuzz_replay.rs` calls them on every file of the corpora (`fuzz/corpus/<target>/`) as
+//! an ordinary test. Each returns normally or panics:
 //! a panic anywhere below is a finding, and so is a broken assertion here.
 //!
 //! Inputs are bounded here (series of at most [`MAX_SAMPLES`], filtered records of at most
