@@ -499,7 +499,7 @@ mod tests {
         assert!(err("").contains("FILE missing"));
         assert!(err("/nonexistent.nmea").starts_with("/nonexistent.nmea:"));
         std::fs::write(&path, b"garbage\n").unwrap();
-        assert!(err(&p).contains("nothing filtered"));
+        assert!(err(&p).contains("nothing usable"));
         let _ = std::fs::remove_file(&path);
     }
 }
