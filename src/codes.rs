@@ -34,10 +34,21 @@ pub enum Reason {
     /// Mode `N` (data not valid) on a sentence that would otherwise give a position or a
     /// velocity (RMC/GLL status `A`, VTG with a speed).
     ModeNotValid,
+    // truth (issue 12): lines of a truth file in RTKLIB .pos or CSV form (an NMEA truth has the
+    // reasons above).
+    /// A header or comment line of a truth file (`%` lines of a .pos, the CSV's header).
+    TruthHeader,
+    /// A truth line with fewer fields than its header's columns.
+    TruthBadColumns,
+    /// A truth line whose time does not parse (.pos `YYYY/MM/DD HH:MM:SS.S` or GPS week and
+    /// seconds; CSV ISO 8601).
+    TruthBadTime,
+    /// A truth line whose position does not parse or is out of range.
+    TruthBadPosition,
 }
 
 impl Reason {
-    pub const ALL: [Reason; 14] = [
+    pub const ALL: [Reason; 18] = [
         Reason::Overlong,
         Reason::NoSentence,
         Reason::BadChecksum,
@@ -52,6 +63,11 @@ impl Reason {
         Reason::ManualFix,
         Reason::SimulatedFix,
         Reason::ModeNotValid,
+        // truth
+        Reason::TruthHeader,
+        Reason::TruthBadColumns,
+        Reason::TruthBadTime,
+        Reason::TruthBadPosition,
     ];
 
     /// The stable code: the key of the `rejected` / `not_used` maps and a diagnostic's `reason`.
@@ -71,6 +87,10 @@ impl Reason {
             Reason::ManualFix => "manual_fix",
             Reason::SimulatedFix => "simulated_fix",
             Reason::ModeNotValid => "mode_not_valid",
+            Reason::TruthHeader => "truth_header",
+            Reason::TruthBadColumns => "truth_bad_columns",
+            Reason::TruthBadTime => "truth_bad_time",
+            Reason::TruthBadPosition => "truth_bad_position",
         }
     }
 
@@ -84,6 +104,9 @@ impl Reason {
                 | Reason::NonAscii
                 | Reason::BadAddress
                 | Reason::Malformed
+                | Reason::TruthBadColumns
+                | Reason::TruthBadTime
+                | Reason::TruthBadPosition
         )
     }
 
@@ -103,6 +126,10 @@ impl Reason {
             Reason::ManualFix => "position entered by hand, GGA quality 7 or mode M: not a fix",
             Reason::SimulatedFix => "simulated position, GGA quality 8 or mode S (simulator mode): not a fix",
             Reason::ModeNotValid => "mode N (data not valid) on a sentence that would otherwise give a position or a velocity: not used",
+            Reason::TruthHeader => "header or comment line of the truth file ('%' lines of a .pos, the CSV's header)",
+            Reason::TruthBadColumns => "truth line with fewer fields than the header's columns",
+            Reason::TruthBadTime => "truth line whose time does not parse (.pos: YYYY/MM/DD HH:MM:SS or GPS week and seconds; CSV: ISO 8601 UTC)",
+            Reason::TruthBadPosition => "truth line whose position (latitude, longitude, height or ECEF x, y, z) does not parse or is out of range",
         }
     }
 
@@ -140,10 +167,21 @@ pub enum Note {
     EmptyInput,
     /// A user reference (ellipsoidal height) against above-MSL heights.
     UserReferenceAgainstMsl,
+    // truth (issue 12): about the truth file and its alignment to the log.
+    /// The truth has no dates (NMEA without RMC/ZDA that passed): it takes the log's date.
+    TruthDateFromLog,
+    /// The log has no date: the truth is matched by time of day, its dates are not used.
+    TruthDateNotUsed,
+    /// The .pos times are GPS time: converted to UTC with the leap seconds of their date.
+    TruthGpstToUtc,
+    /// A truth epoch not after the previous one: left out.
+    TruthTimeBackwards,
+    /// A truth epoch without a height (RMC/GLL only): left out.
+    TruthNoHeight,
 }
 
 impl Note {
-    pub const ALL: [Note; 12] = [
+    pub const ALL: [Note; 17] = [
         Note::MissingChecksum,
         Note::ChecksumIgnored,
         Note::TimeBackwards,
@@ -156,6 +194,12 @@ impl Note {
         Note::GllSetAside,
         Note::EmptyInput,
         Note::UserReferenceAgainstMsl,
+        // truth
+        Note::TruthDateFromLog,
+        Note::TruthDateNotUsed,
+        Note::TruthGpstToUtc,
+        Note::TruthTimeBackwards,
+        Note::TruthNoHeight,
     ];
     /// The stable code: a diagnostic's `reason`.
     pub fn code(self) -> &'static str {
@@ -172,6 +216,11 @@ impl Note {
             Note::GllSetAside => "gll_set_aside",
             Note::EmptyInput => "empty_input",
             Note::UserReferenceAgainstMsl => "user_reference_against_msl",
+            Note::TruthDateFromLog => "truth_date_from_log",
+            Note::TruthDateNotUsed => "truth_date_not_used",
+            Note::TruthGpstToUtc => "truth_gpst_to_utc",
+            Note::TruthTimeBackwards => "truth_time_backwards",
+            Note::TruthNoHeight => "truth_no_height",
         }
     }
     pub fn message(self) -> &'static str {
@@ -188,6 +237,11 @@ impl Note {
             Note::GllSetAside => "GLL time stamps never match the GGA/RMC/GNS ones (a lattice of their own): GLL epochs set aside",
             Note::EmptyInput => "the input is empty: no line to read",
             Note::UserReferenceAgainstMsl => "the user reference's height is ellipsoidal but the log's heights are above mean sea level: the up errors include the geoid separation",
+            Note::TruthDateFromLog => "the truth has no dates (no RMC or ZDA that passed): its times of day take the log's date",
+            Note::TruthDateNotUsed => "the log has no date: the truth is matched by time of day, its dates are not used",
+            Note::TruthGpstToUtc => "the truth's times are GPS time: converted to UTC with the leap seconds of their date",
+            Note::TruthTimeBackwards => "truth epoch not after the previous one: left out",
+            Note::TruthNoHeight => "truth epoch without a height: left out (the errors need the truth in three dimensions)",
         }
     }
 }
@@ -375,12 +429,22 @@ pub enum WarningCode {
     /// The PSD fit's and the ML fit's selected models disagree beyond their errors: σ or τ_e
     /// differ by more than three combined standard errors.
     PsdMlDisagree,
+    // truth (issue 12): errors against a truth (`truth::align`).
+    /// The truth has no velocity of its own (no RMC that passed, e.g. RMC lines failing their
+    /// checksums): its velocity and heading come from differences of its positions.
+    TruthVelocityFromDifferences,
+    /// Log epochs without truth on both sides within two truth intervals: left out, not guessed.
+    TruthUnmatched,
+    /// No log epoch has truth: no errors against it.
+    TruthNoOverlap,
+    /// The log's heights and the truth's are of different kinds (ellipsoidal, above MSL).
+    TruthHeightKindDiffers,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 37] = [
+    pub const ALL: [WarningCode; 41] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -421,6 +485,11 @@ impl WarningCode {
         // mlwire
         WarningCode::BoundRefitFailed,
         WarningCode::PsdMlDisagree,
+        // truth
+        WarningCode::TruthVelocityFromDifferences,
+        WarningCode::TruthUnmatched,
+        WarningCode::TruthNoOverlap,
+        WarningCode::TruthHeightKindDiffers,
     ];
 }
 
@@ -576,10 +645,15 @@ mod tests {
                 // mlwire
                 WarningCode::BoundRefitFailed => 35,
                 WarningCode::PsdMlDisagree => 36,
+                // truth
+                WarningCode::TruthVelocityFromDifferences => 37,
+                WarningCode::TruthUnmatched => 38,
+                WarningCode::TruthNoOverlap => 39,
+                WarningCode::TruthHeightKindDiffers => 40,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 37] = [
+        const FROZEN: [&str; 41] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -620,6 +694,11 @@ mod tests {
             // mlwire
             "bound_refit_failed",
             "psd_ml_disagree",
+            // truth
+            "truth_velocity_from_differences",
+            "truth_unmatched",
+            "truth_no_overlap",
+            "truth_height_kind_differs",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()
@@ -642,9 +721,9 @@ mod tests {
     /// warning codes (the page and scripts match on them).
     #[test]
     fn reader_codes_are_frozen() {
-        let reasons: Vec<&str> = Reason::ALL[10..].iter().map(|r| r.code()).collect();
+        let reasons: Vec<&str> = Reason::ALL[10..14].iter().map(|r| r.code()).collect();
         assert_eq!(reasons, ["estimated_fix", "manual_fix", "simulated_fix", "mode_not_valid"]);
-        let notes: Vec<&str> = Note::ALL[6..].iter().map(|n| n.code()).collect();
+        let notes: Vec<&str> = Note::ALL[6..12].iter().map(|n| n.code()).collect();
         let want = ["speed_without_course", "height_above_msl", "height_kind_dropped", "gll_set_aside", "empty_input", "user_reference_against_msl"];
         assert_eq!(notes, want);
         let kinds = [
@@ -662,6 +741,11 @@ mod tests {
         let codes: Vec<String> = kinds.iter().map(|k| serde_json::to_value(k).unwrap().as_str().unwrap().to_owned()).collect();
         let want = ["gps", "dgps", "pps", "rtk_fixed", "rtk_float", "other", "estimated", "manual", "simulator", "not_valid"];
         assert_eq!(codes, want);
+        // truth (issue 12)
+        let reasons: Vec<&str> = Reason::ALL[14..].iter().map(|r| r.code()).collect();
+        assert_eq!(reasons, ["truth_header", "truth_bad_columns", "truth_bad_time", "truth_bad_position"]);
+        let notes: Vec<&str> = Note::ALL[12..].iter().map(|n| n.code()).collect();
+        assert_eq!(notes, ["truth_date_from_log", "truth_date_not_used", "truth_gpst_to_utc", "truth_time_backwards", "truth_no_height"]);
         // Every index is its position (the reader's tallies are indexed by it).
         assert!(Reason::ALL.iter().enumerate().all(|(i, r)| r.index() == i));
         assert!(Note::ALL.iter().enumerate().all(|(i, n)| *n as usize == i));

@@ -122,12 +122,12 @@ pub struct Tally {
 }
 
 impl Tally {
-    fn add(&mut self, line: u64, text: &[u8]) {
+    pub(crate) fn add(&mut self, line: u64, text: &[u8]) {
         self.add_with(line, || example_text(text));
     }
 
     /// Counts one more; `text` makes the example's text, only while examples are still kept.
-    fn add_with(&mut self, line: u64, text: impl FnOnce() -> String) {
+    pub(crate) fn add_with(&mut self, line: u64, text: impl FnOnce() -> String) {
         self.count += 1;
         if self.examples.len() < EXAMPLES {
             self.examples.push(Example { line, text: text() });

@@ -97,10 +97,10 @@ impl EpochTable {
         }
     }
 
-    /// CSV with a header row; numbers in Rust's shortest round-trip form, empty when missing.
+    /// CSV with a header row (the columns' names); numbers in Rust's shortest round-trip form, empty when missing.
     pub fn to_csv(&self) -> String {
         let mut o = String::with_capacity(self.rows() * 200);
-        o += &COLUMNS.join(",");
+        o += &self.columns.iter().map(|c| c.0).collect::<Vec<_>>().join(",");
         o.push('\n');
         for r in 0..self.rows() {
             for (i, (_, c)) in self.columns.iter().enumerate() {

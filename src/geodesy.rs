@@ -79,7 +79,11 @@ impl LocalFrame {
 
     /// North, east, up (m) of an ECEF point.
     pub fn neu_of_ecef(&self, x: Ecef) -> [f64; 3] {
-        let d = [x[0] - self.origin_ecef[0], x[1] - self.origin_ecef[1], x[2] - self.origin_ecef[2]];
+        self.neu_of_delta([x[0] - self.origin_ecef[0], x[1] - self.origin_ecef[1], x[2] - self.origin_ecef[2]])
+    }
+
+    /// An ECEF difference (a displacement or a velocity) rotated into North, East, Up.
+    pub fn neu_of_delta(&self, d: [f64; 3]) -> [f64; 3] {
         let r = &self.rot;
         [
             r[0][0] * d[0] + r[0][1] * d[1] + r[0][2] * d[2],

@@ -27,6 +27,7 @@ pub mod psd;
 pub mod quality;
 pub mod series;
 pub mod sim;
+pub mod truth;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

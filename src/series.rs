@@ -9,11 +9,9 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::{calendar, quality};
-use crate::codes::{FixKind, Note};
-use crate::epochs::{Example, HeightKind, Log, Window};
+use crate::codes::{FixKind, Note, Reason};
+use crate::epochs::{Example, HeightKind, Log, Tally, Window};
 use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
-#[cfg(test)]
-use crate::codes::Reason;
 
 /// How the reference point was chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -25,6 +23,9 @@ pub enum ReferenceKind {
     MeanHorizontal,
     /// Given by the user.
     User,
+    /// The errors are against a truth (`truth::summarize`); the point is the mean of the
+    /// truth's positions at the matched epochs.
+    Truth,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -264,8 +265,20 @@ pub struct Summary {
     pub quality: quality::QualityStats,
     /// The GST σ held against the errors; `None` when the log has no GST.
     pub receiver_accuracy: Option<quality::ReceiverAccuracy>,
-    /// About the whole log: `receiver_moving`, `position_held` (from `receiver`).
+    /// About the whole log: `receiver_moving`, `position_held` (from `receiver`), and against a
+    /// truth its `truth_*` warnings.
     pub warnings: Vec<crate::codes::Warning>,
+    /// The truth the errors are against (`truth::summarize`); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth: Option<Box<crate::truth::TruthSummary>>,
+}
+
+/// The diagnostics of what a reading did not use, by reason, then its notes.
+pub fn diagnostics(reasons: &[(Reason, Tally)], notes: &[(Note, Tally)]) -> Vec<Diagnostic> {
+    let kind = |r: Reason| if r.is_rejection() { DiagnosticKind::Rejected } else { DiagnosticKind::NotUsed };
+    let reasons = reasons.iter().map(|(r, t)| Diagnostic { reason: r.code(), kind: kind(*r), count: t.count, message: r.message(), examples: t.examples.clone() });
+    let notes = notes.iter().map(|(n, t)| Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: t.count, message: n.message(), examples: t.examples.clone() });
+    reasons.chain(notes).collect()
 }
 
 /// Builds the summary and the series of a log.
@@ -273,21 +286,16 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
     let (reference, series) = neu_series(log, user);
     let mut rejected = BTreeMap::new();
     let mut not_used = BTreeMap::new();
-    let mut diagnostics = Vec::new();
     let mut lost = 0;
     for (r, tally) in &log.reasons {
         lost += tally.count;
-        let kind = if r.is_rejection() { DiagnosticKind::Rejected } else { DiagnosticKind::NotUsed };
         if r.is_rejection() {
             rejected.insert(r.code(), tally.count);
         } else {
             not_used.insert(r.code(), tally.count);
         }
-        diagnostics.push(Diagnostic { reason: r.code(), kind, count: tally.count, message: r.message(), examples: tally.examples.clone() });
     }
-    for (n, tally) in &log.notes {
-        diagnostics.push(Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: tally.count, message: n.message(), examples: tally.examples.clone() });
-    }
+    let mut diagnostics = diagnostics(&log.reasons, &log.notes);
     if user.is_some() && log.height_kind == Some(HeightKind::AboveMsl) {
         let n = Note::UserReferenceAgainstMsl;
         diagnostics.push(Diagnostic { reason: n.code(), kind: DiagnosticKind::Note, count: 1, message: n.message(), examples: Vec::new() });
@@ -326,6 +334,7 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
         quality: quality::quality_stats(log),
         receiver_accuracy: quality::receiver_accuracy(log, &series),
         warnings: vec![],
+        truth: None,
     };
     let summary = Summary { warnings: summary.receiver.warnings(), ..summary };
     (summary, series)

@@ -264,6 +264,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let mut o = FilterLogOptions::default();
     let mut file: Option<OsString> = None;
     let mut format = Format::Text;
+    let mut t = crate::truth::TruthArgs::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         let name = match &arg {
             lexopt::Arg::Value(v) if file.is_none() => {
@@ -276,6 +277,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
         let flag = format!("--{name}");
         let axis = |suffix: &str| ["north", "east", "up"].iter().position(|a| *a == suffix);
         match name.as_str() {
+            n if t.take(n, &mut p)? => {}
             "json" => format = Format::Json,
             "csv" => format = Format::Csv,
             "q" => o.q = number(&flag, &value(&mut p, &flag)?)?,
@@ -311,14 +313,9 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let file = file.ok_or("filter: FILE missing (use - for stdin)")?;
     o.validate()?;
     let fname = file.to_string_lossy().into_owned();
-    let bytes = if file == "-" {
-        let mut b = Vec::new();
-        std::io::stdin().read_to_end(&mut b).map(|_| b)
-    } else {
-        std::fs::read(&file)
-    }
-    .map_err(|e| format!("{fname}: {e}"))?;
-    let f = log::filter_log(&bytes, &o);
+    let lo = gpsnoise::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to };
+    let l = crate::truth::load(&file, &lo, &t)?;
+    let f = log::filter_series(l.summary, &l.series, &o);
     crate::warn_receiver(&f.summary);
     let mut w = BufWriter::new(out);
     let written = match format {

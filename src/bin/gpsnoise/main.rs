@@ -13,6 +13,7 @@ use gpsnoise::{calendar, epochs, sim, LogOptions};
 
 mod kf;
 mod spectra;
+mod truth;
 
 const USAGE: &str = "\
 gpsnoise — GPS receiver error analysis (GPS Noise Lab)
@@ -25,6 +26,13 @@ USAGE:
       Every command that reads a log takes --ignore-checksums, --include-estimated (take
       dead-reckoning positions, GGA quality 6 / mode E, as fixes) and --from / --to T (a time
       window: T seconds from the first fixed epoch, or ISO 8601 UTC YYYY-MM-DDTHH:MM:SS[.f]Z).
+      Every command that reads a log also takes --truth FILE: the errors are then against a
+      ground truth (NMEA GGA/RMC, an RTKLIB .pos or a CSV t_utc,lat_deg,lon_deg,height_m; told
+      apart by content), matched by UTC time, interpolated within two truth intervals, in the
+      truth's local North/East/Up, with a constant lever arm (along/cross-track) and time offset
+      estimated and removed (--keep-offsets keeps them); --truth-ignore-checksums accepts truth
+      sentences with wrong checksums. series then leaves out unmatched epochs and adds
+      truth_bound_m, the interpolation's error bound.
   gpsnoise simulate [--hours H] [--rate HZ] [--gga-rate HZ] [--seed S] [--start YYYY-MM-DDTHH:MM:SS]
                    [--north|--east|--up SIGMA_M,BETA_PER_S[,WHITE_M] | gm2:A,B,ZETA,OMEGA_N[,WHITE_M]]
                    [--gst SCALE] > FILE.nmea
@@ -171,7 +179,7 @@ pub(crate) fn time_bound(flag: &str, v: &str) -> Result<epochs::TimeBound, Strin
     epochs::TimeBound::parse(v).map_err(|e| format!("{flag} {e}"))
 }
 
-pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) -> Result<(), String> {
+pub(crate) fn read_input(path: &std::ffi::OsStr, mut feed: impl FnMut(&[u8])) -> Result<(), String> {
     let mut f: Box<dyn Read> = if path == "-" {
         Box::new(std::io::stdin().lock())
     } else {
@@ -181,7 +189,7 @@ pub(crate) fn read_input(path: &std::ffi::OsStr, reader: &mut epochs::Reader) ->
     loop {
         match f.read(&mut buf) {
             Ok(0) => return Ok(()),
-            Ok(n) => reader.feed(&buf[..n]),
+            Ok(n) => feed(&buf[..n]),
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
             Err(e) => return Err(format!("{}: {e}", path.to_string_lossy())),
         }
@@ -202,8 +210,13 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     let mut file = None;
     let mut json = false;
     let mut opts = LogOptions::default();
+    let mut t = truth::TruthArgs::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
+            Long(n) if truth::FLAGS.contains(&n) => {
+                let n = n.to_owned();
+                t.take(&n, &mut p)?;
+            }
             Long("json") => json = true,
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
             Long("ignore-checksums") => opts.ignore_checksums = true,
@@ -215,10 +228,7 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         }
     }
     let file = file.ok_or("summary: FILE missing (use - for stdin)")?;
-    let mut reader = epochs::Reader::new(opts.read_options());
-    read_input(&file, &mut reader)?;
-    let log = reader.finish();
-    let (s, _) = series::summarize(&log, opts.reference);
+    let s = truth::load(&file, &opts, &t)?.summary;
     warn_receiver(&s);
     let mut out = std::io::stdout().lock();
     let written = if json {
@@ -252,8 +262,13 @@ fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let (mut file, mut json) = (None, false);
     let mut opts = LogOptions::default();
+    let mut t = truth::TruthArgs::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
+            Long(n) if truth::FLAGS.contains(&n) => {
+                let n = n.to_owned();
+                t.take(&n, &mut p)?;
+            }
             Long("json") => json = true,
             Long("csv") => json = false,
             Long("reference") => opts.reference = Some(parse_reference(&value(&mut p)?)?),
@@ -263,12 +278,12 @@ fn series_cmd(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
         }
     }
     let file = file.ok_or("series: FILE missing (use - for stdin)")?;
-    let mut reader = epochs::Reader::new(opts.read_options());
-    read_input(&file, &mut reader)?;
-    let log = reader.finish();
-    let (s, ser) = series::summarize(&log, opts.reference);
-    warn_receiver(&s);
-    let table = gpsnoise::export::epoch_table(&log, &ser);
+    let l = truth::load(&file, &opts, &t)?;
+    warn_receiver(&l.summary);
+    let mut table = gpsnoise::export::epoch_table(l.rows_log(), &l.series);
+    if let Some(a) = &l.aligned {
+        table.columns.push(("truth_bound_m", gpsnoise::export::Column::Number(a.bound_m.clone())));
+    }
     let mut out = std::io::stdout().lock();
     if json {
         serde_json::to_writer(&mut out, &table).map_err(|e| e.to_string())?;
@@ -329,6 +344,7 @@ fn text(s: &Summary) -> String {
             series::ReferenceKind::Mean => "mean of the fixed positions",
             series::ReferenceKind::MeanHorizontal => "mean of the fixed positions (no heights: h = 0)",
             series::ReferenceKind::User => "given",
+            series::ReferenceKind::Truth => "mean of the truth at the matched epochs: the errors are against the truth",
         };
         let height = match r.height_kind {
             Some(gpsnoise::epochs::HeightKind::AboveMsl) => " above MSL",
@@ -336,6 +352,9 @@ fn text(s: &Summary) -> String {
             None => "",
         };
         let _ = writeln!(o, "reference        {:.9}°, {:.9}°, {:.3} m{height} ({kind})", r.lat_deg, r.lon_deg, r.height_m);
+    }
+    if let Some(t) = &s.truth {
+        truth::text(&mut o, t);
     }
     if let Some(p) = &s.position {
         let _ = writeln!(o, "position error   mean (m)   std (m)    RMS (m)");

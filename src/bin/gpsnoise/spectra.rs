@@ -5,13 +5,15 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use gpsnoise::series::{self, Axis};
-use gpsnoise::{allan, epochs, grid, plan, psd, LogOptions};
+use gpsnoise::{allan, grid, plan, psd};
 
-use super::{parse_f64, read_input, value};
+use super::truth::{self, LogArgs};
+
+use super::{parse_f64, value};
 
 /// Where the series comes from: an NMEA log's axis, or a one-column CSV.
 enum Source {
-    Log { file: OsString, axis: Axis, opts: LogOptions },
+    Log { file: OsString, axis: Axis, opts: LogArgs },
     Csv { file: OsString, dt_s: Option<f64> },
 }
 
@@ -61,15 +63,13 @@ fn load(src: Source) -> Result<Input, String> {
             Ok(Input { x, dt_s, what: file.to_string_lossy().into_owned(), unit: "x" })
         }
         Source::Log { file, axis, opts } => {
-            let mut reader = epochs::Reader::new(opts.read_options());
-            read_input(&file, &mut reader)?;
-            let log = reader.finish();
-            let (s, ser) = series::summarize(&log, opts.reference);
+            let truth::Loaded { summary: s, series: ser, .. } = truth::load(&file, &opts.log, &opts.truth)?;
             if !series::usable(&s) {
                 return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
             }
             let grid::AxisGrid { values: x, dt_s, off_grid: off } = grid::axis_on_grid(&s, &ser, axis).map_err(|e| format!("{}: {e}", file.to_string_lossy()))?;
-            let mut what = format!("{} {} error", file.to_string_lossy(), axis.name());
+            let against = if opts.truth.file.is_some() { " against the truth" } else { "" };
+            let mut what = format!("{} {} error{against}", file.to_string_lossy(), axis.name());
             if off > 0 {
                 what.push_str(&format!(" ({off} epochs off the {dt_s} s grid left out)"));
             }
@@ -102,7 +102,7 @@ fn unexpected(a: Arg) -> String {
 }
 
 /// Parses the options common to psd/allan: FILE, --axis, --series, --dt, reading options.
-fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogOptions) -> Result<bool, String> {
+fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogArgs) -> Result<bool, String> {
     match arg {
         Arg::Long(s) if s == "axis" => {
             let v = value(p)?;
@@ -113,11 +113,12 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
             *file = Some(p.value().map_err(|e| e.to_string())?);
         }
         Arg::Long(s) if s == "dt" => *dt = Some(parse_f64("--dt", &value(p)?)?),
-        Arg::Long(s) if s == "ignore-checksums" => opts.ignore_checksums = true,
-        Arg::Long(s) if s == "include-estimated" => opts.include_estimated = true,
-        Arg::Long(s) if s == "from" => opts.from = Some(super::time_bound("--from", &value(p)?)?),
-        Arg::Long(s) if s == "to" => opts.to = Some(super::time_bound("--to", &value(p)?)?),
-        Arg::Long(s) if s == "reference" => opts.reference = Some(super::parse_reference(&value(p)?)?),
+        Arg::Long(s) if opts.truth.take(s, p)? => {}
+        Arg::Long(s) if s == "ignore-checksums" => opts.log.ignore_checksums = true,
+        Arg::Long(s) if s == "include-estimated" => opts.log.include_estimated = true,
+        Arg::Long(s) if s == "from" => opts.log.from = Some(super::time_bound("--from", &value(p)?)?),
+        Arg::Long(s) if s == "to" => opts.log.to = Some(super::time_bound("--to", &value(p)?)?),
+        Arg::Long(s) if s == "reference" => opts.log.reference = Some(super::parse_reference(&value(p)?)?),
         Arg::Value(v) if file.is_none() => *file = Some(v.clone()),
         _ => return Ok(false),
     }
@@ -163,7 +164,7 @@ fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Re
 
 pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
     let mut o = psd::PsdOptions::default();
     let (mut json, mut csv_out) = (false, false);
     while let Some(arg) = next(&mut p)? {
@@ -227,7 +228,7 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
 
 pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
     let mut o = allan::AllanOptions::default();
     let (mut json, mut with_acf, mut max_lag) = (false, false, None);
     while let Some(arg) = next(&mut p)? {
@@ -303,7 +304,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = plan::PlanOptions::default();
     let (mut json, mut figure, mut mc_runs, mut seed, mut sigma) = (false, false, None, 1u64, 1.0);
-    let (mut file, mut axis, mut opts) = (None::<OsString>, Axis::North, LogOptions::default());
+    let (mut file, mut axis, mut opts) = (None::<OsString>, Axis::North, LogArgs::default());
     let num = |p: &mut lexopt::Parser, name: &str| -> Result<Option<f64>, String> { Ok(Some(parse_f64(name, &value(p)?)?)) };
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
@@ -335,7 +336,11 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
                 let v = value(&mut p)?;
                 axis = Axis::parse(&v).filter(|a| a.unit() == "m").ok_or_else(|| format!("--axis wants north|east|up, got {v:?}"))?;
             }
-            Long("ignore-checksums") => opts.ignore_checksums = true,
+            Long(n) if truth::FLAGS.contains(&n) => {
+                let n = n.to_owned();
+                opts.truth.take(&n, &mut p)?;
+            }
+            Long("ignore-checksums") => opts.log.ignore_checksums = true,
             Value(v) if file.is_none() => file = Some(v),
             _ => return Err(arg.unexpected().to_string()),
         }
@@ -511,7 +516,7 @@ fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Op
 
 pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
     let mut po = psd::PsdOptions::default();
     let mut fo = gpsnoise::fit::FitOptions::default();
     let (mut json, mut ml, mut psd_text) = (false, true, true);
@@ -559,10 +564,11 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
 pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = gpsnoise::analyze::AnalyzeOptions::default();
-    let (mut file, mut json) = (None, false);
+    let (mut file, mut json, mut t) = (None, false, truth::TruthArgs::default());
     while let Some(arg) = next(&mut p)? {
         match &arg {
             Arg::Value(v) if file.is_none() => file = Some(v.clone()),
+            Arg::Long(n) if t.take(n, &mut p)? => {}
             Arg::Long(n) if n == "json" => json = true,
             Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
             Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
@@ -577,10 +583,7 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
     }
     let file = file.ok_or("analyze: FILE missing (use - for stdin)")?;
-    let mut reader = epochs::Reader::new(o.log_options().read_options());
-    read_input(&file, &mut reader)?;
-    let log = reader.finish();
-    let (s, ser) = series::summarize(&log, o.reference);
+    let truth::Loaded { summary: s, series: ser, .. } = truth::load(&file, &o.log_options(), &t)?;
     let usable = series::usable(&s);
     crate::warn_receiver(&s);
     let a = gpsnoise::analyze::analyze_series(s, &ser, &o);
