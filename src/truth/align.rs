@@ -10,11 +10,14 @@
 //!   most two truth intervals (the median step) apart: cubic (Lagrange through four
 //!   neighbours, when the steps on both sides are within that limit too), else linear. A log
 //!   epoch outside the truth or in a longer truth gap is *unmatched*: counted, never guessed.
-//! - **Bound.** Linear interpolation between two points of a curve with second derivative a
-//!   errs by s(1 − s)·h²·|a|/2 at the fraction s of a step h; a is estimated from the truth's
-//!   second differences at both ends of the step (the larger), so the bound is 0 at a matched
-//!   epoch. The cubic's error is below the linear's where a varies slowly against the step, so
-//!   the same bound is stated for it (conservative).
+//! - **Bound.** Linear interpolation between two points of a curve whose second derivative is
+//!   at most A errs by at most s(1 − s)·h²·A/2 at the fraction s of a step h. A is estimated
+//!   from the truth's second differences at both ends of the step (the larger) times
+//!   [`BOUND_MARGIN`]: a second difference is an average of the second derivative over two
+//!   steps, which the maximum exceeds (on a circle turning by θ per step, by 1/cos²(θ/4) − 1,
+//!   6.5 % at θ = 1 rad). The bound is 0 at a matched epoch. The cubic's error is below the
+//!   linear's where the second derivative varies slowly against the step, so the same bound
+//!   is stated for it (conservative).
 //! - **Errors.** Log ECEF − truth ECEF, rotated into the local North/East/Up at the truth's
 //!   position at that epoch (an epoch without height takes the truth's, with `up_m` NaN).
 //!   Velocity errors are against the truth's velocity: its own (RMC speed and course, `rmc`,
@@ -42,6 +45,9 @@ use crate::geodesy::{self, Ecef, Geodetic, LocalFrame};
 use crate::series::{self, Diagnostic, Series};
 
 use super::{tally, TimeSystem, Truth, TruthFormat, TruthOptions};
+
+/// The factor on the second differences' acceleration in the interpolation bound (module docs).
+pub const BOUND_MARGIN: f64 = 1.25;
 
 /// The fewest RTK-fixed epochs above the speed on which the offsets are estimated alone.
 pub const MIN_OFFSET_EPOCHS: usize = 10;
@@ -269,7 +275,7 @@ impl Track<'_> {
             lerp3(self.x(i), self.x(i + 1))
         };
         let a = [self.accel(i), self.accel(i + 1)].into_iter().flatten().reduce(f64::max);
-        let bound_m = a.map_or(f64::NAN, |a| s * (1.0 - s) * h * h * a / 2.0);
+        let bound_m = a.map_or(f64::NAN, |a| s * (1.0 - s) * h * h * BOUND_MARGIN * a / 2.0);
         let (na, nb) = (self.vel_ne(i), self.vel_ne(i + 1));
         Some(AtEpoch {
             ecef,
@@ -443,9 +449,10 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
         (truth.epochs.len() >= 2).then_some(TruthVelocity::Differences)
     };
     if velocity == Some(TruthVelocity::Differences) {
-        let bad = truth.count(crate::codes::Reason::BadChecksum);
-        let why = if bad > 0 && truth.format == TruthFormat::Nmea {
-            format!("{bad} lines of the truth failed their checksums (its RMC among them?), so the truth has no velocity of its own; --truth-ignore-checksums accepts them")
+        let bad = truth.reasons.iter().find(|(r, _)| *r == crate::codes::Reason::BadChecksum).map(|(_, t)| t);
+        let why = if let Some(bad) = bad.filter(|_| truth.format == TruthFormat::Nmea) {
+            let rmc = bad.examples.iter().find(|e| e.text.contains("RMC,")).map_or(String::new(), |e| format!(", RMC among them (line {})", e.line));
+            format!("{} lines of the truth failed their checksums{rmc}, so the truth has no velocity of its own (--truth-ignore-checksums accepts them)", bad.count)
         } else {
             "the truth has no velocity of its own (no RMC)".to_owned()
         };

@@ -365,7 +365,11 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
             opt(a.rms.naive_m, 3)
         )?;
     }
-    writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
+    if s.truth.is_some() {
+        writeln!(w, "(raw … naive: RMS of the errors against the truth, filtered as the error series)")?;
+    } else {
+        writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
+    }
     for name in ["north", "east", "up"] {
         if let Some(a) = f.axes.get(name) {
             for m in &a.warnings {

@@ -64,6 +64,9 @@ fn load(src: Source) -> Result<Input, String> {
         }
         Source::Log { file, axis, opts } => {
             let truth::Loaded { summary: s, series: ser, .. } = truth::load(&file, &opts.log, &opts.truth)?;
+            if opts.truth.file.is_some() {
+                super::warn_receiver(&s);
+            }
             if !series::usable(&s) {
                 return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
             }

@@ -76,28 +76,38 @@ pub fn load(file: &OsStr, opts: &LogOptions, t: &TruthArgs) -> Result<Loaded, St
     Ok(Loaded { log, summary, series, aligned: Some(aligned) })
 }
 
+/// The JSON code of an enum value.
+fn code(v: impl serde::Serialize) -> String {
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default()
+}
+
 /// The summary text's lines about the truth.
 pub fn text(o: &mut String, t: &truth::TruthSummary) {
     use std::fmt::Write as _;
     let opt = |v: Option<f64>, d: usize| v.map_or("–".into(), |x| format!("{x:.d$}"));
     let _ = writeln!(
         o,
-        "truth            {} ({}, {} epochs, {} Hz, {} … {}); matched {}, unmatched {} ({:?}: {} matched, {} linear, {} cubic)",
+        "truth            {} ({}, {} epochs, {} Hz, {} … {}); matched {}, unmatched {} ({}: {} matched, {} linear, {} cubic)",
         t.file,
-        serde_json::to_value(t.format).unwrap_or_default().as_str().unwrap_or(""),
+        code(t.format),
         t.epochs,
         opt(t.rate_hz, 3),
         t.start_utc.as_deref().unwrap_or("–"),
         t.end_utc.as_deref().unwrap_or("–"),
         t.matched,
         t.unmatched,
-        t.interpolation,
+        code(t.interpolation),
         t.interpolated.matched,
         t.interpolated.linear,
         t.interpolated.cubic
     );
     for d in &t.diagnostics {
-        let _ = writeln!(o, "  truth {:<9}{:>6}  {}: {}", format!("{:?}", d.kind).to_lowercase(), d.count, d.reason, d.message);
+        let kind = match d.kind {
+            series::DiagnosticKind::Rejected => "rejected",
+            series::DiagnosticKind::NotUsed => "not used",
+            series::DiagnosticKind::Note => "note",
+        };
+        let _ = writeln!(o, "  truth {kind:<9}{:>6}  {}: {}", d.count, d.reason, d.message);
     }
     let b = &t.interpolation_bound_m;
     let _ = writeln!(o, "  interpolation bound median {} m, max {} m; longest truth step {} s", opt(b.median, 4), opt(b.max, 4), opt(t.max_gap_s, 3));
@@ -117,6 +127,6 @@ pub fn text(o: &mut String, t: &truth::TruthSummary) {
         if f.rtk_fixed_only { " (RTK-fixed)" } else { "" }
     );
     for (k, e) in &t.fix_kinds {
-        let _ = writeln!(o, "  {:<14} {:>5} epochs, CEP50 {:.3} m, CEP95 {:.3} m", serde_json::to_value(k).unwrap_or_default().as_str().unwrap_or(""), e.n, e.cep50_m, e.cep95_m);
+        let _ = writeln!(o, "  {:<14} {:>5} epochs, CEP50 {:.3} m, CEP95 {:.3} m", code(k), e.n, e.cep50_m, e.cep95_m);
     }
 }
