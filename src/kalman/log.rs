@@ -181,6 +181,13 @@ pub struct FilterLogOptions {
     pub naive: bool,
 }
 
+impl FilterLogOptions {
+    /// The options of reading the log.
+    pub fn log_options(&self) -> crate::LogOptions {
+        crate::LogOptions { reference: self.reference, ignore_checksums: self.ignore_checksums, include_estimated: self.include_estimated, from: self.from, to: self.to }
+    }
+}
+
 impl Default for FilterLogOptions {
     fn default() -> Self {
         FilterLogOptions {
@@ -511,8 +518,7 @@ fn flagged_gm2(m: &AxisModel, record_s: f64) -> Option<String> {
 
 /// Reads, identifies (where the options give no model) and filters every axis of a log.
 pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
-    let lo = crate::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to };
-    let (summary, series) = crate::summarize_bytes(bytes, &lo);
+    let (summary, series) = crate::summarize_bytes(bytes, &o.log_options());
     filter_series(summary, &series, o)
 }
 

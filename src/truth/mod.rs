@@ -302,6 +302,30 @@ pub fn summarize(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> (Sum
     (summary, series, a)
 }
 
+/// A truth ready to be aligned: what was read, the name it is reported by and its options.
+#[derive(Clone, Debug)]
+pub struct TruthInput {
+    pub truth: Truth,
+    pub file: String,
+    pub opts: TruthOptions,
+}
+
+/// The summary and series of a log: about its reference (`reference`, or the mean), or with a
+/// truth against it (then `reference` must be `None`: the errors are about the truth).
+pub fn summarize_log(log: &Log, reference: Option<Geodetic>, truth: Option<&TruthInput>) -> Result<(Summary, Series, Option<Aligned>), &'static str> {
+    match truth {
+        None => {
+            let (s, ser) = series::summarize(log, reference);
+            Ok((s, ser, None))
+        }
+        Some(_) if reference.is_some() => Err("a reference and a truth exclude each other: against a truth the errors are about it"),
+        Some(t) => {
+            let (s, ser, a) = summarize(log, &t.truth, &t.file, &t.opts);
+            Ok((s, ser, Some(a)))
+        }
+    }
+}
+
 /// Fix kinds of the truth's epochs.
 pub fn fix_kinds(t: &Truth) -> BTreeMap<FixKind, u64> {
     let mut m = BTreeMap::new();

@@ -205,8 +205,13 @@ pub fn paper_sim(#[wasm_bindgen(unchecked_optional_param_type = "PaperSimOptions
 #[wasm_bindgen(js_name = filterLogCsv)]
 pub fn filter_log_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<String, JsError> {
     let o: log::FilterLogOptions = options(options_js)?;
+    filter_csv(&log::filter_log(bytes, &o))
+}
+
+/// `gpsnoise filter --csv` of a filtered log.
+pub(crate) fn filter_csv(f: &log::FilterLog) -> Result<String, JsError> {
     let mut out = Vec::new();
-    log::filter_log(bytes, &o).write_csv(&mut out).map_err(|e| JsError::new(&e.to_string()))?;
+    f.write_csv(&mut out).map_err(|e| JsError::new(&e.to_string()))?;
     String::from_utf8(out).map_err(|e| JsError::new(&e.to_string()))
 }
 
@@ -215,7 +220,11 @@ pub fn filter_log_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type
 #[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]
 pub fn filter_log(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: log::FilterLogOptions = options(options_js)?;
-    let mut f = log::filter_log(bytes, &o);
+    filter_js(log::filter_log(bytes, &o))
+}
+
+/// The object of `filterLog`: the JSON of `gpsnoise filter --json`, its columns Float64Arrays.
+pub(crate) fn filter_js(mut f: log::FilterLog) -> Result<JsValue, JsError> {
     // Take the columns out so that serde does not make them into JS arrays first.
     let mut cols: Vec<(&'static str, Vec<(&'static str, Vec<f64>)>)> = Vec::new();
     for (name, a) in f.axes.iter_mut() {

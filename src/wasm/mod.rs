@@ -12,10 +12,12 @@ use crate::{epochs, series, sim, LogOptions};
 mod identify;
 mod kalman;
 mod spectra;
+mod truth;
 
 pub use identify::*;
 pub use kalman::*;
 pub use spectra::*;
+pub use truth::*;
 
 pub(crate) fn to_js<T: serde::Serialize>(v: &T) -> Result<JsValue, JsError> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
@@ -78,7 +80,7 @@ export interface Summary {
   gaps: { count: number; longest_s: number | null };
   window: { from_s: number | null; to_s: number | null; from_utc: string | null; to_utc: string | null;
     epochs_before: number; epochs_after: number; fixed_epochs_cut: number } | null;
-  reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user";
+  reference: { lat_deg: number; lon_deg: number; height_m: number; kind: "mean" | "mean_horizontal" | "user" | "truth";
     height_kind: "ellipsoidal" | "above_msl" | null } | null;
   position: { north: AxisStats; east: AxisStats; up: AxisStats | null; cep50_m: number; cep95_m: number; drms2_m: number; vertical95_m: number | null } | null;
   velocity: { north: VelStats | null; east: VelStats | null; up: VelStats | null; speed: VelStats | null };
@@ -88,6 +90,8 @@ export interface Summary {
   quality: Record<"satellites_used" | "hdop" | "vdop" | "pdop" | "cn0_mean_dbhz", Distribution | null>;
   receiver_accuracy: Record<"north" | "east" | "up", AxisAccuracy | null> | null;
   warnings: Warning[];
+  /** Against a truth only (issue 12). */
+  truth?: TruthSummary;
 }
 export interface Distribution { min: number; median: number; p95: number; max: number; n: number }
 /** The receiver's GST σ against the errors; `interval`: 95 % Wilson intervals on n_eff. */
@@ -168,11 +172,13 @@ fn epochs_js(t: &crate::export::EpochTable) -> Object {
 
 /// A log read in chunks (for progress on large files): `feed` any number of times, then
 /// `finish` once, which returns `{summary, series, epochs}` (`epochs`: the columns of
-/// `gpsnoise series`).
+/// `gpsnoise series`; against a truth given by `setTruth`, the matched epochs' errors and
+/// `truth_bound_m`, as `gpsnoise series --truth FILE`).
 #[wasm_bindgen]
 pub struct LogReader {
     reader: Option<epochs::Reader>,
     opts: LogOptions,
+    truth: Option<crate::truth::TruthInput>,
 }
 
 #[wasm_bindgen]
@@ -180,7 +186,13 @@ impl LogReader {
     #[wasm_bindgen(constructor)]
     pub fn new(#[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<LogReader, JsError> {
         let opts: LogOptions = options(options_js)?;
-        Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts })
+        Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts, truth: None })
+    }
+
+    /// The truth the errors are against (before `finish`; the truth is copied).
+    #[wasm_bindgen(js_name = setTruth)]
+    pub fn set_truth(&mut self, truth: &Truth) {
+        self.truth = Some(truth.input.clone());
     }
 
     pub fn feed(&mut self, chunk: &[u8]) -> Result<(), JsError> {
@@ -192,11 +204,15 @@ impl LogReader {
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let log = reader.finish();
-        let (summary, s) = series::summarize(&log, self.opts.reference);
+        let (summary, s, aligned) = crate::truth::summarize_log(&log, self.opts.reference, self.truth.as_ref()).map_err(JsError::new)?;
+        let mut table = crate::export::epoch_table(aligned.as_ref().map_or(&log, |a| &a.log), &s);
+        if let Some(a) = &aligned {
+            table.columns.push(("truth_bound_m", crate::export::Column::Number(a.bound_m.clone())));
+        }
         let o = Object::new();
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());
-        set(&o, "epochs", &epochs_js(&crate::export::epoch_table(&log, &s)).into());
+        set(&o, "epochs", &epochs_js(&table).into());
         Ok(o.into())
     }
 }

@@ -313,8 +313,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let file = file.ok_or("filter: FILE missing (use - for stdin)")?;
     o.validate()?;
     let fname = file.to_string_lossy().into_owned();
-    let lo = gpsnoise::LogOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to };
-    let l = crate::truth::load(&file, &lo, &t)?;
+    let l = crate::truth::load(&file, &o.log_options(), &t)?;
     let f = log::filter_series(l.summary, &l.series, &o);
     crate::warn_receiver(&f.summary);
     let mut w = BufWriter::new(out);

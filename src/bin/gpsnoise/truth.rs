@@ -6,7 +6,7 @@ use std::ffi::{OsStr, OsString};
 
 use gpsnoise::epochs::{self, Log};
 use gpsnoise::series::{self, Series, Summary};
-use gpsnoise::truth::{self, Aligned, TruthOptions, TruthReader};
+use gpsnoise::truth::{self, Aligned, TruthInput, TruthOptions, TruthReader};
 use gpsnoise::LogOptions;
 
 use super::{read_input, value};
@@ -61,19 +61,17 @@ pub fn load(file: &OsStr, opts: &LogOptions, t: &TruthArgs) -> Result<Loaded, St
     let mut reader = epochs::Reader::new(opts.read_options());
     read_input(file, |c| reader.feed(c))?;
     let log = reader.finish();
-    let Some(tfile) = &t.file else {
-        let (summary, series) = series::summarize(&log, opts.reference);
-        return Ok(Loaded { log, summary, series, aligned: None });
+    let truth = match &t.file {
+        None => None,
+        Some(tfile) => {
+            let mut tr = TruthReader::new(t.opts);
+            read_input(tfile, |c| tr.feed(c))?;
+            let name = std::path::Path::new(tfile).file_name().unwrap_or(tfile).to_string_lossy().into_owned();
+            Some(TruthInput { truth: tr.finish(), file: name, opts: t.opts })
+        }
     };
-    if opts.reference.is_some() {
-        return Err("--reference and --truth exclude each other: against a truth the errors are about it".into());
-    }
-    let mut tr = TruthReader::new(t.opts);
-    read_input(tfile, |c| tr.feed(c))?;
-    let tru = tr.finish();
-    let name = std::path::Path::new(tfile).file_name().unwrap_or(tfile).to_string_lossy().into_owned();
-    let (summary, series, aligned) = truth::summarize(&log, &tru, &name, &t.opts);
-    Ok(Loaded { log, summary, series, aligned: Some(aligned) })
+    let (summary, series, aligned) = truth::summarize_log(&log, opts.reference, truth.as_ref()).map_err(|e| format!("--reference and --truth: {e}"))?;
+    Ok(Loaded { log, summary, series, aligned })
 }
 
 /// The JSON code of an enum value.
