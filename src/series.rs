@@ -340,9 +340,10 @@ pub fn summarize(log: &Log, user: Option<Geodetic>) -> (Summary, Series) {
     (summary, series)
 }
 
-/// Whether a summary holds anything to analyse (the CLI exits 2 otherwise).
+/// Whether a summary holds anything to analyse (the CLI exits 2 otherwise): a fixed epoch, with
+/// truth when against one.
 pub fn usable(s: &Summary) -> bool {
-    s.fixed_epochs > 0
+    s.truth.as_ref().map_or(s.fixed_epochs > 0, |t| t.matched > 0)
 }
 
 

@@ -240,6 +240,9 @@ fn summary(args: Vec<std::ffi::OsString>) -> Result<ExitCode, String> {
     if s.lines == 0 {
         return Err(format!("{}: the input is empty", file.to_string_lossy()));
     }
+    if let Some(t) = s.truth.as_ref().filter(|_| !series::usable(&s)) {
+        return Err(format!("{}: nothing usable against the truth {}: none of its {} fixed epochs has truth within two truth intervals", file.to_string_lossy(), t.file, s.fixed_epochs));
+    }
     if !series::usable(&s) {
         use gpsnoise::codes::Reason;
         let not_fixes: Vec<String> = [Reason::SimulatedFix, Reason::ManualFix, Reason::EstimatedFix, Reason::ModeNotValid]
