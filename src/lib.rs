@@ -31,6 +31,7 @@ pub mod psd;
 pub mod quality;
 pub mod series;
 pub mod sim;
+pub mod truth;
 pub mod units;
 
 #[cfg(target_arch = "wasm32")]

@@ -42,7 +42,7 @@ pub(crate) fn par_map_ordered<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R
 /// Reads one file into a log (the CLI's 1 MiB chunks).
 pub(crate) fn read_log(file: &OsString, opts: &LogOptions) -> Result<epochs::Log, String> {
     let mut reader = epochs::Reader::new(opts.read_options());
-    super::read_input(file, &mut reader)?;
+    super::read_input(file, |c| reader.feed(c))?;
     Ok(reader.finish())
 }
 

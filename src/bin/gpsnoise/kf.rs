@@ -267,6 +267,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let mut o = FilterLogOptions::default();
     let mut file: Option<OsString> = None;
     let mut format = Format::Text;
+    let mut t = crate::truth::TruthArgs::default();
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         let name = match &arg {
             lexopt::Arg::Value(v) if file.is_none() => {
@@ -279,6 +280,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
         let flag = format!("--{name}");
         let axis = |suffix: &str| ["north", "east", "up"].iter().position(|a| *a == suffix);
         match name.as_str() {
+            n if t.take(n, &mut p)? => {}
             "json" => format = Format::Json,
             "csv" => format = Format::Csv,
             "q" => o.q = number(&flag, &value(&mut p, &flag)?)?,
@@ -314,14 +316,8 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let file = file.ok_or("filter: FILE missing (use - for stdin)")?;
     o.validate()?;
     let fname = file.to_string_lossy().into_owned();
-    let bytes = if file == "-" {
-        let mut b = Vec::new();
-        std::io::stdin().read_to_end(&mut b).map(|_| b)
-    } else {
-        std::fs::read(&file)
-    }
-    .map_err(|e| format!("{fname}: {e}"))?;
-    let f = log::filter_log(&bytes, &o);
+    let l = crate::truth::load(&file, &o.log_options(), &t)?;
+    let f = log::filter_series(l.summary, &l.series, &o);
     crate::warn_receiver(&f.summary);
     crate::usable(&file, &f.summary)?;
     let mut w = BufWriter::new(out);
@@ -372,7 +368,11 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
             opt(a.rms.naive_m, 3)
         )?;
     }
-    writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
+    if s.truth.is_some() {
+        writeln!(w, "(raw … naive: RMS of the errors against the truth, filtered as the error series)")?;
+    } else {
+        writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
+    }
     for name in ["north", "east", "up"] {
         if let Some(a) = f.axes.get(name) {
             for m in &a.warnings {
