@@ -31,8 +31,10 @@
 //!   late by τ gives an along-track error −v·τ. So along = a + b·v by least squares (b = 0
 //!   when the speeds do not vary), `along_track_m` = a, `time_s` = τ = −b (positive: the log's
 //!   time stamps are late against the truth's), `cross_track_m` = the mean across. By default
-//!   they are removed from every matched epoch, turned by the truth's heading there (held from
-//!   the last epoch above the speed when slower, so a stopped vehicle keeps its heading).
+//!   they are removed from every matched epoch, turned by the truth's heading there (its own
+//!   heading down to [`HOLD_HEADING_BELOW_MPS`], held from the last faster epoch when slower, so
+//!   a stopped vehicle keeps its heading; a vehicle turning a corner slowly still turns the
+//!   lever arm with it).
 
 use std::collections::BTreeMap;
 
@@ -293,6 +295,11 @@ fn median_of(x: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| series::percentile(&mut v, 50.0))
 }
 
+/// Below this truth speed (m/s) the heading is taken as the last one above it: a standing
+/// vehicle does not turn, and its course is then noise. Above it, the truth's own heading turns
+/// the lever arm, also at the slow speeds of corners where the offsets are not estimated.
+pub const HOLD_HEADING_BELOW_MPS: f64 = 0.5;
+
 /// One matched epoch before the offsets are removed.
 struct Row<'a> {
     e: &'a Epoch,
@@ -359,7 +366,7 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
         s.speed_mps.push(e.speed_mps - speed);
         bound_m.push(at.bound_m);
         truth_sd.push(at.sd);
-        let heading = if speed >= o.min_speed_mps { v_ne[1].atan2(v_ne[0]) } else { f64::NAN };
+        let heading = if speed >= HOLD_HEADING_BELOW_MPS { v_ne[1].atan2(v_ne[0]) } else { f64::NAN };
         rows.push(Row { e, neu, speed, heading });
         kept.push((*e).clone());
     }
@@ -378,7 +385,7 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
         .collect();
 
     // The offsets, on the epochs above the speed (RTK-fixed ones when there are enough).
-    let fast = |r: &&Row| r.heading.is_finite() && r.neu[0].is_finite() && r.neu[1].is_finite();
+    let fast = |r: &&Row| r.speed >= o.min_speed_mps && r.heading.is_finite() && r.neu[0].is_finite() && r.neu[1].is_finite();
     let fixed_fast = rows.iter().filter(fast).filter(|r| r.e.fix_kind == Some(FixKind::RtkFixed)).count();
     let rtk_fixed_only = fixed_fast >= MIN_OFFSET_EPOCHS;
     let used: Vec<&Row> = rows.iter().filter(fast).filter(|r| !rtk_fixed_only || r.e.fix_kind == Some(FixKind::RtkFixed)).collect();

@@ -16,8 +16,9 @@ rotation into the truth's local North/East/Up, least squares, percentiles).
   into NEU; heading atan2(v_e, v_n); speed the horizontal norm.
 - Offsets on RTK-fixed epochs with truth speed >= 3 m/s: along = a + b*speed by least squares,
   cross = mean; time offset = -b; the mean along-track error too.
-- Removal: every matched epoch's error minus R(heading) (a + b*speed, c), the heading held
-  from the last epoch at or above 3 m/s (the first such heading before it).
+- Removal: every matched epoch's error minus R(heading) (a + b*speed, c), the truth's own
+  heading at or above 0.5 m/s, held below it from the last faster epoch (the first such heading
+  before it).
 
 Usage: truth_span_ref.py [--write | --check] (writes/checks tests/data/expected/truth/f9k_span.json)
 """
@@ -34,6 +35,7 @@ LOG = ROOT / "tests/data/logs/google_MTV_ublox-F9K_20200206.nmea"
 TRUTH = ROOT / "tests/data/logs/google_MTV_SPAN_reference_20200206.gga"
 OUT = ROOT / "tests/data/expected/truth/f9k_span.json"
 MIN_SPEED = 3.0
+HOLD_BELOW = 0.5
 
 TO_ECEF = Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
 
@@ -116,8 +118,8 @@ def main():
         v = R @ vel(index[t])
         speed = math.hypot(v[0], v[1])
         rows.append(dict(n=neu[0], e=neu[1], u=neu[2] if e["h"] is not None else math.nan, q=e["q"], speed=speed,
-                         heading=math.atan2(v[1], v[0]) if speed >= MIN_SPEED else math.nan))
-    used = [r for r in rows if r["q"] == 4 and not math.isnan(r["heading"])]
+                         heading=math.atan2(v[1], v[0]) if speed >= HOLD_BELOW else math.nan))
+    used = [r for r in rows if r["q"] == 4 and r["speed"] >= MIN_SPEED]
     along = np.array([r["n"] * math.cos(r["heading"]) + r["e"] * math.sin(r["heading"]) for r in used])
     cross = np.array([-r["n"] * math.sin(r["heading"]) + r["e"] * math.cos(r["heading"]) for r in used])
     sp = np.array([r["speed"] for r in used])
