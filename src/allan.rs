@@ -101,14 +101,20 @@ fn m_values(n: usize, t: Taus) -> Vec<usize> {
 
 /// Overlapping Allan deviation of `y` (sampled every `dt_s`, NaN = gap).
 pub fn allan(y: &[f64], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> {
+    allan_records(&[y], dt_s, o)
+}
+
+/// Overlapping Allan deviation of an ensemble of records of one interval (NaN = gap): the runs
+/// between gaps of every record pooled, as the runs of one record are. One record is [`allan`].
+pub fn allan_records(records: &[&[f64]], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> {
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(PsdError::BadInterval(dt_s));
     }
     if !(o.confidence > 0.0 && o.confidence < 1.0) {
         return Err(PsdError::BadOption(format!("confidence must be in (0, 1), not {}", o.confidence)));
     }
-    let rs = runs(y);
-    let longest = rs.iter().map(|r| r.1).max().unwrap_or(0);
+    let rs: Vec<&[f64]> = records.iter().flat_map(|y| runs(y).into_iter().map(move |(s, len)| &y[s..s + len])).collect();
+    let longest = rs.iter().map(|r| r.len()).max().unwrap_or(0);
     if o.taus == Taus::All && longest > 100_000 {
         return Err(PsdError::BadOption(format!("taus = all costs O(n²) for {longest} samples; use octave or decade")));
     }
@@ -117,11 +123,11 @@ pub fn allan(y: &[f64], dt_s: f64, o: &AllanOptions) -> Result<Allan, PsdError> 
     }
     // Phase (cumulative sums) per run, so that window means are differences.
     let mut cum: Vec<Vec<f64>> = Vec::with_capacity(rs.len());
-    for &(s, len) in &rs {
-        let mut c = Vec::with_capacity(len + 1);
+    for run in &rs {
+        let mut c = Vec::with_capacity(run.len() + 1);
         let mut acc = 0.0;
         c.push(0.0);
-        for v in &y[s..s + len] {
+        for v in *run {
             acc += v;
             c.push(acc);
         }
@@ -221,38 +227,61 @@ pub struct Acf {
 
 /// Biased autocorrelation of `x` (NaN = gap) for lags 0..=max.
 pub fn acf(x: &[f64], dt_s: f64, o: &AcfOptions) -> Result<Acf, PsdError> {
+    acf_records(&[x], dt_s, o)
+}
+
+/// Biased autocorrelation of an ensemble of records of one interval (NaN = gap), each centred
+/// on its own mean: the products of pairs within each record summed over the records (no pair
+/// spans two), over all samples present. The default largest lag is the longest record's. One
+/// record is [`acf`].
+pub fn acf_records(records: &[&[f64]], dt_s: f64, o: &AcfOptions) -> Result<Acf, PsdError> {
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(PsdError::BadInterval(dt_s));
     }
-    let present: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
-    let n = present.len();
+    let n: usize = records.iter().map(|x| x.iter().filter(|v| v.is_finite()).count()).sum();
     if n < 2 {
         return Err(PsdError::TooShort { longest_run: n, nperseg: 2 });
     }
+    let longest = records.iter().map(|x| x.len()).max().unwrap_or(0);
     let max_lag = match o.max_lag_s {
-        Some(s) if s.is_finite() && s >= 0.0 => ((s / dt_s).round() as usize).min(x.len() - 1),
+        Some(s) if s.is_finite() && s >= 0.0 => ((s / dt_s).round() as usize).min(longest - 1),
         Some(s) => return Err(PsdError::BadOption(format!("max_lag_s must be ≥ 0, not {s}"))),
-        None => (x.len() / 10).clamp(1, 10_000).min(x.len() - 1),
+        None => (longest / 10).clamp(1, 10_000).min(longest - 1),
     };
-    let mean = present.iter().sum::<f64>() / n as f64;
-    // Σ_i u_i u_{i+k} for the centred, zero-filled series u, by FFT of length ≥ len + max_lag.
-    let len = (x.len() + max_lag + 1).next_power_of_two();
     let mut planner = RealFftPlanner::<f64>::new();
-    let fwd = planner.plan_fft_forward(len);
-    let inv = planner.plan_fft_inverse(len);
-    let mut buf = fwd.make_input_vec();
-    for (b, v) in buf.iter_mut().zip(x) {
-        *b = if v.is_finite() { v - mean } else { 0.0 };
+    // Σ_i u_i u_{i+k} summed over the records.
+    let mut sums: Option<Vec<f64>> = None;
+    for x in records {
+        let present: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+        if present.is_empty() {
+            continue;
+        }
+        let mean = present.iter().sum::<f64>() / present.len() as f64;
+        // For the centred, zero-filled series u, by FFT of length ≥ len + max_lag.
+        let len = (x.len() + max_lag + 1).next_power_of_two();
+        let fwd = planner.plan_fft_forward(len);
+        let inv = planner.plan_fft_inverse(len);
+        let mut buf = fwd.make_input_vec();
+        for (b, v) in buf.iter_mut().zip(*x) {
+            *b = if v.is_finite() { v - mean } else { 0.0 };
+        }
+        let mut spec = fwd.make_output_vec();
+        let _ = fwd.process(&mut buf, &mut spec);
+        for c in spec.iter_mut() {
+            *c = realfft::num_complex::Complex::new(c.norm_sqr(), 0.0);
+        }
+        let _ = inv.process(&mut spec, &mut buf);
+        // RustFFT does not normalise: the round trip multiplies by len, a power of two, so
+        // dividing by it is exact.
+        let lagged = buf[..=max_lag].iter().map(|v| v / len as f64);
+        match &mut sums {
+            None => sums = Some(lagged.collect()),
+            Some(acc) => acc.iter_mut().zip(lagged).for_each(|(a, v)| *a += v),
+        }
     }
-    let mut spec = fwd.make_output_vec();
-    let _ = fwd.process(&mut buf, &mut spec);
-    for c in spec.iter_mut() {
-        *c = realfft::num_complex::Complex::new(c.norm_sqr(), 0.0);
-    }
-    let _ = inv.process(&mut spec, &mut buf);
-    // RustFFT does not normalise: the round trip multiplies by len.
-    let c0 = buf[0];
-    let acf = buf[..=max_lag].iter().map(|v| if c0 > 0.0 { v / c0 } else { f64::NAN }).collect();
+    let sums = sums.unwrap_or_default();
+    let c0 = sums[0];
+    let acf = sums.iter().map(|v| if c0 > 0.0 { v / c0 } else { f64::NAN }).collect();
     Ok(Acf {
         convention: "biased autocorrelation r_k = c_k/c_0, c_k = sum over present pairs of centred products / n",
         dt_s,

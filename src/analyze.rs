@@ -334,16 +334,42 @@ pub fn simulate_beside(model: AxisModel, grid: &[f64], dt_s: f64, seed: u64) -> 
 }
 
 fn sd(x: &[f64]) -> f64 {
-    let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt()
+    pooled_sd(&[x])
+}
+
+/// The standard deviation (over n) of the samples present of records each about its own mean.
+pub fn pooled_sd(records: &[&[f64]]) -> f64 {
+    let (mut ss, mut n) = (0.0, 0usize);
+    for x in records {
+        let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        if !v.is_empty() {
+            ss += v.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+        }
+        n += v.len();
+    }
+    (ss / n as f64).sqrt()
+}
+
+/// The seed of the simulation beside record `r` of an ensemble (record 0: `seed` itself).
+pub fn record_seed(seed: u64, r: usize) -> u64 {
+    seed.wrapping_add((r as u64) << 32)
 }
 
 /// Analyses one position series on its grid (NaN = gap).
 pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
-    let mut p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
-    let record_s = x.len() as f64 * dt;
+    analyze_records(&[x], dt, off_grid, o, seed)
+}
+
+/// Analyses an ensemble of records of one position axis, each on its own grid of the same
+/// interval (NaN = gap): one spectrum over the segments of every record, one fit, the
+/// simulation beside each record (seeded by [`record_seed`]) and the autocorrelations pooled
+/// over the records. Maximum likelihood runs on one record only (`ml` is null for several).
+/// One record is [`analyze_axis`].
+pub fn analyze_records(records: &[&[f64]], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
+    let mut p = psd::welch_records(records, dt, &o.psd).map_err(|e| e.to_string())?;
+    let record_s = records.iter().map(|x| x.len()).sum::<usize>() as f64 * dt;
+    let longest_s = records.iter().map(|x| x.len()).max().unwrap_or(0) as f64 * dt;
     let mut f = fit::fit_psd(&p, record_s, &o.fit);
     // With the automatic segment length, lengthen the segments while the fitted β sits below
     // twice the lowest frequency fitted (the flat part below β hardly seen, which makes β and σ
@@ -357,7 +383,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
                 break;
             }
             let longer = psd::PsdOptions { nperseg: Some(p.nperseg * 2), ..o.psd.clone() };
-            match psd::welch(x, dt, &longer) {
+            match psd::welch_records(records, dt, &longer) {
                 Ok(q) if q.n_segments >= 4 => {
                     f = fit::fit_psd(&q, record_s, &o.fit);
                     p = psd::Psd { nperseg_limited_by: psd::SegmentLimit::LengthenedForFit, ..q };
@@ -368,7 +394,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     }
     // The segments see only what varies within them: a model that explains little of the whole
     // record's variance describes the fast part only.
-    let var_total = sd(x).powi(2);
+    let var_total = pooled_sd(records).powi(2);
     let model_var = match f.selected {
         Some(ModelKind::Gm1) => f.gm1.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
         Some(ModelKind::Gm2) => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
@@ -402,11 +428,12 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
     };
     let simulation = f.selected_model().map(|m| {
-        let s = simulate_beside(m, x, dt, seed);
+        let s: Vec<Vec<f64>> = records.iter().enumerate().map(|(r, x)| simulate_beside(m, x, dt, record_seed(seed, r))).collect();
+        let s: Vec<&[f64]> = s.iter().map(Vec::as_slice).collect();
         let tc = f.gm1.as_ref().map_or(100.0 * dt, |g| g.time_constant_s);
-        let max_lag_s = (5.0 * tc).min(record_s / 4.0);
+        let max_lag_s = (5.0 * tc).min(longest_s / 4.0);
         let ao = allan::AcfOptions { max_lag_s: Some(max_lag_s) };
-        let (a, b) = (allan::acf(x, dt, &ao), allan::acf(&s, dt, &ao));
+        let (a, b) = (allan::acf_records(records, dt, &ao), allan::acf_records(&s, dt, &ao));
         let (lag, ad, asim) = match (a, b) {
             (Ok(a), Ok(b)) => (a.lag_s, a.acf, b.acf),
             _ => (vec![], vec![], vec![]),
@@ -420,15 +447,18 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
             lag_s: thin(&lag),
             acf_data: thin(&ad),
             acf_simulated: thin(&asim),
-            sd_data: sd(x),
-            sd_simulated: sd(&s),
+            sd_data: pooled_sd(records),
+            sd_simulated: pooled_sd(&s),
         }
     });
-    let ml = o.ml.then(|| {
-        let psd_models = FitModels::from(&f);
-        let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
-        MlAxis::from(ml::fit_ml(x, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts }))
-    });
+    let ml = match records {
+        [x] if o.ml => {
+            let psd_models = FitModels::from(&f);
+            let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
+            Some(MlAxis::from(ml::fit_ml(x, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts })))
+        }
+        _ => None,
+    };
     if let Some(m) = ml.as_ref().and_then(|a| a.selected_model()) {
         curves.ml = fit::log_model(m.kind, &m.theta, dt, &curves.omega_rad_s).into_iter().map(f64::exp).collect();
     }

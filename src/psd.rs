@@ -318,9 +318,10 @@ impl SegmentLimit {
 }
 
 /// The segment length the options ask for and what limited it, given the run lengths that
-/// each candidate length gives (they depend on it only when gaps are bridged); `record` is the
-/// number of samples from the first measured one to the last.
-fn choose_nperseg(o: &PsdOptions, run_lens: impl Fn(usize) -> Vec<usize>, record: usize) -> Result<(usize, SegmentLimit), PsdError> {
+/// each candidate length gives (they depend on it only when gaps are bridged); `records` holds,
+/// per record, the number of samples from its first measured one to its last.
+fn choose_nperseg(o: &PsdOptions, run_lens: impl Fn(usize) -> Vec<usize>, records: &[usize]) -> Result<(usize, SegmentLimit), PsdError> {
+    let record = records.iter().copied().max().unwrap_or(0);
     let total = |l: usize, lens: &[usize]| -> usize { lens.iter().map(|&r| segments_in(r, l, step_for(o, l))).sum() };
     let longest = |lens: &[usize]| lens.iter().copied().max().unwrap_or(0);
     if let Some(l) = o.nperseg {
@@ -352,7 +353,7 @@ fn choose_nperseg(o: &PsdOptions, run_lens: impl Fn(usize) -> Vec<usize>, record
     }
     let longest_run = longest(&run_lens(l));
     // Shorter than the minimum of 16 (the longest run is taken), or not doubled.
-    let by_record = if l > longest_run { longest_run >= record } else { !allows(l * 2, &[record]) };
+    let by_record = if l > longest_run { longest_run >= record } else { !allows(l * 2, records) };
     let limit = if by_record { SegmentLimit::Record } else { SegmentLimit::RunsBetweenGaps };
     Ok((l.min(longest_run.max(2)), limit))
 }
@@ -574,20 +575,46 @@ pub fn log_chi2_bias(nu: f64) -> f64 {
 /// Welch (Hann, overlap) or Bartlett (rectangular, no overlap) PSD of `x` sampled every
 /// `dt_s` seconds; NaN samples are gaps. See the module docs for the conventions.
 pub fn welch(x: &[f64], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
+    welch_records(&[x], dt_s, o)
+}
+
+/// The Welch PSD of an ensemble of records of one interval (each on its own grid, NaN = gap):
+/// the segments of every record, which never straddle two records as they never straddle a
+/// gap, averaged together, so that `n_segments`, the degrees of freedom and the bands count all
+/// of them (runs of different records are as independent as runs between gaps). Gaps are
+/// bridged within a record only. One record is [`welch`].
+pub fn welch_records(records: &[&[f64]], dt_s: f64, o: &PsdOptions) -> Result<Psd, PsdError> {
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(PsdError::BadInterval(dt_s));
     }
     validate(o)?;
-    let measured = runs(x);
-    let record = measured.last().map_or(0, |&(s, len)| s + len - measured[0].0);
+    // The records end to end; runs, bridges and segments index into this, within one record.
+    let joined: std::borrow::Cow<[f64]> = match records {
+        [one] => std::borrow::Cow::Borrowed(*one),
+        _ => std::borrow::Cow::Owned(records.concat()),
+    };
+    let x: &[f64] = &joined;
+    let mut per_record = Vec::with_capacity(records.len());
+    let mut offset = 0;
+    for r in records {
+        per_record.push(runs(r).into_iter().map(|(s, len)| (s + offset, len)).collect::<Vec<_>>());
+        offset += r.len();
+    }
+    let measured: Vec<(usize, usize)> = per_record.concat();
+    let spans: Vec<usize> = per_record.iter().map(|rs| rs.last().map_or(0, |&(s, len)| s + len - rs[0].0)).collect();
     // Longest gap bridged, in samples (the small tolerance keeps 0.3 s / 0.1 s at 3).
     let max_gap = o.bridge_gaps_s.map(|s| (s / dt_s + 1e-9).floor() as usize);
     let layout = |l: usize| match max_gap {
-        Some(g) if l >= 2 => bridged_runs(&measured, g, l, step_for(o, l)),
+        Some(g) if l >= 2 => per_record.iter().fold((Vec::new(), Vec::new(), 0), |(mut rs, mut bs, n), r| {
+            let (r, b, refused) = bridged_runs(r, g, l, step_for(o, l));
+            rs.extend(r);
+            bs.extend(b);
+            (rs, bs, n + refused)
+        }),
         _ => (measured.clone(), Vec::new(), 0),
     };
     let lens_of = |rs: &[(usize, usize)]| -> Vec<usize> { rs.iter().map(|r| r.1).collect() };
-    let (l, limited_by) = choose_nperseg(o, |l| lens_of(&layout(l).0), record)?;
+    let (l, limited_by) = choose_nperseg(o, |l| lens_of(&layout(l).0), &spans)?;
     let (rs, bridges, refused) = layout(l);
     let longest = rs.iter().map(|r| r.1).max().unwrap_or(0);
     if l < 2 || longest < l {
