@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::codes::{Method, MethodReason, Warning, WarningCode, Why};
 use crate::fit::{self, Bode, FitOptions, Flatness, Gm1Fit, Kind, SeriesFit};
 use crate::ml::{self, MlFit, MlModel, MlOptions};
-use crate::grid::{self, AxisGrid};
+use crate::ensemble::{axis_grids, records, Member};
 use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
@@ -333,10 +333,6 @@ pub fn simulate_beside(model: AxisModel, grid: &[f64], dt_s: f64, seed: u64) -> 
     s
 }
 
-fn sd(x: &[f64]) -> f64 {
-    pooled_sd(&[x])
-}
-
 /// The standard deviation (over n) of the samples present of records each about its own mean.
 pub fn pooled_sd(records: &[&[f64]]) -> f64 {
     let (mut ss, mut n) = (0.0, 0usize);
@@ -469,18 +465,35 @@ pub fn analyze_records(records: &[&[f64]], dt: f64, off_grid: usize, o: &Analyze
     Ok(AxisAnalysis { spectrum: facts(&p, off_grid), fit: f, curves, bode, simulation, ml, method_used })
 }
 
-/// Analyses a read log.
-pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analysis {
-    let mut a = Analysis { dt_s: summary.interval_s, fits: BTreeMap::new(), velocity_noise: BTreeMap::new(), errors: BTreeMap::new(), summary };
+/// The fits, velocity noise and errors of the axes of one log or of an ensemble of logs of one
+/// interval.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Identification {
+    /// Per position axis present; an axis that could not be analysed is in `errors`.
+    pub fits: BTreeMap<&'static str, AxisAnalysis>,
+    pub velocity_noise: BTreeMap<&'static str, VelocityNoise>,
+    pub errors: BTreeMap<&'static str, String>,
+}
+
+/// Identifies every axis of the logs pooled ([`analyze_records`] over each log's grid of the
+/// axis, [`crate::ensemble::axis_grids`]); what each receiver did qualifies every fit (a
+/// warning of several logs is prefixed with its file).
+pub fn identify(logs: &[Member], o: &AnalyzeOptions) -> Identification {
+    let mut a = Identification { fits: BTreeMap::new(), velocity_noise: BTreeMap::new(), errors: BTreeMap::new() };
+    let present = |axis: Axis| logs.iter().any(|l| l.series.column(axis).iter().any(|v| v.is_finite()));
     for (i, axis) in [Axis::North, Axis::East, Axis::Up].into_iter().enumerate() {
-        if !s.column(axis).iter().any(|v| v.is_finite()) {
+        if !present(axis) {
             continue;
         }
-        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|g| analyze_axis(&g.values, g.dt_s, g.off_grid, o, o.seed.wrapping_add(i as u64)));
+        let r = axis_grids(logs, axis).and_then(|g| analyze_records(&records(&g), g[0].dt_s, g.iter().map(|g| g.off_grid).sum(), o, o.seed.wrapping_add(i as u64)));
         match r {
             Ok(mut v) => {
-                // What the receiver did (held, moving) qualifies every fit.
-                v.fit.warnings.extend(a.summary.warnings.iter().cloned());
+                for l in logs {
+                    v.fit.warnings.extend(l.summary.warnings.iter().map(|w| match logs {
+                        [_] => w.clone(),
+                        _ => Warning { message: format!("{}: {}", l.file, w.message), ..w.clone() },
+                    }));
+                }
                 a.fits.insert(axis.name(), v);
             }
             Err(e) => {
@@ -490,14 +503,15 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
     }
     for axis in [Axis::VelNorth, Axis::VelEast, Axis::VelUp] {
         let name = &axis.name()[4..];
-        if !s.column(axis).iter().any(|v| v.is_finite()) {
+        if !present(axis) {
             continue;
         }
-        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|AxisGrid { values: x, dt_s: dt, off_grid: off }| {
-            let p = psd::welch(&x, dt, &o.psd).map_err(|e| e.to_string())?;
+        let r = axis_grids(logs, axis).and_then(|g| {
+            let (x, dt) = (records(&g), g[0].dt_s);
+            let p = psd::welch_records(&x, dt, &o.psd).map_err(|e| e.to_string())?;
             let bins = fit::bins_from_psd(&p, &o.fit.bins);
-            let fl = fit::flatness(&bins, dt, sd(&x)).ok_or("too few frequency bins for the flatness test")?;
-            Ok(VelocityNoise { spectrum: facts(&p, off), flatness: fl })
+            let fl = fit::flatness(&bins, dt, pooled_sd(&x)).ok_or("too few frequency bins for the flatness test")?;
+            Ok(VelocityNoise { spectrum: facts(&p, g.iter().map(|g| g.off_grid).sum()), flatness: fl })
         });
         match r {
             Ok(v) => {
@@ -509,6 +523,12 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         }
     }
     a
+}
+
+/// Analyses a read log.
+pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analysis {
+    let Identification { fits, velocity_noise, errors } = identify(&[Member { file: "", summary: &summary, series: s }], o);
+    Analysis { dt_s: summary.interval_s, fits, velocity_noise, errors, summary }
 }
 
 /// Reads and analyses a whole log.
@@ -548,12 +568,18 @@ pub struct FitReport {
 
 /// PSD and fits of one series (NaN = gap).
 pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
+    fit_records(&[x], dt, o)
+}
+
+/// PSD and fits of an ensemble of series of one interval ([`analyze_records`]); `n_samples`
+/// and `record_s` are their sums.
+pub fn fit_records(records: &[&[f64]], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
     let ao = AnalyzeOptions { psd: o.psd.clone(), fit: o.fit.clone(), ml: o.ml, ..Default::default() };
-    let a = analyze_axis(x, dt, 0, &ao, 0)?;
+    let a = analyze_records(records, dt, 0, &ao, 0)?;
     Ok(FitReport {
         dt_s: dt,
-        n_samples: x.iter().filter(|v| v.is_finite()).count(),
-        record_s: x.len() as f64 * dt,
+        n_samples: records.iter().map(|x| x.iter().filter(|v| v.is_finite()).count()).sum(),
+        record_s: records.iter().map(|x| x.len()).sum::<usize>() as f64 * dt,
         spectrum: a.spectrum,
         fit: a.fit,
         curves: a.curves,

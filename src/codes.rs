@@ -375,12 +375,22 @@ pub enum WarningCode {
     /// The PSD fit's and the ML fit's selected models disagree beyond their errors: σ or τ_e
     /// differ by more than three combined standard errors.
     PsdMlDisagree,
+    // ensemble (issue 13): several logs of one receiver pooled (`ensemble::ensemble`).
+    /// A log's spectrum stands out of the other logs' at the 1 % level: not one population.
+    EnsembleLogStandsOut,
+    /// The sessions' mean positions differ beyond their errors (1 %): each keeps its own mean.
+    EnsembleMeansDisagree,
+    /// The sessions' means agree and each log keeps its own mean: a common reference is
+    /// preferred (the message gives it, and the bias of σ² each own mean causes).
+    EnsembleCommonReference,
+    /// The logs' talkers or sentence sets differ: perhaps not one receiver.
+    EnsembleReceiversDiffer,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 37] = [
+    pub const ALL: [WarningCode; 41] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -421,6 +431,11 @@ impl WarningCode {
         // mlwire
         WarningCode::BoundRefitFailed,
         WarningCode::PsdMlDisagree,
+        // ensemble
+        WarningCode::EnsembleLogStandsOut,
+        WarningCode::EnsembleMeansDisagree,
+        WarningCode::EnsembleCommonReference,
+        WarningCode::EnsembleReceiversDiffer,
     ];
 }
 
@@ -576,10 +591,15 @@ mod tests {
                 // mlwire
                 WarningCode::BoundRefitFailed => 35,
                 WarningCode::PsdMlDisagree => 36,
+                // ensemble
+                WarningCode::EnsembleLogStandsOut => 37,
+                WarningCode::EnsembleMeansDisagree => 38,
+                WarningCode::EnsembleCommonReference => 39,
+                WarningCode::EnsembleReceiversDiffer => 40,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 37] = [
+        const FROZEN: [&str; 41] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -620,6 +640,11 @@ mod tests {
             // mlwire
             "bound_refit_failed",
             "psd_ml_disagree",
+            // ensemble
+            "ensemble_log_stands_out",
+            "ensemble_means_disagree",
+            "ensemble_common_reference",
+            "ensemble_receivers_differ",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

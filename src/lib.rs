@@ -13,6 +13,7 @@ pub mod allan;
 pub mod analyze;
 pub mod calendar;
 pub mod codes;
+pub mod ensemble;
 pub mod epochs;
 pub mod export;
 pub mod fit;

@@ -11,6 +11,7 @@ use gpsnoise::series::{self, Summary};
 use gpsnoise::model::AxisModel;
 use gpsnoise::{calendar, epochs, sim, LogOptions};
 
+mod ensemble;
 mod kf;
 mod spectra;
 

@@ -101,8 +101,8 @@ fn unexpected(a: Arg) -> String {
     }
 }
 
-/// Parses the options common to psd/allan: FILE, --axis, --series, --dt, reading options.
-fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogOptions) -> Result<bool, String> {
+/// Parses the options common to psd/allan: FILE... (several logs are pooled), --axis, --series, --dt, reading options.
+fn source_arg(arg: &Arg, p: &mut lexopt::Parser, files: &mut Vec<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogOptions) -> Result<bool, String> {
     match arg {
         Arg::Long(s) if s == "axis" => {
             let v = value(p)?;
@@ -110,7 +110,7 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
         }
         Arg::Long(s) if s == "series" => {
             *csv = true;
-            *file = Some(p.value().map_err(|e| e.to_string())?);
+            files.push(p.value().map_err(|e| e.to_string())?);
         }
         Arg::Long(s) if s == "dt" => *dt = Some(parse_f64("--dt", &value(p)?)?),
         Arg::Long(s) if s == "ignore-checksums" => opts.ignore_checksums = true,
@@ -118,13 +118,13 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
         Arg::Long(s) if s == "from" => opts.from = Some(super::time_bound("--from", &value(p)?)?),
         Arg::Long(s) if s == "to" => opts.to = Some(super::time_bound("--to", &value(p)?)?),
         Arg::Long(s) if s == "reference" => opts.reference = Some(super::parse_reference(&value(p)?)?),
-        Arg::Value(v) if file.is_none() => *file = Some(v.clone()),
+        Arg::Value(v) => files.push(v.clone()),
         _ => return Ok(false),
     }
     Ok(true)
 }
 
-fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+pub(crate) fn write_out(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
     let mut out = std::io::stdout().lock();
     match f(&mut out).and_then(|_| out.flush()) {
         // A reader that stops early (`| head`) is not an error.
@@ -163,11 +163,11 @@ fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Re
 
 pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogOptions::default());
     let mut o = psd::PsdOptions::default();
     let (mut json, mut csv_out) = (false, false);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -178,7 +178,10 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("psd: FILE.nmea or --series FILE.csv missing")?;
+    let file = match super::ensemble::one_file(files, csv, "psd: FILE.nmea or --series FILE.csv missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::psd(&files, axis, &lopts, &o, json),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let r = psd::welch(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
@@ -227,11 +230,11 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
 
 pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogOptions::default());
     let mut o = allan::AllanOptions::default();
     let (mut json, mut with_acf, mut max_lag) = (false, false, None);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -252,7 +255,10 @@ pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("allan: FILE.nmea or --series FILE.csv missing")?;
+    let file = match super::ensemble::one_file(files, csv, "allan: FILE.nmea or --series FILE.csv missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::allan(&files, axis, &lopts, &o, with_acf.then_some(max_lag), json),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let a = allan::allan(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
@@ -425,7 +431,7 @@ fn se(v: f64, s: f64) -> String {
     format!("{} ± {}", sig(v), sig(s))
 }
 
-fn sig(v: f64) -> String {
+pub(crate) fn sig(v: f64) -> String {
     if !v.is_finite() {
         "–".into()
     } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
@@ -435,7 +441,7 @@ fn sig(v: f64) -> String {
     }
 }
 
-fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
+pub(crate) fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
     writeln!(out, "{name}: selected {}", f.selected.map_or("none", |m| m.code()))?;
     if let Some(g) = &f.gm1 {
         writeln!(
@@ -475,7 +481,7 @@ fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> st
 
 /// PSD and ML side by side for one axis: per order the PSD fit and ML's preferred variant (the
 /// selected ones marked *), σ, white, τ_e with standard errors; then the method used and why.
-fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Option<&gpsnoise::analyze::MlAxis>, mu: &gpsnoise::analyze::MethodUsed, psd_rows: bool) -> std::io::Result<()> {
+pub(crate) fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Option<&gpsnoise::analyze::MlAxis>, mu: &gpsnoise::analyze::MethodUsed, psd_rows: bool) -> std::io::Result<()> {
     use gpsnoise::fit::Kind;
     use gpsnoise::model::ModelKind;
     writeln!(out, "{name}: PSD fit and maximum likelihood")?;
@@ -511,12 +517,12 @@ fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Op
 
 pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogOptions::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogOptions::default());
     let mut po = psd::PsdOptions::default();
     let mut fo = gpsnoise::fit::FitOptions::default();
     let (mut json, mut ml, mut psd_text) = (false, true, true);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -535,7 +541,10 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("fit: --series FILE.csv (or FILE.nmea --axis A) missing")?;
+    let file = match super::ensemble::one_file(files, csv, "fit: --series FILE.csv (or FILE.nmea --axis A) missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::fit(&files, axis, &lopts, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo, ml }, json, psd_text),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let r = gpsnoise::analyze::fit_series(&input.x, input.dt_s, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo, ml }).map_err(|e| format!("{}: {e}", input.what))?;
@@ -559,10 +568,10 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
 pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = gpsnoise::analyze::AnalyzeOptions::default();
-    let (mut file, mut json) = (None, false);
+    let (mut files, mut json) = (Vec::new(), false);
     while let Some(arg) = next(&mut p)? {
         match &arg {
-            Arg::Value(v) if file.is_none() => file = Some(v.clone()),
+            Arg::Value(v) => files.push(v.clone()),
             Arg::Long(n) if n == "json" => json = true,
             Arg::Long(n) if n == "ignore-checksums" => o.ignore_checksums = true,
             Arg::Long(n) if n == "include-estimated" => o.include_estimated = true,
@@ -576,7 +585,10 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("analyze: FILE missing (use - for stdin)")?;
+    let file = match super::ensemble::one_file(files, false, "analyze: FILE missing (use - for stdin)")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::analyze(&files, &o, json),
+    };
     let mut reader = epochs::Reader::new(o.log_options().read_options());
     read_input(&file, &mut reader)?;
     let log = reader.finish();
@@ -590,29 +602,39 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
             return writeln!(out);
         }
         writeln!(out, "{}: {} fixed epochs, interval {} s", file.to_string_lossy(), a.summary.fixed_epochs, a.dt_s.map_or("–".into(), |d| d.to_string()))?;
-        for (name, ax) in &a.fits {
-            fit_text(out, name, &ax.fit)?;
-            ml_text(out, name, &ax.fit, ax.ml.as_ref(), &ax.method_used, true)?;
-        }
-        for (name, v) in &a.velocity_noise {
-            writeln!(
-                out,
-                "velocity {name}: σ = {} m/s, PSD slope {:.2} ± {:.2} dB/decade ({})",
-                sig(v.flatness.sigma),
-                v.flatness.slope_db_per_decade,
-                v.flatness.slope_db_per_decade_se,
-                if v.flatness.flat { "flat: band-limited white" } else { "not flat" }
-            )?;
-        }
-        for (name, e) in &a.errors {
-            writeln!(out, "{name}: {e}")?;
-        }
-        Ok(())
+        identification_text(out, &a.fits, &a.velocity_noise, &a.errors)
     })?;
     if !usable {
         return Err(format!("{}: nothing usable: no epoch with a position fix", file.to_string_lossy()));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The text of `analyze`'s fits per axis, velocity noise and errors.
+pub(crate) fn identification_text(
+    out: &mut dyn Write,
+    fits: &std::collections::BTreeMap<&str, gpsnoise::analyze::AxisAnalysis>,
+    velocity_noise: &std::collections::BTreeMap<&str, gpsnoise::analyze::VelocityNoise>,
+    errors: &std::collections::BTreeMap<&str, String>,
+) -> std::io::Result<()> {
+    for (name, ax) in fits {
+        fit_text(out, name, &ax.fit)?;
+        ml_text(out, name, &ax.fit, ax.ml.as_ref(), &ax.method_used, true)?;
+    }
+    for (name, v) in velocity_noise {
+        writeln!(
+            out,
+            "velocity {name}: σ = {} m/s, PSD slope {:.2} ± {:.2} dB/decade ({})",
+            sig(v.flatness.sigma),
+            v.flatness.slope_db_per_decade,
+            v.flatness.slope_db_per_decade_se,
+            if v.flatness.flat { "flat: band-limited white" } else { "not flat" }
+        )?;
+    }
+    for (name, e) in errors {
+        writeln!(out, "{name}: {e}")?;
+    }
+    Ok(())
 }
 
 /// Where the PSD planner took SR, and why.
