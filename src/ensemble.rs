@@ -48,6 +48,7 @@ use crate::codes::{Warning, WarningCode};
 use crate::fit::trigamma;
 use crate::geodesy::{Geodetic, LocalFrame};
 use crate::grid::{self, AxisGrid};
+use crate::kalman::log::{filter_identified, FilterLog, FilterLogOptions};
 use crate::model::{AxisModel, ModelKind};
 use crate::psd::{self, Psd, PsdOptions};
 use crate::series::{Axis, ReferenceKind, Series, Summary};
@@ -410,6 +411,22 @@ pub fn analyze_logs(logs: &[Member], o: &AnalyzeOptions) -> Result<EnsembleAnaly
         .collect();
     let ensemble = ensemble(logs, &axes, &o.psd);
     Ok(EnsembleAnalysis { dt_s, identification, ensemble })
+}
+
+/// `filter` of several logs: each log filtered with the ensemble's models.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EnsembleFilter {
+    pub per_log: Vec<FilterLog>,
+    pub ensemble: Ensemble,
+}
+
+/// Filters each log with the models identified on the logs pooled (where the options leave
+/// them open), with the `ensemble` block.
+pub fn filter_logs(logs: &[Member], o: &FilterLogOptions) -> Result<EnsembleFilter, String> {
+    let ao = o.analyze_options();
+    let EnsembleAnalysis { identification, ensemble, .. } = analyze_logs(logs, &ao)?;
+    let per_log = logs.iter().map(|l| filter_identified(l.summary.clone(), l.series, o, Some(&identification))).collect();
+    Ok(EnsembleFilter { per_log, ensemble })
 }
 
 #[cfg(test)]

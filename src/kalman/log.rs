@@ -117,7 +117,8 @@ use serde::{Deserialize, Serialize};
 
 use super::step::Gauss;
 use super::{smoother, AxisModel as AxisModel3};
-use crate::analyze::{self, AnalyzeOptions};
+use crate::analyze::{self, AnalyzeOptions, Identification};
+use crate::ensemble::Member;
 use crate::codes::{Method, Warning, WarningCode as W};
 use crate::fit::FitOptions;
 use crate::grid::{self, AxisGrid};
@@ -203,6 +204,12 @@ impl Default for FilterLogOptions {
 }
 
 impl FilterLogOptions {
+    /// The options of the identification the filter makes (as `analyze`'s, with ML).
+    pub fn analyze_options(&self) -> AnalyzeOptions {
+        let o = self;
+        AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed, ml: true }
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         if !(self.q.is_finite() && self.q > 0.0) {
             return Err(format!("q must be a positive number, got {}", self.q));
@@ -518,6 +525,12 @@ pub fn filter_log(bytes: &[u8], o: &FilterLogOptions) -> FilterLog {
 
 /// [`filter_log`] on a read log.
 pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> FilterLog {
+    filter_identified(summary, s, o, None)
+}
+
+/// [`filter_series`] with the models of a given identification (an ensemble's,
+/// [`crate::ensemble::filter_logs`]) where the options leave them open; `None`: the log's own.
+pub fn filter_identified(summary: Summary, s: &Series, o: &FilterLogOptions, identified: Option<&Identification>) -> FilterLog {
     let mut out = FilterLog { dt_s: summary.interval_s, options: o.clone(), axes: BTreeMap::new(), errors: BTreeMap::new(), summary };
     if let Err(e) = o.validate() {
         out.errors.insert("options", e);
@@ -535,10 +548,8 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
     // Identification only where the options leave something open.
     let has_vel = |i: usize| s.column(VEL[i]).iter().any(|v| v.is_finite());
     let need = present.iter().any(|&i| o.models.get(i).is_none() || (has_vel(i) && o.vel_sigma_mps.get(i).is_none()));
-    let analysis = need.then(|| {
-        let ao = AnalyzeOptions { reference: o.reference, ignore_checksums: o.ignore_checksums, include_estimated: o.include_estimated, from: o.from, to: o.to, psd: o.psd.clone(), fit: o.fit.clone(), seed: o.seed, ml: true };
-        analyze::analyze_series(out.summary.clone(), s, &ao)
-    });
+    let own = (need && identified.is_none()).then(|| analyze::identify(&[Member { file: "", summary: &out.summary, series: s }], &o.analyze_options()));
+    let analysis = identified.or(own.as_ref());
     for &i in &present {
         let name = AXES[i].name();
         let mut warnings = Vec::new();
@@ -550,7 +561,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
         let (model, source) = match o.models.get(i) {
             Some(m) => (m, ModelSource::Given),
             None => {
-                let a = analysis.as_ref().expect("identified");
+                let a = analysis.expect("identified");
                 // The identification's selected model (with its white floor) unless flagged; a
                 // flagged second order gives way to the first-order fit.
                 let why = match (a.fits.get(name), a.errors.get(name)) {
@@ -608,7 +619,7 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
             Some(match o.vel_sigma_mps.get(i) {
                 Some(v) => (v, ModelSource::Given),
                 None => {
-                    let a = analysis.as_ref().expect("identified");
+                    let a = analysis.expect("identified");
                     let vname = &VEL[i].name()[4..];
                     match a.velocity_noise.get(vname) {
                         Some(vn) if vn.flatness.sigma.is_finite() && vn.flatness.sigma > 1e-4 => {

@@ -190,3 +190,26 @@ pub fn analyze(files: &[OsString], o: &gpsnoise::analyze::AnalyzeOptions, as_jso
     })?;
     Ok(ExitCode::SUCCESS)
 }
+
+pub fn filter(files: &[OsString], o: &gpsnoise::kalman::log::FilterLogOptions, as_json: bool, out: &mut dyn Write, text: fn(&mut dyn Write, &gpsnoise::kalman::log::FilterLog) -> std::io::Result<()>) -> Result<ExitCode, String> {
+    let lo = o.analyze_options().log_options();
+    let logs = read_logs(files, &lo)?;
+    let f = ensemble::filter_logs(&members(&logs), o)?;
+    let written = if as_json {
+        serde_json::to_writer(&mut *out, &f).map_err(std::io::Error::other).and_then(|_| writeln!(out))
+    } else {
+        ensemble_text(out, &f.ensemble, "").and_then(|_| {
+            for (l, fl) in logs.iter().zip(&f.per_log) {
+                writeln!(out, "== {} (the ensemble's models)", l.file)?;
+                text(out, fl)?;
+            }
+            Ok(())
+        })
+    };
+    written.and_then(|_| out.flush()).map_err(|e| format!("writing the filtered logs: {e}"))?;
+    if let Some((l, fl)) = logs.iter().zip(&f.per_log).find(|(_, fl)| fl.axes.is_empty()) {
+        let why: Vec<String> = fl.errors.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        return Err(format!("{}: nothing filtered ({})", l.file, why.join("; ")));
+    }
+    Ok(ExitCode::SUCCESS)
+}

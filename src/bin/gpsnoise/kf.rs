@@ -262,12 +262,12 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     use gpsnoise::kalman::log::{self, FilterLogOptions};
     let mut p = lexopt::Parser::from_args(args);
     let mut o = FilterLogOptions::default();
-    let mut file: Option<OsString> = None;
+    let mut files: Vec<OsString> = Vec::new();
     let mut format = Format::Text;
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         let name = match &arg {
-            lexopt::Arg::Value(v) if file.is_none() => {
-                file = Some(v.clone());
+            lexopt::Arg::Value(v) => {
+                files.push(v.clone());
                 continue;
             }
             lexopt::Arg::Long(n) => (*n).to_owned(),
@@ -308,7 +308,14 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             _ => return Err(format!("invalid option '--{name}'")),
         }
     }
-    let file = file.ok_or("filter: FILE missing (use - for stdin)")?;
+    let file = match crate::ensemble::one_file(files, false, "filter: FILE missing (use - for stdin)")? {
+        Ok(file) => file,
+        Err(_) if matches!(format, Format::Csv) => return Err("filter --csv writes one log: give one FILE".into()),
+        Err(files) => {
+            o.validate()?;
+            return crate::ensemble::filter(&files, &o, matches!(format, Format::Json), &mut BufWriter::new(out), write_filter_text);
+        }
+    };
     o.validate()?;
     let fname = file.to_string_lossy().into_owned();
     let bytes = if file == "-" {

@@ -1,0 +1,142 @@
+//! Several logs of one receiver pooled (issue 13): twelve simulated sessions of one known GM1
+//! model give σ and β within three standard errors of the truth, with the logs' segments summing
+//! to the ensemble's, and their intervals cover β over seeds; a session of another model is
+//! named by the homogeneity check; logs at two rates are refused (exit 2, each rate named); the
+//! four SIM33 roof sessions of ../shared (skipped, saying so, when absent) are all held.
+
+use gpsnoise::analyze::{self, AnalyzeOptions, FitSeriesOptions};
+use gpsnoise::codes::WarningCode;
+use gpsnoise::ensemble::{self, Member};
+use gpsnoise::model::AxisModel;
+use gpsnoise::series::{Series, Summary};
+use gpsnoise::sim::{self, SimOptions};
+use gpsnoise::{summarize_bytes, LogOptions};
+
+/// The truth of the north axis in these tests: τ = 100 s, well inside 4 h sessions.
+const SIGMA: f64 = 2.0;
+const BETA: f64 = 0.01;
+
+fn session(seed: u64, hours: f64, north: AxisModel) -> (Summary, Series) {
+    let o = SimOptions { hours, seed, north, ..Default::default() };
+    summarize_bytes(&sim::simulate(&o).0, &LogOptions::default())
+}
+
+fn members<'a>(names: &'a [String], logs: &'a [(Summary, Series)]) -> Vec<Member<'a>> {
+    names.iter().zip(logs).map(|(file, (summary, series))| Member { file, summary, series }).collect()
+}
+
+#[test]
+fn twelve_sessions_of_one_model_give_it_back() {
+    let logs: Vec<(Summary, Series)> = (1..=12).map(|s| session(s, 4.0, AxisModel::gm1(SIGMA, BETA))).collect();
+    let names: Vec<String> = (1..=12).map(|s| format!("s{s}.nmea")).collect();
+    let m = members(&names, &logs);
+    let a = ensemble::analyze_logs(&m, &AnalyzeOptions { ml: false, ..Default::default() }).unwrap();
+    let north = &a.identification.fits["north"];
+    let g = north.fit.gm1.as_ref().expect("a first-order fit");
+    assert!((g.sigma_m - SIGMA).abs() < 3.0 * g.sigma_m_se, "σ = {} ± {}", g.sigma_m, g.sigma_m_se);
+    assert!((g.beta_per_s - BETA).abs() < 3.0 * g.beta_per_s_se, "β = {} ± {}", g.beta_per_s, g.beta_per_s_se);
+    // The segments of the logs, each counted alone at the ensemble's length, are the ensemble's.
+    let e = &a.ensemble;
+    let per_log: usize = e.per_log.iter().map(|p| p.n_segments["north"]).sum();
+    assert_eq!(per_log, north.spectrum.n_segments);
+    assert_eq!(e.n_segments["north"], north.spectrum.n_segments);
+    assert!(e.per_log.iter().all(|p| p.n_segments["north"] >= 1));
+    // One population: no log stands out on north, and the means (one antenna) agree.
+    assert!(e.per_log.iter().all(|p| !p.homogeneity["north"].stands_out), "{:?}", e.warnings);
+    let agree = &e.mean_agreement.as_ref().expect("means tested").axes["north"];
+    assert!(agree.agree, "{agree:?}");
+    // Each own mean biases σ² by the GM1 formula at the ensemble's β: about −2/(βT) here.
+    let b = e.per_log[0].mean["north"].sigma2_bias.expect("own means");
+    let bt = g.beta_per_s * 4.0 * 3600.0;
+    assert!((b + 2.0 / bt).abs() < 0.1 * 2.0 / bt, "{b} vs {}", -2.0 / bt);
+}
+
+/// Coverage, cheaply: 40 ensembles of four 1 h series; the ±1.96 se interval of β should hold
+/// the truth about 95 % of the time. With 40 draws, fewer than 30 hits (75 %) would be a
+/// 4σ-unlikely event for a calibrated interval.
+#[test]
+fn the_intervals_of_beta_cover_it_over_seeds() {
+    let m = AxisModel::gm1(SIGMA, BETA);
+    let mut hits = 0;
+    let runs = 40;
+    for r in 0..runs {
+        let x: Vec<Vec<f64>> = (0..4).map(|k| sim::series(m, 1.0, 3600, 1000 * r + k)).collect();
+        let x: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
+        let f = analyze::fit_records(&x, 1.0, &FitSeriesOptions { ml: false, ..Default::default() }).unwrap();
+        let g = f.fit.gm1.unwrap();
+        hits += usize::from((g.beta_per_s - BETA).abs() < 1.96 * g.beta_per_s_se);
+    }
+    assert!(hits >= 30, "{hits} of {runs}");
+}
+
+#[test]
+fn a_session_of_another_model_stands_out() {
+    let mut logs: Vec<(Summary, Series)> = (1..=8).map(|s| session(s, 4.0, AxisModel::gm1(SIGMA, BETA))).collect();
+    logs.push(session(99, 4.0, AxisModel::gm1(3.0 * SIGMA, 0.2 * BETA)));
+    let mut names: Vec<String> = (1..=8).map(|s| format!("s{s}.nmea")).collect();
+    names.push("odd.nmea".into());
+    let (p, e) = ensemble::psd_logs(&members(&names, &logs), gpsnoise::series::Axis::North, &Default::default()).unwrap();
+    let flagged: Vec<&str> = e.per_log.iter().filter(|l| l.homogeneity["north"].stands_out).map(|l| l.file.as_str()).collect();
+    assert_eq!(flagged, ["odd.nmea"]);
+    let w: Vec<_> = e.warnings.iter().filter(|w| w.code == WarningCode::EnsembleLogStandsOut).collect();
+    assert_eq!(w.len(), 1);
+    assert!(w[0].message.starts_with("odd.nmea, north:"), "{}", w[0].message);
+    assert_eq!(e.per_log.iter().map(|l| l.n_segments["north"]).sum::<usize>(), p.n_segments);
+}
+
+fn gpsnoise(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gpsnoise")).args(args).output().unwrap()
+}
+
+#[test]
+fn logs_at_two_rates_are_refused_naming_each() {
+    let dir = std::env::temp_dir().join(format!("gpsnoise-ensemble-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, rate_hz: f64| {
+        let path = dir.join(name);
+        std::fs::write(&path, sim::simulate(&SimOptions { hours: 0.1, rate_hz, ..Default::default() }).0).unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let (a, b) = (write("one.nmea", 1.0), write("two.nmea", 2.0));
+    for cmd in ["psd", "allan", "fit", "analyze", "filter"] {
+        let out = gpsnoise(&[cmd, &a, &b]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("not pooled") && err.contains(&format!("{a} 1 Hz (1 s)")) && err.contains(&format!("{b} 2 Hz (0.5 s)")), "{cmd}: {err}");
+    }
+    // Two logs at one rate are pooled: the JSON has the ensemble block beside the PSD's fields.
+    let c = write("three.nmea", 1.0);
+    let out = gpsnoise(&["psd", &a, &c, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["ensemble"]["logs"], 2);
+    let sum: u64 = v["ensemble"]["per_log"].as_array().unwrap().iter().map(|l| l["n_segments"]["north"].as_u64().unwrap()).sum();
+    assert_eq!(Some(sum), v["n_segments"].as_u64());
+    assert_eq!(v["ensemble"]["per_log"][1]["file"], c.as_str());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The four SIM33 roof sessions of 2017-05-25 (../shared, no licence to commit them): every one
+/// is held by the reader's rule, so pooled they stand out of each other and every fit says so;
+/// docs/results-static.md says what that leaves.
+#[test]
+fn the_four_sim33_roof_sessions() {
+    let root = std::env::var("GPSNOISE_SHARED").unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/nmea").into());
+    let dir = format!("{root}/static");
+    if !std::path::Path::new(&dir).is_dir() {
+        eprintln!("SKIPPED: {dir} is absent (set GPSNOISE_SHARED)");
+        return;
+    }
+    let names: Vec<String> = ["150420", "160435", "163439", "170933"].iter().map(|t| format!("sim33_roof_warm_20170525T{t}.txt")).collect();
+    let logs: Vec<(Summary, Series)> = names.iter().map(|n| summarize_bytes(&std::fs::read(format!("{dir}/{n}")).unwrap(), &LogOptions::default())).collect();
+    let a = ensemble::analyze_logs(&members(&names, &logs), &AnalyzeOptions::default()).unwrap();
+    for (n, (s, _)) in names.iter().zip(&logs) {
+        assert!(s.warnings.iter().any(|w| w.code == WarningCode::PositionHeld), "{n} is not held");
+    }
+    let north = &a.identification.fits["north"];
+    assert_eq!(north.fit.warnings.iter().filter(|w| w.code == WarningCode::PositionHeld).count(), 4);
+    assert!(north.fit.warnings.iter().any(|w| w.message.starts_with(names[0].as_str())));
+    assert!(a.ensemble.warnings.iter().any(|w| w.code == WarningCode::EnsembleLogStandsOut));
+    let per_log: usize = a.ensemble.per_log.iter().map(|p| p.n_segments["north"]).sum();
+    assert_eq!(per_log, north.spectrum.n_segments);
+}
