@@ -27,6 +27,7 @@ run python3 tests/reference/fit_ref.py --check
 run python3 tests/reference/kalman_ref.py --check
 run python3 tests/reference/ml_ref.py --check
 run python3 tests/reference/series_ref.py --check
+run python3 tests/reference/ensemble_ref.py --check
 run cargo test --release --locked --target wasm32-unknown-unknown --test wasm --test wasm_spectra --test wasm_fit --test wasm_kalman
 run node --test tests/e2e/
 run node --test tests/npm/
