@@ -360,7 +360,8 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
 /// Analyses an ensemble of records of one position axis, each on its own grid of the same
 /// interval (NaN = gap): one spectrum over the segments of every record, one fit, the
 /// simulation beside each record (seeded by [`record_seed`]) and the autocorrelations pooled
-/// over the records. Maximum likelihood runs on one record only (`ml` is null for several).
+/// over the records, maximum likelihood over the records each with its own mean
+/// ([`ml::fit_ml_records`]).
 /// One record is [`analyze_axis`].
 pub fn analyze_records(records: &[&[f64]], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
     let mut p = psd::welch_records(records, dt, &o.psd).map_err(|e| e.to_string())?;
@@ -447,14 +448,11 @@ pub fn analyze_records(records: &[&[f64]], dt: f64, off_grid: usize, o: &Analyze
             sd_simulated: pooled_sd(&s),
         }
     });
-    let ml = match records {
-        [x] if o.ml => {
-            let psd_models = FitModels::from(&f);
-            let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
-            Some(MlAxis::from(ml::fit_ml(x, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts })))
-        }
-        _ => None,
-    };
+    let ml = o.ml.then(|| {
+        let psd_models = FitModels::from(&f);
+        let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
+        MlAxis::from(ml::fit_ml_records(records, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts }))
+    });
     if let Some(m) = ml.as_ref().and_then(|a| a.selected_model()) {
         curves.ml = fit::log_model(m.kind, &m.theta, dt, &curves.omega_rad_s).into_iter().map(f64::exp).collect();
     }

@@ -9,9 +9,10 @@
 //! freedom and the χ² bands count all of them. The Allan deviation pools the runs of every log
 //! ([`crate::allan::allan_records`]), the autocorrelation the pairs within each log, each about
 //! its own mean ([`crate::allan::acf_records`]). The fits, their warnings, Bode and the
-//! simulation beside the data (one per log) are the ensemble's ([`crate::analyze::identify`]).
-//! Maximum likelihood is run on single logs only (not yet over several). One log is today's
-//! path exactly.
+//! simulation beside the data (one per log) are the ensemble's ([`crate::analyze::identify`]);
+//! maximum likelihood sums the logs' restricted log-likelihoods, each log with its own mean and
+//! the filter restarted at each ([`crate::ml::fit_ml_records`]). One log is today's path
+//! exactly.
 //!
 //! # Are they one population?
 //! - **Spectra** ([`Homogeneity`]): each log's spectrum, at the ensemble's segment length, is

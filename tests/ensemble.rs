@@ -140,3 +140,25 @@ fn the_four_sim33_roof_sessions() {
     let per_log: usize = a.ensemble.per_log.iter().map(|p| p.n_segments["north"]).sum();
     assert_eq!(per_log, north.spectrum.n_segments);
 }
+
+/// Maximum likelihood over records: the first-order model of six 1 h series of one GM1 process
+/// is found within three standard errors, and its log-likelihood is the sum of the records'
+/// one-record likelihoods at the estimate (each record its own mean), which ml_ref.py checks
+/// against a dense Gaussian.
+#[test]
+fn ml_over_records_sums_the_records_likelihoods() {
+    use gpsnoise::fit::{Kind, ModelChoice};
+    use gpsnoise::ml::{self, MlOptions, Order};
+    let m = AxisModel::gm1(SIGMA, BETA);
+    let x: Vec<Vec<f64>> = (0..6).map(|k| sim::series(m, 1.0, 3600, 500 + k)).collect();
+    let x: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
+    let o = MlOptions { model: ModelChoice::Only(gpsnoise::model::ModelKind::Gm1), white: Some(false), starts: vec![] };
+    let f = ml::fit_ml_records(&x, 1.0, &o);
+    let g = f.model(Kind::Gm1).expect("a GM1 fit");
+    let Order::Gm1 { beta_per_s, beta_per_s_se } = g.order else { panic!("{:?}", g.order) };
+    assert!((g.sigma_m - SIGMA).abs() < 3.0 * g.sigma_m_se, "σ = {} ± {}", g.sigma_m, g.sigma_m_se);
+    assert!((beta_per_s - BETA).abs() < 3.0 * beta_per_s_se, "β = {beta_per_s} ± {beta_per_s_se}");
+    assert_eq!(g.n_used, 6 * 3600);
+    let sum: f64 = x.iter().map(|r| ml::log_likelihood(&g.axis_model(), r, 1.0).unwrap().log_likelihood).sum();
+    assert!((g.log_likelihood - sum).abs() < 1e-8 * sum.abs(), "{} vs {sum}", g.log_likelihood);
+}

@@ -11,18 +11,17 @@ use crate::fit::Kind;
 /// A record on its grid, centred (the restricted likelihood is invariant under y → y − c; the
 /// centre only keeps S_yy − S_1y²/S_11 free of cancellation), trimmed to its first and last
 /// sample, with its run pattern.
-pub(crate) struct Data {
+pub(crate) struct Record {
     /// NaN where missing.
     pub y: Vec<f64>,
     pub centre: f64,
     /// (observed, length) runs, starting and ending observed.
     pub runs: Vec<(bool, usize)>,
     pub n_used: usize,
-    pub dt: f64,
 }
 
-impl Data {
-    pub fn new(x: &[f64], dt: f64) -> Data {
+impl Record {
+    fn new(x: &[f64]) -> Record {
         let first = x.iter().position(|v| v.is_finite());
         let last = x.iter().rposition(|v| v.is_finite());
         let x = match (first, last) {
@@ -40,16 +39,39 @@ impl Data {
                 _ => runs.push((o, 1)),
             }
         }
-        Data { y, centre, runs, n_used, dt }
+        Record { y, centre, runs, n_used }
+    }
+}
+
+/// Independent records of one interval (an ensemble of logs; usually one), each with its own
+/// mean: the filter restarts at each, and the likelihood is the sum of theirs.
+pub(crate) struct Data {
+    /// The records with a sample (a record without one is left out).
+    pub records: Vec<Record>,
+    pub n_used: usize,
+    pub dt: f64,
+}
+
+impl Data {
+    pub fn new(x: &[f64], dt: f64) -> Data {
+        Data::of_records(&[x], dt)
+    }
+    pub fn of_records(xs: &[&[f64]], dt: f64) -> Data {
+        let records: Vec<Record> = xs.iter().map(|x| Record::new(x)).filter(|r| r.n_used > 0).collect();
+        Data { n_used: records.iter().map(|r| r.n_used).sum(), records, dt }
+    }
+    /// The first record's centre (the mean reported is the first record's).
+    pub fn centre(&self) -> f64 {
+        self.records.first().map_or(f64::NAN, |r| r.centre)
     }
     /// Runs of missing samples and their samples.
     pub fn gaps(&self) -> (usize, usize) {
-        let missing = self.runs.iter().filter(|r| !r.0);
+        let missing = self.records.iter().flat_map(|r| &r.runs).filter(|r| !r.0);
         (missing.clone().count(), missing.map(|r| r.1).sum())
     }
-    /// From the first to the last sample, s.
+    /// From the first to the last sample of the longest record, s.
     pub fn span_s(&self) -> f64 {
-        self.y.len() as f64 * self.dt
+        self.records.iter().map(|r| r.y.len()).max().unwrap_or(0) as f64 * self.dt
     }
 }
 
@@ -103,39 +125,53 @@ impl<const M: usize> Gain<M> {
     }
 }
 
-/// The innovation sums of one pass of the augmented filter: the data channel y and the mean's
-/// regressor channel 1 share the gain; e_y, e_1 their innovations.
+/// The innovation sums of one pass of the augmented filter over every record: the data channel
+/// y and the mean's regressor channel 1 share the gain; e_y, e_1 their innovations. Each record
+/// has its own mean, so its S_11, S_1y, S_yy enter through ln S_11 and the quadratic
+/// Q = S_yy − S_1y²/S_11, summed over the records: with R records,
+/// −ln L_R = ½[(n − R) ln 2π + Σ ln F + Σ ln S_11 + Σ Q].
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Sums {
     pub n: usize,
+    pub records: usize,
     /// Σ ln F
     pub sum_ln_f: f64,
-    /// Σ e_1²/F, Σ e_1 e_y/F, Σ e_y²/F
+    /// The first record's Σ e_1²/F, Σ e_1 e_y/F, Σ e_y²/F (its mean and the mean's error).
     pub s11: f64,
     pub s1y: f64,
     pub syy: f64,
+    /// Σ over the records of ln S_11 and of Q.
+    sum_ln_s11: f64,
+    sum_quadratic: f64,
 }
 
 const LN_2PI: f64 = 1.837_877_066_409_345_5;
 
 impl Sums {
-    /// The GLS mean (of the centred record).
+    /// The GLS mean (of the first record, centred).
     pub fn mean(&self) -> f64 {
         self.s1y / self.s11
     }
-    fn quadratic(&self) -> f64 {
-        self.syy - self.s1y * self.s1y / self.s11
+    /// Adds one record's pass (its `s11`, `s1y`, `syy`, `sum_ln_f`).
+    fn add_record(&mut self, r: &Sums) {
+        if self.records == 0 {
+            (self.s11, self.s1y, self.syy) = (r.s11, r.s1y, r.syy);
+        }
+        self.records += 1;
+        self.sum_ln_f += r.sum_ln_f;
+        self.sum_ln_s11 += r.s11.ln();
+        self.sum_quadratic += r.syy - r.s1y * r.s1y / r.s11;
     }
-    /// −ln L_R = ½[(n − 1) ln 2π + Σ ln F + ln S_11 + S_yy − S_1y²/S_11]; NaN if undefined.
+    /// −ln L_R (the struct's docs); NaN if undefined.
     pub fn neg_log_lik(&self) -> f64 {
-        0.5 * ((self.n as f64 - 1.0) * LN_2PI + self.sum_ln_f + self.s11.ln() + self.quadratic())
+        0.5 * ((self.n as f64 - self.records as f64) * LN_2PI + self.sum_ln_f + self.sum_ln_s11 + self.sum_quadratic)
     }
     /// With every variance of the model multiplied by s² and s² at its maximum
-    /// ŝ² = (S_yy − S_1y²/S_11)/(n − 1): (ŝ², −ln L_R(ŝ²)).
+    /// ŝ² = Σ Q/(n − R): (ŝ², −ln L_R(ŝ²)).
     pub fn profiled(&self) -> (f64, f64) {
-        let m = self.n as f64 - 1.0;
-        let s2 = self.quadratic() / m;
-        (s2, 0.5 * (m * (LN_2PI + s2.ln() + 1.0) + self.sum_ln_f + self.s11.ln()))
+        let m = self.n as f64 - self.records as f64;
+        let s2 = self.sum_quadratic / m;
+        (s2, 0.5 * (m * (LN_2PI + s2.ln() + 1.0) + self.sum_ln_f + self.sum_ln_s11))
     }
 }
 
@@ -152,10 +188,19 @@ fn update<const M: usize>(gs: &Gain<M>, m: &StateSpace<M>, v: f64, xy: &mut SVec
     *x1 = m.phi * *x1 + gs.g * e1;
 }
 
-/// The augmented filter over the record. The gain depends on the pattern only: after a gap of
+/// The augmented filter over every record, restarted at each.
+fn sums<const M: usize>(m: &StateSpace<M>, d: &Data) -> Sums {
+    let mut s = Sums { n: d.n_used, ..Sums::default() };
+    for r in &d.records {
+        s.add_record(&record_sums(m, r));
+    }
+    s
+}
+
+/// The augmented filter over one record. The gain depends on the pattern only: after a gap of
 /// length l that follows a settled gain, the gains until they settle again are the same for
 /// every such gap, so they are computed once per gap length (`after`) and reused.
-fn sums<const M: usize>(m: &StateSpace<M>, d: &Data) -> Sums {
+fn record_sums<const M: usize>(m: &StateSpace<M>, d: &Record) -> Sums {
     let mut s = Sums { n: d.n_used, ..Sums::default() };
     let (mut xy, mut x1) = (SVector::<f64, M>::zeros(), SVector::<f64, M>::zeros());
     let mut g = Gain::<M>::new();
@@ -305,13 +350,14 @@ fn expected_neg_log_lik<const M: usize>(m: &StateSpace<M>, truth: &StateSpace<M>
     total
 }
 
-/// E_θ₀[−ln L(θ)] on the record's pattern, for θ and θ₀ of the same `kind`.
+/// E_θ₀[−ln L(θ)] on the records' patterns (summed: they are independent), for θ and θ₀ of
+/// the same `kind`.
 pub(crate) fn expected_of(kind: Kind, theta: &[f64], theta0: &[f64], d: &Data) -> f64 {
     if kind.model() == ModelKind::Gm2 {
         let f = |t: &[f64]| StateSpace::<2>::from_theta(t, kind.white(), d.dt);
-        expected_neg_log_lik(&f(theta), &f(theta0), &d.runs)
+        d.records.iter().map(|r| expected_neg_log_lik(&f(theta), &f(theta0), &r.runs)).sum()
     } else {
         let f = |t: &[f64]| StateSpace::<1>::from_theta(t, kind.white(), d.dt);
-        expected_neg_log_lik(&f(theta), &f(theta0), &d.runs)
+        d.records.iter().map(|r| expected_neg_log_lik(&f(theta), &f(theta0), &r.runs)).sum()
     }
 }

@@ -274,7 +274,14 @@ pub const MIN_SAMPLES: usize = 30;
 
 /// Fits the models of `o` to a record on its grid (NaN = missing) of interval `dt_s`.
 pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
-    let d = Data::new(x, dt_s);
+    fit_ml_records(&[x], dt_s, o)
+}
+
+/// Fits the models of `o` to independent records of one interval (an ensemble of logs), each
+/// with its own mean: the sum of their restricted log-likelihoods (the filter restarts at each
+/// record; `mean_m` is the first record's). One record is [`fit_ml`].
+pub fn fit_ml_records(xs: &[&[f64]], dt_s: f64, o: &MlOptions) -> MlFit {
+    let d = Data::of_records(xs, dt_s);
     let (n_gaps, n_missing) = d.gaps();
     let mut out = MlFit { dt_s, n_used: d.n_used, n_gaps, n_missing, models: vec![], selected: None, warnings: vec![] };
     if !(dt_s.is_finite() && dt_s > 0.0) {
@@ -285,7 +292,7 @@ pub fn fit_ml(x: &[f64], dt_s: f64, o: &MlOptions) -> MlFit {
         out.warnings.push(Warning::new(WarningCode::TooFewSamples, format!("{} samples: at least {MIN_SAMPLES} are needed", d.n_used)));
         return out;
     }
-    let mut present = x.iter().filter(|v| v.is_finite());
+    let mut present = xs.iter().flat_map(|x| x.iter()).filter(|v| v.is_finite());
     let first = present.next();
     if present.all(|v| Some(v) == first) {
         out.warnings.push(Warning::new(WarningCode::ConstantRecord, "every sample has the same value: no error to model"));
@@ -350,7 +357,7 @@ pub fn log_likelihood(m: &AxisModel, x: &[f64], dt_s: f64) -> Result<Likelihood,
         return Err("fewer than two samples".into());
     }
     let s = sums_of(kind, &theta, &d);
-    Ok(Likelihood { log_likelihood: -s.neg_log_lik(), mean_m: d.centre + s.mean(), mean_m_se: s.s11.powf(-0.5), n_used: s.n })
+    Ok(Likelihood { log_likelihood: -s.neg_log_lik(), mean_m: d.centre() + s.mean(), mean_m_se: s.s11.powf(-0.5), n_used: s.n })
 }
 
 /// The Fisher information of a record's pattern (NaN = missing) at `m`, in the natural
@@ -472,7 +479,7 @@ fn report(f: &Found, d: &Data, region: &Region) -> MlModel {
         tau_e_s,
         tau_e_s_se: se(&tau),
         order,
-        mean_m: d.centre + s.mean(),
+        mean_m: d.centre() + s.mean(),
         mean_m_se: s.s11.powf(-0.5),
         log_likelihood,
         aicc,
