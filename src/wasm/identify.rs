@@ -1,4 +1,4 @@
-//! Binding of identification: `analyze`, `fit`, `fitMl`, `simulateModel`, `simulateBeside`, `table2`.
+//! Binding of identification: `analyze`, `analyzeEnsemble`, `fit`, `fitMl`, `simulateModel`, `simulateBeside`, `table2`.
 //! The results are the objects `gpsnoise analyze --json` and `gpsnoise fit --json` print (their
 //! columns are short: bins, curves, Bode, thinned autocorrelations); simulated series are
 //! `Float64Array`s.
@@ -8,6 +8,7 @@ use wasm_bindgen::prelude::*;
 
 use super::{from_json, options, set, to_js};
 use crate::analyze::{self, AnalyzeOptions, FitSeriesOptions};
+use crate::ensemble::Member;
 use crate::model::{AxisModel, FitModels, TABLE2};
 use crate::sim;
 
@@ -94,6 +95,26 @@ export interface Analysis { summary: Summary; dt_s: number | null;
   fits: { north?: AxisAnalysis; east?: AxisAnalysis; up?: AxisAnalysis };
   velocity_noise: { north?: VelocityNoise; east?: VelocityNoise; up?: VelocityNoise };
   errors: Record<string, string> }
+/** A log's spectrum against the pool of the logs that do not stand out (χ² of its log bins, 1 % level). */
+export interface Homogeneity { chi2: number; dof: number; p_value: number; stands_out: boolean }
+/** A session's mean on one axis in the frame of the first log's reference, its standard error (n_eff = T/2τ_e) and,
+ *  for a first-order model about its own mean, E[s²]/σ² − 1. */
+export interface SessionMean { offset_m: number; se_m: number; n_eff: number; sigma2_bias?: number }
+export interface PerLog { file: string; summary: Summary; n_segments: Record<string, number>;
+  homogeneity: Record<string, Homogeneity>; mean?: Record<string, SessionMean> }
+export interface AxisAgreement { model: ModelKind; sigma_m: number; tau_e_s: number; mean_m: number; chi2: number;
+  dof: number; p_value: number; agree: boolean }
+export interface MeanAgreement { frame: { lat_deg: number; lon_deg: number; height_m: number };
+  axes: Record<string, AxisAgreement>; agree: boolean; own_means: boolean;
+  common_reference?: { lat_deg: number; lon_deg: number; height_m: number } }
+/** The `ensemble` block of a pooled result (issue 13). */
+export interface Ensemble { logs: number; dt_s: number | null; per_log: PerLog[]; n_segments: Record<string, number>;
+  level: number; mean_agreement?: MeanAgreement; warnings: Warning[] }
+/** The object `gpsnoise analyze LOG1 LOG2 … --json` prints: the ensemble's fits and its `ensemble` block. */
+export interface EnsembleAnalysis { dt_s: number | null;
+  fits: { north?: AxisAnalysis; east?: AxisAnalysis; up?: AxisAnalysis };
+  velocity_noise: { north?: VelocityNoise; east?: VelocityNoise; up?: VelocityNoise };
+  errors: Record<string, string>; ensemble: Ensemble }
 "#;
 
 /// Summary, spectra and fits of every axis of a log: the object of `gpsnoise analyze --json`.
@@ -101,6 +122,30 @@ export interface Analysis { summary: Summary; dt_s: number | null;
 pub fn analyze(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "AnalyzeOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: AnalyzeOptions = options(options_js)?;
     to_js(&analyze::analyze(bytes, &o))
+}
+
+/// Several logs of one receiver pooled (issue 13): the object of `gpsnoise analyze LOG1 LOG2 …
+/// --json`. `logs` are the files' bytes, `names` their names (for messages; as many as logs).
+/// Logs at different sampling intervals are refused: the error names each log's rate.
+#[wasm_bindgen(js_name = analyzeEnsemble, unchecked_return_type = "EnsembleAnalysis")]
+pub fn analyze_ensemble(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array[]")] logs: js_sys::Array,
+    #[wasm_bindgen(unchecked_param_type = "string[]")] names: js_sys::Array,
+    #[wasm_bindgen(unchecked_optional_param_type = "AnalyzeOptions")] options_js: JsValue,
+) -> Result<JsValue, JsError> {
+    let o: AnalyzeOptions = options(options_js)?;
+    if logs.length() != names.length() || logs.length() == 0 {
+        return Err(JsError::new("analyzeEnsemble wants one name per log, and at least one log"));
+    }
+    let mut read = Vec::new();
+    for (bytes, name) in logs.iter().zip(names.iter()) {
+        let bytes = bytes.dyn_into::<js_sys::Uint8Array>().map_err(|_| JsError::new("analyzeEnsemble: every log must be a Uint8Array"))?.to_vec();
+        let name = name.as_string().ok_or_else(|| JsError::new("analyzeEnsemble: every name must be a string"))?;
+        let (summary, series) = crate::summarize_bytes(&bytes, &o.log_options());
+        read.push((name, summary, series));
+    }
+    let members: Vec<Member> = read.iter().map(|(file, summary, series)| Member { file, summary, series }).collect();
+    to_js(&crate::ensemble::analyze_logs(&members, &o).map_err(|e| JsError::new(&e))?)
 }
 
 /// PSD and model fits of one series sampled every `dt_s` (NaN = gap): the object of
