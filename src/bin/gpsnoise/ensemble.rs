@@ -10,7 +10,7 @@ use gpsnoise::series::{self, Axis, Series, Summary};
 use gpsnoise::{allan, epochs, psd, LogOptions};
 use serde::Serialize;
 
-use super::spectra::{fit_text, identification_text, ml_text, sig, write_out};
+use super::spectra::{allan_table, fit_text, identification_text, ml_text, psd_table, sig, write_out};
 
 /// The one file of a command (`Ok`), or the several logs to pool (`Err`); `missing` when none.
 pub fn one_file(mut files: Vec<OsString>, csv: bool, missing: &str) -> Result<Result<OsString, Vec<OsString>>, String> {
@@ -81,7 +81,9 @@ fn ensemble_text(out: &mut dyn Write, e: &Ensemble, prefix: &str) -> std::io::Re
             writeln!(out, "{prefix}  {axis}: {n} segments; {h}{m}")?;
         }
     }
-    writeln!(out, "{prefix}segments: {}", e.n_segments.iter().map(|(a, n)| format!("{a} {n}")).collect::<Vec<_>>().join(", "))?;
+    if !e.n_segments.is_empty() {
+        writeln!(out, "{prefix}segments: {}", e.n_segments.iter().map(|(a, n)| format!("{a} {n}")).collect::<Vec<_>>().join(", "))?;
+    }
     if let Some(m) = &e.mean_agreement {
         for (axis, a) in &m.axes {
             writeln!(out, "{prefix}means {axis}: χ² {:.1} on {}, p {:.3}: {}", a.chi2, a.dof, a.p_value, if a.agree { "agree" } else { "differ" })?;
@@ -103,11 +105,7 @@ pub fn psd(files: &[OsString], axis: Axis, lopts: &LogOptions, o: &psd::PsdOptio
     write_out(|out| {
         writeln!(out, "# PSD of the {} error of {} logs pooled, dt {} s: {} window, nperseg {}, {} segments, dof {:.2}, eps_r {:.4}", axis.name(), e.logs, r.dt_s, r.window.name(), r.nperseg, r.n_segments, r.dof, r.eps_r)?;
         ensemble_text(out, &e, "# ")?;
-        writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
-        for k in 0..r.psd.len() {
-            writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
-        }
-        Ok(())
+        psd_table(out, &r)
     })?;
     Ok(ExitCode::SUCCESS)
 }
@@ -131,18 +129,7 @@ pub fn allan(files: &[OsString], axis: Axis, lopts: &LogOptions, o: &allan::Alla
     write_out(|out| {
         writeln!(out, "# overlapping Allan deviation of the {} error of {} logs pooled, as rate data, dt {} s, {:.1} % interval ({})", axis.name(), e.logs, a.dt_s, a.confidence * 100.0, a.edf_rule)?;
         ensemble_text(out, &e, "# ")?;
-        writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
-        for k in 0..a.tau_s.len() {
-            writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
-        }
-        if let Some(c) = &c {
-            writeln!(out, "# autocorrelation (biased, pairs within each log), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
-            writeln!(out, "lag_s,acf")?;
-            for k in 0..c.lag_s.len() {
-                writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
-            }
-        }
-        Ok(())
+        allan_table(out, &a, c.as_ref(), ", pairs within each log")
     })?;
     Ok(ExitCode::SUCCESS)
 }

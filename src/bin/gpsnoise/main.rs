@@ -54,6 +54,13 @@ USAGE:
                  [--acf [--max-lag SECONDS]] [--json]
       Overlapping Allan deviation (the series as rate data) with χ² intervals; --acf adds the
       autocorrelation.
+  gpsnoise psd|allan|fit|analyze|filter LOG1 LOG2 ... [the command's options]
+      Several logs of one receiver pooled (issue 13): one spectrum over the segments of every
+      log (never straddling two), Allan runs and autocorrelation pairs within each log, ML
+      summing the logs' likelihoods (each its own mean), one fit; filter filters each log with
+      the ensemble's models. JSON gains `ensemble` (per log its summary, segments, a homogeneity
+      χ² at 1 %, its mean; whether the means agree; warnings), the text a per-log block. Logs
+      at different sampling intervals are refused (exit 2, each log's rate named).
   gpsnoise plan --model gm1 --beta B | --time-constant T --eps-b E --eps-r R [--at largest|zero|peak] [--json]
   gpsnoise plan --model gm2 --zeta Z --omega-n W [--a A --b B] --eps-b E --eps-r R [--at largest|zero|peak] [--json]
       The paper's PSD planner (eq. 4–6): W_rad_s, segment_s, n_segments, record_s.

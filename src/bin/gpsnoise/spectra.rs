@@ -218,14 +218,19 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
                 }
                 writeln!(out, "# variance {:.6e}, integral of the PSD {:.6e}", r.variance, r.integral)?;
             }
-            writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
-            for k in 0..r.psd.len() {
-                writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
-            }
-            Ok(())
+            psd_table(out, &r)
         }
     })?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The PSD's rows, as CSV with its header.
+pub(crate) fn psd_table(out: &mut dyn Write, r: &psd::Psd) -> std::io::Result<()> {
+    writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
+    for k in 0..r.psd.len() {
+        writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
+    }
+    Ok(())
 }
 
 pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
@@ -272,21 +277,26 @@ pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
             writeln!(out)
         } else {
             writeln!(out, "# overlapping Allan deviation of {} ({}) as rate data, dt {} s, {:.1} % interval ({})", input.what, input.unit, a.dt_s, a.confidence * 100.0, a.edf_rule)?;
-            writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
-            for k in 0..a.tau_s.len() {
-                writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
-            }
-            if let Some(c) = &c {
-                writeln!(out, "# autocorrelation (biased), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
-                writeln!(out, "lag_s,acf")?;
-                for k in 0..c.lag_s.len() {
-                    writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
-                }
-            }
-            Ok(())
+            allan_table(out, &a, c.as_ref(), "")
         }
     })?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The Allan deviation's rows and, with one, the autocorrelation's (`acf_note` after "biased").
+pub(crate) fn allan_table(out: &mut dyn Write, a: &allan::Allan, c: Option<&allan::Acf>, acf_note: &str) -> std::io::Result<()> {
+    writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
+    for k in 0..a.tau_s.len() {
+        writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
+    }
+    if let Some(c) = c {
+        writeln!(out, "# autocorrelation (biased{acf_note}), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
+        writeln!(out, "lag_s,acf")?;
+        for k in 0..c.lag_s.len() {
+            writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
+        }
+    }
+    Ok(())
 }
 
 fn hms(s: f64) -> String {
