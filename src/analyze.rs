@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::codes::{Method, MethodReason, Warning, WarningCode, Why};
 use crate::fit::{self, Bode, FitOptions, Flatness, Gm1Fit, Kind, SeriesFit};
 use crate::ml::{self, MlFit, MlModel, MlOptions};
-use crate::grid::{self, AxisGrid};
+use crate::ensemble::{axis_grids, records, Member};
 use crate::model::{AxisModel, FitModels, ModelKind};
 use crate::psd::{self, PsdOptions};
 use crate::series::{Axis, Series, Summary};
@@ -343,18 +343,41 @@ pub fn simulate_beside(model: AxisModel, grid: &[f64], dt_s: f64, seed: u64) -> 
     s
 }
 
-fn sd(x: &[f64]) -> f64 {
-    let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt()
+/// The standard deviation (over n) of the samples present of records each about its own mean.
+pub fn pooled_sd(records: &[&[f64]]) -> f64 {
+    let (mut ss, mut n) = (0.0, 0usize);
+    for x in records {
+        let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        if !v.is_empty() {
+            ss += v.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+        }
+        n += v.len();
+    }
+    (ss / n as f64).sqrt()
+}
+
+/// The seed of the simulation beside record `r` of an ensemble (record 0: `seed` itself).
+pub fn record_seed(seed: u64, r: usize) -> u64 {
+    seed.wrapping_add((r as u64) << 32)
 }
 
 /// Analyses one position series on its grid (NaN = gap).
 pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
+    analyze_records(&[x], dt, off_grid, o, seed)
+}
+
+/// Analyses an ensemble of records of one position axis, each on its own grid of the same
+/// interval (NaN = gap): one spectrum over the segments of every record, one fit, the
+/// simulation beside each record (seeded by [`record_seed`]) and the autocorrelations pooled
+/// over the records, maximum likelihood over the records each with its own mean
+/// ([`ml::fit_ml_records`]).
+/// One record is [`analyze_axis`].
+pub fn analyze_records(records: &[&[f64]], dt: f64, off_grid: usize, o: &AnalyzeOptions, seed: u64) -> Result<AxisAnalysis, String> {
     o.validate()?;
-    let mut p = psd::welch(x, dt, &o.psd).map_err(|e| e.to_string())?;
-    let record_s = x.len() as f64 * dt;
+    let mut p = psd::welch_records(records, dt, &o.psd).map_err(|e| e.to_string())?;
+    let record_s = records.iter().map(|x| x.len()).sum::<usize>() as f64 * dt;
+    let longest_s = records.iter().map(|x| x.len()).max().unwrap_or(0) as f64 * dt;
     let mut f = fit::fit_psd(&p, record_s, &o.fit);
     // With the automatic segment length, lengthen the segments while the fitted β sits below
     // twice the lowest frequency fitted (the flat part below β hardly seen, which makes β and σ
@@ -368,7 +391,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
                 break;
             }
             let longer = psd::PsdOptions { nperseg: Some(p.nperseg * 2), ..o.psd.clone() };
-            match psd::welch(x, dt, &longer) {
+            match psd::welch_records(records, dt, &longer) {
                 Ok(q) if q.n_segments >= 4 => {
                     f = fit::fit_psd(&q, record_s, &o.fit);
                     p = psd::Psd { nperseg_limited_by: psd::SegmentLimit::LengthenedForFit, ..q };
@@ -379,7 +402,7 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     }
     // The segments see only what varies within them: a model that explains little of the whole
     // record's variance describes the fast part only.
-    let var_total = sd(x).powi(2);
+    let var_total = pooled_sd(records).powi(2);
     let model_var = match f.selected {
         Some(ModelKind::Gm1) => f.gm1.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
         Some(ModelKind::Gm2) => f.gm2.as_ref().map(|g| g.sigma_m.powi(2) + g.white_m.powi(2)),
@@ -413,11 +436,12 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
         _ => fit::bode(f.gm1.as_ref(), None, w0 / 10.0, nyq, 100),
     };
     let simulation = f.selected_model().map(|m| {
-        let s = simulate_beside(m, x, dt, seed);
+        let s: Vec<Vec<f64>> = records.iter().enumerate().map(|(r, x)| simulate_beside(m, x, dt, record_seed(seed, r))).collect();
+        let s: Vec<&[f64]> = s.iter().map(Vec::as_slice).collect();
         let tc = f.gm1.as_ref().map_or(100.0 * dt, |g| g.time_constant_s);
-        let max_lag_s = (5.0 * tc).min(record_s / 4.0);
+        let max_lag_s = (5.0 * tc).min(longest_s / 4.0);
         let ao = allan::AcfOptions { max_lag_s: Some(max_lag_s) };
-        let (a, b) = (allan::acf(x, dt, &ao), allan::acf(&s, dt, &ao));
+        let (a, b) = (allan::acf_records(records, dt, &ao), allan::acf_records(&s, dt, &ao));
         let (lag, ad, asim) = match (a, b) {
             (Ok(a), Ok(b)) => (a.lag_s, a.acf, b.acf),
             _ => (vec![], vec![], vec![]),
@@ -431,14 +455,14 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
             lag_s: thin(&lag),
             acf_data: thin(&ad),
             acf_simulated: thin(&asim),
-            sd_data: sd(x),
-            sd_simulated: sd(&s),
+            sd_data: pooled_sd(records),
+            sd_simulated: pooled_sd(&s),
         }
     });
     let ml = o.ml.then(|| {
         let psd_models = FitModels::from(&f);
         let starts = [psd_models.gm1, psd_models.gm2].into_iter().flatten().collect();
-        MlAxis::from(ml::fit_ml(x, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts }))
+        MlAxis::from(ml::fit_ml_records(records, dt, &MlOptions { model: o.fit.model, white: o.fit.white, starts }))
     });
     if let Some(m) = ml.as_ref().and_then(|a| a.selected_model()) {
         curves.ml = fit::log_model(m.kind, &m.theta, dt, &curves.omega_rad_s).into_iter().map(f64::exp).collect();
@@ -450,18 +474,35 @@ pub fn analyze_axis(x: &[f64], dt: f64, off_grid: usize, o: &AnalyzeOptions, see
     Ok(AxisAnalysis { spectrum: facts(&p, off_grid), fit: f, curves, bode, simulation, ml, method_used })
 }
 
-/// Analyses a read log.
-pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analysis {
-    let mut a = Analysis { dt_s: summary.interval_s, fits: BTreeMap::new(), velocity_noise: BTreeMap::new(), errors: BTreeMap::new(), summary };
+/// The fits, velocity noise and errors of the axes of one log or of an ensemble of logs of one
+/// interval.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Identification {
+    /// Per position axis present; an axis that could not be analysed is in `errors`.
+    pub fits: BTreeMap<&'static str, AxisAnalysis>,
+    pub velocity_noise: BTreeMap<&'static str, VelocityNoise>,
+    pub errors: BTreeMap<&'static str, String>,
+}
+
+/// Identifies every axis of the logs pooled ([`analyze_records`] over each log's grid of the
+/// axis, [`crate::ensemble::axis_grids`]); what each receiver did qualifies every fit (a
+/// warning of several logs is prefixed with its file).
+pub fn identify(logs: &[Member], o: &AnalyzeOptions) -> Identification {
+    let mut a = Identification { fits: BTreeMap::new(), velocity_noise: BTreeMap::new(), errors: BTreeMap::new() };
+    let present = |axis: Axis| logs.iter().any(|l| l.series.column(axis).iter().any(|v| v.is_finite()));
     for (i, axis) in [Axis::North, Axis::East, Axis::Up].into_iter().enumerate() {
-        if !s.column(axis).iter().any(|v| v.is_finite()) {
+        if !present(axis) {
             continue;
         }
-        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|g| analyze_axis(&g.values, g.dt_s, g.off_grid, o, o.seed.wrapping_add(i as u64)));
+        let r = axis_grids(logs, axis).and_then(|g| analyze_records(&records(&g), g[0].dt_s, g.iter().map(|g| g.off_grid).sum(), o, o.seed.wrapping_add(i as u64)));
         match r {
             Ok(mut v) => {
-                // What the receiver did (held, moving) qualifies every fit.
-                v.fit.warnings.extend(a.summary.warnings.iter().cloned());
+                for l in logs {
+                    v.fit.warnings.extend(l.summary.warnings.iter().map(|w| match logs {
+                        [_] => w.clone(),
+                        _ => Warning { message: format!("{}: {}", l.file, w.message), ..w.clone() },
+                    }));
+                }
                 a.fits.insert(axis.name(), v);
             }
             Err(e) => {
@@ -471,14 +512,15 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
     }
     for axis in [Axis::VelNorth, Axis::VelEast, Axis::VelUp] {
         let name = &axis.name()[4..];
-        if !s.column(axis).iter().any(|v| v.is_finite()) {
+        if !present(axis) {
             continue;
         }
-        let r = grid::axis_on_grid(&a.summary, s, axis).and_then(|AxisGrid { values: x, dt_s: dt, off_grid: off }| {
-            let p = psd::welch(&x, dt, &o.psd).map_err(|e| e.to_string())?;
+        let r = axis_grids(logs, axis).and_then(|g| {
+            let (x, dt) = (records(&g), g[0].dt_s);
+            let p = psd::welch_records(&x, dt, &o.psd).map_err(|e| e.to_string())?;
             let bins = fit::bins_from_psd(&p, &o.fit.bins);
-            let fl = fit::flatness(&bins, dt, sd(&x)).ok_or("too few frequency bins for the flatness test")?;
-            Ok(VelocityNoise { spectrum: facts(&p, off), flatness: fl })
+            let fl = fit::flatness(&bins, dt, pooled_sd(&x)).ok_or("too few frequency bins for the flatness test")?;
+            Ok(VelocityNoise { spectrum: facts(&p, g.iter().map(|g| g.off_grid).sum()), flatness: fl })
         });
         match r {
             Ok(v) => {
@@ -490,6 +532,12 @@ pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analy
         }
     }
     a
+}
+
+/// Analyses a read log.
+pub fn analyze_series(summary: Summary, s: &Series, o: &AnalyzeOptions) -> Analysis {
+    let Identification { fits, velocity_noise, errors } = identify(&[Member { file: "", summary: &summary, series: s }], o);
+    Analysis { dt_s: summary.interval_s, fits, velocity_noise, errors, summary }
 }
 
 /// Reads and analyses a whole log.
@@ -529,12 +577,18 @@ pub struct FitReport {
 
 /// PSD and fits of one series (NaN = gap).
 pub fn fit_series(x: &[f64], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
+    fit_records(&[x], dt, o)
+}
+
+/// PSD and fits of an ensemble of series of one interval ([`analyze_records`]); `n_samples`
+/// and `record_s` are their sums.
+pub fn fit_records(records: &[&[f64]], dt: f64, o: &FitSeriesOptions) -> Result<FitReport, String> {
     let ao = AnalyzeOptions { psd: o.psd.clone(), fit: o.fit.clone(), ml: o.ml, ..Default::default() };
-    let a = analyze_axis(x, dt, 0, &ao, 0)?;
+    let a = analyze_records(records, dt, 0, &ao, 0)?;
     Ok(FitReport {
         dt_s: dt,
-        n_samples: x.iter().filter(|v| v.is_finite()).count(),
-        record_s: x.len() as f64 * dt,
+        n_samples: records.iter().map(|x| x.iter().filter(|v| v.is_finite()).count()).sum(),
+        record_s: records.iter().map(|x| x.len()).sum::<usize>() as f64 * dt,
         spectrum: a.spectrum,
         fit: a.fit,
         curves: a.curves,

@@ -439,12 +439,22 @@ pub enum WarningCode {
     TruthNoOverlap,
     /// The log's heights and the truth's are of different kinds (ellipsoidal, above MSL).
     TruthHeightKindDiffers,
+    // ensemble (issue 13): several logs of one receiver pooled (`ensemble::ensemble`).
+    /// A log's spectrum stands out of the other logs' at the 1 % level: not one population.
+    EnsembleLogStandsOut,
+    /// The sessions' mean positions differ beyond their errors (1 %): each keeps its own mean.
+    EnsembleMeansDisagree,
+    /// The sessions' means agree and each log keeps its own mean: a common reference is
+    /// preferred (the message gives it, and the bias of σ² each own mean causes).
+    EnsembleCommonReference,
+    /// The logs' talkers or sentence sets differ: perhaps not one receiver.
+    EnsembleReceiversDiffer,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 41] = [
+    pub const ALL: [WarningCode; 45] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -490,6 +500,11 @@ impl WarningCode {
         WarningCode::TruthUnmatched,
         WarningCode::TruthNoOverlap,
         WarningCode::TruthHeightKindDiffers,
+        // ensemble
+        WarningCode::EnsembleLogStandsOut,
+        WarningCode::EnsembleMeansDisagree,
+        WarningCode::EnsembleCommonReference,
+        WarningCode::EnsembleReceiversDiffer,
     ];
 }
 
@@ -650,10 +665,15 @@ mod tests {
                 WarningCode::TruthUnmatched => 38,
                 WarningCode::TruthNoOverlap => 39,
                 WarningCode::TruthHeightKindDiffers => 40,
+                // ensemble
+                WarningCode::EnsembleLogStandsOut => 41,
+                WarningCode::EnsembleMeansDisagree => 42,
+                WarningCode::EnsembleCommonReference => 43,
+                WarningCode::EnsembleReceiversDiffer => 44,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 41] = [
+        const FROZEN: [&str; 45] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -699,6 +719,11 @@ mod tests {
             "truth_unmatched",
             "truth_no_overlap",
             "truth_height_kind_differs",
+            // ensemble
+            "ensemble_log_stands_out",
+            "ensemble_means_disagree",
+            "ensemble_common_reference",
+            "ensemble_receivers_differ",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

@@ -16,6 +16,7 @@ pub mod codes;
 pub mod drive;
 // compare (issue 13): receivers side by side.
 pub mod compare;
+pub mod ensemble;
 pub mod epochs;
 pub mod export;
 pub mod fuzzing;

@@ -105,8 +105,8 @@ pub(crate) fn unexpected(a: Arg) -> String {
     }
 }
 
-/// Parses the options common to psd/allan: FILE, --axis, --series, --dt, reading options.
-fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogArgs) -> Result<bool, String> {
+/// Parses the options common to psd/allan: FILE... (several logs are pooled), --axis, --series, --dt, reading options.
+fn source_arg(arg: &Arg, p: &mut lexopt::Parser, files: &mut Vec<OsString>, csv: &mut bool, axis: &mut Axis, dt: &mut Option<f64>, opts: &mut LogArgs) -> Result<bool, String> {
     match arg {
         Arg::Long(s) if s == "axis" => {
             let v = value(p)?;
@@ -114,7 +114,7 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
         }
         Arg::Long(s) if s == "series" => {
             *csv = true;
-            *file = Some(p.value().map_err(|e| e.to_string())?);
+            files.push(p.value().map_err(|e| e.to_string())?);
         }
         Arg::Long(s) if s == "dt" => *dt = Some(parse_f64("--dt", &value(p)?)?),
         Arg::Long(s) if opts.truth.take(s, p)? => {}
@@ -123,7 +123,7 @@ fn source_arg(arg: &Arg, p: &mut lexopt::Parser, file: &mut Option<OsString>, cs
         Arg::Long(s) if s == "from" => opts.log.from = Some(super::time_bound("--from", &value(p)?)?),
         Arg::Long(s) if s == "to" => opts.log.to = Some(super::time_bound("--to", &value(p)?)?),
         Arg::Long(s) if s == "reference" => opts.log.reference = Some(super::parse_reference(&value(p)?)?),
-        Arg::Value(v) if file.is_none() => *file = Some(v.clone()),
+        Arg::Value(v) => files.push(v.clone()),
         _ => return Ok(false),
     }
     Ok(true)
@@ -168,11 +168,11 @@ fn psd_option(name: &str, p: &mut lexopt::Parser, o: &mut psd::PsdOptions) -> Re
 
 pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogArgs::default());
     let mut o = psd::PsdOptions::default();
     let (mut json, mut csv_out) = (false, false);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -183,7 +183,10 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("psd: FILE.nmea or --series FILE.csv missing")?;
+    let file = match super::ensemble::one_file(files, csv, lopts.truth.file.is_some(), "psd: FILE.nmea or --series FILE.csv missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::psd(&files, axis, &lopts.log, &o, json),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let r = psd::welch(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
@@ -220,23 +223,28 @@ pub fn psd(args: Vec<OsString>) -> Result<ExitCode, String> {
                 }
                 writeln!(out, "# variance {:.6e}, integral of the PSD {:.6e}", r.variance, r.integral)?;
             }
-            writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
-            for k in 0..r.psd.len() {
-                writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
-            }
-            Ok(())
+            psd_table(out, &r)
         }
     })?;
     Ok(ExitCode::SUCCESS)
 }
 
+/// The PSD's rows, as CSV with its header.
+pub(crate) fn psd_table(out: &mut dyn Write, r: &psd::Psd) -> std::io::Result<()> {
+    writeln!(out, "omega_rad_s,freq_hz,psd,psd_one_sided_per_hz,ci_low,ci_high")?;
+    for k in 0..r.psd.len() {
+        writeln!(out, "{},{},{},{},{},{}", r.omega_rad_s[k], r.freq_hz[k], r.psd[k], r.psd_one_sided_per_hz[k], r.ci_low[k], r.ci_high[k])?;
+    }
+    Ok(())
+}
+
 pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogArgs::default());
     let mut o = allan::AllanOptions::default();
     let (mut json, mut with_acf, mut max_lag) = (false, false, None);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -257,7 +265,10 @@ pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("allan: FILE.nmea or --series FILE.csv missing")?;
+    let file = match super::ensemble::one_file(files, csv, lopts.truth.file.is_some(), "allan: FILE.nmea or --series FILE.csv missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::allan(&files, axis, &lopts.log, &o, with_acf.then_some(max_lag), json),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let a = allan::allan(&input.x, input.dt_s, &o).map_err(|e| format!("{}: {e}", input.what))?;
@@ -271,21 +282,26 @@ pub fn allan(args: Vec<OsString>) -> Result<ExitCode, String> {
             writeln!(out)
         } else {
             writeln!(out, "# overlapping Allan deviation of {} ({}) as rate data, dt {} s, {:.1} % interval ({})", input.what, input.unit, a.dt_s, a.confidence * 100.0, a.edf_rule)?;
-            writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
-            for k in 0..a.tau_s.len() {
-                writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
-            }
-            if let Some(c) = &c {
-                writeln!(out, "# autocorrelation (biased), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
-                writeln!(out, "lag_s,acf")?;
-                for k in 0..c.lag_s.len() {
-                    writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
-                }
-            }
-            Ok(())
+            allan_table(out, &a, c.as_ref(), "")
         }
     })?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The Allan deviation's rows and, with one, the autocorrelation's (`acf_note` after "biased").
+pub(crate) fn allan_table(out: &mut dyn Write, a: &allan::Allan, c: Option<&allan::Acf>, acf_note: &str) -> std::io::Result<()> {
+    writeln!(out, "tau_s,adev,ci_low,ci_high,n,edf")?;
+    for k in 0..a.tau_s.len() {
+        writeln!(out, "{},{},{},{},{},{}", a.tau_s[k], a.adev[k], a.ci_low[k], a.ci_high[k], a.n[k], a.edf[k])?;
+    }
+    if let Some(c) = c {
+        writeln!(out, "# autocorrelation (biased{acf_note}), n {}, white-noise 95 % band ±{:.4}", c.n, c.band95)?;
+        writeln!(out, "lag_s,acf")?;
+        for k in 0..c.lag_s.len() {
+            writeln!(out, "{},{}", c.lag_s[k], c.acf[k])?;
+        }
+    }
+    Ok(())
 }
 
 fn hms(s: f64) -> String {
@@ -444,7 +460,7 @@ pub(crate) fn sig(v: f64) -> String {
     }
 }
 
-fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
+pub(crate) fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> std::io::Result<()> {
     writeln!(out, "{name}: selected {}", f.selected.map_or("none", |m| m.code()))?;
     if let Some(g) = &f.gm1 {
         writeln!(
@@ -484,7 +500,7 @@ fn fit_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit) -> st
 
 /// PSD and ML side by side for one axis: per order the PSD fit and ML's preferred variant (the
 /// selected ones marked *), σ, white, τ_e with standard errors; then the method used and why.
-fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Option<&gpsnoise::analyze::MlAxis>, mu: &gpsnoise::analyze::MethodUsed, psd_rows: bool) -> std::io::Result<()> {
+pub(crate) fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Option<&gpsnoise::analyze::MlAxis>, mu: &gpsnoise::analyze::MethodUsed, psd_rows: bool) -> std::io::Result<()> {
     use gpsnoise::fit::Kind;
     use gpsnoise::model::ModelKind;
     writeln!(out, "{name}: PSD fit and maximum likelihood")?;
@@ -520,12 +536,12 @@ fn ml_text(out: &mut dyn Write, name: &str, f: &gpsnoise::fit::SeriesFit, ml: Op
 
 pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
-    let (mut file, mut csv, mut axis, mut dt, mut lopts) = (None, false, Axis::North, None, LogArgs::default());
+    let (mut files, mut csv, mut axis, mut dt, mut lopts) = (Vec::new(), false, Axis::North, None, LogArgs::default());
     let mut po = psd::PsdOptions::default();
     let mut fo = gpsnoise::fit::FitOptions::default();
     let (mut json, mut ml, mut psd_text) = (false, true, true);
     while let Some(arg) = next(&mut p)? {
-        if source_arg(&arg, &mut p, &mut file, &mut csv, &mut axis, &mut dt, &mut lopts)? {
+        if source_arg(&arg, &mut p, &mut files, &mut csv, &mut axis, &mut dt, &mut lopts)? {
             continue;
         }
         let Arg::Long(name) = &arg else { return Err(unexpected(arg)) };
@@ -544,7 +560,10 @@ pub fn fit(args: Vec<OsString>) -> Result<ExitCode, String> {
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("fit: --series FILE.csv (or FILE.nmea --axis A) missing")?;
+    let file = match super::ensemble::one_file(files, csv, lopts.truth.file.is_some(), "fit: --series FILE.csv (or FILE.nmea --axis A) missing")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::fit(&files, axis, &lopts.log, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo, ml }, json, psd_text),
+    };
     let src = if csv { Source::Csv { file, dt_s: dt } } else { Source::Log { file, axis, opts: lopts } };
     let input = load(src)?;
     let r = gpsnoise::analyze::fit_series(&input.x, input.dt_s, &gpsnoise::analyze::FitSeriesOptions { psd: po, fit: fo, ml }).map_err(|e| format!("{}: {e}", input.what))?;
@@ -584,18 +603,21 @@ pub(crate) fn analyze_option(name: &str, p: &mut lexopt::Parser, o: &mut gpsnois
 pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = gpsnoise::analyze::AnalyzeOptions::default();
-    let (mut file, mut json, mut t) = (None, false, truth::TruthArgs::default());
+    let (mut files, mut json, mut t) = (Vec::new(), false, truth::TruthArgs::default());
     while let Some(arg) = next(&mut p)? {
         match &arg {
-            Arg::Value(v) if file.is_none() => file = Some(v.clone()),
+            Arg::Value(v) => files.push(v.clone()),
             Arg::Long(n) if t.take(n, &mut p)? => {}
             Arg::Long(n) if n == "json" => json = true,
             Arg::Long(n) if analyze_option(n, &mut p, &mut o)? => {}
             _ => return Err(unexpected(arg)),
         }
     }
-    let file = file.ok_or("analyze: FILE missing (use - for stdin)")?;
     o.validate()?;
+    let file = match super::ensemble::one_file(files, false, t.file.is_some(), "analyze: FILE missing (use - for stdin)")? {
+        Ok(file) => file,
+        Err(files) => return super::ensemble::analyze(&files, &o, json),
+    };
     let truth::Loaded { summary: s, series: ser, .. } = truth::load(&file, &o.log_options(), &t)?;
     crate::warn_receiver(&s);
     let a = gpsnoise::analyze::analyze_series(s, &ser, &o);
@@ -605,27 +627,37 @@ pub fn analyze(args: Vec<OsString>) -> Result<ExitCode, String> {
             return writeln!(out);
         }
         writeln!(out, "{}: {} fixed epochs, interval {} s", file.to_string_lossy(), a.summary.fixed_epochs, a.dt_s.map_or("–".into(), |d| d.to_string()))?;
-        for (name, ax) in &a.fits {
-            fit_text(out, name, &ax.fit)?;
-            ml_text(out, name, &ax.fit, ax.ml.as_ref(), &ax.method_used, true)?;
-        }
-        for (name, v) in &a.velocity_noise {
-            writeln!(
-                out,
-                "velocity {name}: σ = {} m/s, PSD slope {:.2} ± {:.2} dB/decade ({})",
-                sig(v.flatness.sigma),
-                v.flatness.slope_db_per_decade,
-                v.flatness.slope_db_per_decade_se,
-                if v.flatness.flat { "flat: band-limited white" } else { "not flat" }
-            )?;
-        }
-        for (name, e) in &a.errors {
-            writeln!(out, "{name}: {e}")?;
-        }
-        Ok(())
+        identification_text(out, &a.fits, &a.velocity_noise, &a.errors)
     })?;
     crate::usable(&file, &a.summary)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The text of `analyze`'s fits per axis, velocity noise and errors.
+pub(crate) fn identification_text(
+    out: &mut dyn Write,
+    fits: &std::collections::BTreeMap<&str, gpsnoise::analyze::AxisAnalysis>,
+    velocity_noise: &std::collections::BTreeMap<&str, gpsnoise::analyze::VelocityNoise>,
+    errors: &std::collections::BTreeMap<&str, String>,
+) -> std::io::Result<()> {
+    for (name, ax) in fits {
+        fit_text(out, name, &ax.fit)?;
+        ml_text(out, name, &ax.fit, ax.ml.as_ref(), &ax.method_used, true)?;
+    }
+    for (name, v) in velocity_noise {
+        writeln!(
+            out,
+            "velocity {name}: σ = {} m/s, PSD slope {:.2} ± {:.2} dB/decade ({})",
+            sig(v.flatness.sigma),
+            v.flatness.slope_db_per_decade,
+            v.flatness.slope_db_per_decade_se,
+            if v.flatness.flat { "flat: band-limited white" } else { "not flat" }
+        )?;
+    }
+    for (name, e) in errors {
+        writeln!(out, "{name}: {e}")?;
+    }
+    Ok(())
 }
 
 /// Where the PSD planner took SR, and why.
