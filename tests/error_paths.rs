@@ -201,3 +201,44 @@ fn filter() {
     fails(&["filter", LOG, "--bogus"], b"", "--bogus");
     fails(&["filter", LOG, "--q"], b"", "missing argument");
 }
+
+/// The truth flags (issue 12): the truth's own bad files, and a truth beside a reference or beside
+/// several logs.
+#[test]
+fn truth() {
+    let d = scratch();
+    let (dir, empty) = (d.to_str().unwrap().to_owned(), d.join("zero.nmea").to_str().unwrap().to_owned());
+    for cmd in ["summary", "series", "psd", "analyze", "filter"] {
+        fails(&[cmd, LOG, "--truth", "/nonexistent/truth.pos"], b"", "No such file");
+        fails(&[cmd, LOG, "--truth", &dir], b"", "Is a directory");
+        fails(&[cmd, LOG, "--truth"], b"", "missing argument");
+    }
+    fails(&["summary", LOG, "--truth", "/bin/ls"], b"", "truth");
+    fails(&["summary", LOG, "--truth", &empty], b"", "truth");
+    fails(&["summary", LOG, "--truth", LOG, "--reference", "50,4,100"], b"", "--reference");
+    fails(&["psd", LOG, LOG, "--truth", LOG], b"", "one log");
+    fails(&["summary", LOG, LOG, "--jsonl", "--truth", LOG], b"", "--truth");
+}
+
+/// Several logs (issue 13): pooled commands, compare and the batch summary.
+#[test]
+fn several_logs() {
+    fails(&["summary", LOG, LOG], b"", "--jsonl");
+    fails(&["psd", "--series", SERIES, "--series", SERIES, "--dt", "1"], b"", "--series takes one file");
+    fails(&["analyze", LOG, "/nonexistent/log.nmea"], b"", "No such file");
+    fails(&["compare"], b"", "");
+    fails(&["compare", LOG, "/nonexistent/log.nmea"], b"", "No such file");
+    fails(&["compare", LOG, "/bin/ls"], b"", "");
+    fails(&["compare", LOG, LOG, "--bogus"], b"", "--bogus");
+    fails(&["compare", LOG, LOG, "--reference", "95,0,0"], b"", "out of range");
+}
+
+/// The simulated drive's flags (issue 12).
+#[test]
+fn simulate_drive() {
+    fails(&["simulate", "--truth-out", "/tmp/x.nmea"], b"", "--drive");
+    fails(&["simulate", "--drive", "--lever-arm", "1"], b"", "--lever-arm");
+    fails(&["simulate", "--drive", "--truth-outage", "a,b"], b"", "--truth-outage");
+    fails(&["simulate", "--drive", "--truth-rate", "0"], b"", "rate");
+    fails(&["simulate", "--drive", "--hours", "-1"], b"", "hours");
+}
