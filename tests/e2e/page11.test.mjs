@@ -129,7 +129,7 @@ test('keyboard: Tab from the tab bar goes into the selected panel, arrows move b
     assert.deepEqual(await ph(), [ref.lat_deg.toFixed(7), ref.lon_deg.toFixed(7), ref.height_m.toFixed(3)]);
     // Roving tabindex: one tab in the Tab order; Tab from it focuses the selected panel.
     await page.getByRole('tab', { name: 'Log' }).focus();
-    assert.deepEqual(await page.$$eval('[role=tab]', (t) => t.map((e) => e.tabIndex)), [0, -1, -1, -1, -1, -1]);
+    assert.deepEqual(await page.$$eval('[role=tab]:not([hidden])', (t) => t.map((e) => e.tabIndex)), [0, -1, -1, -1, -1, -1]);
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-spectra');
     await page.keyboard.press('Enter');
