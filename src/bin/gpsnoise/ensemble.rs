@@ -38,10 +38,8 @@ fn read_logs(files: &[OsString], opts: &LogOptions) -> Result<Vec<Read>, String>
             let mut reader = epochs::Reader::new(opts.read_options());
             super::read_input(f, |c| reader.feed(c))?;
             let (summary, series) = series::summarize(&reader.finish(), opts.reference);
+            super::usable(f, &summary)?;
             let file = f.to_string_lossy().into_owned();
-            if !series::usable(&summary) {
-                return Err(format!("{file}: nothing usable: no epoch with a position fix"));
-            }
             for w in &summary.warnings {
                 eprintln!("gpsnoise: warning ({}): {file}: {}", serde_json::to_value(w.code).map_or(String::new(), |c| c.as_str().unwrap_or("").to_owned()), w.message);
             }
