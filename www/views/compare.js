@@ -8,7 +8,7 @@
 
 import { h, clear } from '../ui/dom.js';
 import { card, colHead, dataTable, emptyState, selectField } from '../ui/widgets.js';
-import { DASH, formatDuration, formatHz, formatInt, formatLength, formatSci, outCell } from '../ui/format.js';
+import { DASH, formatDuration, formatHz, formatInt, formatLength, formatSci, formatSignificant, lengthUnit, outCell } from '../ui/format.js';
 import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64 } from '../charts/series.js';
 import { chartTheme } from '../ui/theme.js';
@@ -21,6 +21,12 @@ const STATES = { static: 'static', moving: 'moving', held: 'held (position repea
 
 /** "value ± se" of a fitted quantity, or a dash. */
 const pm = (v, se, fmt) => (v == null ? DASH : `${fmt(v)} \u00b1 ${se == null || !Number.isFinite(se) ? DASH : fmt(se)}`);
+/** "σ ± se unit" of a length, both in the unit σ's size calls for (mm, cm, m, km). */
+const pmLength = (v, se) => {
+  if (v == null) return DASH;
+  const { k, unit } = lengthUnit(v);
+  return `${pm(v * k, se == null ? se : se * k, (x) => formatSignificant(x, 3))} ${unit}`;
+};
 
 export function createCompareView(panel, ctx) {
   let shown = null; // { comparison, logs, names, stem }
@@ -93,17 +99,17 @@ export function createCompareView(panel, ctx) {
         rows.push(h('tr', {},
           h('th', { scope: 'row', text: `${r.file} \u00b7 ${label}` }),
           h('td', { dataset: { out: `${base}.kind`, value: a.kind ?? '' }, text: a.kind ? `${a.kind} (${a.method})` : 'none determined', title: a.why.message }),
-          outCell(`${base}.sigma_m`, a.sigma_m, pm(a.sigma_m, a.sigma_m_se, (v) => formatSci(v, 3))),
+          outCell(`${base}.sigma_m`, a.sigma_m, pmLength(a.sigma_m, a.sigma_m_se)),
           outCell(`${base}.beta_per_s`, a.beta_per_s, pm(a.beta_per_s, a.beta_per_s_se, (v) => formatSci(v, 3))),
           outCell(`${base}.tau_e_s`, a.tau_e_s, pm(a.tau_e_s, a.tau_e_s_se, (v) => formatSci(v, 3))),
-          outCell(`${base}.white_m`, a.white_m, a.white_m == null ? DASH : formatSci(a.white_m, 3))));
+          outCell(`${base}.white_m`, a.white_m, a.white_m == null ? DASH : formatLength(a.white_m))));
       }
     });
     return dataTable({
       className: 'compare-table', first: 'Log \u00b7 axis',
       cols: [colHead('Model (method)', 'the model used and where it comes from: the PSD fit, or ML where the PSD fit is not determined', null),
-        colHead('\u03c3 (m)', 'standard deviation of the correlated part \u00b1 its standard error'), colHead('\u03b2 (1/s)', 'first-order models only'),
-        colHead('\u03c4_e (s)', 'correlation time: where the autocorrelation falls to 1/e'), colHead('white (m)', 'the white floor')],
+        colHead('\u03c3', 'standard deviation of the correlated part \u00b1 its standard error'), colHead('\u03b2 (1/s)', 'first-order models only'),
+        colHead('\u03c4_e (s)', 'correlation time: where the autocorrelation falls to 1/e'), colHead('white', 'the white floor')],
       rows,
     });
   }
