@@ -45,8 +45,8 @@ pub(crate) fn compare(args: Vec<OsString>) -> Result<ExitCode, String> {
         }
         write!(out, "{}", text(&c))
     })?;
-    if let Some(m) = members.iter().find(|m| m.analysis.summary.fixed_epochs == 0) {
-        return Err(format!("{}: nothing usable: no epoch with a position fix", m.file));
+    for m in &members {
+        super::usable(std::ffi::OsStr::new(&m.file), &m.analysis.summary)?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -6,8 +6,8 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use gpsnoise::ensemble::{self, Ensemble, Member};
-use gpsnoise::series::{self, Axis, Series, Summary};
-use gpsnoise::{allan, epochs, psd, LogOptions};
+use gpsnoise::series::{Axis, Series, Summary};
+use gpsnoise::{allan, psd, LogOptions};
 use serde::Serialize;
 
 use super::spectra::{allan_table, fit_text, identification_text, ml_text, psd_table, sig, write_out};
@@ -35,9 +35,7 @@ fn read_logs(files: &[OsString], opts: &LogOptions) -> Result<Vec<Read>, String>
     files
         .iter()
         .map(|f| {
-            let mut reader = epochs::Reader::new(opts.read_options());
-            super::read_input(f, |c| reader.feed(c))?;
-            let (summary, series) = series::summarize(&reader.finish(), opts.reference);
+            let super::truth::Loaded { summary, series, .. } = super::truth::load(f, opts, &Default::default())?;
             super::usable(f, &summary)?;
             let file = f.to_string_lossy().into_owned();
             for w in &summary.warnings {

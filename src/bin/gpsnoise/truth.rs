@@ -4,7 +4,7 @@
 
 use std::ffi::{OsStr, OsString};
 
-use gpsnoise::epochs::{self, Log};
+use gpsnoise::epochs::Log;
 use gpsnoise::series::{self, Series, Summary};
 use gpsnoise::truth::{self, Aligned, TruthInput, TruthOptions, TruthReader};
 use gpsnoise::LogOptions;
@@ -58,9 +58,7 @@ impl Loaded {
 
 /// Reads `file` (and the truth, when given) and summarises it.
 pub fn load(file: &OsStr, opts: &LogOptions, t: &TruthArgs) -> Result<Loaded, String> {
-    let mut reader = epochs::Reader::new(opts.read_options());
-    read_input(file, |c| reader.feed(c))?;
-    let log = reader.finish();
+    let log = super::batch::read_log(&file.to_os_string(), opts)?;
     let truth = match &t.file {
         None => None,
         Some(tfile) => {
