@@ -9,7 +9,8 @@ against FilterPy's predict() + update_correlated() on the same data, in the same
 STEPS (default 2 000 000) is the record for wasm and native; FilterPy runs on its first
 100 000 steps (at its speed the whole record would take minutes), and its last estimate there
 is checked against the core's to make sure the same filter is timed (tests/kalman.rs checks
-every step). Prints a Markdown table for BENCHMARKS.md and writes bench-out/kalman.json; with
+every step). Every side keeps the same two columns per step, p and its variance (FilterPy's
+x[0] and P[0, 0]; kalman(..., ['p', 'var_p']) in wasm, kalman::run_columns natively). Prints a Markdown table for BENCHMARKS.md and writes bench-out/kalman.json; with
 --json, one JSON line for benches/run.py instead of the table. --quick: 100 000 steps (FilterPy
 10 000), one run per side.
 """

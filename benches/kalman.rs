@@ -2,13 +2,13 @@
 //!   `cargo bench --bench kalman -- data FILE STEPS` writes STEPS steps of the paper's
 //!   simulation (seed 1) to FILE as little-endian f64: all z_pos, then all z_vel;
 //!   `cargo bench --bench kalman -- FILE [REPEATS]` prints one JSON line with the median time of
-//!   each filter (`kalman::run`: estimates and variances kept, as `gpsnoise kf` and the wasm
-//!   `kalman` do) over the file's steps. The hybrid filter is the one with 4 states and 2
+//!   each filter (`kalman::run_columns` keeping p and var_p per step, the columns FilterPy's side
+//!   keeps, as the wasm side asks `kalman` for) over the file's steps. The hybrid filter is the one with 4 states and 2
 //!   measurements of the goal.
 
 use std::time::Instant;
 
-use gpsnoise::kalman::{self, paper, Method};
+use gpsnoise::kalman::{self, paper, Column, Columns, Method};
 
 fn read_f64s(path: &str) -> Vec<f64> {
     let bytes = std::fs::read(path).expect("read the data file");
@@ -41,7 +41,7 @@ fn main() {
         let mut times = Vec::new();
         for _ in 0..repeats {
             let t = Instant::now();
-            let e = kalman::run(m, &setup, z_pos, z_vel).expect("filter");
+            let e = kalman::run_columns(m, &setup, z_pos, z_vel, Columns::of(&[Column::P, Column::VarP])).expect("filter");
             times.push(t.elapsed().as_secs_f64());
             if m == Method::Hybrid {
                 last = [e.p[steps - 1], e.var_p[steps - 1]];

@@ -498,33 +498,47 @@ impl Welch {
         }
     }
 
-    /// Adds the periodogram of one segment (`seg.len()` = L, all finite).
-    pub fn add(&mut self, seg: &[f64]) {
+    /// Adds the periodograms of the `k` segments of `run` that start every `step` samples (each
+    /// of length L, all finite). The detrending sums and the variances of up to [`GROUP`]
+    /// segments are taken in one pass, each in its own accumulator in the order of its samples
+    /// (so each segment's numbers are those of one segment alone), which keeps the adders busy
+    /// instead of waiting on one running sum; then each segment is windowed and transformed.
+    pub fn add_run(&mut self, run: &[f64], k: usize, step: usize) {
         let l = self.l;
-        let lf = l as f64;
-        let (a, b) = match self.detrend {
-            Detrend::None => (0.0, 0.0),
-            Detrend::Mean => (seg.iter().sum::<f64>() / lf, 0.0),
-            Detrend::Linear => {
-                // Least squares x ≈ a + b (n − n̄), n̄ = (L−1)/2.
-                let nbar = (lf - 1.0) / 2.0;
-                let mean = seg.iter().sum::<f64>() / lf;
-                let mut sxy = 0.0;
-                for (n, v) in seg.iter().enumerate() {
-                    sxy += (n as f64 - nbar) * v;
-                }
-                let sxx = lf * (lf * lf - 1.0) / 12.0;
-                (mean, if sxx > 0.0 { sxy / sxx } else { 0.0 })
+        for first in (0..k).step_by(GROUP) {
+            let starts: Vec<usize> = (first..k.min(first + GROUP)).map(|j| j * step).collect();
+            let segs: Vec<&[f64]> = starts.iter().map(|&a| &run[a..a + l]).collect();
+            let trends = self.trends(&segs);
+            let vars = variances(&segs, &trends);
+            for ((seg, &(a, b)), ss) in segs.iter().zip(&trends).zip(vars) {
+                self.var_acc += ss / l as f64;
+                self.transform(seg, a, b);
             }
-        };
-        let nbar = (lf - 1.0) / 2.0;
-        let mut ss = 0.0;
-        for (n, ((dst, &v), &w)) in self.input.iter_mut().zip(seg).zip(&self.w).enumerate() {
-            let d = v - a - b * (n as f64 - nbar);
-            ss += d * d;
-            *dst = d * w;
         }
-        self.var_acc += ss / lf;
+    }
+
+    /// The detrending line x ≈ a + b (n − n̄), n̄ = (L−1)/2, of each segment (b = 0 but for a
+    /// linear detrend; a = b = 0 for none): least squares.
+    fn trends(&self, segs: &[&[f64]]) -> Vec<(f64, f64)> {
+        let lf = self.l as f64;
+        let nbar = (lf - 1.0) / 2.0;
+        match self.detrend {
+            Detrend::None => vec![(0.0, 0.0); segs.len()],
+            Detrend::Mean => sums(segs, -0.0, |_, v| v).into_iter().map(|s| (s / lf, 0.0)).collect(),
+            Detrend::Linear => {
+                let sxx = lf * (lf * lf - 1.0) / 12.0;
+                let sxy = sums(segs, 0.0, |n, v| (n as f64 - nbar) * v);
+                sums(segs, -0.0, |_, v| v).into_iter().zip(sxy).map(|(s, sxy)| (s / lf, if sxx > 0.0 { sxy / sxx } else { 0.0 })).collect()
+            }
+        }
+    }
+
+    /// Adds the periodogram of one segment, detrended by a + b (n − n̄) and windowed.
+    fn transform(&mut self, seg: &[f64], a: f64, b: f64) {
+        let nbar = (self.l as f64 - 1.0) / 2.0;
+        for (n, ((dst, &v), &w)) in self.input.iter_mut().zip(seg).zip(&self.w).enumerate() {
+            *dst = detrended(v, n, a, b, nbar) * w;
+        }
         // Lengths match by construction: the buffers come from the plan.
         let _ = self.fft.process_with_scratch(&mut self.input, &mut self.spectrum, &mut self.scratch);
         for (acc, c) in self.acc.iter_mut().zip(&self.spectrum) {
@@ -532,6 +546,42 @@ impl Welch {
         }
         self.count += 1;
     }
+}
+
+/// Segments whose sums [`Welch::add_run`] takes in one pass.
+const GROUP: usize = 8;
+
+/// Sample n of a segment less its trend a + b (n − n̄).
+#[inline(always)]
+fn detrended(v: f64, n: usize, a: f64, b: f64, nbar: f64) -> f64 {
+    v - a - b * (n as f64 - nbar)
+}
+
+/// Σₙ f(n, segₙ) of each segment (all of one length), each summed from `init` in the order of n
+/// (−0 is where `Iterator::sum` starts), the segments side by side.
+fn sums(segs: &[&[f64]], init: f64, f: impl Fn(usize, f64) -> f64) -> Vec<f64> {
+    let mut acc = [init; GROUP];
+    let l = segs.first().map_or(0, |s| s.len());
+    for n in 0..l {
+        for (a, s) in acc.iter_mut().zip(segs) {
+            *a += f(n, s[n]);
+        }
+    }
+    acc[..segs.len()].to_vec()
+}
+
+/// Σₙ dₙ² of each segment's detrended samples dₙ, summed from 0 in the order of n.
+fn variances(segs: &[&[f64]], trends: &[(f64, f64)]) -> Vec<f64> {
+    let l = segs.first().map_or(0, |s| s.len());
+    let nbar = (l as f64 - 1.0) / 2.0;
+    let mut acc = [0.0f64; GROUP];
+    for n in 0..l {
+        for ((a, s), &(ta, tb)) in acc.iter_mut().zip(segs).zip(trends) {
+            let d = detrended(s[n], n, ta, tb, nbar);
+            *a += d * d;
+        }
+    }
+    acc[..segs.len()].to_vec()
 }
 
 /// Periodogram correlation of segments m steps apart, ρ(m) = Σ w_n w_{n+mS} / Σ w².
@@ -652,9 +702,9 @@ pub fn welch_records(records: &[&[f64]], dt_s: f64, o: &PsdOptions) -> Result<Ps
         if k == 0 {
             continue;
         }
+        wl.add_run(&data[s..], k, step);
         for j in 0..k {
             let a = s + j * step;
-            wl.add(&data[a..a + l]);
             let share = bridged_in(a, a + l) as f64 / l as f64;
             share_max = share_max.max(share);
             share_sum += share;

@@ -139,14 +139,15 @@ const PARAMS: &str = r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 0
 #[wasm_bindgen_test]
 fn filters() {
     let (zp, zv) = (vec![0.0; 20], vec![0.0; 20]);
-    throws(w::kalman("magic", js(PARAMS), &zp, &zv), "method");
-    throws(w::kalman("hybrid", JsValue::UNDEFINED, &zp, &zv), "bad params");
-    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05}"#), &zp, &zv), "bad params");
-    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 1.5}"#), &zp, &zv), "psi");
-    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 0.9, "p0": [1, -1, 1]}"#), &zp, &zv), "p0");
-    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 0.9, "extra": 1}"#), &zp, &zv), "unknown field");
-    throws(w::kalman("hybrid", js(PARAMS), &zp, &zv[..10]), "");
-    throws(w::kalman("hybrid", js(PARAMS), &[f64::NAN], &[0.0]), "finite");
+    throws(w::kalman("magic", js(PARAMS), &zp, &zv, JsValue::UNDEFINED), "method");
+    throws(w::kalman("hybrid", JsValue::UNDEFINED, &zp, &zv, JsValue::UNDEFINED), "bad params");
+    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05}"#), &zp, &zv, JsValue::UNDEFINED), "bad params");
+    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 1.5}"#), &zp, &zv, JsValue::UNDEFINED), "psi");
+    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 0.9, "p0": [1, -1, 1]}"#), &zp, &zv, JsValue::UNDEFINED), "p0");
+    throws(w::kalman("hybrid", js(r#"{"dt_s": 0.05, "q": 1e-6, "d": 1e-4, "v": 9e-4, "psi": 0.9, "extra": 1}"#), &zp, &zv, JsValue::UNDEFINED), "unknown field");
+    throws(w::kalman("hybrid", js(PARAMS), &zp, &zv[..10], JsValue::UNDEFINED), "");
+    throws(w::kalman("hybrid", js(PARAMS), &[f64::NAN], &[0.0], JsValue::UNDEFINED), "finite");
+    throws(w::kalman("hybrid", js(PARAMS), &zp, &zv, js(r#"["p", "sd_p"]"#)), "bad columns");
     bad_options(w::paper_sim, r#"{"steps": 0}"#, "steps");
     throws(w::paper_sim(js(r#"{"psi": 2}"#)), "psi");
     throws(w::paper_sim(js(r#"{"methods": ["best"]}"#)), "bad options");
@@ -167,7 +168,7 @@ fn objects_that_are_not_json() {
     js_sys::Reflect::set(&cycle, &"self".into(), &cycle).unwrap();
     let function = js_sys::Function::new_no_args("return 1");
     for v in [JsValue::UNDEFINED, function.into(), cycle.into(), js_sys::BigInt::from(1u64).into()] {
-        throws(w::kalman("hybrid", v.clone(), &[0.0], &[0.0]), "bad params: not a JSON object");
+        throws(w::kalman("hybrid", v.clone(), &[0.0], &[0.0], JsValue::UNDEFINED), "bad params: not a JSON object");
         throws(w::simulate_model(v, 1.0, 10, 1), "bad model");
     }
 }

@@ -91,17 +91,25 @@ fn binding_kalman_returns_the_core_estimates() {
         Reflect::set(&params, &k.into(), &v.into()).unwrap();
     }
     for m in Method::ALL {
-        let got: JsValue = gpsnoise::wasm::kalman(m.name(), params.clone().into(), &z_pos, &z_vel).unwrap().into();
+        let got: JsValue = gpsnoise::wasm::kalman(m.name(), params.clone().into(), &z_pos, &z_vel, JsValue::UNDEFINED).unwrap().into();
         let s = Setup { eps: kalman::DEFAULT_EPS, ..setup() };
         let want = kalman::run(m, &s, &z_pos, &z_vel).unwrap();
         for (k, w) in [("p", &want.p), ("v", &want.v), ("a", &want.a), ("var_p", &want.var_p), ("var_v", &want.var_v), ("var_a", &want.var_a)] {
             assert_eq!(&arr(&got, k), w, "binding kalman({}) {k} vs core run", m.name());
         }
     }
+    // Only the columns asked for: the same numbers, the others empty.
+    let cols = js_sys::Array::of2(&"p".into(), &"var_p".into());
+    let got: JsValue = gpsnoise::wasm::kalman("hybrid", params.clone().into(), &z_pos, &z_vel, cols.into()).unwrap().into();
+    let want = kalman::run(Method::Hybrid, &Setup { eps: kalman::DEFAULT_EPS, ..setup() }, &z_pos, &z_vel).unwrap();
+    assert_eq!((arr(&got, "p"), arr(&got, "var_p")), (want.p, want.var_p));
+    assert!(arr(&got, "v").is_empty() && arr(&got, "var_a").is_empty());
+    let bad = js_sys::Array::of1(&"sd_p".into());
+    assert!(gpsnoise::wasm::kalman("hybrid", params.clone().into(), &z_pos, &z_vel, bad.into()).is_err());
     // Bad input is an Error, not a panic.
-    assert!(gpsnoise::wasm::kalman("kalman", params.clone().into(), &z_pos, &z_vel).is_err());
-    assert!(gpsnoise::wasm::kalman("hybrid", params.into(), &z_pos[..10], &z_vel).is_err());
-    assert!(gpsnoise::wasm::kalman("hybrid", Object::new().into(), &z_pos, &z_vel).is_err());
+    assert!(gpsnoise::wasm::kalman("kalman", params.clone().into(), &z_pos, &z_vel, JsValue::UNDEFINED).is_err());
+    assert!(gpsnoise::wasm::kalman("hybrid", params.into(), &z_pos[..10], &z_vel, JsValue::UNDEFINED).is_err());
+    assert!(gpsnoise::wasm::kalman("hybrid", Object::new().into(), &z_pos, &z_vel, JsValue::UNDEFINED).is_err());
 }
 
 #[wasm_bindgen_test]

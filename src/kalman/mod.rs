@@ -306,18 +306,55 @@ pub struct Estimates {
     pub var_a: Vec<f64>,
 }
 
+/// One column of [`Estimates`], by its field name (`var_p`, …).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Column {
+    P,
+    V,
+    A,
+    VarP,
+    VarV,
+    VarA,
+}
+
+/// The columns of [`Estimates`] a run fills, in the order p, v, a, var_p, var_v, var_a (the
+/// others stay empty: a caller that keeps p and var_p, as FilterPy's users record them, does
+/// not pay for building and copying four more).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Columns([bool; 6]);
+
+impl Columns {
+    pub const ALL: Columns = Columns([true; 6]);
+    pub fn of(cols: &[Column]) -> Self {
+        let mut c = [false; 6];
+        for &k in cols {
+            c[k as usize] = true;
+        }
+        Columns(c)
+    }
+}
+
 impl Estimates {
     fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
-        Estimates { p: v(), v: v(), a: v(), var_p: v(), var_v: v(), var_a: v() }
+        Self::with_columns(n, Columns::ALL)
+    }
+    fn with_columns(n: usize, cols: Columns) -> Self {
+        let v = |i: usize| Vec::with_capacity(if cols.0[i] { n } else { 0 });
+        Estimates { p: v(0), v: v(1), a: v(2), var_p: v(3), var_v: v(4), var_a: v(5) }
     }
     fn push(&mut self, x: &[f64; 3], var: &[f64; 3]) {
-        self.p.push(x[0]);
-        self.v.push(x[1]);
-        self.a.push(x[2]);
-        self.var_p.push(var[0]);
-        self.var_v.push(var[1]);
-        self.var_a.push(var[2]);
+        self.push_columns(x, var, Columns::ALL);
+    }
+    #[inline(always)]
+    fn push_columns(&mut self, x: &[f64; 3], var: &[f64; 3], cols: Columns) {
+        let values = [x[0], x[1], x[2], var[0], var[1], var[2]];
+        let columns = [&mut self.p, &mut self.v, &mut self.a, &mut self.var_p, &mut self.var_v, &mut self.var_a];
+        for ((c, v), keep) in columns.into_iter().zip(values).zip(cols.0) {
+            if keep {
+                c.push(v);
+            }
+        }
     }
     pub fn len(&self) -> usize {
         self.p.len()
@@ -615,27 +652,32 @@ fn check_lengths(z_pos: &[f64], z_vel: &[f64]) -> Result<(), String> {
     Ok(())
 }
 
-fn run_with<F: AxisFilter>(mut f: F, z_pos: &[f64], z_vel: &[f64]) -> Result<Estimates, String> {
+fn run_with<F: AxisFilter>(mut f: F, z_pos: &[f64], z_vel: &[f64], cols: Columns) -> Result<Estimates, String> {
     // Columns filled by push on reserved capacity: no zeroing pass over the output first.
-    let mut o = Estimates::with_capacity(z_pos.len());
+    let mut o = Estimates::with_columns(z_pos.len(), cols);
     for (&zp, &zv) in z_pos.iter().zip(z_vel) {
         f.feed([zp, zv])?;
         let (x, var) = f.estimate();
-        o.push(&x, &var);
+        o.push_columns(&x, &var, cols);
     }
     Ok(o)
 }
 
 /// Runs one filter over a whole record: the fast path (no gains kept).
 pub fn run(method: Method, setup: &Setup, z_pos: &[f64], z_vel: &[f64]) -> Result<Estimates, String> {
+    run_columns(method, setup, z_pos, z_vel, Columns::ALL)
+}
+
+/// [`run`] filling only the columns `cols` of the estimates (the others are empty).
+pub fn run_columns(method: Method, setup: &Setup, z_pos: &[f64], z_vel: &[f64], cols: Columns) -> Result<Estimates, String> {
     setup.validate()?;
     check_lengths(z_pos, z_vel)?;
     match method {
-        Method::Hybrid => run_with(Hybrid::new(setup, false), z_pos, z_vel),
-        Method::HybridPrinted => run_with(Hybrid::new(setup, true), z_pos, z_vel),
-        Method::BrysonHenrikson => run_with(BrysonHenrikson::new(setup), z_pos, z_vel),
-        Method::Augmented => run_with(augmented(setup), z_pos, z_vel),
-        Method::Naive => run_with(naive(setup), z_pos, z_vel),
+        Method::Hybrid => run_with(Hybrid::new(setup, false), z_pos, z_vel, cols),
+        Method::HybridPrinted => run_with(Hybrid::new(setup, true), z_pos, z_vel, cols),
+        Method::BrysonHenrikson => run_with(BrysonHenrikson::new(setup), z_pos, z_vel, cols),
+        Method::Augmented => run_with(augmented(setup), z_pos, z_vel, cols),
+        Method::Naive => run_with(naive(setup), z_pos, z_vel, cols),
     }
 }
 
@@ -730,5 +772,14 @@ mod tests {
                 assert!((sh.gain[i] - sb.gain[i]).abs() < 1e-9 * (1.0 + sh.gain[i].abs()), "gain {i}: {} vs {}", sh.gain[i], sb.gain[i]);
             }
         }
+    }
+
+    #[test]
+    fn columns_asked_are_the_columns_of_the_whole_run() {
+        let setup = Setup { model: AxisModel::PAPER, prior: Prior::default(), eps: DEFAULT_EPS };
+        let (_, zp, zv) = paper::simulate_truth(&paper::PaperSimOptions { steps: 1000, ..Default::default() }).unwrap();
+        let all = run(Method::Hybrid, &setup, &zp, &zv).unwrap();
+        let some = run_columns(Method::Hybrid, &setup, &zp, &zv, Columns::of(&[Column::P, Column::VarP])).unwrap();
+        assert_eq!(some, Estimates { p: all.p, var_p: all.var_p, ..Default::default() });
     }
 }

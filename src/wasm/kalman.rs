@@ -8,7 +8,7 @@ use js_sys::{Array, Float64Array, Object};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
-use crate::kalman::{self, log, paper, AxisModel, Method, Prior, Setup, DEFAULT_EPS};
+use crate::kalman::{self, log, paper, AxisModel, Column, Columns, Method, Prior, Setup, DEFAULT_EPS};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_KALMAN: &str = r#"
@@ -19,7 +19,8 @@ const TS_KALMAN: &str = r#"
 export interface KalmanParams { dt_s: number; q: number; d: number; v: number; psi: number;
   x0?: [number, number, number]; p0?: [number, number, number]; eps?: number }
 export type KalmanMethod = "hybrid" | "bryson-henrikson" | "augmented" | "naive" | "hybrid-printed";
-/** Filtered estimates per step and the diagonal of their covariance. */
+export type KalmanColumn = "p" | "v" | "a" | "var_p" | "var_v" | "var_a";
+/** Filtered estimates per step and the diagonal of their covariance (a column not asked for is empty). */
 export interface KalmanEstimates { p: Float64Array; v: Float64Array; a: Float64Array;
   var_p: Float64Array; var_v: Float64Array; var_a: Float64Array }
 export interface PaperSimOptions { seed?: number; steps?: number; dt_s?: number; q?: number; d?: number;
@@ -115,13 +116,15 @@ fn estimates_into(o: &Object, e: &kalman::Estimates) {
 }
 
 /// Filters one axis: `z_pos`, `z_vel` one value per step; returns `{p, v, a, var_p, var_v,
-/// var_a}` as Float64Arrays (the same numbers as `gpsnoise kf`).
+/// var_a}` as Float64Arrays (the same numbers as `gpsnoise kf`). `columns` (default all) names
+/// the ones to compute and return; the others are empty.
 #[wasm_bindgen(unchecked_return_type = "KalmanEstimates")]
 pub fn kalman(
     #[wasm_bindgen(unchecked_param_type = "KalmanMethod")] method: &str,
     #[wasm_bindgen(unchecked_param_type = "KalmanParams")] params: JsValue,
     z_pos: &[f64],
     z_vel: &[f64],
+    #[wasm_bindgen(unchecked_optional_param_type = "KalmanColumn[]")] columns: JsValue,
 ) -> Result<Object, JsError> {
     let method = Method::parse(method).map_err(|e| JsError::new(&e))?;
     let p: Params = from_json(params, "params")?;
@@ -131,7 +134,8 @@ pub fn kalman(
         prior: Prior { x0: p.x0.unwrap_or(defaults.x0), p0: p.p0.unwrap_or(defaults.p0) },
         eps: p.eps.unwrap_or(DEFAULT_EPS),
     };
-    let e = kalman::run(method, &setup, z_pos, z_vel).map_err(|e| JsError::new(&e))?;
+    let columns = if columns.is_undefined() { Columns::ALL } else { Columns::of(&from_json::<Vec<Column>>(columns, "columns")?) };
+    let e = kalman::run_columns(method, &setup, z_pos, z_vel, columns).map_err(|e| JsError::new(&e))?;
     let o = Object::new();
     estimates_into(&o, &e);
     Ok(o)
