@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """End-to-end identification benchmark (issue 4 item 8): `analyze` of (a) a 24-hour 1 Hz log and
 (b) a 1-hour 20 Hz log (GGA+RMC, made by `gpsnoise simulate --seed 1`), in wasm under Node
-(benches/analyze.mjs, analyze(bytes) on a Uint8Array) and natively (`gpsnoise analyze FILE
---json > /dev/null`, a process per run, so start-up and JSON writing are in), against a Python
-pipeline doing the same steps, in the same run:
+(benches/analyze.mjs, analyze(bytes, {ml: false}) on a Uint8Array) and natively (`gpsnoise
+analyze FILE --no-ml --json > /dev/null`, a process per run, so start-up and JSON writing are in),
+against a Python pipeline doing the same steps, in the same run. Exact maximum likelihood
+(issue 15, on by default in analyze) is switched off on both sides: the Python pipeline has no ML,
+and timing the core with it would compare different work.
 
   1. read: pynmea2.parse of every line (checksums checked), the GGA and RMC fields used, epochs
      by time stamp (as benches/read.py);
@@ -25,8 +27,9 @@ pipeline doing the same steps, in the same run:
 
 The core's analyze does more than this (Bode diagrams, a simulation of each identified model and
 the autocorrelations of data and simulation), so the ratios are if anything in Python's favour.
-The Python results (bins and first-order fits) are compared with the native ones; the driver
-stops when the bins differ, so the benchmark cannot time different work.
+The Python results (bins and first-order fits) are compared with the native and the wasm ones;
+the driver stops when the bins differ or a side returns none, so the benchmark cannot time
+different work.
 
     python3 benches/analyze.py [PY_RUNS [RUNS]] [--quick] [--json]   (after scripts/build.sh)
 
@@ -65,6 +68,8 @@ KNOT_MPS = 1852.0 / 3600.0
 CF_KW = {"method": "lm"}
 # First FFT bin of the log bins: the core's BinOptions default (src/fit.rs; it was 3, now 2).
 K_MIN = 2
+# The core's side of the same work: no exact maximum likelihood (the Python pipeline has none).
+ANALYZE = ["analyze", "--no-ml", "--json"]
 TO_ECEF = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
 
 
@@ -244,7 +249,7 @@ def native_runs(path, runs):
     times = []
     for _ in range(runs):
         t = time.perf_counter()
-        subprocess.run([common.CLI, "analyze", path, "--json"], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run([common.CLI, *ANALYZE, path], check=True, stdout=subprocess.DEVNULL)
         times.append(time.perf_counter() - t)
     return times
 
@@ -258,12 +263,13 @@ def compare(py, other):
             out[axis] = "missing"
             continue
         d = {"selected": [f["selected"], o.get("selected")]}
-        ob = o.get("bins")
-        if ob and "y" in ob:
-            if len(ob["y"]) == len(f["bins"]["y"]):
-                d["bins_y_max_abs_diff"] = float(np.max(np.abs(np.asarray(ob["y"]) - np.asarray(f["bins"]["y"]))))
-            else:
-                d["bins_count"] = [len(f["bins"]["y"]), len(ob["y"])]
+        ob = o.get("bins") or {}
+        if "y" not in ob:
+            d["bins_count"] = [len(f["bins"]["y"]), None]
+        elif len(ob["y"]) == len(f["bins"]["y"]):
+            d["bins_y_max_abs_diff"] = float(np.max(np.abs(np.asarray(ob["y"]) - np.asarray(f["bins"]["y"]))))
+        else:
+            d["bins_count"] = [len(f["bins"]["y"]), len(ob["y"])]
         g = o.get("gm1")
         if g and f["gm1"]:
             d["gm1_white"] = [f["gm1"]["model"] == "gm1", g.get("with_white")]
@@ -300,7 +306,7 @@ def main():
         for _ in range(py_runs):
             py = python_pipeline(path)
             py_times.append(py["times"])
-        native_json = json.loads(common.sh(common.CLI, "analyze", path, "--json"))
+        native_json = json.loads(common.sh(common.CLI, *ANALYZE, path))
         nt = native_runs(path, runs)
         wasm = common.wasm("analyze", path, runs)
         tot = [t["total_s"] for t in py_times]

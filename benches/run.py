@@ -11,8 +11,9 @@ side and the native side on the same data (seeded, so the same in every round) a
 JSON line; the page benchmark (benches/page.mjs, no peer) times the page in Chromium on the
 reading benchmark's log. The table gives, per benchmark, the peer's, the wasm and the native
 time (each the median of the driver's runs within a round) as the median over the rounds with
-the spread (min-max), and the speed-ups wasm vs peer and native vs peer (peer time / our time
-for the same work, computed per round).
+the spread (min-max), the speed-ups wasm vs peer and native vs peer (peer time / our time
+for the same work, computed per round), and beside them issue 14's goal for the wasm side
+(GOALS) and whether the median meets it.
 
 --quick runs small inputs once each (one round unless --rounds is given): it proves that every
 benchmark and the runner work, in 10–25 s once built; its numbers measure nothing.
@@ -31,6 +32,10 @@ import common
 DRIVERS = ["read", "psd", "analyze", "kalman", "batch"]
 ALL = DRIVERS + ["ml", "page"]
 CARGO_BENCHES = ["read", "psd", "kalman", "ml"]  # benches/*.rs, the native sides
+# Issue 14's goals for the wasm side: at least the speed-up X over the peer (median of the
+# rounds), or for the benchmarks without a peer at most T seconds.
+GOALS = {"read": ("speedup", 60), "psd": ("speedup", 4), "analyze": ("speedup", 40), "kalman": ("speedup", 300),
+         "ml": ("seconds", 4), "page": ("seconds", 1)}
 ML_HOURS = {False: (24, 3), True: (1, 1)}      # --quick: (hours of the ML records, repeats)
 PAGE_LOG = {False: (1, 5), True: (0.1, 1)}     # --quick: (hours of the 20 Hz log, runs)
 
@@ -99,10 +104,22 @@ def times(_):
     return (1, "×")
 
 
+def goal(benchmark, wasm_s, speedups):
+    """The goal cell and whether the wasm side's median meets it ('—' without a goal)."""
+    kind, target = GOALS.get(benchmark, (None, None))
+    values = [v for v in (speedups if kind == "speedup" else wasm_s) if v is not None]
+    if kind is None or not values:
+        return ["—", "—"]
+    med = statistics.median(values)
+    if kind == "speedup":
+        return [f"≥ {target}×", "yes" if med >= target else "no"]
+    return [f"≤ {target} s", "yes" if med <= target else "no"]
+
+
 def table(rounds):
     """The Markdown table: one line per row of a benchmark, over the rounds."""
-    lines = ["| benchmark | peer | peer time | wasm time | native time | wasm vs peer | native vs peer |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| benchmark | peer | peer time | wasm time | native time | wasm vs peer | native vs peer | goal (wasm) | met |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for i, first in enumerate(rounds[0]):
         for j, row in enumerate(first["rows"]):
             rs = [rnd[i]["rows"][j] for rnd in rounds]
@@ -112,7 +129,8 @@ def table(rounds):
                 return [r["peer_s"] / r["peer_share"] / r[side] if r["peer_s"] and r[side] else None for r in rs]
             cells = [row["name"], row["peer"] or "—"] + \
                 [spread([r[k] for r in rs], seconds) for k in ("peer_s", "wasm_s", "native_s")] + \
-                [spread(speedup("wasm_s"), times), spread(speedup("native_s"), times)]
+                [spread(speedup("wasm_s"), times), spread(speedup("native_s"), times)] + \
+                goal(first["benchmark"], [r["wasm_s"] for r in rs], speedup("wasm_s"))
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -146,7 +164,8 @@ def main():
           f"{time.perf_counter() - t0:.0f} s; {common.machine()}.\n")
     print(table(rounds))
     print("\nTimes: median over the rounds of each round's median, (min–max) over the rounds; "
-          "speed-ups: peer time ÷ our time for the same work, per round.")
+          "speed-ups: peer time ÷ our time for the same work, per round; met: whether the median "
+          "meets issue 14's goal for the wasm side.")
     return 0
 
 
