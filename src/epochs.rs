@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 
 use crate::calendar::{self, Days, DAY_MS};
 use crate::codes::{FixKind, Note, Reason};
-use crate::quality::EpochQuality;
+use crate::quality::{EpochQuality, SatLists};
 use crate::nmea::{self, Checksum, ChecksumPolicy, Kind, LatLon, Sentence, TimeOfDayMs, KNOT_MPS};
 
 /// How many example lines are kept per reason.
@@ -260,7 +260,12 @@ pub struct Reader {
     opts: ReadOptions,
     split: nmea::LineSplitter,
     state: State,
+    /// The input's size when known ([`Reader::expect_bytes`]), until the epochs are reserved.
+    expected_bytes: Option<u64>,
 }
+
+/// Epochs read before [`Reader::expect_bytes`] estimates the whole log's from the bytes per epoch.
+const EPOCHS_TO_ESTIMATE: usize = 4096;
 
 struct State {
     bytes: u64,
@@ -272,6 +277,8 @@ struct State {
     notes: [Tally; Note::ALL.len()],
     epochs: Vec<Epoch>,
     current: Option<Epoch>,
+    /// The satellites of `current`, until it ends.
+    sats: SatLists,
 }
 
 /// Counts by short string key. Keys of up to 7 bytes are packed into a `u64` with their length,
@@ -322,8 +329,18 @@ impl Reader {
                 notes: Default::default(),
                 epochs: Vec::new(),
                 current: None,
+                sats: SatLists::default(),
             },
+            expected_bytes: None,
         }
+    }
+
+    /// Says how many bytes the input has: once a few thousand epochs are read, the epochs' storage
+    /// is reserved for the whole log at the bytes per epoch so far (2 % over), so that it is not
+    /// grown by doubling (which in wasm, without `mremap`, holds the old and the new block at once
+    /// and leaves unused capacity). Storage only: what is read does not change.
+    pub fn expect_bytes(&mut self, total: u64) {
+        self.expected_bytes = Some(total);
     }
 
     /// Reads a chunk of any size.
@@ -332,6 +349,12 @@ impl Reader {
         let opts = self.opts;
         st.bytes += chunk.len() as u64;
         self.split.feed(chunk, |n, line| st.line(n, line, opts));
+        if let Some(total) = self.expected_bytes.filter(|_| st.epochs.len() >= EPOCHS_TO_ESTIMATE) {
+            let per_epoch = st.bytes as f64 / st.epochs.len() as f64;
+            let estimate = (1.02 * total as f64 / per_epoch) as usize;
+            st.epochs.reserve_exact(estimate.saturating_sub(st.epochs.len()));
+            self.expected_bytes = None;
+        }
     }
 
     /// Ends the input and builds the log.
@@ -340,9 +363,8 @@ impl Reader {
         let opts = self.opts;
         self.split.finish(|n, line| st.line(n, line, opts));
         let mut st = self.state;
-        if let Some(e) = st.current.take() {
-            st.epochs.push(e);
-        }
+        st.close_epoch();
+        st.epochs.shrink_to_fit();
         if st.lines == 0 {
             st.notes[Note::EmptyInput as usize].count = 1;
         }
@@ -350,8 +372,7 @@ impl Reader {
         let date_known = place_on_time_line(&mut st.epochs, &mut st.notes);
         let window = cut_window(&mut st.epochs, opts, date_known);
         let (interval_s, longest_gap_s) = timing(&st.epochs, &mut st.notes);
-        for e in &mut st.epochs {
-            e.quality.settle();
+        for e in &st.epochs {
             if e.pos.is_some() && e.height_m.is_nan() {
                 st.notes[Note::NoHeight as usize].add_with(e.line, || format!("epoch opened at line {}", e.line));
             }
@@ -385,6 +406,14 @@ pub fn read(bytes: &[u8], opts: ReadOptions) -> Log {
 }
 
 impl State {
+    /// Ends the epoch being read: its quality settled (the satellite lists emptied), it is stored.
+    fn close_epoch(&mut self) {
+        if let Some(mut e) = self.current.take() {
+            e.quality.settle(&mut self.sats);
+            self.epochs.push(e);
+        }
+    }
+
     fn reject(&mut self, r: Reason, n: u64, line: &[u8]) {
         self.reasons[r.index()].add(n, line);
     }
@@ -428,9 +457,7 @@ impl State {
         }
         if let Some(t) = s.time() {
             if self.current.as_ref().is_none_or(|e| e.tod_ms != t) {
-                if let Some(e) = self.current.take() {
-                    self.epochs.push(e);
-                }
+                self.close_epoch();
                 self.current = Some(Epoch::new(n, t));
             }
         }
@@ -442,7 +469,7 @@ impl State {
             return self.reject(Reason::DuplicateInEpoch, n, line);
         }
         epoch.seen |= bit;
-        epoch.quality.take(&s, addr.talker);
+        epoch.quality.take(&mut self.sats, &s, addr.talker);
         apply(epoch, s, &mut self.notes[Note::SpeedWithoutCourse as usize], n, line);
     }
 }

@@ -45,6 +45,8 @@ fn system_of_prn(prn: u16) -> SystemId {
 }
 
 /// Per-epoch quality as the receiver reported it; `NaN` / `None` where the log does not say.
+/// The satellite lists it is computed from are the reader's ([`SatLists`], one for the epoch being
+/// read), so a stored epoch holds numbers only.
 #[derive(Clone, Debug)]
 pub struct EpochQuality {
     /// GGA fix quality (0 invalid, 1 GPS, 2 DGPS, 4 RTK fixed, 5 RTK float, 6 estimated, …).
@@ -58,6 +60,12 @@ pub struct EpochQuality {
     pub cn0_mean_dbhz: f64,
     /// GST σ of the latitude, longitude and altitude errors: north, east, up, m.
     pub gst_sd_m: [f64; 3],
+}
+
+/// The satellites of the epoch being read: those GSA says are used, and GSV's C/N0s. The reader
+/// keeps one and [`EpochQuality::settle`] empties it when the epoch ends (keeping its capacity).
+#[derive(Clone, Debug, Default)]
+pub struct SatLists {
     used: Vec<(SystemId, u16)>,
     seen: Vec<(SystemId, u16, f64)>,
 }
@@ -72,8 +80,6 @@ impl Default for EpochQuality {
             pdop: f64::NAN,
             cn0_mean_dbhz: f64::NAN,
             gst_sd_m: [f64::NAN; 3],
-            used: Vec::new(),
-            seen: Vec::new(),
         }
     }
 }
@@ -85,7 +91,7 @@ fn or_nan(v: Option<f64>) -> f64 {
 impl EpochQuality {
     /// Takes what a sentence (of `talker`) tells about quality. The first GGA, GSA and GST of an
     /// epoch give the figures; every GSA adds its used satellites and every GSV its C/N0s.
-    pub fn take(&mut self, s: &Sentence, talker: &str) {
+    pub fn take(&mut self, lists: &mut SatLists, s: &Sentence, talker: &str) {
         match *s {
             Sentence::Gga { quality, sats_used, hdop, .. } => {
                 if self.fix_quality.is_none() {
@@ -104,8 +110,8 @@ impl EpochQuality {
                 let sys = system.unwrap_or_else(|| system_of_talker(talker));
                 for prn in used.into_iter().filter(|p| *p != 0) {
                     let id = (if sys == 0 { system_of_prn(prn) } else { sys }, prn);
-                    if !self.used.contains(&id) {
-                        self.used.push(id);
+                    if !lists.used.contains(&id) {
+                        lists.used.push(id);
                     }
                 }
             }
@@ -113,7 +119,7 @@ impl EpochQuality {
                 let sys = system_of_talker(talker);
                 for (prn, cn0) in sats.into_iter().flatten() {
                     if let Some(c) = cn0 {
-                        self.seen.push((if sys == 0 { system_of_prn(prn) } else { sys }, prn, c));
+                        lists.seen.push((if sys == 0 { system_of_prn(prn) } else { sys }, prn, c));
                     }
                 }
             }
@@ -127,23 +133,23 @@ impl EpochQuality {
     }
 
     /// Ends the epoch: the mean C/N0 of the satellites used (a satellite listed for several
-    /// signals counts once, with its highest C/N0), the count from GSA when GGA gave none; frees
-    /// the lists.
-    pub fn settle(&mut self) {
+    /// signals counts once, with its highest C/N0), the count from GSA when GGA gave none; empties
+    /// the lists for the next epoch.
+    pub fn settle(&mut self, sats: &mut SatLists) {
         let (mut sum, mut n) = (0.0, 0usize);
-        for id in &self.used {
-            let best = self.seen.iter().filter(|(s, p, _)| (*s, *p) == *id).map(|x| x.2).fold(f64::NAN, f64::max);
+        for id in &sats.used {
+            let best = sats.seen.iter().filter(|(s, p, _)| (*s, *p) == *id).map(|x| x.2).fold(f64::NAN, f64::max);
             if best.is_finite() {
                 sum += best;
                 n += 1;
             }
         }
         self.cn0_mean_dbhz = if n > 0 { sum / n as f64 } else { f64::NAN };
-        if self.sats_used.is_none() && !self.used.is_empty() {
-            self.sats_used = Some(self.used.len() as u32);
+        if self.sats_used.is_none() && !sats.used.is_empty() {
+            self.sats_used = Some(sats.used.len() as u32);
         }
-        self.used = Vec::new();
-        self.seen = Vec::new();
+        sats.used.clear();
+        sats.seen.clear();
     }
 }
 
