@@ -51,41 +51,46 @@ pub struct EpochTable {
 
 /// The table of a log's fixed epochs; `s` is the log's series (`series::summarize`).
 pub fn epoch_table(log: &Log, s: &Series) -> EpochTable {
+    epoch_columns(log, s, |_| true)
+}
+
+/// The columns of [`epoch_table`] whose names `keep` accepts, in its order; the others are not made.
+pub fn epoch_columns(log: &Log, s: &Series, keep: impl Fn(&str) -> bool) -> EpochTable {
     let fixed: Vec<_> = log.epochs.iter().filter(|e| e.is_fixed()).collect();
     let num = |f: &dyn Fn(&crate::epochs::Epoch) -> f64| Column::Number(fixed.iter().map(|e| f(e)).collect());
     let opt = |v: Option<u32>| v.map_or(f64::NAN, f64::from);
     let pos = |e: &crate::epochs::Epoch| e.pos.map(|(p, _)| p).expect("a fixed epoch");
     let series = |v: &[f64]| Column::Number(v.to_vec());
-    let columns = vec![
-        ("utc", Column::Text(fixed.iter().map(|e| calendar::format_utc(e.t_ms, log.date_known)).collect())),
-        ("t_s", series(&s.t_s)),
-        ("lat_deg", num(&|e| pos(e).lat_deg)),
-        ("lon_deg", num(&|e| pos(e).lon_deg)),
-        ("height_m", num(&|e| e.height_m)),
+    let makers: [(&str, &dyn Fn() -> Column); COLUMNS.len()] = [
+        ("utc", &|| Column::Text(fixed.iter().map(|e| calendar::format_utc(e.t_ms, log.date_known)).collect())),
+        ("t_s", &|| series(&s.t_s)),
+        ("lat_deg", &|| num(&|e| pos(e).lat_deg)),
+        ("lon_deg", &|| num(&|e| pos(e).lon_deg)),
+        ("height_m", &|| num(&|e| e.height_m)),
         // The kind of the height the up axis uses (docs/reading-nmea.md: one kind per log).
-        ("height_kind", Column::Text(fixed.iter().map(|e| match (e.height_m.is_nan(), e.height_kind) {
+        ("height_kind", &|| Column::Text(fixed.iter().map(|e| match (e.height_m.is_nan(), e.height_kind) {
             (false, Some(HeightKind::Ellipsoidal)) => "ellipsoidal".into(),
             (false, Some(HeightKind::AboveMsl)) => "above_msl".into(),
             _ => String::new(),
         }).collect())),
-        ("north_m", series(&s.north_m)),
-        ("east_m", series(&s.east_m)),
-        ("up_m", series(&s.up_m)),
-        ("vel_north_mps", series(&s.vel_north_mps)),
-        ("vel_east_mps", series(&s.vel_east_mps)),
-        ("vel_up_mps", series(&s.vel_up_mps)),
-        ("fix_quality", num(&|e| opt(e.quality.fix_quality.map(u32::from)))),
-        ("satellites_used", num(&|e| opt(e.quality.sats_used))),
-        ("hdop", num(&|e| e.quality.hdop)),
-        ("vdop", num(&|e| e.quality.vdop)),
-        ("pdop", num(&|e| e.quality.pdop)),
-        ("cn0_mean_dbhz", num(&|e| e.quality.cn0_mean_dbhz)),
-        ("gst_sigma_north_m", num(&|e| e.quality.gst_sd_m[0])),
-        ("gst_sigma_east_m", num(&|e| e.quality.gst_sd_m[1])),
-        ("gst_sigma_up_m", num(&|e| e.quality.gst_sd_m[2])),
+        ("north_m", &|| series(&s.north_m)),
+        ("east_m", &|| series(&s.east_m)),
+        ("up_m", &|| series(&s.up_m)),
+        ("vel_north_mps", &|| series(&s.vel_north_mps)),
+        ("vel_east_mps", &|| series(&s.vel_east_mps)),
+        ("vel_up_mps", &|| series(&s.vel_up_mps)),
+        ("fix_quality", &|| num(&|e| opt(e.quality.fix_quality.map(u32::from)))),
+        ("satellites_used", &|| num(&|e| opt(e.quality.sats_used))),
+        ("hdop", &|| num(&|e| e.quality.hdop)),
+        ("vdop", &|| num(&|e| e.quality.vdop)),
+        ("pdop", &|| num(&|e| e.quality.pdop)),
+        ("cn0_mean_dbhz", &|| num(&|e| e.quality.cn0_mean_dbhz)),
+        ("gst_sigma_north_m", &|| num(&|e| e.quality.gst_sd_m[0])),
+        ("gst_sigma_east_m", &|| num(&|e| e.quality.gst_sd_m[1])),
+        ("gst_sigma_up_m", &|| num(&|e| e.quality.gst_sd_m[2])),
     ];
-    debug_assert!(columns.iter().map(|c| c.0).eq(COLUMNS));
-    EpochTable { columns }
+    debug_assert!(makers.iter().map(|c| c.0).eq(COLUMNS));
+    EpochTable { columns: makers.into_iter().filter(|(k, _)| keep(k)).map(|(k, make)| (k, make())).collect() }
 }
 
 impl EpochTable {

@@ -46,9 +46,15 @@ window.addEventListener('unhandledrejection', (e) => {
 const engine = new Engine(new URL('./worker.js', import.meta.url), (status) => {
   if (status.state === 'loading') {
     els.engineStatus.textContent = 'Loading the WebAssembly core\u2026';
+    document.body.dataset.engine = 'loading';
   } else if (status.state === 'ready') {
     els.engineStatus.textContent = `WebAssembly core gpsnoise ${status.version} ready, running in a background worker.`;
     document.body.dataset.engine = 'ready';
+  } else if (status.state === 'restarted') {
+    // The core failed beyond use and a new worker is loading it: the log it held is gone.
+    views.clear();
+    showReference(null);
+    alerts.show({ kind: 'error', id: 'engine-restart', title: 'The analysis engine failed and was restarted', message: status.message, details: 'The page is ready for the next file.' });
   } else if (status.state === 'failed') {
     els.engineStatus.textContent = 'The WebAssembly core is not available.';
     document.body.dataset.engine = 'failed';

@@ -1,7 +1,11 @@
 // Main-thread client of worker.js. Jobs are grouped in channels ('run' for reading a log, one per
 // kind of computation otherwise): a new job supersedes the pending one of its channel, whose promise
 // resolves with { cancelled: true }. The worker works through its queue in order and skips jobs that
-// a newer one of the same channel has superseded.
+// a newer one of the same channel has superseded. When the core fails beyond use (a trap: a panic or
+// a failed allocation; an exhausted memory: the worker's error says `restart`) or the worker dies
+// after it was ready, the worker is replaced by a new one (the wasm loaded again): the jobs in
+// flight are rejected with the reason, onStatus hears { state: 'restarted', message }, and the page
+// stays usable for the next file.
 
 export class EngineError extends Error {
   constructor(message, { fatal = false } = {}) {
@@ -12,8 +16,9 @@ export class EngineError extends Error {
 }
 
 export class Engine {
-  /** `onStatus({ state: 'loading'|'ready'|'failed', version?, message? })` */
+  /** `onStatus({ state: 'loading'|'ready'|'failed'|'restarted', version?, message? })` */
   constructor(workerUrl, onStatus = () => {}) {
+    this.workerUrl = workerUrl;
     this.onStatus = onStatus;
     this.jobs = new Map();
     this.nextId = 1;
@@ -22,22 +27,41 @@ export class Engine {
     /** The core's constants, once it is ready: { version, table2 } (the paper's Table 2 from wasm table2()). */
     this.ready = new Promise((resolve, reject) => { this.readyFns = { resolve, reject }; });
     this.ready.catch(() => {}); // a failure is reported through onStatus
-    onStatus({ state: 'loading' });
+    this.start();
+  }
+
+  /** Starts a worker (the first, or one replacing a broken one). */
+  start() {
+    this.onStatus({ state: 'loading' });
+    this.started = false;
+    let worker;
     try {
-      this.worker = new Worker(workerUrl, { type: 'module', name: 'gpsnoise' });
+      worker = new Worker(this.workerUrl, { type: 'module', name: 'gpsnoise' });
     } catch (e) {
       this.fail(`This browser could not start the background worker (${e.message}). A recent Chrome, Edge, Firefox or Safari is needed.`);
       return;
     }
-    this.worker.addEventListener('message', (ev) => this.onMessage(ev.data || {}));
-    this.worker.addEventListener('error', (ev) => {
+    this.worker = worker;
+    // Events of a replaced worker are ignored.
+    worker.addEventListener('message', (ev) => { if (worker === this.worker) this.onMessage(ev.data || {}); });
+    worker.addEventListener('error', (ev) => {
       ev.preventDefault?.();
+      if (worker !== this.worker) return;
       const detail = ev.message ? `: ${ev.message}` : ' (its script could not be loaded)';
-      this.fail(`The background worker failed${detail}.`);
+      if (this.started) this.restart(`The background worker failed${detail}; it has been restarted.`);
+      else this.fail(`The background worker failed${detail}.`);
     });
-    this.worker.addEventListener('messageerror', () => {
-      this.rejectAll(new EngineError('A message from the background worker could not be read.'));
+    worker.addEventListener('messageerror', () => {
+      if (worker === this.worker) this.rejectAll(new EngineError('A message from the background worker could not be read.'));
     });
+  }
+
+  /** Replaces a broken worker: the jobs in flight fail with `message`, a new worker loads the core. */
+  restart(message) {
+    this.worker.terminate();
+    this.rejectAll(new EngineError(message));
+    this.onStatus({ state: 'restarted', message });
+    this.start();
   }
 
   fail(message) {
@@ -55,6 +79,7 @@ export class Engine {
   onMessage(msg) {
     switch (msg.type) {
       case 'ready':
+        this.started = true;
         this.version = msg.version;
         this.readyFns.resolve({ version: msg.version, table2: msg.table2 });
         this.onStatus({ state: 'ready', version: msg.version });
@@ -64,6 +89,7 @@ export class Engine {
         return;
       default: break;
     }
+    if (msg.type === 'error' && msg.restart) { this.restart(msg.message); return; } // rejects the job too
     const job = this.jobs.get(msg.id);
     if (!job) return; // superseded
     if (msg.type === 'progress') {

@@ -31,6 +31,15 @@ import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 
 const CHUNK = 1 << 20; // 1 MiB
+// The largest log the page reads (issue 14, BENCHMARKS.md "Memory"): reading holds about 3.5
+// bytes of memory per byte of log at its peak (the reader's epochs, the series, the grids, the
+// charts), so a larger log would take the tab past the 1 GB it is meant to stay under, and past
+// about 1 GB of log past wasm32's 4 GiB. Larger logs are refused before reading; the CLI streams
+// any size.
+const MAX_LOG_BYTES = 250e6;
+// The per-epoch columns the Log view draws (its quality charts); the whole table comes from the
+// core again when the view exports it (seriesCsv, seriesJson).
+const DRAWN_EPOCH_COLUMNS = ['satellites_used', 'hdop', 'vdop', 'pdop', 'cn0_mean_dbhz'];
 const PROGRESS_EVERY_MS = 50;
 const MIN_SAMPLES = 16;
 
@@ -89,9 +98,15 @@ const HANDLERS = {
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options) => filterLogDisplay(callCore, bytes, options)),
   filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options) => callCore('filterLogCsv', bytes, options)),
   compare: async (msg) => {
+    (msg.files || []).forEach(refuseTooLarge);
     const value = await compareDisplay(callCore, readLog, msg.files || [], clean(msg.options), () => newest(msg));
     if (value && newest(msg)) reply(msg, value);
   },
+  seriesCsv: (msg) => onLogBytes(msg, 'export', (bytes, options) => callCore('seriesCsv', bytes, options)),
+  seriesJson: (msg) => onLogBytes(msg, 'export', (bytes, options) => callCore('seriesJson', bytes, options)),
+  // Never sent by the page: tests/e2e/memory.test.mjs posts it to check that a failure of the
+  // core (a panic, a failed allocation: both trap) leaves the page usable.
+  testFault: (msg) => reply(msg, callCore('testFault', msg.kind)),
   identify: (msg) => onLogBytes(msg, 'identification', (bytes, options) => identifyDisplay(callCore, bytes, options, (axis) => last.grid(`${axis}_m`))),
 };
 
@@ -117,13 +132,18 @@ self.addEventListener('message', async (ev) => {
     await handler(msg);
   } catch (e) {
     if (e instanceof Cancelled) return;
-    post({ type: 'error', id: msg.id, message: describeFailure(e) });
+    // After a trap or an exhausted memory this worker's core is unusable: the page replaces it.
+    const broken = e instanceof WebAssembly.RuntimeError || e instanceof RangeError;
+    post({ type: 'error', id: msg.id, message: describeFailure(e), ...(broken ? { restart: true } : {}) });
   }
 });
 
 function describeFailure(e) {
   if (e instanceof WebAssembly.RuntimeError) {
-    return `Internal error in the WebAssembly core (${errorText(e)}). Please reload the page; if it happens again with this log, report it.`;
+    return `Internal error in the WebAssembly core (${errorText(e)}): a bug or too little memory for this log. The core has been restarted; if it happens again with this log, report it, or use the command line (gpsnoise).`;
+  }
+  if (e instanceof RangeError) {
+    return `Out of memory (${errorText(e)}). The core has been restarted; for a log this large use the command line (gpsnoise summary FILE streams any size).`;
   }
   if (e && e.name === 'NotReadableError') {
     return `The file could not be read (${errorText(e)}). It may have been moved or changed while reading.`;
@@ -155,6 +175,7 @@ async function run({ id, source, options }) {
     const file = source.file;
     total = file.size;
     name = file.name;
+    refuseTooLarge(file);
     read = async (offset) => new Uint8Array(await file.slice(offset, Math.min(total, offset + CHUNK)).arrayBuffer());
   } else if (source?.kind === 'sample') {
     const bytes = sampleBytes(id, source.params);
@@ -169,6 +190,8 @@ async function run({ id, source, options }) {
   last = null; // the series are about to change
   const reader = new wasm.LogReader(options || undefined);
   try {
+    reader.epochColumns(DRAWN_EPOCH_COLUMNS);
+    reader.expectBytes(total);
     let offset = 0;
     let lastPost = 0;
     post({ type: 'progress', id, phase: 'reading', loaded: 0, total });
@@ -188,16 +211,27 @@ async function run({ id, source, options }) {
     const out = reader.finish();
     const summary = plain(out.summary);
     last = new LastLog(callCore, id, summary, out.series, { kind: source.kind, file: source.file, params: source.params, options });
+    const grids = last.gridFacts();
+    // The columns go to the page (transferred, not copied); the worker keeps the grids.
+    last.dropColumns();
     const { series, transfer } = packSeries(out.series, SERIES_KEYS);
     const epochs = pack(out.epochs, transfer);
     post({
       type: 'result', id, summary, series, epochs,
-      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids: last.gridFacts() },
+      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids },
     }, transfer);
   } finally {
     // finish() leaves the reader alive (it takes &mut self): always release its wasm memory.
     try { reader.free(); } catch { /* already freed */ }
   }
+}
+
+/** Refuses, before reading it, a log too large for the page's memory (MAX_LOG_BYTES). */
+function refuseTooLarge(file) {
+  if (file.size <= MAX_LOG_BYTES) return;
+  const mb = (b) => `${Math.round(b / 1e6)} MB`;
+  throw new Error(`${file.name} is ${mb(file.size)}, more than the ${mb(MAX_LOG_BYTES)} this page can read within its memory (about 3.5 bytes per byte of log). `
+    + 'Use the command line, which streams a log of any size: gpsnoise summary FILE (and psd, analyze, filter).');
 }
 
 // ---------------------------------------------------------------- jobs on the last log

@@ -178,15 +178,27 @@ fn epochs_js(t: &crate::export::EpochTable) -> Object {
     o
 }
 
+/// The columns of the per-epoch table of a read log (`gpsnoise series`) that `keep` accepts, with
+/// `truth_bound_m` against a truth.
+fn epoch_table(log: &epochs::Log, s: &series::Series, aligned: Option<&crate::truth::Aligned>, keep: impl Fn(&str) -> bool) -> crate::export::EpochTable {
+    let mut table = crate::export::epoch_columns(aligned.map_or(log, |a| &a.log), s, &keep);
+    if let Some(a) = aligned.filter(|_| keep("truth_bound_m")) {
+        table.columns.push(("truth_bound_m", crate::export::Column::Number(a.bound_m.clone())));
+    }
+    table
+}
+
 /// A log read in chunks (for progress on large files): `feed` any number of times, then
 /// `finish` once, which returns `{summary, series, epochs}` (`epochs`: the columns of
-/// `gpsnoise series`; against a truth given by `setTruth`, the matched epochs' errors and
-/// `truth_bound_m`, as `gpsnoise series --truth FILE`).
+/// `gpsnoise series`, or those chosen by `epochColumns`; against a truth given by `setTruth`, the
+/// matched epochs' errors and `truth_bound_m`, as `gpsnoise series --truth FILE`).
 #[wasm_bindgen]
 pub struct LogReader {
     reader: Option<epochs::Reader>,
     opts: LogOptions,
     truth: Option<crate::truth::TruthInput>,
+    /// The columns of `epochs` that `finish` hands to JavaScript (`None`: all).
+    epoch_columns: Option<Vec<String>>,
 }
 
 #[wasm_bindgen]
@@ -195,7 +207,26 @@ impl LogReader {
     pub fn new(#[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<LogReader, JsError> {
         let opts: LogOptions = options(options_js)?;
         opts.validate().map_err(|e| JsError::new(&e))?;
-        Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts, truth: None })
+        Ok(LogReader { reader: Some(epochs::Reader::new(opts.read_options())), opts, truth: None, epoch_columns: None })
+    }
+
+    /// The log's size in bytes, when known (a `File`'s `size`): the reader reserves its storage
+    /// for the whole log instead of growing it (`epochs::Reader::expect_bytes`).
+    #[wasm_bindgen(js_name = expectBytes)]
+    pub fn expect_bytes(&mut self, total: f64) -> Result<(), JsError> {
+        self.reader.as_mut().ok_or_else(|| JsError::new("LogReader already finished"))?.expect_bytes(total.max(0.0) as u64);
+        Ok(())
+    }
+
+    /// Only these columns of the per-epoch table go into `finish`'s `epochs` (the page keeps the
+    /// ones it draws and gets the whole table from `seriesCsv`/`seriesJson` when it exports).
+    #[wasm_bindgen(js_name = epochColumns)]
+    pub fn epoch_columns(&mut self, names: Vec<String>) -> Result<(), JsError> {
+        if let Some(bad) = names.iter().find(|n| !crate::export::COLUMNS.contains(&n.as_str()) && *n != "truth_bound_m") {
+            return Err(JsError::new(&format!("no per-epoch column {bad:?}; the columns are {}, truth_bound_m", crate::export::COLUMNS.join(", "))));
+        }
+        self.epoch_columns = Some(names);
+        Ok(())
     }
 
     /// The truth the errors are against (before `finish`; the truth is copied).
@@ -214,10 +245,9 @@ impl LogReader {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let log = reader.finish();
         let (summary, s, aligned) = crate::truth::summarize_log(&log, self.opts.reference, self.truth.as_ref()).map_err(JsError::new)?;
-        let mut table = crate::export::epoch_table(aligned.as_ref().map_or(&log, |a| &a.log), &s);
-        if let Some(a) = &aligned {
-            table.columns.push(("truth_bound_m", crate::export::Column::Number(a.bound_m.clone())));
-        }
+        let keep = |k: &str| self.epoch_columns.as_ref().is_none_or(|c| c.iter().any(|n| n == k));
+        let table = epoch_table(&log, &s, aligned.as_ref(), keep);
+        drop((log, aligned));
         let o = Object::new();
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());
@@ -234,4 +264,37 @@ pub fn simulate_log(#[wasm_bindgen(unchecked_optional_param_type = "SimOptions")
     sim::validate(&o).map_err(|e| JsError::new(&e))?;
     let (bytes, _) = sim::simulate(&o);
     Ok(Uint8Array::from(bytes.as_slice()))
+}
+
+/// The per-epoch table of a log as `gpsnoise series --csv` writes it (the Log view's export).
+#[wasm_bindgen(js_name = seriesCsv)]
+pub fn series_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
+    Ok(series_table(bytes, options_js)?.to_csv())
+}
+
+/// The per-epoch table of a log as `gpsnoise series --json` writes it (without its newline).
+#[wasm_bindgen(js_name = seriesJson)]
+pub fn series_json(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
+    serde_json::to_string(&series_table(bytes, options_js)?).map_err(|e| JsError::new(&e.to_string()))
+}
+
+fn series_table(bytes: &[u8], options_js: JsValue) -> Result<crate::export::EpochTable, JsError> {
+    let opts: LogOptions = options(options_js)?;
+    opts.validate().map_err(|e| JsError::new(&e))?;
+    let log = epochs::read(bytes, opts.read_options());
+    let (_, s) = series::summarize(&log, opts.reference);
+    Ok(epoch_table(&log, &s, None, |_| true))
+}
+
+/// Fails on purpose, as a bug or an exhausted memory would, so that the page's recovery can be
+/// tested (tests/e2e/memory.test.mjs): `"panic"` panics, `"alloc"` takes the path of a failed
+/// allocation (`handle_alloc_error`). Either traps: the instance is unusable afterwards and the
+/// worker that holds it must be replaced.
+#[wasm_bindgen(js_name = testFault)]
+pub fn test_fault(kind: &str) -> Result<(), JsError> {
+    match kind {
+        "panic" => panic!("testFault(\"panic\")"),
+        "alloc" => std::alloc::handle_alloc_error(std::alloc::Layout::from_size_align(1 << 30, 8).expect("a valid layout")),
+        _ => Err(JsError::new(&format!("testFault wants \"panic\" or \"alloc\", not {kind:?}"))),
+    }
 }

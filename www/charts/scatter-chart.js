@@ -95,7 +95,7 @@ export class ScatterChart {
           stroke: theme.points,
           fill: theme.points,
           paths: () => null,
-          points: { show: true, size: this.p.count > 3000 ? 3 : 5, width: 0, fill: theme.points, stroke: theme.points },
+          points: { show: true, size: this.pointPx(), width: 0, fill: theme.points, stroke: theme.points },
         },
       ],
       hooks: {
@@ -151,11 +151,18 @@ export class ScatterChart {
     this.apply();
   }
 
+  /** The drawn points' size, px. */
+  pointPx() {
+    return this.p.count > 3000 ? 3 : 5;
+  }
+
   /** Re-thin the points for the current view and set both scales (equal metres per pixel). */
   apply() {
     if (!this.u) return;
     const r = this.ranges();
-    this.shown = thinScatter(this.p.ex, this.p.ny, r, r.m);
+    // One point per cell of the drawn points' size (3 px beyond 3 000 points): a finer cell draws
+    // points over each other, at the cost of one arc each.
+    this.shown = thinScatter(this.p.ex, this.p.ny, r, this.pointPx() * r.m);
     this.u.batch(() => {
       this.u.setData(this.shown.data, false);
       this.u.setScale('x', { min: r.x0, max: r.x1 });
@@ -163,7 +170,7 @@ export class ScatterChart {
     });
     const { shown, inView, thinned } = this.shown;
     this.note.textContent = thinned
-      ? `Showing ${formatInt(shown)} of ${formatInt(inView)} points in view (one per pixel); zoom in for every point. Both axes use the same scale.`
+      ? `Showing ${formatInt(shown)} of ${formatInt(inView)} points in view (one per ${this.pointPx()} \u00d7 ${this.pointPx()} pixels, the points' size); zoom in for every point. Both axes use the same scale.`
       : `All ${formatInt(inView)} points in view are drawn (${formatInt(this.p.count)} in total). Both axes use the same scale.`;
   }
 

@@ -17,7 +17,8 @@ export function countFinite(a) {
  * - drops epochs with a non-finite time,
  * - sorts by time when the log's time went backwards (uPlot needs an ascending x),
  * - inserts a NaN break at each gap longer than 1.5 nominal intervals, so lines do not bridge gaps.
- * Returns { x: Float64Array, ys: Float64Array[] (NaN = missing), sorted: boolean, breaks: number,
+ * Returns { x: Float64Array, ys: Float64Array[] (NaN = missing; the columns themselves, not copies,
+ *           when nothing had to change: treat them as read only), sorted: boolean, breaks: number,
  *           breakX: Float64Array (x of the inserted breaks), finite: number[] (finite values per
  *           column), points: number (epochs) }.
  */
@@ -39,6 +40,11 @@ export function prepareTimeSeries(t, columns, nominalInterval) {
   for (let k = 1; k < idx.length; k++) if (t[idx[k]] - t[idx[k - 1]] > gapLimit) breaks++;
 
   const m = idx.length + breaks;
+  if (m === n && !sorted && t instanceof Float64Array && columns.every((c) => c instanceof Float64Array && c.length === n)) {
+    // Ordered, without gaps or missing times: the columns are drawn as they are (read only), not
+    // copied (a 24 h 10 Hz log's charts would otherwise hold every column twice).
+    return { x: t, ys: [...columns], sorted, breaks, breakX: new Float64Array(0), finite: columns.map(countFinite), points: n };
+  }
   const x = new Float64Array(m);
   const ys = columns.map(() => new Float64Array(m));
   const finite = columns.map(() => 0);

@@ -20,7 +20,7 @@ function describeSource(meta, summary) {
   return `${meta.name} \u00b7 ${formatBytes(meta.bytes)}`;
 }
 
-export function createLogView(panel) {
+export function createLogView(panel, ctx) {
   let result = null;
   let charts = [];
   let chartHosts = null;
@@ -70,7 +70,7 @@ export function createLogView(panel) {
       panel.append(card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)));
       panel.append(card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary)));
       panel.append(card('Quality against time', 'Satellites used, HDOP/VDOP/PDOP and the mean C/N0 of the satellites used, per fixed epoch.', chartHosts.quality));
-      panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(result.epochs, fileStem(meta, 'log'), panel)));
+      panel.append(card('Per-epoch export', 'One row per fixed epoch, the same columns as gpsnoise series.', renderExport(ctx.engine, result, fileStem(meta, 'log'), panel)));
     } else {
       panel.append(card('Charts', null, h('p', { class: 'missing', text: 'No fixed epochs in this log, so there is nothing to plot. The log health above shows what was read.' })));
     }
@@ -124,11 +124,11 @@ export function createLogView(panel) {
       chartHosts.cdf.append(h('p', { class: 'missing', text: 'No horizontal positions.' }));
     }
     timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], 'Velocity', 'Velocity', 'm/s', 3, 'velocity');
-    qualityCharts(result.epochs, theme, group, startTod, interval, span);
+    qualityCharts(series.t_s, result.epochs, theme, group, startTod, interval, span);
   }
 
-  /** Satellites, DOPs and C/N0 against time (the epochs' columns), each where the log has it. */
-  function qualityCharts(epochs, theme, group, startTod, interval, span) {
+  /** Satellites, DOPs and C/N0 against time `t_s` (the epochs' columns), each where the log has it. */
+  function qualityCharts(t_s, epochs, theme, group, startTod, interval, span) {
     const host = chartHosts.quality;
     const sets = [
       ['Satellites used', 'Satellites', 'count', 0, [['satellites_used', 'Satellites', theme.north]]],
@@ -137,9 +137,10 @@ export function createLogView(panel) {
     ];
     let drawn = 0;
     for (const [title, yLabel, unit, decimals, cols] of sets) {
-      const present = cols.filter(([k]) => epochs?.[k]?.some?.(Number.isFinite));
+      const prepared = prepareTimeSeries(t_s, cols.map(([k]) => epochs?.[k]), interval);
+      const present = cols.filter((_, i) => prepared.finite[i] > 0);
       if (!present.length) continue;
-      const prepared = prepareTimeSeries(epochs.t_s, present.map(([k]) => epochs[k]), interval);
+      prepared.ys = prepared.ys.filter((_, i) => prepared.finite[i] > 0);
       const sub = h('div', { class: 'chart-host', dataset: { out: `quality-chart-${present[0][0]}` } });
       host.append(sub);
       charts.push(new TimeChart(sub, {

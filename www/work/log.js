@@ -24,7 +24,7 @@ export class LastLog {
     this.logId = logId;
     this.source = source;
     const src = rawSeries instanceof Map ? Object.fromEntries(rawSeries) : (rawSeries || {});
-    this.cols = Object.fromEntries(SERIES_KEYS.map((key) => [key, f64(src[key])?.slice() ?? null]));
+    this.cols = Object.fromEntries(SERIES_KEYS.map((key) => [key, f64(src[key]) ?? null]));
     const dt = Number(summary?.interval_s);
     this.interval_s = dt > 0 ? dt : null;
     const t = this.cols.t_s || [];
@@ -54,6 +54,14 @@ export class LastLog {
       this.grids.set(key, g);
     }
     return this.grids.get(key);
+  }
+
+  /**
+   * Lets go of the columns once every axis is on its grid (gridFacts): the worker hands them to
+   * the page (transferred), so that one copy of each is kept.
+   */
+  dropColumns() {
+    this.cols = {};
   }
 
   /** Every axis' grid in brief, for the views' labels: { key: { dt_s, n, off_grid } | { error } } (axes with data only). */

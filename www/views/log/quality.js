@@ -91,31 +91,24 @@ export function renderCalibration(summary) {
     h('p', { class: 'chart-note', text: 'The interval accounts for the errors\u2019 correlation (the effective number of independent epochs). The receiver\u2019s \u03c3 is honest where the Gaussian share lies inside it; above it, the receiver claims more accuracy than it has.' }));
 }
 
-/** CSV of the per-epoch columns (the columns of `gpsnoise series --csv`, in its order). */
-export function epochsCsv(epochs) {
-  const keys = Object.keys(epochs);
-  const n = epochs[keys[0]]?.length ?? 0;
-  const cell = (v) => (typeof v === 'string' ? v : Number.isFinite(v) ? String(v) : '');
-  const lines = [keys.join(',')];
-  for (let i = 0; i < n; i++) lines.push(keys.map((k) => cell(epochs[k][i])).join(','));
-  return lines.join('\n') + '\n';
-}
-
-/** JSON of the columns ({column: [values]}, null where missing), as `gpsnoise series --json`. */
-export function epochsJson(epochs) {
-  const out = {};
-  for (const [k, v] of Object.entries(epochs)) out[k] = Array.from(v, (x) => (typeof x === 'number' && !Number.isFinite(x) ? null : x));
-  return JSON.stringify(out);
-}
-
-/** The export controls (ui/export.js): the per-epoch columns as CSV and JSON, the charts as PNG; `stem` names the files. */
-export function renderExport(epochs, stem, chartsRoot) {
-  if (!epochs || !Object.keys(epochs).length) return h('p', { class: 'missing', text: 'No per-epoch series to export.' });
-  const rows = epochs[Object.keys(epochs)[0]].length;
+/**
+ * The export controls (ui/export.js): the per-epoch table as the core writes it (`gpsnoise series
+ * --csv` / `--json`, made again in the worker from the log, so the page keeps only the columns it
+ * draws), the charts as PNG; `stem` names the files.
+ */
+export function renderExport(engine, result, stem, chartsRoot) {
+  const rows = result.summary.fixed_epochs;
+  const table = (type) => engine.request(type, { log_id: result.meta.log_id }, { channel: 'series-export' });
   const bar = exportBar({
     label: 'Export the series',
-    csv: () => downloadCsvText(`${stem}-series`, epochsCsv(epochs)),
-    json: () => downloadBlob(`${stem}-series.json`, new Blob([epochsJson(epochs)], { type: 'application/json' })),
+    csv: async () => {
+      const v = await table('seriesCsv');
+      if (!v?.cancelled) downloadCsvText(`${stem}-series`, v);
+    },
+    json: async () => {
+      const v = await table('seriesJson');
+      if (!v?.cancelled) downloadBlob(`${stem}-series.json`, new Blob([v], { type: 'application/json' }));
+    },
     png: () => downloadChartPngs(stem, chartsRoot),
   });
   bar.enable(true);
