@@ -2,9 +2,11 @@
 // event, as a drop does) in Debian's Chromium, headless, and samples the memory of the whole
 // Chromium process tree (browser, renderer, GPU/utility processes) every 50 ms from /proc until
 // the Log view is drawn (body[data-state=done], then two animation frames) and 2 s after that.
-// It reports the peak of the summed RSS (what `ps` shows; shared pages count once per process)
-// and of the summed PSS (shared pages split between the processes sharing them), and the time to
-// the Log view drawn. benches/memory.py drives it.
+// It reports the time to the Log view drawn, to the run's result reaching the page and the
+// worker's own time for it (meta.ms), the peak of the summed RSS (what `ps` shows; shared pages count once per process)
+// and of the summed PSS (shared pages split between the processes sharing them), idle (the page
+// loaded, the core ready) and peak. MEMORY_BY_PROCESS=1 prints each process' PSS at the end.
+// benches/memory.py drives it.
 //   node benches/memory.mjs FILE [RUNS]     (after scripts/build.sh; one JSON line per run)
 import { spawn, execSync } from 'node:child_process';
 import { readdirSync, readFileSync } from 'node:fs';
@@ -70,6 +72,18 @@ try {
     try {
       const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
       page.on('pageerror', (e) => console.error('pageerror:', e.message));
+      // When the run's result reaches the page (the worker's part), and the worker's own time.
+      await page.addInitScript(() => {
+        const W = window.Worker;
+        window.Worker = class extends W {
+          constructor(...args) {
+            super(...args);
+            this.addEventListener('message', (e) => {
+              if (e.data?.type === 'result' && e.data.summary) window.__result = { at: performance.now(), worker_ms: e.data.meta?.ms };
+            });
+          }
+        };
+      });
       await page.goto(url);
       await page.waitForFunction(() => document.body.dataset.engine === 'ready', null, { timeout: 30000 });
       // Chromium's processes: this script's descendants but the server.
@@ -81,18 +95,26 @@ try {
         peak = { rss: Math.max(peak.rss, m.rss), pss: Math.max(peak.pss, m.pss) };
       }, SAMPLE_MS);
       const t0 = Date.now();
+      await page.evaluate(() => { window.__t0 = performance.now(); });
       await page.setInputFiles('#file-input', file);
       await page.waitForFunction(() => document.body.dataset.state === 'done' || document.body.dataset.state === 'error', null, { timeout: 120000, polling: 20 });
       await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
       const logViewS = (Date.now() - t0) / 1000;
       const state = await page.evaluate(() => document.body.dataset.state);
+      const r = await page.evaluate(() => ({ result_s: (window.__result.at - window.__t0) / 1000, worker_s: window.__result.worker_ms / 1000 }));
       await new Promise((r) => setTimeout(r, AFTER_MS));
       clearInterval(timer);
       const settled = memory(chromiumPids());
+      if (process.env.MEMORY_BY_PROCESS) {
+        for (const pid of chromiumPids()) {
+          const type = /--type=([a-z-]+)/.exec(readFileSync(`/proc/${pid}/cmdline`, 'utf8').replaceAll('\0', ' '))?.[1] ?? 'browser';
+          console.error(pid, type, Math.round(memory([pid]).pss / 1e6), 'MB PSS');
+        }
+      }
       const mb = (b) => Math.round(b / 1e6);
       console.log(JSON.stringify({
-        file: path.basename(file), state, log_view_s: logViewS,
-        peak_rss_mb: mb(peak.rss), peak_pss_mb: mb(peak.pss), idle_rss_mb: mb(idle.rss), settled_rss_mb: mb(settled.rss),
+        file: path.basename(file), state, log_view_s: logViewS, result_in_page_s: r.result_s, worker_s: r.worker_s,
+        peak_rss_mb: mb(peak.rss), peak_pss_mb: mb(peak.pss), idle_rss_mb: mb(idle.rss), idle_pss_mb: mb(idle.pss), settled_rss_mb: mb(settled.rss), settled_pss_mb: mb(settled.pss),
       }));
     } finally {
       await browser.close();

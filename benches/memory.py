@@ -50,7 +50,7 @@ def page(d, runs):
     r = subprocess.run(["node", os.path.join(ROOT, "benches", "memory.mjs"), log, str(runs)], capture_output=True, text=True, check=True)
     rows = [json.loads(l) for l in r.stdout.splitlines() if l.startswith("{")]
     summary = {"log_bytes": os.path.getsize(log), "runs": len(rows)}
-    for k in ("log_view_s", "peak_rss_mb", "peak_pss_mb"):
+    for k in ("log_view_s", "result_in_page_s", "worker_s", "peak_rss_mb", "peak_pss_mb", "idle_pss_mb"):
         v = [row[k] for row in rows]
         summary[k] = {"median": statistics.median(v), "min": min(v), "max": max(v)}
     summary["states"] = sorted({row["state"] for row in rows})
