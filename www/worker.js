@@ -31,12 +31,13 @@ import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 
 const CHUNK = 1 << 20; // 1 MiB
-// The largest log the page reads (issue 14, BENCHMARKS.md "Memory"): reading holds about 3.5
-// bytes of memory per byte of log at its peak (the reader's epochs, the series, the grids, the
-// charts), so a larger log would take the tab past the 1 GB it is meant to stay under, and past
-// about 1 GB of log past wasm32's 4 GiB. Larger logs are refused before reading; the CLI streams
-// any size.
-const MAX_LOG_BYTES = 250e6;
+// The largest log the page reads (issue 14, BENCHMARKS.md "Memory"). The densest logs (GGA+RMC,
+// about 150 bytes an epoch) cost the tab about 580 bytes an epoch at the peak, 3.7 bytes per byte
+// of log (the wasm memory's high-water mark of the epochs, series and grids, which never shrinks;
+// the grids here; the page's columns and charts): 500 MB of log is about 1.9 GB besides the page
+// itself, inside Chromium's 4 GB a renderer and wasm32's 4 GiB with room to spare. Larger logs are
+// refused before reading; the CLI streams any size.
+const MAX_LOG_BYTES = 500e6;
 // The per-epoch columns the Log view draws (its quality charts); the whole table comes from the
 // core again when the view exports it (seriesCsv, seriesJson).
 const DRAWN_EPOCH_COLUMNS = ['satellites_used', 'hdop', 'vdop', 'pdop', 'cn0_mean_dbhz'];
@@ -230,7 +231,7 @@ async function run({ id, source, options }) {
 function refuseTooLarge(file) {
   if (file.size <= MAX_LOG_BYTES) return;
   const mb = (b) => `${Math.round(b / 1e6)} MB`;
-  throw new Error(`${file.name} is ${mb(file.size)}, more than the ${mb(MAX_LOG_BYTES)} this page can read within its memory (about 3.5 bytes per byte of log). `
+  throw new Error(`${file.name} is ${mb(file.size)}, more than the ${mb(MAX_LOG_BYTES)} this page can read within its memory (it needs about 3.7 bytes of memory per byte of log). `
     + 'Use the command line, which streams a log of any size: gpsnoise summary FILE (and psd, analyze, filter).');
 }
 

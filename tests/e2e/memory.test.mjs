@@ -22,7 +22,7 @@ import { ROOT, startSiteAndBrowser, openPage } from './harness.mjs';
 startSiteAndBrowser();
 
 const LOG = path.join(ROOT, 'tests', 'data', 'logs', 'gpsd_quectel-l76k-nmea.log');
-const MAX_LOG_BYTES = 250e6; // www/worker.js
+const MAX_LOG_BYTES = 500e6; // www/worker.js
 const dir = mkdtempSync(path.join(tmpdir(), 'gpsnoise-memory-'));
 after(() => rmSync(dir, { recursive: true, force: true }));
 
@@ -52,7 +52,7 @@ test('a log too large for the page is refused before reading, naming its size, t
   assert.equal(await openLog(p.page, big), 'error');
   assert.ok(Date.now() - t0 < 5000, 'refused at once');
   const text = await alertsText(p.page);
-  assert.match(text, /huge\.nmea is 300 MB, more than the 250 MB/, text);
+  assert.match(text, /huge\.nmea is 550 MB, more than the 500 MB/, text);
   assert.match(text, /gpsnoise summary FILE/, text);
   assert.deepEqual(progress.filter((l) => !/ 0 %/.test(l)), [], 'no byte was read');
   // The next file is read.
