@@ -750,6 +750,41 @@ mod tests {
     }
 
     #[test]
+    fn storage_reserved_from_the_size_reads_the_same_log() {
+        // 20 000 epochs of GGA+RMC+GSA+GSV (the reader's satellite lists emptied at each epoch's
+        // end), read whole and in 777-byte chunks after expect_bytes: the same epochs, and the
+        // reservation holds them without growing (doubling would have reached 32 768).
+        let mut text = String::new();
+        for i in 0..20_000u32 {
+            let t = format!("{:02}{:02}{:02}.00", i / 3600, i / 60 % 60, i % 60);
+            text += &with_checksum(&format!("GPGGA,{t},3514.04,N,12904.74,E,1,08,0.9,50.0,M,0.0,M,,"));
+            text += "\n";
+            text += &with_checksum(&format!("GPRMC,{t},A,3514.04,N,12904.74,E,0.1,90.0,010124,,,A"));
+            text += "\n";
+            text += &with_checksum("GPGSA,A,3,01,02,03,,,,,,,,,,1.8,0.9,1.5");
+            text += "\n";
+            text += &with_checksum(&format!("GPGSV,1,1,03,01,40,083,{},02,17,308,41,03,07,344,39", 30 + i % 10));
+            text += "\n";
+        }
+        let whole = read(text.as_bytes(), ReadOptions::default());
+        let mut r = Reader::new(ReadOptions::default());
+        r.expect_bytes(text.len() as u64);
+        for chunk in text.as_bytes().chunks(777) {
+            r.feed(chunk);
+        }
+        let reserved = r.state.epochs.capacity();
+        let log = r.finish();
+        assert_eq!(log.epochs.len(), 20_000);
+        assert!((20_000..=20_600).contains(&reserved), "reserved {reserved}");
+        for (a, b) in whole.epochs.iter().zip(&log.epochs) {
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        }
+        // The mean C/N0 of the three used satellites of each epoch, from its own GSV only.
+        assert_eq!(log.epochs[1].quality.cn0_mean_dbhz, (31.0 + 41.0 + 39.0) / 3.0);
+        assert_eq!(log.epochs[1].quality.sats_used, Some(8));
+    }
+
+    #[test]
     fn never_panics_on_junk_and_counts_everything() {
         let mut junk = Vec::new();
         for i in 0..20_000u32 {
