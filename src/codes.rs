@@ -449,12 +449,16 @@ pub enum WarningCode {
     EnsembleCommonReference,
     /// The logs' talkers or sentence sets differ: perhaps not one receiver.
     EnsembleReceiversDiffer,
+    // filtertruth (issue 12): the filter of a vehicle against a truth (`kalman::vehicle`).
+    /// The jerk PSD q of an axis could not be identified from the truth's motion (too few
+    /// runs of four consecutive grid epochs with a truth): the given or default q is used.
+    TruthQNotIdentified,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order (the unit test below checks it against an exhaustive
     /// match and the codes against the frozen list).
-    pub const ALL: [WarningCode; 45] = [
+    pub const ALL: [WarningCode; 46] = [
         WarningCode::DtModelInvalid,
         WarningCode::TooFewBins,
         WarningCode::NoConvergence,
@@ -505,6 +509,8 @@ impl WarningCode {
         WarningCode::EnsembleMeansDisagree,
         WarningCode::EnsembleCommonReference,
         WarningCode::EnsembleReceiversDiffer,
+        // filtertruth
+        WarningCode::TruthQNotIdentified,
     ];
 }
 
@@ -670,10 +676,12 @@ mod tests {
                 WarningCode::EnsembleMeansDisagree => 42,
                 WarningCode::EnsembleCommonReference => 43,
                 WarningCode::EnsembleReceiversDiffer => 44,
+                // filtertruth
+                WarningCode::TruthQNotIdentified => 45,
             };
             assert_eq!(at, i, "{c:?} is at {i} in WarningCode::ALL");
         }
-        const FROZEN: [&str; 45] = [
+        const FROZEN: [&str; 46] = [
             "dt_model_invalid",
             "too_few_bins",
             "no_convergence",
@@ -724,6 +732,8 @@ mod tests {
             "ensemble_means_disagree",
             "ensemble_common_reference",
             "ensemble_receivers_differ",
+            // filtertruth
+            "truth_q_not_identified",
         ];
         let codes: Vec<String> = WarningCode::ALL
             .iter()

@@ -108,14 +108,21 @@ impl LocalFrame {
         self.neu_of_ecef(to_ecef(g))
     }
 
+    /// A North, East, Up difference rotated into ECEF (the inverse of [`Self::neu_of_delta`]).
+    pub fn delta_of_neu(&self, neu: [f64; 3]) -> [f64; 3] {
+        let r = &self.rot;
+        [0, 1, 2].map(|i| r[0][i] * neu[0] + r[1][i] * neu[1] + r[2][i] * neu[2])
+    }
+
+    /// The ECEF point at north, east, up (m) from the origin.
+    pub fn ecef_at(&self, neu: [f64; 3]) -> Ecef {
+        let d = self.delta_of_neu(neu);
+        [0, 1, 2].map(|i| self.origin_ecef[i] + d[i])
+    }
+
     /// The geodetic point at north, east, up (m) from the origin.
     pub fn geodetic_at(&self, neu: [f64; 3]) -> Geodetic {
-        let r = &self.rot;
-        let mut x = self.origin_ecef;
-        for (i, xi) in x.iter_mut().enumerate() {
-            *xi += r[0][i] * neu[0] + r[1][i] * neu[1] + r[2][i] * neu[2];
-        }
-        from_ecef(x)
+        from_ecef(self.ecef_at(neu))
     }
 }
 

@@ -193,6 +193,10 @@ pub struct FilterLogOptions {
     pub seed: u64,
     pub smoother: bool,
     pub naive: bool,
+    /// Against a truth: each axis' q identified from the truth's motion instead of `q`
+    /// ([`super::vehicle`]); `q` stays the fallback. Left out of the JSON when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub q_from_truth: bool,
 }
 
 impl FilterLogOptions {
@@ -219,6 +223,7 @@ impl Default for FilterLogOptions {
             seed: 0,
             smoother: true,
             naive: true,
+            q_from_truth: false,
         }
     }
 }
@@ -423,10 +428,24 @@ pub struct UsedModel {
     pub q_m2_s5: f64,
 }
 
-/// RMS of each estimate minus the mean of the raw positions (m), over the epochs with one.
+/// What [`Rms`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RmsAbout {
+    /// Each estimate minus the truth's position at the grid epochs with a truth and a raw
+    /// position ([`super::vehicle`]).
+    Truth,
+}
+
+/// RMS of each estimate (m): without a truth minus the mean of the raw positions (`mean_m`),
+/// over the epochs with one (meaningful for a static log); with one (`about: "truth"`) minus
+/// the truth ([`super::vehicle`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct AgainstMean {
-    pub mean_m: f64,
+pub struct Rms {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub about: Option<RmsAbout>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_m: Option<f64>,
     pub raw_m: f64,
     pub filtered_m: f64,
     pub smoothed_m: Option<f64>,
@@ -446,7 +465,7 @@ pub struct AxisFilterLog {
     pub velocity_epochs: usize,
     /// Ordinary updates after the first (restarts after a gap in the positions).
     pub restarts: usize,
-    pub rms: AgainstMean,
+    pub rms: Rms,
     pub warnings: Vec<Warning>,
     pub t_s: Vec<f64>,
     pub raw_m: Vec<f64>,
@@ -461,6 +480,23 @@ pub struct AxisFilterLog {
     pub smoothed_velocity_sd_mps: Vec<f64>,
     pub naive_m: Vec<f64>,
     pub naive_sd_m: Vec<f64>,
+    /// Against a truth ([`super::vehicle`]; left out without one): the NEES and q of the axis,
+    /// and per grid epoch the truth's position, its own σ (NaN where it has none) and each
+    /// estimate minus the truth.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth: Option<super::vehicle::AxisTruth>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub truth_m: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub truth_sd_m: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub raw_truth_error_m: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub filtered_truth_error_m: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub smoothed_truth_error_m: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub naive_truth_error_m: Vec<f64>,
 }
 
 /// What [`filter_log`] gives: the log's summary, per axis present the filtered axis, and
@@ -472,6 +508,10 @@ pub struct FilterLog {
     pub options: FilterLogOptions,
     pub axes: BTreeMap<&'static str, AxisFilterLog>,
     pub errors: BTreeMap<&'static str, String>,
+    /// Against a truth: the frame the vehicle was filtered in and whether the offsets were
+    /// removed ([`super::vehicle`]); left out without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth: Option<super::vehicle::FilterTruth>,
 }
 
 impl FilterLog {
@@ -481,7 +521,7 @@ impl FilterLog {
     pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
         let f = self;
         type Col = fn(&AxisFilterLog) -> &Vec<f64>;
-        let cols: [(&str, Col); 12] = [
+        let cols: [(&str, Col); 18] = [
             ("raw_m", |a| &a.raw_m),
             ("raw_velocity_mps", |a| &a.raw_velocity_mps),
             ("filtered_m", |a| &a.filtered_m),
@@ -494,6 +534,12 @@ impl FilterLog {
             ("smoothed_velocity_sd_mps", |a| &a.smoothed_velocity_sd_mps),
             ("naive_m", |a| &a.naive_m),
             ("naive_sd_m", |a| &a.naive_sd_m),
+            ("truth_m", |a| &a.truth_m),
+            ("truth_sd_m", |a| &a.truth_sd_m),
+            ("raw_truth_error_m", |a| &a.raw_truth_error_m),
+            ("filtered_truth_error_m", |a| &a.filtered_truth_error_m),
+            ("smoothed_truth_error_m", |a| &a.smoothed_truth_error_m),
+            ("naive_truth_error_m", |a| &a.naive_truth_error_m),
         ];
         let axes: Vec<(&str, &AxisFilterLog)> = ["north", "east", "up"].iter().filter_map(|n| f.axes.get(n).map(|a| (*n, a))).collect();
         let n = axes.iter().map(|(_, a)| a.epochs).max().unwrap_or(0);
@@ -556,7 +602,16 @@ pub fn filter_series(summary: Summary, s: &Series, o: &FilterLogOptions) -> Filt
 /// [`filter_series`] with the models of a given identification (an ensemble's,
 /// [`crate::ensemble::filter_logs`]) where the options leave them open; `None`: the log's own.
 pub fn filter_identified(summary: Summary, s: &Series, o: &FilterLogOptions, identified: Option<&Identification>) -> FilterLog {
-    let mut out = FilterLog { dt_s: summary.interval_s, options: o.clone(), axes: BTreeMap::new(), errors: BTreeMap::new(), summary };
+    filter_positions(summary, s, s, [o.q; 3], o, identified)
+}
+
+/// The filter of every axis of `positions` (and its velocities) with the error models
+/// identified on `errors` (the same series for a static log; against a truth, the errors are
+/// the log minus the truth and the positions the vehicle's, [`super::vehicle`]), with jerk PSD
+/// `q[axis]`. Both series have the same epochs.
+pub(crate) fn filter_positions(summary: Summary, errors: &Series, positions: &Series, q: [f64; 3], o: &FilterLogOptions, identified: Option<&Identification>) -> FilterLog {
+    let s = positions;
+    let mut out = FilterLog { dt_s: summary.interval_s, options: o.clone(), axes: BTreeMap::new(), errors: BTreeMap::new(), summary, truth: None };
     if let Err(e) = o.validate() {
         out.errors.insert("options", e);
         return out;
@@ -573,7 +628,7 @@ pub fn filter_identified(summary: Summary, s: &Series, o: &FilterLogOptions, ide
     // Identification only where the options leave something open.
     let has_vel = |i: usize| s.column(VEL[i]).iter().any(|v| v.is_finite());
     let need = present.iter().any(|&i| o.models.get(i).is_none() || (has_vel(i) && o.vel_sigma_mps.get(i).is_none()));
-    let own = (need && identified.is_none()).then(|| analyze::identify(&[Member { file: "", summary: &out.summary, series: s }], &o.analyze_options()));
+    let own = (need && identified.is_none()).then(|| analyze::identify(&[Member { file: "", summary: &out.summary, series: errors }], &o.analyze_options()));
     let analysis = identified.or(own.as_ref());
     for &i in &present {
         let name = AXES[i].name();
@@ -696,7 +751,7 @@ pub fn filter_identified(summary: Summary, s: &Series, o: &FilterLogOptions, ide
                 vel_sigma_mps: vel.map(|v| v.0),
                 d_m2_s2: vel.map(|v| v.0 * v.0),
                 vel_source: vel.map(|v| v.1),
-                q_m2_s5: o.q,
+                q_m2_s5: q[i],
             };
             filter_axis(&z, &zv, &model, o)
         });
@@ -867,8 +922,9 @@ fn filter_augmented<const N: usize>(z: &[f64], zv: &[f64], m: &UsedModel, o: &Fi
     let idx: Vec<usize> = (0..n).filter(|&k| z[k].is_finite()).collect();
     let mean = idx.iter().map(|&k| z[k]).sum::<f64>() / idx.len().max(1) as f64;
     let rms = |c: &[f64]| (idx.iter().map(|&k| (c[k] - mean).powi(2)).sum::<f64>() / idx.len().max(1) as f64).sqrt();
-    a.rms = AgainstMean {
-        mean_m: mean,
+    a.rms = Rms {
+        about: None,
+        mean_m: Some(mean),
         raw_m: rms(z),
         filtered_m: rms(&a.filtered_m),
         smoothed_m: o.smoother.then(|| rms(&a.smoothed_m)),

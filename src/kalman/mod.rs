@@ -78,6 +78,7 @@ pub mod log;
 pub mod paper;
 pub mod smoother;
 pub mod step;
+pub mod vehicle;
 
 use nalgebra::{Matrix2, Matrix3, Matrix4, SMatrix, Vector2, Vector3};
 use serde::{Deserialize, Serialize};

@@ -173,6 +173,9 @@ pub struct Aligned {
     pub bound_m: Vec<f64>,
     /// The truth's own σ north/east/up per row (NaN where it has none), m.
     pub truth_sd_neu_m: Vec<[f64; 3]>,
+    /// The truth's ECEF position per row (interpolated to the log epoch), m: the errors are
+    /// in the local North/East/Up at it.
+    pub truth_ecef: Vec<Ecef>,
     /// The log with only its matched fixed epochs.
     pub log: Log,
     pub summary: TruthSummary,
@@ -332,7 +335,7 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
 
     let t0_ms = log.epochs.first().map_or(0, |e| e.t_ms);
     let mut s = Series::default();
-    let (mut bound_m, mut truth_sd, mut rows, mut kept) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut bound_m, mut truth_sd, mut truth_ecef, mut rows, mut kept) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut interpolated = Interpolated { matched: 0, linear: 0, cubic: 0 };
     let mut how_most = Interpolation::Matched;
     let mut sum = [0.0; 3];
@@ -366,6 +369,7 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
         s.speed_mps.push(e.speed_mps - speed);
         bound_m.push(at.bound_m);
         truth_sd.push(at.sd);
+        truth_ecef.push(at.ecef);
         let heading = if speed >= HOLD_HEADING_BELOW_MPS { v_ne[1].atan2(v_ne[0]) } else { f64::NAN };
         rows.push(Row { e, neu, speed, heading });
         kept.push((*e).clone());
@@ -520,5 +524,5 @@ pub fn align(log: &Log, truth: &Truth, file: &str, o: &TruthOptions) -> Aligned 
         height_kind: log.height_kind,
         window: log.window.clone(),
     };
-    Aligned { series: s, bound_m, truth_sd_neu_m: truth_sd, log: matched_log, summary, warnings }
+    Aligned { series: s, bound_m, truth_sd_neu_m: truth_sd, truth_ecef, log: matched_log, summary, warnings }
 }

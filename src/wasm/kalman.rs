@@ -55,7 +55,9 @@ type PerAxis<T> = { north?: T; east?: T; up?: T };
 export interface FilterLogOptions extends LogOptions {
   models?: PerAxis<AxisModel>; vel_sigma_mps?: PerAxis<number>;
   q?: number; p0?: [number, number, number]; psd?: PsdOptions; fit?: FitOptions; seed?: number;
-  smoother?: boolean; naive?: boolean }
+  smoother?: boolean; naive?: boolean;
+  /** Against a truth: each axis' q from the truth's motion (`Truth.filterLog` sets it unless `q` is given). */
+  q_from_truth?: boolean }
 /** Options as a result repeats them: every field present, null where it has no value (none given, no default). */
 export type Echoed<T> = { [K in keyof T]-?: (NonNullable<T[K]> extends readonly unknown[] ? NonNullable<T[K]>
   : NonNullable<T[K]> extends object ? Echoed<NonNullable<T[K]>> : NonNullable<T[K]>) | null };
@@ -71,20 +73,30 @@ export type FilterLogModel = FilterLogError & {
   vel_source: "identified" | "given" | "table2" | null; q_m2_s5: number }
 /** One axis on the log's grid (t_s from the first epoch; NaN where the log has no value). The
  *  smoothed and naive columns are empty when switched off. `rms`: RMS about the mean of the raw
- *  positions (the errors of a static receiver). */
+ *  positions (the errors of a static receiver), or against a truth (`about: "truth"`, no
+ *  `mean_m`; then `truth` and the `*truth*` columns are present: `Truth.filterLog`). */
 export interface FilterLogAxis { model: FilterLogModel; filter: "hybrid" | "augmented"; epochs: number; position_epochs: number;
   velocity_epochs: number; restarts: number; warnings: Warning[];
-  rms: { mean_m: number; raw_m: number; filtered_m: number; smoothed_m: number | null; naive_m: number | null };
+  rms: { about?: "truth"; mean_m?: number; raw_m: number; filtered_m: number; smoothed_m: number | null; naive_m: number | null };
+  truth?: { q_source: "truth_motion" | "given" | "default"; q_third_differences: number;
+    nees_filtered: FilterLogNees; nees_smoothed: FilterLogNees | null };
+  truth_m?: Float64Array; truth_sd_m?: Float64Array; raw_truth_error_m?: Float64Array; filtered_truth_error_m?: Float64Array;
+  smoothed_truth_error_m?: Float64Array; naive_truth_error_m?: Float64Array;
   t_s: Float64Array; raw_m: Float64Array; raw_velocity_mps: Float64Array; filtered_m: Float64Array;
   filtered_sd_m: Float64Array; velocity_mps: Float64Array; velocity_sd_mps: Float64Array;
   smoothed_m: Float64Array; smoothed_sd_m: Float64Array; smoothed_velocity_mps: Float64Array;
   smoothed_velocity_sd_mps: Float64Array; naive_m: Float64Array; naive_sd_m: Float64Array }
 /** The options a filtered log repeats: every field, null where unset, except the PSD's
- *  `bridge_gaps_s`, which is absent unless given. */
-export type FilterLogEcho = Echoed<Omit<FilterLogOptions, "psd">> & {
+ *  `bridge_gaps_s`, absent unless given, and `q_from_truth`, absent unless set. */
+export type FilterLogEcho = Echoed<Omit<FilterLogOptions, "psd" | "q_from_truth">> & { q_from_truth?: true;
   psd: Echoed<Omit<PsdOptions, "bridge_gaps_s">> & { bridge_gaps_s?: number } };
+/** NEES of an estimate against the truth (its σ plus the truth's own where it has one). */
+export interface FilterLogNees { epochs: number; truth_sd_epochs: number; within_1sigma: number; within_2sigma: number;
+  mean: number; lag1_correlation: number; n_eff: number; band95: [number, number]; inside_band: boolean }
 export interface FilterLog { summary: Summary; dt_s: number | null; options: FilterLogEcho;
-  axes: PerAxis<FilterLogAxis>; errors: Record<string, string> }
+  axes: PerAxis<FilterLogAxis>; errors: Record<string, string>;
+  /** Against a truth: the frame the vehicle was filtered in. */
+  truth?: { frame_origin: { lat_deg: number; lon_deg: number; height_m: number }; offsets_removed: boolean; matched: number } }
 "#;
 
 #[derive(Deserialize)]
@@ -247,12 +259,20 @@ pub(crate) fn filter_js(mut f: log::FilterLog) -> Result<JsValue, JsError> {
                 ("smoothed_velocity_sd_mps", t(&mut a.smoothed_velocity_sd_mps)),
                 ("naive_m", t(&mut a.naive_m)),
                 ("naive_sd_m", t(&mut a.naive_sd_m)),
+                ("truth_m", t(&mut a.truth_m)),
+                ("truth_sd_m", t(&mut a.truth_sd_m)),
+                ("raw_truth_error_m", t(&mut a.raw_truth_error_m)),
+                ("filtered_truth_error_m", t(&mut a.filtered_truth_error_m)),
+                ("smoothed_truth_error_m", t(&mut a.smoothed_truth_error_m)),
+                ("naive_truth_error_m", t(&mut a.naive_truth_error_m)),
             ],
         ));
     }
     let out: Object = to_js(&f)?.unchecked_into();
     let axes = js_sys::Reflect::get(&out, &JsValue::from_str("axes")).map_err(|_| JsError::new("missing axes"))?;
-    for (name, cs) in cols {
+    for (name, mut cs) in cols {
+        // The columns against a truth are absent without one (as in the JSON).
+        cs.retain(|(k, v)| !(v.is_empty() && k.contains("truth")));
         let a: Object = js_sys::Reflect::get(&axes, &JsValue::from_str(name)).map_err(|_| JsError::new("missing axis"))?.unchecked_into();
         for (k, v) in cs {
             set(&a, k, &f64s(&v));

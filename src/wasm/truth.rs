@@ -87,11 +87,24 @@ impl Truth {
 }
 
 impl Truth {
+    /// The summary and series of a log read from bytes against this truth, and the alignment.
+    fn aligned(&self, bytes: &[u8], opts: &crate::LogOptions) -> Result<(Summary, Series, truth::Aligned), JsError> {
+        let log = crate::epochs::read(bytes, opts.read_options());
+        let (s, ser, a) = truth::summarize_log(&log, opts.reference, Some(&self.input)).map_err(JsError::new)?;
+        Ok((s, ser, a.expect("aligned to the truth")))
+    }
     /// The summary and series of a log read from bytes against this truth.
     fn against(&self, bytes: &[u8], opts: &crate::LogOptions) -> Result<(Summary, Series), JsError> {
-        let log = crate::epochs::read(bytes, opts.read_options());
-        let (s, ser, _) = truth::summarize_log(&log, opts.reference, Some(&self.input)).map_err(JsError::new)?;
-        Ok((s, ser))
+        self.aligned(bytes, opts).map(|(s, ser, _)| (s, ser))
+    }
+    /// The vehicle of a log filtered against this truth (`gpsnoise filter --truth FILE`; q
+    /// from the truth's motion unless the options give `q`).
+    fn filtered(&self, bytes: &[u8], options_js: JsValue) -> Result<crate::kalman::log::FilterLog, JsError> {
+        let given_q = js_sys::Reflect::get(&options_js, &JsValue::from_str("q")).is_ok_and(|q| !q.is_undefined());
+        let mut o: FilterLogOptions = options(options_js)?;
+        o.q_from_truth |= !given_q;
+        let (s, ser, a) = self.aligned(bytes, &o.log_options())?;
+        Ok(crate::kalman::vehicle::filter_truth(s, &ser, &a, &o))
     }
 }
 
@@ -112,19 +125,16 @@ impl Truth {
         to_js(&crate::analyze::analyze_series(s, &ser, &o))
     }
 
-    /// `filterLog` against this truth (`gpsnoise filter --truth FILE --json`).
+    /// `filterLog` against this truth (`gpsnoise filter --truth FILE --json`): the vehicle filtered,
+    /// its estimates against the truth (`kalman::vehicle`).
     #[wasm_bindgen(js_name = filterLog, unchecked_return_type = "FilterLog")]
     pub fn filter_log(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
-        let o: FilterLogOptions = options(options_js)?;
-        let (s, ser) = self.against(bytes, &o.log_options())?;
-        super::kalman::filter_js(crate::kalman::log::filter_series(s, &ser, &o))
+        super::kalman::filter_js(self.filtered(bytes, options_js)?)
     }
 
     /// `filterLogCsv` against this truth (`gpsnoise filter --truth FILE --csv`).
     #[wasm_bindgen(js_name = filterLogCsv)]
     pub fn filter_log_csv(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<String, JsError> {
-        let o: FilterLogOptions = options(options_js)?;
-        let (s, ser) = self.against(bytes, &o.log_options())?;
-        super::kalman::filter_csv(&crate::kalman::log::filter_series(s, &ser, &o))
+        super::kalman::filter_csv(&self.filtered(bytes, options_js)?)
     }
 }

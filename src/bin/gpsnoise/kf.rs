@@ -268,6 +268,7 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     let mut files: Vec<OsString> = Vec::new();
     let mut format = Format::Text;
     let mut t = crate::truth::TruthArgs::default();
+    let mut q_given = false;
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         let name = match &arg {
             lexopt::Arg::Value(v) => {
@@ -283,7 +284,10 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             n if t.take(n, &mut p)? => {}
             "json" => format = Format::Json,
             "csv" => format = Format::Csv,
-            "q" => o.q = number(&flag, &value(&mut p, &flag)?)?,
+            "q" => {
+                o.q = number(&flag, &value(&mut p, &flag)?)?;
+                q_given = true;
+            }
             "p0" => o.p0 = triple(&flag, &value(&mut p, &flag)?)?,
             "seed" => o.seed = value(&mut p, &flag)?.trim().parse().map_err(|_| "--seed wants a non-negative integer")?,
             "reference" => o.reference = Some(crate::parse_reference(&value(&mut p, &flag)?)?),
@@ -321,10 +325,15 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
             return crate::ensemble::filter(&files, &o, matches!(format, Format::Json), &mut BufWriter::new(out), write_filter_text);
         }
     };
+    // Against a truth the vehicle is filtered, with q from the truth's motion unless given.
+    o.q_from_truth = t.file.is_some() && !q_given;
     o.validate()?;
     let fname = file.to_string_lossy().into_owned();
     let l = crate::truth::load(&file, &o.log_options(), &t)?;
-    let f = log::filter_series(l.summary, &l.series, &o);
+    let f = match &l.aligned {
+        Some(a) => gpsnoise::kalman::vehicle::filter_truth(l.summary, &l.series, a, &o),
+        None => log::filter_series(l.summary, &l.series, &o),
+    };
     crate::warn_receiver(&f.summary);
     crate::usable(&file, &f.summary)?;
     let mut w = BufWriter::new(out);
@@ -341,12 +350,12 @@ fn filter_io(args: Vec<OsString>, out: &mut dyn Write) -> Result<ExitCode, Strin
     Ok(ExitCode::SUCCESS)
 }
 
-/// One row per grid epoch: t_s, then per axis filtered its columns prefixed by the axis name.
 
 fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) -> std::io::Result<()> {
     let s = &f.summary;
     writeln!(w, "log: {} epochs with a fix, interval {} s, {} gaps", s.fixed_epochs, f.dt_s.map_or("–".into(), |d| d.to_string()), s.gaps.count)?;
-    writeln!(w, "process model: constant white-noise jerk, q = {:e} m²/s⁵; prior variances p, v, a = {:?}", f.options.q, f.options.p0)?;
+    let q = if f.options.q_from_truth { "from the truth's motion per axis (below)".to_owned() } else { format!("{:e} m²/s⁵", f.options.q) };
+    writeln!(w, "process model: constant white-noise jerk, q = {q}; prior variances p, v, a = {:?}", f.options.p0)?;
     writeln!(
         w,
         "{:<6} {:>4} {:>8} {:>10} {:>9} {:>10} {:>11} {:>9} {:>9}  {:>8} {:>10} {:>10} {:>9}",
@@ -375,8 +384,33 @@ fn write_filter_text(w: &mut dyn Write, f: &gpsnoise::kalman::log::FilterLog) ->
             opt(a.rms.naive_m, 3)
         )?;
     }
-    if s.truth.is_some() {
-        writeln!(w, "(raw … naive: RMS of the errors against the truth, filtered as the error series)")?;
+    if let Some(t) = &f.truth {
+        let g = t.frame_origin;
+        writeln!(
+            w,
+            "(raw … naive: RMS against the truth at the {} matched epochs, the vehicle filtered in North/East/Up at the truth's first ({:.7}°, {:.7}°, {:.3} m), offsets {})",
+            t.matched,
+            g.lat_deg,
+            g.lon_deg,
+            g.height_m,
+            if t.offsets_removed { "removed" } else { "kept" }
+        )?;
+        for name in ["north", "east", "up"] {
+            let Some((a, at)) = f.axes.get(name).and_then(|a| a.truth.as_ref().map(|t| (a, t))) else { continue };
+            let n = &at.nees_filtered;
+            writeln!(
+                w,
+                "{name:<6} q = {:.3e} m²/s⁵ ({}); NEES of the filter: mean {:.2} (95 % band {:.2}..{:.2}, n_eff {:.0}), within ±1σ {:.1} %, ±2σ {:.1} % (χ²(1): 68.3 %, 95.4 %)",
+                a.model.as_ref().map_or(f64::NAN, |m| m.q_m2_s5),
+                crate::truth::code(at.q_source),
+                n.mean,
+                n.band95[0],
+                n.band95[1],
+                n.n_eff,
+                100.0 * n.within_1sigma,
+                100.0 * n.within_2sigma
+            )?;
+        }
     } else {
         writeln!(w, "(raw … naive: RMS about the mean of the raw positions, the errors of a static receiver)")?;
     }

@@ -73,7 +73,7 @@ pub fn load(file: &OsStr, opts: &LogOptions, t: &TruthArgs) -> Result<Loaded, St
 }
 
 /// The JSON code of an enum value.
-fn code(v: impl serde::Serialize) -> String {
+pub fn code(v: impl serde::Serialize) -> String {
     serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default()
 }
 
