@@ -28,6 +28,7 @@ run python3 tests/reference/kalman_ref.py --check
 run python3 tests/reference/ml_ref.py --check
 run python3 tests/reference/series_ref.py --check
 run python3 tests/reference/truth_ref.py --drive
+run python3 tests/reference/filter_truth_ref.py --check
 run python3 tests/reference/compare_ref.py --check
 run python3 tests/reference/truth_span_ref.py --check
 run python3 tests/reference/ensemble_ref.py --check
