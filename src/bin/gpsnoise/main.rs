@@ -138,6 +138,10 @@ USAGE:
       and the naive filter, with ±σ; gaps are predicted through and the filter restarts after
       them. Q: jerk PSD, default 1e-4 m²/s⁵ (static or slowly moving receiver). The table gives
       RMS about the mean of the raw positions (the errors of a static receiver).
+      With --truth FILE the vehicle is filtered: the log's positions (lever arm and time offset
+      removed unless --keep-offsets) and velocities in North/East/Up at the truth's first
+      matched epoch, models identified on the errors against the truth, q per axis from the
+      truth's motion unless --q; RMS, *_truth_error_m columns and NEES against the truth.
   gpsnoise compare LOG1 LOG2 … [--reference LAT,LON,H] [--seed S] [PSD and fit options] [--no-ml] [--json]
       Logs of different receivers side by side, not pooled: per log the receiver (talkers,
       sentences, rate, state), span, fixed epochs, fix kinds, CEP50/95, vertical 95 % and per axis
