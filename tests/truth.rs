@@ -175,8 +175,8 @@ fn pos_in_utc_ecef_half_a_second_off_is_interpolated() {
         close("up", ser.up_m[i], -2.0, 1e-3);
         assert_eq!(a.bound_m[i], 0.0, "a static truth has no second differences");
     }
-    // ECEF σ are not rotated into NEU: none.
-    assert!(a.truth_sd_neu_m.iter().all(|s| s.iter().all(|v| v.is_nan())));
+    // The ECEF σ (3 mm on each axis, no correlation) rotated into NEU: 3 mm on each.
+    assert!(a.truth_sd_neu_m.iter().all(|s| s.iter().all(|v| (v - 0.003).abs() < 1e-15)), "{:?}", a.truth_sd_neu_m);
 }
 
 #[test]

@@ -55,13 +55,42 @@ struct PosColumns {
     /// Field indices after the two time fields.
     pos: [usize; 3],
     q: Option<usize>,
-    sd: Option<[usize; 3]>,
+    sd: Option<SdColumns>,
+}
+
+/// Where a `.pos` file's σ are: sdn, sde, sdu (lat/lon/height output), or the ECEF covariance
+/// sdx, sdy, sdz, sdxy, sdyz, sdzx (x/y/z output; the off-diagonal ones RTKLIB's signed square
+/// roots, sdxy = sign(c_xy)·√|c_xy|), rotated into North/East/Up at the epoch's position.
+#[derive(Clone, Copy, Debug)]
+enum SdColumns {
+    Neu([usize; 3]),
+    Ecef([usize; 6]),
+}
+
+impl SdColumns {
+    fn indices(&self) -> &[usize] {
+        match self {
+            SdColumns::Neu(i) => i,
+            SdColumns::Ecef(i) => i,
+        }
+    }
+}
+
+/// σ north, east, up (m) of an ECEF covariance given as RTKLIB's sdx, sdy, sdz, sdxy, sdyz,
+/// sdzx at `g`: the diagonal of R C Rᵀ, R the rows north, east, up in ECEF.
+fn sd_neu_of_ecef(sd: [f64; 6], g: Geodetic) -> [f64; 3] {
+    let signed = |s: f64| s * s.abs();
+    let [sx, sy, sz, sxy, syz, szx] = sd;
+    let c = [[sx * sx, signed(sxy), signed(szx)], [signed(sxy), sy * sy, signed(syz)], [signed(szx), signed(syz), sz * sz]];
+    let f = geodesy::LocalFrame::new(g);
+    let rows = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(|u| f.delta_of_neu(u));
+    rows.map(|r| (0..3).map(|i| (0..3).map(|j| r[i] * c[i][j] * r[j]).sum::<f64>()).sum::<f64>().max(0.0).sqrt())
 }
 
 impl Default for PosColumns {
     /// RTKLIB's default output: GPST, latitude, longitude, height, Q, ns, sdn, sde, sdu.
     fn default() -> Self {
-        PosColumns { system: TimeSystem::Gpst, utc_offset_ms: 0, ecef: false, pos: [0, 1, 2], q: Some(3), sd: Some([5, 6, 7]) }
+        PosColumns { system: TimeSystem::Gpst, utc_offset_ms: 0, ecef: false, pos: [0, 1, 2], q: Some(3), sd: Some(SdColumns::Neu([5, 6, 7])) }
     }
 }
 
@@ -80,9 +109,10 @@ fn pos_columns(header: &str) -> Option<PosColumns> {
         (.., Some(a), Some(b), Some(c)) => ([a, b, c], true),
         _ => return None,
     };
-    let sd = match (at("sdn("), at("sde("), at("sdu(")) {
-        (Some(a), Some(b), Some(c)) if !ecef => Some([a, b, c]),
-        _ => None,
+    let sd = if ecef {
+        ["sdx(", "sdy(", "sdz(", "sdxy(", "sdyz(", "sdzx("].map(at).into_iter().collect::<Option<Vec<usize>>>().map(|i| SdColumns::Ecef([i[0], i[1], i[2], i[3], i[4], i[5]]))
+    } else {
+        ["sdn(", "sde(", "sdu("].map(at).into_iter().collect::<Option<Vec<usize>>>().map(|i| SdColumns::Neu([i[0], i[1], i[2]]))
     };
     Some(PosColumns { system, utc_offset_ms, ecef, pos, q: names.iter().position(|n| *n == "Q"), sd })
 }
@@ -258,7 +288,7 @@ fn pos_time(a: &str, b: &str) -> Option<i64> {
 
 fn pos_line(t: &str, c: PosColumns) -> Parsed {
     let f: Vec<&str> = t.split_whitespace().collect();
-    let need = 2 + c.pos.iter().chain(c.q.iter()).chain(c.sd.iter().flatten()).max().copied().unwrap_or(0) + 1;
+    let need = 2 + c.pos.iter().chain(c.q.iter()).chain(c.sd.iter().flat_map(|s| s.indices())).max().copied().unwrap_or(0) + 1;
     if f.len() < 2 + c.pos.iter().max().unwrap() + 1 {
         return Err(Reason::TruthBadColumns);
     }
@@ -276,7 +306,13 @@ fn pos_line(t: &str, c: PosColumns) -> Parsed {
     };
     let field = |i: usize| f.get(2 + i).copied();
     let q = c.q.and_then(field).and_then(|q| q.parse::<u8>().ok()).and_then(q_kind);
-    let sd = (f.len() >= need).then(|| c.sd.map(|s| s.map(|i| field(i).and_then(number).unwrap_or(f64::NAN)))).flatten().filter(|s| s.iter().all(|v| v.is_finite()));
+    let value = |i: usize| field(i).and_then(number).unwrap_or(f64::NAN);
+    let sd = match c.sd.filter(|_| f.len() >= need) {
+        Some(SdColumns::Neu(i)) => Some(i.map(value)),
+        Some(SdColumns::Ecef(i)) => Some(sd_neu_of_ecef(i.map(value), g)),
+        None => None,
+    }
+    .filter(|s| s.iter().all(|v| v.is_finite()));
     Ok((t_ms, g, sd, q, c.system == TimeSystem::Gpst))
 }
 
@@ -302,6 +338,19 @@ mod tests {
         assert_eq!(gps_minus_utc_s(at(2016, 12, 31) + DAY_MS - 1000 + 17_000), 17);
         assert_eq!(gps_minus_utc_s(at(2017, 1, 1) + 18_000), 18);
         assert_eq!(gps_minus_utc_s(at(2012, 3, 1)), 15);
+    }
+
+    #[test]
+    fn ecef_covariance_rotated_into_neu() {
+        // A hand-made ECEF covariance (sdxy < 0: a negative covariance), positive definite; the
+        // σ north, east, up from numpy: R C Rᵀ with R the rows −sinφcosλ … at the point,
+        // sqrt(diag) printed by numpy .tolist().
+        let g = Geodetic { lat_deg: 37.4263978, lon_deg: -122.0936433, height_m: -25.8 };
+        let sd = sd_neu_of_ecef([0.012, 0.025, 0.018, -0.011, 0.014, 0.006], g);
+        let want = [0.022880850269683315, 0.019715622261651876, 0.013444736136205499];
+        for i in 0..3 {
+            assert!((sd[i] - want[i]).abs() < 1e-12, "{sd:?} vs {want:?}");
+        }
     }
 
     #[test]
