@@ -8,7 +8,7 @@
 //! [`MAX_STEPS`], simulations of at most [`MAX_SIM_EPOCHS`]) so that one input stays fast; the
 //! bounds limit what is tried, not what the functions accept.
 
-use crate::{allan, analyze, epochs, kalman, ml, plan, psd, series, sim, LogOptions};
+use crate::{allan, analyze, epochs, kalman, ml, plan, psd, series, sim, truth, LogOptions};
 
 /// Longest series the `series` target builds.
 pub const MAX_SAMPLES: usize = 2048;
@@ -45,13 +45,8 @@ pub fn read(data: &[u8]) {
     let opts = LogOptions { ignore_checksums: flags & 1 != 0, include_estimated: flags & 2 != 0, ..LogOptions::default() };
     let (whole, whole_series) = crate::summarize_bytes(data, &opts);
     let mut reader = epochs::Reader::new(opts.read_options());
-    let mut rest = data;
-    while !rest.is_empty() {
-        let r = mix.next();
-        let max = [1, 2, 7, 64, 4096][(r % 5) as usize];
-        let n = (1 + (r >> 8) as usize % max).min(rest.len());
-        reader.feed(&rest[..n]);
-        rest = &rest[n..];
+    for chunk in chunks(data, &mut mix) {
+        reader.feed(chunk);
     }
     let (chunked, chunked_series) = series::summarize(&reader.finish(), opts.reference);
     let json = |s: &series::Summary| serde_json::to_string(s).expect("a summary serialises");
@@ -63,6 +58,54 @@ pub fn read(data: &[u8]) {
 fn same_series(a: &series::Series, b: &series::Series) -> bool {
     let cols = |s: &series::Series| [s.t_s.clone(), s.north_m.clone(), s.east_m.clone(), s.up_m.clone(), s.vel_north_mps.clone(), s.vel_east_mps.clone(), s.vel_up_mps.clone(), s.speed_mps.clone()];
     cols(a).iter().zip(cols(b).iter()).all(|(x, y)| x.len() == y.len() && x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()))
+}
+
+/// Target `truth`: the first two bytes (little-endian) say how many of the rest are a truth file
+/// (NMEA, RTKLIB .pos or CSV, told from the content), the others are a log. The truth read whole
+/// and fed to the `TruthReader` in chunks cut where the input's hash says are the same truth;
+/// aligning the log to it accounts for every fixed epoch of the log (matched + unmatched, one
+/// error row, one bound and one truth σ per matched epoch, each bound ≥ 0 or NaN, never a
+/// non-finite error at a matched epoch), and the summary serialises.
+pub fn truth(data: &[u8]) {
+    let Some((head, rest)) = data.split_first_chunk::<2>() else { return };
+    let (truth_bytes, log_bytes) = rest.split_at((u16::from_le_bytes(*head) as usize).min(rest.len()));
+    let mut mix = Mix::of(data);
+    let flags = mix.next();
+    let opts = truth::TruthOptions { ignore_checksums: flags & 1 != 0, keep_offsets: flags & 2 != 0, ..Default::default() };
+    let whole = truth::read(truth_bytes, opts);
+    let mut reader = truth::TruthReader::new(opts);
+    for chunk in chunks(truth_bytes, &mut mix) {
+        reader.feed(chunk);
+    }
+    let chunked = reader.finish();
+    assert_eq!(format!("{whole:?}"), format!("{chunked:?}"), "the chunked truth differs from the whole");
+    assert_eq!(whole.bytes, truth_bytes.len() as u64);
+    assert!(whole.epochs.windows(2).all(|w| w[0].t_ms < w[1].t_ms), "truth epochs out of time order");
+
+    let checksums = if flags & 4 != 0 { crate::nmea::ChecksumPolicy::Ignore } else { crate::nmea::ChecksumPolicy::Verify };
+    let log = epochs::read(log_bytes, epochs::ReadOptions { checksums, ..Default::default() });
+    let fixed = log.epochs.iter().filter(|e| e.is_fixed()).count() as u64;
+    let (summary, errors, aligned) = truth::summarize(&log, &whole, "truth", &opts);
+    let t = summary.truth.as_ref().expect("a summary against a truth has its truth block");
+    assert_eq!(t.matched + t.unmatched, fixed, "matched + unmatched is not the log's fixed epochs");
+    let rows = t.matched as usize;
+    assert_eq!((errors.t_s.len(), aligned.bound_m.len(), aligned.truth_sd_neu_m.len()), (rows, rows, rows));
+    assert!(aligned.bound_m.iter().all(|b| b.is_nan() || *b >= 0.0), "a negative interpolation bound");
+    assert!(errors.north_m.iter().chain(&errors.east_m).all(|x| x.is_finite()), "a non-finite horizontal error at a matched epoch");
+    serde_json::to_string(&summary).expect("a summary against a truth serialises");
+}
+
+/// Cuts `data` into chunks of one byte to a few kB, where the generator says.
+fn chunks<'a>(mut rest: &'a [u8], mix: &'a mut Mix) -> impl Iterator<Item = &'a [u8]> + 'a {
+    std::iter::from_fn(move || {
+        (!rest.is_empty()).then(|| {
+            let r = mix.next();
+            let max = [1, 2, 7, 64, 4096][(r % 5) as usize];
+            let (chunk, tail) = rest.split_at((1 + (r >> 8) as usize % max).min(rest.len()));
+            rest = tail;
+            chunk
+        })
+    })
 }
 
 /// Reads bytes as numbers of the kinds that break numerics: NaN (a gap), ±∞, denormals,

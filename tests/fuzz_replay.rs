@@ -37,3 +37,8 @@ fn kalman_corpus() {
 fn options_corpus() {
     replay("options", gpsnoise::fuzzing::options);
 }
+
+#[test]
+fn truth_corpus() {
+    replay("truth", gpsnoise::fuzzing::truth);
+}
