@@ -306,6 +306,13 @@ pub fn fit_ml_records(xs: &[&[f64]], dt_s: f64, o: &MlOptions) -> MlFit {
         return out;
     }
     let region = Region::new(d.span_s(), dt_s);
+    if !region.is_finite() {
+        out.warnings.push(Warning::new(
+            WarningCode::IntervalInvalid,
+            format!("the interval {dt_s} s over a record of {} s leaves no finite range of rates to search", d.span_s()),
+        ));
+        return out;
+    }
     let w = Wanted { second_order: o.model != ModelChoice::Only(ModelKind::Gm1), without_white: o.white != Some(true), with_white: o.white != Some(false) };
     let first_order = o.model != ModelChoice::Only(ModelKind::Gm2);
     for f in search(&d, &region, &o.starts, w) {

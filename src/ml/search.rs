@@ -26,6 +26,13 @@ impl Region {
         Region { rate, zeta: (0.02f64.ln(), 1e4f64.ln()), zero: (rate.0 - 100f64.ln(), rate.1 + 100f64.ln()), lambda: (1e-6f64.ln(), 1e3f64.ln()) }
     }
 
+    /// Whether every bound is a finite number: an interval so short that 10π/Δt overflows
+    /// (below about 2e-308 s), or a record so long that its span does, has no search region
+    /// (the GM1 grid over an infinite range of rates would never end).
+    pub fn is_finite(&self) -> bool {
+        [self.rate, self.zeta, self.zero, self.lambda].iter().all(|(lo, hi)| lo.is_finite() && hi.is_finite())
+    }
+
     /// The bounded quantities of ψ: (value, range, name).
     fn limits(&self, kind: Kind, psi: &[f64]) -> Vec<(f64, (f64, f64), &'static str)> {
         let mut v = if kind.model() == ModelKind::Gm2 {
