@@ -162,3 +162,27 @@ fn ml_over_records_sums_the_records_likelihoods() {
     let sum: f64 = x.iter().map(|r| ml::log_likelihood(&g.axis_model(), r, 1.0).unwrap().log_likelihood).sum();
     assert!((g.log_likelihood - sum).abs() < 1e-8 * sum.abs(), "{} vs {sum}", g.log_likelihood);
 }
+
+/// Welch's default (8 segments) is the ensemble's, not each log's: the segment length is the
+/// largest power of two that gives at least 8 half-overlapping segments over all the logs
+/// together, within one log (never straddling two). Worked by hand, with step L/2 and
+/// ⌊(N − L)/(L/2)⌋ + 1 segments per log of N samples:
+/// - three 1 h logs (N = 3600): L = 2048 gives 1 each (3 < 8), L = 1024 gives 6 each (18):
+///   L = 1024, where each log alone would take L = 512 (13 segments; 1024 gives 6 < 8);
+/// - twelve 4 h logs (N = 14400): L = 16384 is longer than a log, L = 8192 gives 2 each (24):
+///   L = 8192, where each log alone would take L = 2048 (13; 4096 gives 6 < 8).
+/// Both are limited by the `record` (the logs without gaps), not by runs between gaps.
+#[test]
+fn welchs_default_segments_are_counted_over_the_ensemble() {
+    use gpsnoise::psd::{self, PsdOptions, SegmentLimit};
+    let m = AxisModel::gm1(SIGMA, BETA);
+    for (logs, n, l_ensemble, each, l_alone, reason) in [(3, 3600, 1024, 6, 512, SegmentLimit::Record), (12, 14400, 8192, 2, 2048, SegmentLimit::Record)] {
+        let x: Vec<Vec<f64>> = (0..logs).map(|k| sim::series(m, 1.0, n, 700 + k as u64)).collect();
+        let x: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
+        let p = psd::welch_records(&x, 1.0, &PsdOptions::default()).unwrap();
+        assert_eq!((p.nperseg, p.n_segments), (l_ensemble, logs * each), "{logs} logs of {n}");
+        assert_eq!(p.nperseg_limited_by, reason, "{logs} logs of {n}");
+        let alone = psd::welch(x[0], 1.0, &PsdOptions::default()).unwrap();
+        assert_eq!((alone.nperseg, alone.n_segments), (l_alone, 13), "one log of {n}");
+    }
+}
