@@ -357,11 +357,21 @@ pub enum BetaSource {
     FittedUndetermined,
 }
 
-/// What a recorded log already gives the planners, and what more it needs.
+/// What one record (one log's axis on its grid) gives the planners.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RecordGives {
+    pub n_present: usize,
+    pub n_runs: usize,
+    /// Whole segments of the plan's length in its runs between gaps.
+    pub n_segments: usize,
+}
+
+/// What recorded logs already give the planners, and what more they need.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LogPlan {
     pub dt_s: f64,
-    /// Samples present, runs between gaps, the longest run, the time present.
+    /// Samples present, runs between gaps, the longest run, the time present (over every
+    /// record).
     pub n_present: usize,
     pub n_runs: usize,
     pub longest_run_s: f64,
@@ -372,16 +382,18 @@ pub struct LogPlan {
     pub beta_source: BetaSource,
     /// The PSD planner at this β (first order).
     pub psd: PsdPlan,
-    /// Segments of `psd.segment_s` the log holds: runs between gaps cut into whole segments
-    /// (a segment never straddles a gap, as in [`crate::psd::welch`]).
+    /// Segments of `psd.segment_s` the logs hold: runs between gaps cut into whole segments
+    /// (a segment never straddles a gap or two logs, as in [`crate::psd::welch_records`]).
     pub segment_samples: usize,
     pub n_segments_log: usize,
+    /// Each record's share (one entry per log).
+    pub per_record: Vec<RecordGives>,
     /// 1/√n_d of those segments (∞ with none).
     pub eps_r_log: f64,
     /// Record still needed for `eps_r`: the missing segments, each gap-free.
     pub more_gap_free_s: f64,
-    /// sd(β̂)/β at the Cramér–Rao bound for the samples present (first order, no white floor:
-    /// optimistic with gaps or a floor).
+    /// sd(β̂)/β at the Cramér–Rao bound for the samples present, of every record, at the
+    /// pooled β (first order, no white floor: optimistic with gaps or a floor).
     pub beta_rel_sd_bound: f64,
     /// The β planner for `beta_accuracy`, and the record it needs beyond the present samples.
     pub beta: BetaPlan,
@@ -392,6 +404,13 @@ pub struct LogPlan {
 /// this log gives n_d = …, ε_r = …, sd(β̂)/β ≥ …; for the wanted ε_r and accuracy it needs …
 /// more.
 pub fn log_plan(x: &[f64], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, String> {
+    log_plan_records(&[x], dt_s, o)
+}
+
+/// The planners applied to an ensemble of records of one interval (several logs' axis, each on
+/// its own grid): β from their pooled first-order fit ([`crate::analyze::fit_records`]), the
+/// segments of every record's runs, the samples of all of them. One record is [`log_plan`].
+pub fn log_plan_records(records: &[&[f64]], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, String> {
     let dt = positive("dt_s", Some(dt_s))?;
     let eps_b = positive("eps_b", Some(o.eps_b))?;
     let eps_r = positive("eps_r", Some(o.eps_r))?;
@@ -399,26 +418,18 @@ pub fn log_plan(x: &[f64], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, Str
     if eps_r > 1.0 {
         return Err(format!("eps_r must be at most 1 (one segment), not {eps_r}"));
     }
-    let mut runs = Vec::new();
-    let mut run = 0usize;
-    for v in x.iter().chain(std::iter::once(&f64::NAN)) {
-        if v.is_finite() {
-            run += 1;
-        } else if run > 0 {
-            runs.push(run);
-            run = 0;
-        }
-    }
-    let n_present: usize = runs.iter().sum();
+    let runs: Vec<Vec<usize>> = records.iter().map(|x| crate::psd::runs(x).into_iter().map(|(_, len)| len).collect()).collect();
+    let n_present: usize = runs.iter().flatten().sum();
     if n_present < 2 {
-        return Err(format!("the record has {n_present} samples: nothing to plan from"));
+        let whose = if records.len() == 1 { "the record has" } else { "the records have" };
+        return Err(format!("{whose} {n_present} samples: nothing to plan from"));
     }
     let (beta_per_s, beta_per_s_se, beta_source) = match o.beta_per_s {
         Some(b) => (positive("beta_per_s", Some(b))?, None, BetaSource::Given),
         None => {
             // The first-order PSD fit is all the planner takes: no maximum likelihood.
             let fo = crate::analyze::FitSeriesOptions { psd: o.psd.clone(), fit: o.fit.clone(), ml: false };
-            let r = crate::analyze::fit_series(x, dt, &fo)?;
+            let r = crate::analyze::fit_records(records, dt, &fo)?;
             let g = r.fit.gm1.ok_or("the record has no first-order fit: give β")?;
             let determined = g.stats.converged && !g.beta_at_bound && g.plateau_seen && g.beta_per_s_se.is_finite();
             let src = if determined { BetaSource::Fitted } else { BetaSource::FittedUndetermined };
@@ -427,20 +438,23 @@ pub fn log_plan(x: &[f64], dt_s: f64, o: &LogPlanOptions) -> Result<LogPlan, Str
     };
     let psd = psd_plan(&Spectrum::Gm1 { beta_per_s }, eps_b, eps_r, o.at);
     let segment_samples = ((psd.segment_s / dt).round() as usize).max(1);
-    let n_segments_log: usize = runs.iter().map(|r| r / segment_samples).sum();
+    let per_record: Vec<RecordGives> =
+        runs.iter().map(|r| RecordGives { n_present: r.iter().sum(), n_runs: r.len(), n_segments: r.iter().map(|r| r / segment_samples).sum() }).collect();
+    let n_segments_log: usize = per_record.iter().map(|r| r.n_segments).sum();
     let beta = beta_plan(beta_per_s, accuracy, dt);
     let present_s = n_present as f64 * dt;
     Ok(LogPlan {
         dt_s: dt,
         n_present,
-        n_runs: runs.len(),
-        longest_run_s: *runs.iter().max().unwrap_or(&0) as f64 * dt,
+        n_runs: runs.iter().map(Vec::len).sum(),
+        longest_run_s: runs.iter().flatten().max().copied().unwrap_or(0) as f64 * dt,
         present_s,
         beta_per_s,
         beta_per_s_se,
         beta_source,
         segment_samples,
         n_segments_log,
+        per_record,
         eps_r_log: 1.0 / (n_segments_log as f64).sqrt(),
         more_gap_free_s: psd.n_segments.saturating_sub(n_segments_log) as f64 * segment_samples as f64 * dt,
         psd,

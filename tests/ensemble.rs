@@ -186,3 +186,64 @@ fn welchs_default_segments_are_counted_over_the_ensemble() {
         assert_eq!((alone.nperseg, alone.n_segments), (l_alone, 13), "one log of {n}");
     }
 }
+
+/// `gpsnoise plan LOG1 LOG2 LOG3` against the paper's planner worked by hand (eq. 4–6 and the
+/// AR(1) Cramér–Rao bound, plan.rs's module docs) for three 1 h logs at 1 Hz and a given
+/// β = 0.01 /s, ε_b = 0.01, ε_r = 0.2, accuracy 0.1: |SR(0)| = 2/β² = 20000 s² (larger than
+/// the peak's 9/(8β²)), W = √(24 ε_b/|SR|), a segment of 2π/W ≈ 1814 s, so one whole segment in
+/// each log, 3 in all (ε_r = 1/√3), n_d = ⌈1/ε_r²⌉ = 25 wanted, 22 segments missing; with
+/// Ψ = e^{−β}, sd(β̂)/β ≥ √((1 − Ψ²)/N)/(Ψβ) for the N = 10800 samples, and the record for 0.1
+/// is (1 − Ψ²)/(0.1Ψβ)² samples. Without --beta, the pooled fit's β is the truth within three
+/// standard errors.
+#[test]
+fn plan_over_several_logs_is_the_papers_planner() {
+    let dir = std::env::temp_dir().join(format!("gpsnoise-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: Vec<String> = (1..=3)
+        .map(|seed| {
+            let path = dir.join(format!("s{seed}.nmea"));
+            std::fs::write(&path, sim::simulate(&SimOptions { hours: 1.0, seed, north: AxisModel::gm1(SIGMA, BETA), ..Default::default() }).0).unwrap();
+            path.to_string_lossy().into_owned()
+        })
+        .collect();
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["plan"];
+        args.extend(files.iter().map(String::as_str));
+        args.extend(extra);
+        args.push("--json");
+        let out = gpsnoise(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = run(&["--beta", "0.01", "--eps-b", "0.01", "--eps-r", "0.2", "--beta-accuracy", "0.1"]);
+    let close = |key: &str, want: f64| {
+        let got = v.pointer(key).and_then(|x| x.as_f64()).unwrap_or_else(|| panic!("{key} in {v}"));
+        assert!((got - want).abs() <= 1e-9 * want.abs(), "{key}: {got} vs {want}");
+    };
+    let w = (24.0 * 0.01 / (2.0 / (BETA * BETA))).sqrt();
+    let segment_s = 2.0 * std::f64::consts::PI / w;
+    close("/psd/W_rad_s", w);
+    close("/psd/segment_s", segment_s);
+    let seg = segment_s.round();
+    assert_eq!(v["segment_samples"].as_f64(), Some(seg));
+    assert_eq!(v["psd"]["n_segments"], 25);
+    assert_eq!(v["ensemble"]["logs"], 3);
+    for r in v["per_record"].as_array().unwrap() {
+        assert_eq!((r["n_present"].as_u64(), r["n_runs"].as_u64(), r["n_segments"].as_u64()), (Some(3600), Some(1), Some(1)));
+    }
+    assert_eq!(v["n_present"], 10800);
+    assert_eq!(v["n_segments_log"], 3);
+    close("/eps_r_log", 1.0 / 3f64.sqrt());
+    close("/more_gap_free_s", 22.0 * seg);
+    let psi = (-BETA).exp();
+    close("/beta_rel_sd_bound", ((1.0 - psi * psi) / 10800.0).sqrt() / (psi * BETA));
+    let need = (1.0 - psi * psi) / (0.1 * psi * BETA).powi(2);
+    close("/beta/record_s", need);
+    close("/beta_more_s", need - 10800.0);
+    // β from the pooled fit.
+    let v = run(&[]);
+    let (b, se) = (v["beta_per_s"].as_f64().unwrap(), v["beta_per_s_se"].as_f64().expect("β determined"));
+    assert_eq!(v["beta_source"], "fitted");
+    assert!((b - BETA).abs() < 3.0 * se, "β = {b} ± {se}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -242,3 +242,15 @@ fn simulate_drive() {
     fails(&["simulate", "--drive", "--truth-rate", "0"], b"", "rate");
     fails(&["simulate", "--drive", "--hours", "-1"], b"", "hours");
 }
+
+/// `plan LOG1 LOG2 …` (issue 13): the pooled planner's bad inputs.
+#[test]
+fn plan_several_logs() {
+    const TEN_HZ: &str = "tests/data/logs/sim_10hz_rmc_1hz_gga.nmea";
+    fails(&["plan", LOG, "/nonexistent/log.nmea"], b"", "No such file");
+    fails(&["plan", LOG, "/bin/ls"], b"", "");
+    fails(&["plan", LOG, LOG, "--truth", LOG], b"", "--truth goes with one log");
+    fails(&["plan", LOG, TEN_HZ], b"", "not pooled");
+    fails(&["plan", LOG, LOG, "--eps-r", "7"], b"", "eps_r");
+    fails(&["plan", LOG, LOG, "--axis", "vel-north"], b"", "--axis");
+}

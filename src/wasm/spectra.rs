@@ -76,7 +76,8 @@ export interface LogPlanOptions { beta_per_s?: number; eps_b?: number; eps_r?: n
 /** What `planLog` returns: what a recorded axis gives the planners and what more it needs. */
 export interface LogPlan { dt_s: number; n_present: number; n_runs: number; longest_run_s: number; present_s: number;
   beta_per_s: number; beta_per_s_se: number | null; beta_source: "given" | "fitted" | "fitted_undetermined";
-  psd: PsdPlan; segment_samples: number; n_segments_log: number; eps_r_log: number | null; more_gap_free_s: number;
+  psd: PsdPlan; segment_samples: number; n_segments_log: number;
+  per_record: { n_present: number; n_runs: number; n_segments: number }[]; eps_r_log: number | null; more_gap_free_s: number;
   beta_rel_sd_bound: number; beta: BetaPlan; beta_more_s: number }
 "#;
 

@@ -1,4 +1,4 @@
-//! `gpsnoise psd|allan|fit|analyze|filter LOG1 LOG2 ...`: several logs of one receiver pooled
+//! `gpsnoise psd|allan|fit|analyze|filter|plan LOG1 LOG2 ...`: several logs of one receiver pooled
 //! (the core's `ensemble`); one log takes the commands' own path.
 
 use std::ffi::OsString;
@@ -7,10 +7,10 @@ use std::process::ExitCode;
 
 use gpsnoise::ensemble::{self, Ensemble, Member};
 use gpsnoise::series::{Axis, Series, Summary};
-use gpsnoise::{allan, psd, LogOptions};
+use gpsnoise::{allan, plan, psd, LogOptions};
 use serde::Serialize;
 
-use super::spectra::{allan_table, fit_text, identification_text, ml_text, psd_table, sig, write_out};
+use super::spectra::{allan_table, fit_text, hms, identification_text, ml_text, plan_log_text, psd_table, sig, write_out};
 
 /// The one file of a command (`Ok`), or the several logs to pool (`Err`); `missing` when none.
 /// A truth (`truth`) goes with one log.
@@ -196,5 +196,28 @@ pub fn filter(files: &[OsString], o: &gpsnoise::kalman::log::FilterLogOptions, a
         let why: Vec<String> = fl.errors.iter().map(|(k, v)| format!("{k}: {v}")).collect();
         return Err(format!("{}: nothing filtered ({})", l.file, why.join("; ")));
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `plan LOG1 LOG2 …`: what the logs give the planners together (β from their pooled fit, the
+/// segments of every log, the samples of all) and what more they need.
+pub fn plan(files: &[OsString], axis: Axis, lopts: &LogOptions, o: &plan::LogPlanOptions, as_json: bool) -> Result<ExitCode, String> {
+    let logs = read_logs(files, lopts)?;
+    let m = members(&logs);
+    ensemble::common_interval(&m)?;
+    let grids = ensemble::axis_grids(&m, axis)?;
+    let r = plan::log_plan_records(&ensemble::records(&grids), grids[0].dt_s, o)?;
+    let e = ensemble::ensemble(&m, &[], &psd::PsdOptions::default());
+    if as_json {
+        json(&r, &e)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    write_out(|out| {
+        ensemble_text(out, &e, "")?;
+        for (l, g) in logs.iter().zip(&r.per_record) {
+            writeln!(out, "planner, log {}: {} samples ({}) in {} run(s) between gaps: {} segment(s) of {}", l.file, g.n_present, hms(g.n_present as f64 * r.dt_s), g.n_runs, g.n_segments, hms(r.segment_samples as f64 * r.dt_s))?;
+        }
+        plan_log_text(out, &format!("{} error of {} logs pooled", axis.name(), e.logs), &r)
+    })?;
     Ok(ExitCode::SUCCESS)
 }

@@ -100,7 +100,9 @@ USAGE:
       The planners from a recorded log: its runs between gaps, its fitted β (or B), the
       segments n_d and ε_r it gives, sd(β̂)/β at the bound, and how much more (gap-free) record
       ε_r (default 0.2) and F (default 0.1) need. SR is taken where |SR| is larger (largest, the
-      default and conservative), at ω = 0 or at its peak.
+      default and conservative), at ω = 0 or at its peak. Several logs of one receiver
+      (FILE.nmea FILE.nmea …, one interval) give them together: β from their pooled fit, the
+      segments of every log (per_record), the samples of all, and the ensemble block.
   gpsnoise plan --figure [--eps-r R] [--at largest|zero|peak]
       The curves of the paper's Fig. 1 (a)–(d) as JSON.
   gpsnoise fit --series FILE.csv --dt SECONDS | FILE.nmea --axis A [--model gm1|gm2|auto]

@@ -304,7 +304,7 @@ pub(crate) fn allan_table(out: &mut dyn Write, a: &allan::Allan, c: Option<&alla
     Ok(())
 }
 
-fn hms(s: f64) -> String {
+pub fn hms(s: f64) -> String {
     if !s.is_finite() {
         return "–".into();
     }
@@ -324,7 +324,7 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
     let mut p = lexopt::Parser::from_args(args);
     let mut o = plan::PlanOptions::default();
     let (mut json, mut figure, mut mc_runs, mut seed, mut sigma) = (false, false, None, 1u64, 1.0);
-    let (mut file, mut axis, mut opts) = (None::<OsString>, Axis::North, LogArgs::default());
+    let (mut files, mut axis, mut opts) = (Vec::<OsString>::new(), Axis::North, LogArgs::default());
     let num = |p: &mut lexopt::Parser, name: &str| -> Result<Option<f64>, String> { Ok(Some(parse_f64(name, &value(p)?)?)) };
     while let Some(arg) = p.next().map_err(|e| e.to_string())? {
         match arg {
@@ -361,12 +361,27 @@ pub fn plan(args: Vec<OsString>) -> Result<ExitCode, String> {
                 opts.truth.take(&n, &mut p)?;
             }
             Long("ignore-checksums") => opts.log.ignore_checksums = true,
-            Value(v) if file.is_none() => file = Some(v),
+            Value(v) => files.push(v),
             _ => return Err(arg.unexpected().to_string()),
         }
     }
-    if let Some(file) = file {
-        return plan_log(load(Source::Log { file, axis, opts })?, &o, json);
+    if !files.is_empty() {
+        let lo = log_plan_options(&o);
+        return match super::ensemble::one_file(files, false, opts.truth.file.is_some(), "")? {
+            Ok(file) => {
+                let input = load(Source::Log { file, axis, opts })?;
+                let r = plan::log_plan(&input.x, input.dt_s, &lo).map_err(|e| format!("{}: {e}", input.what))?;
+                write_out(|out| {
+                    if json {
+                        serde_json::to_writer_pretty(&mut *out, &r)?;
+                        return writeln!(out);
+                    }
+                    plan_log_text(out, &input.what, &r)
+                })?;
+                Ok(ExitCode::SUCCESS)
+            }
+            Err(files) => super::ensemble::plan(&files, axis, &opts.log, &lo, json),
+        };
     }
     if figure {
         let f = plan::figure(&plan::FigureOptions { eps_r: o.eps_r.unwrap_or(0.2), at: o.at, ..Default::default() });
@@ -670,36 +685,32 @@ fn at_text(p: &plan::PsdPlan) -> &'static str {
     }
 }
 
-/// `gpsnoise plan FILE`: the planners from a recorded axis.
-fn plan_log(input: Input, o: &plan::PlanOptions, json: bool) -> Result<ExitCode, String> {
+/// The log planner's options from `plan`'s flags.
+fn log_plan_options(o: &plan::PlanOptions) -> plan::LogPlanOptions {
     let d = plan::LogPlanOptions::default();
-    let lo = plan::LogPlanOptions {
+    plan::LogPlanOptions {
         beta_per_s: o.beta_per_s.or(o.time_constant_s.map(|t| 1.0 / t)),
         eps_b: o.eps_b.unwrap_or(d.eps_b),
         eps_r: o.eps_r.unwrap_or(d.eps_r),
         at: o.at,
         beta_accuracy: o.beta_accuracy.unwrap_or(d.beta_accuracy),
         ..d
+    }
+}
+
+/// The table of `gpsnoise plan FILE…`: what the logs give the planners, what more they need.
+pub fn plan_log_text(out: &mut dyn Write, what: &str, r: &plan::LogPlan) -> std::io::Result<()> {
+    let src = match r.beta_source {
+        plan::BetaSource::Given => "given".to_string(),
+        plan::BetaSource::Fitted => format!("fitted, se {:.3e} /s", r.beta_per_s_se.unwrap_or(f64::NAN)),
+        plan::BetaSource::FittedUndetermined => "fitted, but this record does not determine it".to_string(),
     };
-    let r = plan::log_plan(&input.x, input.dt_s, &lo).map_err(|e| format!("{}: {e}", input.what))?;
-    write_out(|out| {
-        if json {
-            serde_json::to_writer_pretty(&mut *out, &r)?;
-            return writeln!(out);
-        }
-        let src = match r.beta_source {
-            plan::BetaSource::Given => "given".to_string(),
-            plan::BetaSource::Fitted => format!("fitted, se {:.3e} /s", r.beta_per_s_se.unwrap_or(f64::NAN)),
-            plan::BetaSource::FittedUndetermined => "fitted, but this record does not determine it".to_string(),
-        };
-        writeln!(out, "{}", input.what)?;
-        writeln!(out, "record           {} samples in {} runs between gaps ({} present, longest run {})", r.n_present, r.n_runs, hms(r.present_s), hms(r.longest_run_s))?;
-        writeln!(out, "β                {:.6e} /s ({src})", r.beta_per_s)?;
-        writeln!(out, "segment          {} for ε_b = {} (SR taken at {})", hms(r.psd.segment_s), r.psd.eps_b, at_text(&r.psd))?;
-        writeln!(out, "this log         n_d = {} segments, ε_r = {:.3}", r.n_segments_log, r.eps_r_log)?;
-        writeln!(out, "for ε_r = {}     n_d = {}: {} more without gaps", r.psd.eps_r, r.psd.n_segments, hms(r.more_gap_free_s))?;
-        writeln!(out, "sd(β̂)/β          ≥ {:.3} now (Cramér–Rao, first order, no floor); {} for {}: {} more", r.beta_rel_sd_bound, hms(r.beta.record_s), r.beta.beta_accuracy, hms(r.beta_more_s))?;
-        Ok(())
-    })?;
-    Ok(ExitCode::SUCCESS)
+    writeln!(out, "{what}")?;
+    writeln!(out, "record           {} samples in {} runs between gaps ({} present, longest run {})", r.n_present, r.n_runs, hms(r.present_s), hms(r.longest_run_s))?;
+    writeln!(out, "β                {:.6e} /s ({src})", r.beta_per_s)?;
+    writeln!(out, "segment          {} for ε_b = {} (SR taken at {})", hms(r.psd.segment_s), r.psd.eps_b, at_text(&r.psd))?;
+    let gives = if r.per_record.len() == 1 { "this log        " } else { "these logs      " };
+    writeln!(out, "{gives} n_d = {} segments, ε_r = {:.3}", r.n_segments_log, r.eps_r_log)?;
+    writeln!(out, "for ε_r = {}     n_d = {}: {} more without gaps", r.psd.eps_r, r.psd.n_segments, hms(r.more_gap_free_s))?;
+    writeln!(out, "sd(β̂)/β          ≥ {:.3} now (Cramér–Rao, first order, no floor); {} for {}: {} more", r.beta_rel_sd_bound, hms(r.beta.record_s), r.beta.beta_accuracy, hms(r.beta_more_s))
 }
