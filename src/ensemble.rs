@@ -78,15 +78,30 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
+/// The logs grouped by sampling interval, as indices into `intervals_s` (each log's
+/// `interval_s`): a group per interval, in the order of its first log, each in input order. Only
+/// the logs of one group are pooled (the page offers the groups; the CLI refuses more than one).
+pub fn rate_groups(intervals_s: &[Option<f64>]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, dt) in intervals_s.iter().enumerate() {
+        let same_rate = |g: &&mut Vec<usize>| match (intervals_s[g[0]], dt) {
+            (Some(a), Some(b)) => same(a, *b),
+            (a, b) => a == *b,
+        };
+        match groups.iter_mut().find(same_rate) {
+            Some(g) => g.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    groups
+}
+
 /// The one sampling interval of the logs, or why they are not pooled (the message names each
 /// log's rate).
 pub fn common_interval(logs: &[Member]) -> Result<Option<f64>, String> {
-    let first = logs.first().and_then(|l| l.summary.interval_s);
-    if logs.iter().all(|l| match (l.summary.interval_s, first) {
-        (Some(a), Some(b)) => same(a, b),
-        (a, b) => a == b,
-    }) {
-        return Ok(first);
+    let intervals: Vec<Option<f64>> = logs.iter().map(|l| l.summary.interval_s).collect();
+    if rate_groups(&intervals).len() <= 1 {
+        return Ok(intervals.first().copied().flatten());
     }
     let each: Vec<String> = logs.iter().map(|l| format!("{} {}", l.file, rate_text(l.summary.interval_s))).collect();
     Err(format!("logs at different sampling intervals are not pooled: {}", each.join(", ")))
@@ -433,6 +448,15 @@ pub fn filter_logs(logs: &[Member], o: &FilterLogOptions) -> Result<EnsembleFilt
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Groups by interval, in the order of their first logs: 1 s, 0.2 s (5 Hz as 1/5 and as
+    /// 0.2 written differently), none.
+    #[test]
+    fn rate_groups_by_interval_in_input_order() {
+        let g = rate_groups(&[Some(1.0), Some(0.2), Some(1.0), None, Some(1.0 / 5.0), Some(1.0 + 1e-12)]);
+        assert_eq!(g, vec![vec![0, 2, 5], vec![1, 4], vec![3]]);
+        assert!(rate_groups(&[]).is_empty());
+    }
 
     /// The bias of σ² about a record's own mean against the direct double integral
     /// E[s²]/σ² = 1 − (1/T²)∫∫e^{−β|t−u|} dt du, evaluated numerically.

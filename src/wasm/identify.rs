@@ -1,4 +1,4 @@
-//! Binding of identification: `analyze`, `analyzeEnsemble`, `fit`, `fitMl`, `simulateModel`, `simulateBeside`, `table2`.
+//! Binding of identification: `analyze`, `analyzeEnsemble`, `rateGroups`, `fit`, `fitMl`, `simulateModel`, `simulateBeside`, `table2`.
 //! The results are the objects `gpsnoise analyze --json` and `gpsnoise fit --json` print (their
 //! columns are short: bins, curves, Bode, thinned autocorrelations); simulated series are
 //! `Float64Array`s.
@@ -147,6 +147,15 @@ pub fn analyze_ensemble(
     }
     let members: Vec<Member> = read.iter().map(|(file, summary, series)| Member { file, summary, series }).collect();
     to_js(&crate::ensemble::analyze_logs(&members, &o).map_err(|e| JsError::new(&e))?)
+}
+
+/// Several logs grouped by sampling interval (`intervals_s`: each log's summary `interval_s`,
+/// null without one): the groups of log indices that may be pooled, in the order of their first
+/// logs ([`crate::ensemble::rate_groups`]).
+#[wasm_bindgen(js_name = rateGroups, unchecked_return_type = "number[][]")]
+pub fn rate_groups(#[wasm_bindgen(unchecked_param_type = "(number | null)[]")] intervals_s: js_sys::Array) -> Result<JsValue, JsError> {
+    let dt: Vec<Option<f64>> = intervals_s.iter().map(|v| v.as_f64()).collect();
+    to_js(&crate::ensemble::rate_groups(&dt))
 }
 
 /// PSD and model fits of one series sampled every `dt_s` (NaN = gap): the object of
