@@ -48,16 +48,35 @@ pub fn days_in_month(y: i32, m: u32) -> Option<u32> {
 }
 
 /// Formats milliseconds on a log's time line as ISO 8601 UTC: the date and time when the log
-/// has a date, else the time of day only.
+/// has a date, else the time of day only. Digits are written directly (the `utc` column formats
+/// every epoch, and `format!` per field was a tenth of reading a log in wasm).
 pub fn format_utc(ms_total: i64, date_known: bool) -> String {
     let days = ms_total.div_euclid(DAY_MS);
-    let ms = ms_total.rem_euclid(DAY_MS);
-    let (h, m, s, frac) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
+    let ms = ms_total.rem_euclid(DAY_MS) as u32;
+    let mut out = String::with_capacity(24);
     if date_known {
         let (y, mo, d) = civil_from_days(days);
-        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{m:02}:{s:02}.{frac:03}Z")
-    } else {
-        format!("{h:02}:{m:02}:{s:02}.{frac:03}Z")
+        match u32::try_from(y) {
+            Ok(y) if y <= 9999 => digits(&mut out, y, 4),
+            _ => out += &format!("{y:04}"),
+        }
+        out.push('-');
+        digits(&mut out, mo, 2);
+        out.push('-');
+        digits(&mut out, d, 2);
+        out.push('T');
+    }
+    for (v, width, after) in [(ms / 3_600_000, 2, ':'), (ms / 60_000 % 60, 2, ':'), (ms / 1000 % 60, 2, '.'), (ms % 1000, 3, 'Z')] {
+        digits(&mut out, v, width);
+        out.push(after);
+    }
+    out
+}
+
+/// Appends `v` (below 10^`width`) in `width` decimal digits, zero-padded.
+fn digits(out: &mut String, v: u32, width: u32) {
+    for p in (0..width).rev() {
+        out.push(char::from(b'0' + (v / 10u32.pow(p) % 10) as u8));
     }
 }
 
@@ -115,6 +134,19 @@ mod tests {
         let t = days_from_civil(2017, 5, 25) as i64 * DAY_MS + (6 * 3600 + 22 * 60 + 15) * 1000 + 90;
         assert_eq!(format_utc(t, true), "2017-05-25T06:22:15.090Z");
         assert_eq!(format_utc(86_405_000, false), "00:00:05.000Z");
+        // Against std's formatting of the fields, from year -2000 to 12000 (outside 0–9999 too).
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let t = (x % (14_000 * 365 * DAY_MS as u64)) as i64 - 3_970 * 365 * DAY_MS;
+            let (y, mo, d) = civil_from_days(t.div_euclid(DAY_MS));
+            let ms = t.rem_euclid(DAY_MS);
+            let time = format!("{:02}:{:02}:{:02}.{:03}Z", ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
+            assert_eq!(format_utc(t, true), format!("{y:04}-{mo:02}-{d:02}T{time}"), "{t}");
+            assert_eq!(format_utc(t, false), time, "{t}");
+        }
     }
 
     #[test]

@@ -51,38 +51,51 @@ pub struct EpochTable {
 
 /// The table of a log's fixed epochs; `s` is the log's series (`series::summarize`).
 pub fn epoch_table(log: &Log, s: &Series) -> EpochTable {
-    let fixed: Vec<_> = log.epochs.iter().filter(|e| e.is_fixed()).collect();
-    let num = |f: &dyn Fn(&crate::epochs::Epoch) -> f64| Column::Number(fixed.iter().map(|e| f(e)).collect());
+    // One pass over the epochs fills every column of their own (a pass per column read the
+    // epochs from memory fourteen times: a tenth of reading a log in wasm).
+    let rows = s.t_s.len();
+    let (mut utc, mut height_kind) = (Vec::with_capacity(rows), Vec::with_capacity(rows));
+    let mut own: [Vec<f64>; 12] = std::array::from_fn(|_| Vec::with_capacity(rows));
     let opt = |v: Option<u32>| v.map_or(f64::NAN, f64::from);
-    let pos = |e: &crate::epochs::Epoch| e.pos.map(|(p, _)| p).expect("a fixed epoch");
-    let series = |v: &[f64]| Column::Number(v.to_vec());
-    let columns = vec![
-        ("utc", Column::Text(fixed.iter().map(|e| calendar::format_utc(e.t_ms, log.date_known)).collect())),
-        ("t_s", series(&s.t_s)),
-        ("lat_deg", num(&|e| pos(e).lat_deg)),
-        ("lon_deg", num(&|e| pos(e).lon_deg)),
-        ("height_m", num(&|e| e.height_m)),
+    for e in log.epochs.iter().filter(|e| e.is_fixed()) {
+        let p = e.pos.expect("a fixed epoch").0;
+        let q = &e.quality;
+        let row = [p.lat_deg, p.lon_deg, e.height_m, opt(q.fix_quality.map(u32::from)), opt(q.sats_used), q.hdop, q.vdop, q.pdop, q.cn0_mean_dbhz, q.gst_sd_m[0], q.gst_sd_m[1], q.gst_sd_m[2]];
+        for (c, v) in own.iter_mut().zip(row) {
+            c.push(v);
+        }
+        utc.push(calendar::format_utc(e.t_ms, log.date_known));
         // The kind of the height the up axis uses (docs/reading-nmea.md: one kind per log).
-        ("height_kind", Column::Text(fixed.iter().map(|e| match (e.height_m.is_nan(), e.height_kind) {
+        height_kind.push(match (e.height_m.is_nan(), e.height_kind) {
             (false, Some(HeightKind::Ellipsoidal)) => "ellipsoidal".into(),
             (false, Some(HeightKind::AboveMsl)) => "above_msl".into(),
             _ => String::new(),
-        }).collect())),
+        });
+    }
+    let [lat, lon, height, fix_quality, sats, hdop, vdop, pdop, cn0, gst_n, gst_e, gst_u] = own.map(Column::Number);
+    let series = |v: &[f64]| Column::Number(v.to_vec());
+    let columns = vec![
+        ("utc", Column::Text(utc)),
+        ("t_s", series(&s.t_s)),
+        ("lat_deg", lat),
+        ("lon_deg", lon),
+        ("height_m", height),
+        ("height_kind", Column::Text(height_kind)),
         ("north_m", series(&s.north_m)),
         ("east_m", series(&s.east_m)),
         ("up_m", series(&s.up_m)),
         ("vel_north_mps", series(&s.vel_north_mps)),
         ("vel_east_mps", series(&s.vel_east_mps)),
         ("vel_up_mps", series(&s.vel_up_mps)),
-        ("fix_quality", num(&|e| opt(e.quality.fix_quality.map(u32::from)))),
-        ("satellites_used", num(&|e| opt(e.quality.sats_used))),
-        ("hdop", num(&|e| e.quality.hdop)),
-        ("vdop", num(&|e| e.quality.vdop)),
-        ("pdop", num(&|e| e.quality.pdop)),
-        ("cn0_mean_dbhz", num(&|e| e.quality.cn0_mean_dbhz)),
-        ("gst_sigma_north_m", num(&|e| e.quality.gst_sd_m[0])),
-        ("gst_sigma_east_m", num(&|e| e.quality.gst_sd_m[1])),
-        ("gst_sigma_up_m", num(&|e| e.quality.gst_sd_m[2])),
+        ("fix_quality", fix_quality),
+        ("satellites_used", sats),
+        ("hdop", hdop),
+        ("vdop", vdop),
+        ("pdop", pdop),
+        ("cn0_mean_dbhz", cn0),
+        ("gst_sigma_north_m", gst_n),
+        ("gst_sigma_east_m", gst_e),
+        ("gst_sigma_up_m", gst_u),
     ];
     debug_assert!(columns.iter().map(|c| c.0).eq(COLUMNS));
     EpochTable { columns }

@@ -194,7 +194,7 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
     }
     // SAFETY: ASCII is valid UTF-8 (checked just above; `frame` also guarantees it).
     let s = unsafe { std::str::from_utf8_unchecked(body) };
-    let (addr, rest) = match s.find(',') {
+    let (addr, rest) = match memchr::memchr(b',', body) {
         Some(i) => (&s[..i], &s[i + 1..]),
         None => (s, ""),
     };
@@ -203,7 +203,7 @@ pub fn address(body: &[u8]) -> Result<(Address<'_>, &str), Reason> {
     }
     if addr.starts_with('P') {
         if addr == "PUBX" {
-            let id_end = rest.find(',').unwrap_or(rest.len());
+            let id_end = memchr::memchr(b',', rest.as_bytes()).unwrap_or(rest.len());
             let kind_end = 5 + id_end; // "PUBX," + id
             let kind = &s[..kind_end.min(s.len())];
             let after = rest.get(id_end + 1..).unwrap_or("");
@@ -326,45 +326,44 @@ impl<'a> Fields<'a> {
 }
 
 /// Exact powers of ten for the fast decimal path.
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
-    1e21, 1e22,
-];
+const POW10: [f64; 20] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19];
 
-/// Parses a plain decimal, `[+-]?(\d+\.?\d*|\.\d+)` (no exponent, no inf/NaN), in one pass.
-/// Clinger's fast path: when the digits fit in 2^53 and there are at most 22 decimals,
+/// Parses a plain decimal, `[+-]?(\d+\.?\d*|\.\d+)` (no exponent, no inf/NaN).
+/// Clinger's fast path: when the digits (at most 19, so at most 19 decimals) fit in 2^53,
 /// mantissa / 10^k is one correctly rounded IEEE division of two exact values, hence equal to
 /// `str::parse`; otherwise `str::parse`.
 fn parse_decimal(s: &str) -> Option<f64> {
     let b = s.as_bytes();
-    let (neg, start) = match b.first() {
-        Some(b'-') => (true, 1),
-        Some(b'+') => (false, 1),
-        _ => (false, 0),
+    let (neg, digits) = match b.first() {
+        Some(b'-') => (true, &b[1..]),
+        Some(b'+') => (false, &b[1..]),
+        _ => (false, b),
     };
-    let mut m: u64 = 0;
-    let (mut n, mut frac_digits) = (0usize, 0usize);
-    let mut seen_dot = false;
-    for &c in &b[start..] {
-        match c {
-            b'0'..=b'9' => {
-                n += 1;
-                if n <= 19 {
-                    m = m * 10 + (c - b'0') as u64;
-                }
-                frac_digits += seen_dot as usize;
-            }
-            b'.' if !seen_dot => seen_dot = true,
-            _ => return None,
-        }
-    }
+    // The integer part, then the fraction: one loop each, a digit check and a multiply-add per
+    // byte (one loop with a state per byte was a tenth of reading a log).
+    let dot = digits.iter().position(|&c| c == b'.').unwrap_or(digits.len());
+    let (int, frac) = (&digits[..dot], digits.get(dot + 1..).unwrap_or(&[]));
+    let n = int.len() + frac.len();
     if n == 0 {
         return None;
     }
-    if n > 19 || m >= 1 << 53 || frac_digits > 22 {
+    if n > 19 {
+        return if int.iter().chain(frac).all(u8::is_ascii_digit) { s.parse().ok() } else { None };
+    }
+    let mut m: u64 = 0;
+    for part in [int, frac] {
+        for &c in part {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                return None;
+            }
+            m = m * 10 + u64::from(d);
+        }
+    }
+    if m >= 1 << 53 {
         return s.parse().ok();
     }
-    let v = m as f64 / POW10[frac_digits];
+    let v = m as f64 / POW10[frac.len()];
     Some(if neg { -v } else { v })
 }
 
@@ -414,12 +413,13 @@ fn opt_angle(value: &str, hemi: &str, pos: char, neg: char, max_deg: f64) -> R<O
         return Ok(None);
     }
     // At least one degree digit and two minute digits before the point.
-    let dot = value.find('.').unwrap_or(value.len());
+    let dot = memchr::memchr(b'.', value.as_bytes()).unwrap_or(value.len());
     if dot < 3 || !value[..dot].bytes().all(|b| b.is_ascii_digit()) || !value[dot..].bytes().skip(1).all(|b| b.is_ascii_digit()) {
         return Err(Reason::Malformed);
     }
     let (deg_s, min_s) = value.split_at(dot - 2);
-    let deg = parse_decimal(deg_s).ok_or(Reason::Malformed)?;
+    // Whole degrees, digits checked above: exact as an integer (parse_decimal gives the same).
+    let deg = deg_s.bytes().fold(0.0, |v, b| v * 10.0 + f64::from(b - b'0'));
     let min = parse_decimal(min_s).ok_or(Reason::Malformed)?;
     if min >= 60.0 {
         return Err(Reason::Malformed);
@@ -475,15 +475,16 @@ fn opt_uint(s: &str) -> R<Option<u32>> {
     opt_digits(s, 1, 9)
 }
 
-/// An unsigned integer of `min..=max` digits.
+/// An unsigned integer of `min..=max` digits (`max` at most 9: it fits a u32).
 fn opt_digits(s: &str, min: usize, max: usize) -> R<Option<u32>> {
+    debug_assert!(max <= 9);
     if s.is_empty() {
         return Ok(None);
     }
     if s.len() < min || s.len() > max || !s.bytes().all(|b| b.is_ascii_digit()) {
         return Err(Reason::Malformed);
     }
-    s.parse().map(Some).map_err(|_| Reason::Malformed)
+    Ok(Some(s.bytes().fold(0, |v, b| v * 10 + u32::from(b - b'0'))))
 }
 
 /// Parses the fields after the address of a used sentence.

@@ -171,11 +171,22 @@ fn epochs_js(t: &crate::export::EpochTable) -> Object {
     for (k, c) in &t.columns {
         let v: JsValue = match c {
             crate::export::Column::Number(v) => Float64Array::from(v.as_slice()).into(),
-            crate::export::Column::Text(v) => v.iter().map(|s| JsValue::from_str(s)).collect::<js_sys::Array>().into(),
+            crate::export::Column::Text(v) => text_column(v).into(),
         };
         set(&o, k, &v);
     }
     o
+}
+
+/// A column of text as a JS array of strings. It crosses into JS as one string split there: a
+/// `JsValue` per row cost a call across the boundary each (72 000 rows of `utc` and
+/// `height_kind` were a third of `LogReader.finish` on the reading benchmark's log).
+fn text_column(v: &[String]) -> js_sys::Array {
+    if v.is_empty() {
+        return js_sys::Array::new();
+    }
+    debug_assert!(v.iter().all(|s| !s.contains('\n')), "a text cell with a line break");
+    js_sys::JsString::from(v.join("\n")).split("\n")
 }
 
 /// A log read in chunks (for progress on large files): `feed` any number of times, then
