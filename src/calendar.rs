@@ -85,15 +85,22 @@ fn digits(out: &mut String, v: u32, width: u32) {
 /// 24, minutes under 60, 0 ≤ seconds < 60: no leap second, nothing rolls over into the next day);
 /// the error says what is wanted.
 pub fn parse_utc(v: &str) -> Result<(i32, f64), &'static str> {
-    const FORM: &str = "YYYY-MM-DDTHH:MM:SS";
     let s = v.trim_end_matches('Z');
     let (date, time) = s.split_once('T').unwrap_or((s, "00:00:00"));
-    let d: Vec<u16> = date.split('-').map(|x| x.parse().map_err(|_| FORM)).collect::<Result<_, _>>()?;
-    let t: Vec<&str> = time.split(':').collect();
-    let ([y, mo, day], [h, mi, sec]) = (&d[..], &t[..]) else { return Err(FORM) };
+    civil_seconds(date.split('-'), time)
+}
+
+/// The date's fields (year, month, day) and the time `HH:MM:SS` to (year, seconds since 1970),
+/// checked as [`parse_utc`] says; without allocating (an RTKLIB `.pos` truth has a time per line).
+pub fn civil_seconds<'a>(mut date: impl Iterator<Item = &'a str>, time: &str) -> Result<(i32, f64), &'static str> {
+    const FORM: &str = "YYYY-MM-DDTHH:MM:SS";
+    let mut t = time.split(':');
+    let (Some(y), Some(mo), Some(day), None) = (date.next(), date.next(), date.next(), date.next()) else { return Err(FORM) };
+    let (Some(h), Some(mi), Some(sec), None) = (t.next(), t.next(), t.next(), t.next()) else { return Err(FORM) };
+    let [y, mo, day] = [y, mo, day].map(|x| x.parse::<u16>().map_err(|_| FORM));
+    let (y, mo, day) = (i32::from(y?), u32::from(mo?), u32::from(day?));
     let (h, mi): (u32, u32) = (h.parse().map_err(|_| FORM)?, mi.parse().map_err(|_| FORM)?);
     let sec: f64 = sec.parse().map_err(|_| FORM)?;
-    let (y, mo, day) = (i32::from(*y), u32::from(*mo), u32::from(*day));
     if !days_in_month(y, mo).is_some_and(|n| (1..=n).contains(&day)) {
         return Err("a date that exists (month 1–12, day within the month)");
     }

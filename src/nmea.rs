@@ -332,7 +332,7 @@ const POW10: [f64; 20] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10
 /// Clinger's fast path: when the digits (at most 19, so at most 19 decimals) fit in 2^53,
 /// mantissa / 10^k is one correctly rounded IEEE division of two exact values, hence equal to
 /// `str::parse`; otherwise `str::parse`.
-fn parse_decimal(s: &str) -> Option<f64> {
+pub(crate) fn parse_decimal(s: &str) -> Option<f64> {
     let b = s.as_bytes();
     let (neg, digits) = match b.first() {
         Some(b'-') => (true, &b[1..]),

@@ -233,7 +233,10 @@ impl TextReader {
 type Parsed = Result<(i64, Geodetic, Option<[f64; 3]>, Option<FixKind>, bool), Reason>;
 
 fn number(s: &str) -> Option<f64> {
-    s.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+    // The log reader's exact decimal path first (equal to `str::parse`, which was per line the
+    // slowest step of reading a `.pos`), `str::parse` for the rest (exponents).
+    let s = s.trim();
+    crate::nmea::parse_decimal(s).or_else(|| s.parse::<f64>().ok()).filter(|v| v.is_finite())
 }
 
 fn geodetic(lat_deg: f64, lon_deg: f64, height_m: f64) -> Result<Geodetic, Reason> {
@@ -247,8 +250,7 @@ fn geodetic(lat_deg: f64, lon_deg: f64, height_m: f64) -> Result<Geodetic, Reaso
 /// `YYYY/MM/DD HH:MM:SS.SSS` or `WEEK TOW` to milliseconds since 1970.
 fn pos_time(a: &str, b: &str) -> Option<i64> {
     if a.contains('/') {
-        let iso = format!("{}T{b}", a.replace('/', "-"));
-        let (_, s) = calendar::parse_utc(&iso).ok()?;
+        let (_, s) = calendar::civil_seconds(a.split(['/', '-']), b.trim_end_matches('Z')).ok()?;
         return Some((s * 1000.0).round() as i64);
     }
     let week: i64 = a.parse().ok()?;
