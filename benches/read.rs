@@ -1,6 +1,7 @@
 //! Native side of the reading benchmark (benches/read.py drives it):
 //! `cargo bench --bench read -- FILE [REPEATS]` prints one JSON line with the median time of
-//! reading, epoch assembly, NEU conversion and statistics of FILE held in memory.
+//! reading, epoch assembly, NEU conversion, statistics and the per-epoch columns
+//! (`export::epoch_table`) of FILE held in memory: the work of wasm's `LogReader`.
 
 use std::time::Instant;
 
@@ -19,9 +20,11 @@ fn main() {
         }
         let log = r.finish();
         let (s, series) = gpsnoise::series::summarize(&log, None);
+        // The per-epoch columns too, as wasm's LogReader.finish returns them.
+        let table = gpsnoise::export::epoch_table(&log, &series);
         times.push(t.elapsed().as_secs_f64());
         fixed = s.fixed_epochs;
-        std::hint::black_box(series);
+        std::hint::black_box((series, table));
     }
     times.sort_by(f64::total_cmp);
     println!(

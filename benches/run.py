@@ -5,10 +5,10 @@
 
 Builds what the benchmarks use (scripts/build.sh: the CLI, pkg/ and site/, unless --no-build;
 the cargo benches of benches/*.rs), then runs N rounds (default 3). Each round runs every
-benchmark once, in the order read, psd, analyze, kalman, batch, ml, page, so that a slow spell of the shared
+benchmark once, in the order read, psd, analyze, kalman, batch, truth, ml, page, so that a slow spell of the shared
 machine falls on all of them alike. A driver (benches/<name>.py --json) times its peer, the wasm
 side and the native side on the same data (seeded, so the same in every round) and prints one
-JSON line; the page benchmark (benches/page.mjs, no peer) times the page in Chromium on the
+JSON line (truth has no peer: its goals are absolute); the page benchmark (benches/page.mjs, no peer) times the page in Chromium on the
 reading benchmark's log. The table gives, per benchmark, the peer's, the wasm and the native
 time (each the median of the driver's runs within a round) as the median over the rounds with
 the spread (min-max), and the speed-ups wasm vs peer and native vs peer (peer time / our time
@@ -28,9 +28,9 @@ import time
 
 import common
 
-DRIVERS = ["read", "psd", "analyze", "kalman", "batch"]
+DRIVERS = ["read", "psd", "analyze", "kalman", "batch", "truth"]
 ALL = DRIVERS + ["ml", "page"]
-CARGO_BENCHES = ["read", "psd", "kalman", "ml"]  # benches/*.rs, the native sides
+CARGO_BENCHES = ["read", "psd", "kalman", "ml", "truth"]  # benches/*.rs, the native sides
 ML_HOURS = {False: (24, 3), True: (1, 1)}      # --quick: (hours of the ML records, repeats)
 PAGE_LOG = {False: (1, 5), True: (0.1, 1)}     # --quick: (hours of the 20 Hz log, runs)
 
