@@ -16,12 +16,14 @@
 
 mod align;
 mod text;
+mod track;
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
 pub use align::{align, Aligned, BoundStats, Interpolation, KindErrors, Offsets, TruthSummary, TruthVelocity};
+pub use track::{track, Track};
 
 use crate::codes::{FixKind, Note, Reason, WarningCode};
 use crate::epochs::{self, HeightKind, Log, Tally};

@@ -209,7 +209,7 @@ impl LogReader {
         Ok(())
     }
 
-    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series; epochs: EpochColumns }")]
+    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series; epochs: EpochColumns; track?: TruthTrack }")]
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let log = reader.finish();
@@ -222,6 +222,9 @@ impl LogReader {
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());
         set(&o, "epochs", &epochs_js(&table).into());
+        if let (Some(a), Some(t), Some(r)) = (&aligned, &self.truth, &summary.reference) {
+            set(&o, "track", &truth::track_js(a, &t.truth, r).into());
+        }
         Ok(o.into())
     }
 }

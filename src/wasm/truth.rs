@@ -6,7 +6,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{options, to_js};
+use js_sys::{Float64Array, Object};
+
+use super::{options, set, to_js};
 use crate::kalman::log::FilterLogOptions;
 use crate::series::{Series, Summary};
 use crate::truth::{self, TruthInput, TruthOptions};
@@ -37,6 +39,12 @@ export interface TruthSummary {
   fix_kinds: Record<string, { n: number; cep50_m: number; cep95_m: number; rms_north_m: number; rms_east_m: number; rms_up_m: number | null }>;
   truth_fix_kinds: Record<string, number>;
   diagnostics: Diagnostic[];
+}
+/** `LogReader.finish().track` against a truth: North/East metres from `summary.reference`; rows
+ * of `north_m`, `east_m`, `horizontal_error_m` are those of `epochs`, rows of `truth_*` the truth's epochs. */
+export interface TruthTrack {
+  north_m: Float64Array; east_m: Float64Array; horizontal_error_m: Float64Array;
+  truth_north_m: Float64Array; truth_east_m: Float64Array;
 }
 "#;
 
@@ -127,4 +135,14 @@ impl Truth {
         let (s, ser) = self.against(bytes, &o.log_options())?;
         super::kalman::filter_csv(&crate::kalman::log::filter_series(s, &ser, &o))
     }
+}
+
+/// The `track` of `LogReader.finish()` against a truth (`truth::track` at the summary's reference).
+pub(crate) fn track_js(a: &truth::Aligned, t: &truth::Truth, r: &crate::series::Reference) -> Object {
+    let tr = truth::track(a, t, crate::geodesy::Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
+    let o = Object::new();
+    for (k, v) in [("north_m", &tr.north_m), ("east_m", &tr.east_m), ("horizontal_error_m", &tr.horizontal_error_m), ("truth_north_m", &tr.truth_north_m), ("truth_east_m", &tr.truth_east_m)] {
+        set(&o, k, &Float64Array::from(v.as_slice()).into());
+    }
+    o
 }
