@@ -8,6 +8,7 @@ import { onThemeChange } from './ui/theme.js';
 import { $ } from './ui/dom.js';
 import { formatBytes, formatInt } from './ui/format.js';
 import { lineBreakdown } from './views/log/health.js';
+import { createTruthInput } from './truth-input.js';
 
 const SAMPLE_PARAMS = { hours: 24, rate_hz: 1, seed: 1 };
 
@@ -18,6 +19,7 @@ const els = {
   lat: $('#ref-lat'), lon: $('#ref-lon'), height: $('#ref-height'),
   refError: $('#ref-error'),
   refClear: $('#ref-clear'),
+  refFieldset: $('#ref-fieldset'),
   ignore: $('#ignore-checksums'),
   estimated: $('#include-estimated'),
   winFrom: $('#win-from'),
@@ -68,7 +70,16 @@ if ('serviceWorker' in navigator) {
 }
 
 // Views that compute (Spectra, Planner) ask the engine themselves.
-const views = mountViews(els.tabs, els.views, { engine, alerts, loadSample: () => els.sampleBtn.click() });
+// The ground truth (issue 12): its input, chip and options, and which chosen file is the truth.
+const truth = createTruthInput({
+  engine,
+  onChange: ({ logs }) => {
+    if (logs) selectLogs(logs);
+    else if (source?.kind === 'file') analyse(source);
+    else truthWaiting();
+  },
+});
+const views = mountViews(els.tabs, els.views, { engine, alerts, loadSample: () => els.sampleBtn.click(), addTruth: () => truth.open() });
 onThemeChange(() => views.refresh());
 
 // ---------------------------------------------------------------- options
@@ -113,7 +124,10 @@ function onOptionsChange() {
   if (source && runKey(source, r.options) !== lastRunKey) analyse(source);
 }
 
-const runKey = (src, options) => `${src.id}|${JSON.stringify(options)}`;
+const runKey = (src, options) => `${src.id}|${JSON.stringify(options)}|${truthKey(src)}`;
+/** The truth a run of `src` goes with (a log file only), and what identifies it in runKey. */
+const runTruth = (src) => (src.kind === 'file' ? truth.current() : null);
+const truthKey = (src) => { const t = runTruth(src); return t ? `${t.file.name}|${t.file.size}|${t.file.lastModified}|${JSON.stringify(t.options)}` : ''; };
 
 els.form.addEventListener('submit', (e) => { e.preventDefault(); onOptionsChange(); });
 els.form.addEventListener('change', onOptionsChange);
@@ -160,6 +174,7 @@ function hideProgress() {
 }
 
 function progressText(name, p) {
+  if (p.phase === 'truth') return `Reading the ground truth: ${formatBytes(p.loaded)} of ${formatBytes(p.total)}`;
   if (p.phase === 'generating') return 'Generating the synthetic 24-hour log in this browser\u2026';
   if (p.phase === 'finishing') return 'Computing errors and statistics\u2026';
   const pct = p.total > 0 ? ` (${Math.floor((100 * p.loaded) / p.total)} %)` : '';
@@ -182,6 +197,10 @@ async function analyse(src) {
     return;
   }
   source = src;
+  const truthRun = runTruth(src);
+  // Against a truth the errors are about it: no reference position.
+  els.refFieldset.disabled = Boolean(truthRun);
+  if (truthRun) delete opts.options.reference;
   lastRunKey = runKey(src, opts.options);
   const seq = ++runSeq;
   alerts.clear('error'); alerts.clear('warning'); alerts.clear('info');
@@ -195,7 +214,7 @@ async function analyse(src) {
   showProgress(src.kind === 'sample' ? progressText(name, { phase: 'generating' }) : `Reading ${name}\u2026`, 0, src.kind === 'file' ? src.file.size : 0);
   try {
     const res = await engine.run(
-      src.kind === 'file' ? { kind: 'file', file: src.file } : { kind: 'sample', params: SAMPLE_PARAMS },
+      src.kind === 'file' ? { kind: 'file', file: src.file, truth: truthRun } : { kind: 'sample', params: SAMPLE_PARAMS },
       opts.options,
       (p) => { if (seq === runSeq) showProgress(progressText(name, p), p.loaded, p.total); },
     );
@@ -250,6 +269,12 @@ function reportProblems({ summary }, name) {
     alerts.show({ kind: 'error', title: `No usable positions in ${name}`, message, details: 'The log health below shows what was read and why lines were dropped.' });
     return;
   }
+  // The truth's velocity (issue 12): without its own, the page names the option that may give it.
+  const noVelocity = summary.warnings?.find((w) => w.code === 'truth_velocity_from_differences');
+  const truthBad = summary.truth?.diagnostics?.some((d) => d.reason === 'bad_checksum');
+  if (noVelocity && truthBad && !truth.ignoreChecksums) {
+    alerts.show({ kind: 'warning', id: 'truth-velocity', title: 'The ground truth has no velocity of its own', message: noVelocity.message, details: 'Tick \u201cIgnore the truth\u2019s checksums\u201d (under the ground truth above) to use its lines that failed their checksums.' });
+  }
   const bad = summary.rejected?.bad_checksum || 0;
   if (!els.ignore.checked && bad > 0 && bad >= 0.2 * summary.lines) {
     alerts.show({ kind: 'warning', title: `${formatInt(bad)} lines failed the checksum`, message: 'If the logger altered the lines but the data are good, tick \u201cIgnore checksums\u201d to use them.' });
@@ -258,10 +283,22 @@ function reportProblems({ summary }, name) {
 
 // ---------------------------------------------------------------- input
 
-/** One log, or several (the first in every view, all of them in the Compare view). */
-function selectFiles(files) {
+/** Files chosen or dropped: the truth among them (truth-input.js), then the logs. */
+async function selectFiles(files) {
   if (!files.length) return;
+  selectLogs(await truth.route(files));
+}
+
+/** One log, or several (the first in every view, all of them in the Compare view). */
+function selectLogs(files) {
+  if (!files.length) { truthWaiting(); return; }
   analyse({ kind: 'file', file: files[0], files, id: ++sourceSeq });
+}
+
+/** A truth with no log file to go with yet. */
+function truthWaiting() {
+  const t = truth.current();
+  if (t) alerts.show({ kind: 'info', id: 'truth', title: `Ground truth ${t.file.name} added`, message: 'Now choose or drop the log of the receiver it is the truth of: its errors are then against this truth.' });
 }
 
 els.fileInput.addEventListener('change', () => {

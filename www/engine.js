@@ -70,7 +70,7 @@ export class Engine {
       job.onProgress?.(msg);
     } else if (msg.type === 'result') {
       this.jobs.delete(msg.id);
-      job.resolve(job.channel === 'run' ? { summary: msg.summary, series: msg.series, epochs: msg.epochs, meta: msg.meta } : msg.value);
+      job.resolve(job.channel === 'run' ? { summary: msg.summary, series: msg.series, epochs: msg.epochs, track: msg.track, meta: msg.meta } : msg.value);
     } else if (msg.type === 'error') {
       this.jobs.delete(msg.id);
       const err = new EngineError(msg.message);
@@ -80,7 +80,7 @@ export class Engine {
   }
 
   /**
-   * source: { kind: 'file', file: File } | { kind: 'sample', params }
+   * source: { kind: 'file', file: File, truth?: { file: File, options } } | { kind: 'sample', params }
    * options: { reference?: { lat_deg, lon_deg, height_m }, ignore_checksums?: boolean }
    */
   run(source, options, onProgress) {

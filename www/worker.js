@@ -5,7 +5,9 @@
 // its bytes come from) so that the views' computations on it run here without the page sending it
 // back. The jobs of the views are in work/ (identify.js, kalman.js).
 //
-// Messages in:  { type: 'run', id, source: { kind: 'file', file } | { kind: 'sample', params }, options }
+// Messages in:  { type: 'run', id, source: { kind: 'file', file, truth?: { file, options } } | { kind: 'sample', params }, options }
+//                 (truth: a ground truth the errors are against, read once by work/truth.js)
+//               { type: 'truthFormats', id, channel, files: [File, …] } (the core's format of each: 'nmea' | 'rtklib_pos' | 'csv')
 //               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
@@ -17,8 +19,9 @@
 //               { type: 'compare', id, channel, files: [File, …], options } (Compare view: the core's compare()
 //                 of several logs, with each log's PSD and Allan deviation per position axis; work/compare.js)
 // Messages out: { type: 'ready', version, table2 } (table2: the core's table2()) | { type: 'fatal', message }
-//               { type: 'progress', id, phase: 'generating'|'reading'|'finishing', loaded, total }
-//               { type: 'result', id, summary, series, meta } (run; meta.log_id = the run's id)
+//               { type: 'progress', id, phase: 'generating'|'truth'|'reading'|'finishing', loaded, total }
+//               { type: 'result', id, summary, series, epochs, track?, meta } (run; meta.log_id = the run's id;
+//                 against a truth, track: the core's TruthTrack and meta.truth its describe())
 //               { type: 'result', id, value } (the others; big arrays as transferred Float64Arrays)
 //               { type: 'error', id, message, stale? } (stale: the log it was about is no longer the last)
 // A job superseded by a newer one of its channel before it starts is dropped without a reply (the
@@ -29,6 +32,7 @@ import { identifyDisplay } from './work/identify.js';
 import { compareDisplay } from './work/compare.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
+import { TruthCache, againstTruth, formats } from './work/truth.js';
 
 const CHUNK = 1 << 20; // 1 MiB
 const PROGRESS_EVERY_MS = 50;
@@ -38,6 +42,7 @@ let wasm = null;
 let latestJob = 0;
 let sampleCache = null; // { key, bytes }
 let last = null; // the last log (LastLog), null while one is being read
+const truths = new TruthCache(); // the last ground truth read
 const latestByChannel = new Map();
 
 class Cancelled extends Error {}
@@ -86,13 +91,14 @@ const HANDLERS = {
   paperSim: (msg) => reply(msg, teachingSim(callCore, clean(msg.options))),
   paperSimCsv: (msg) => reply(msg, teachingCsv(callCore, clean(msg.options))),
   // Jobs on the last log's bytes (Filter, Identification).
-  filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options) => filterLogDisplay(callCore, bytes, options)),
-  filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options) => callCore('filterLogCsv', bytes, options)),
+  filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => filterLogDisplay(core, bytes, options)),
+  filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => core('filterLogCsv', bytes, options)),
   compare: async (msg) => {
     const value = await compareDisplay(callCore, readLog, msg.files || [], clean(msg.options), () => newest(msg));
     if (value && newest(msg)) reply(msg, value);
   },
-  identify: (msg) => onLogBytes(msg, 'identification', (bytes, options) => identifyDisplay(callCore, bytes, options, (axis) => last.grid(`${axis}_m`))),
+  identify: (msg) => onLogBytes(msg, 'identification', (bytes, options, core) => identifyDisplay(core, bytes, options, (axis) => last.grid(`${axis}_m`))),
+  truthFormats: async (msg) => reply(msg, await formats(wasm, msg.files || [])),
 };
 
 self.addEventListener('message', async (ev) => {
@@ -167,8 +173,17 @@ async function run({ id, source, options }) {
   }
 
   last = null; // the series are about to change
+  let truth = null;
+  if (source.truth) {
+    const t = source.truth;
+    post({ type: 'progress', id, phase: 'truth', loaded: 0, total: t.file.size });
+    truth = await truths.get(wasm, t.file, clean(t.options), (loaded) => post({ type: 'progress', id, phase: 'truth', loaded, total: t.file.size }), () => checkCurrent(id));
+  } else {
+    truths.drop();
+  }
   const reader = new wasm.LogReader(options || undefined);
   try {
+    if (truth) reader.setTruth(truth);
     let offset = 0;
     let lastPost = 0;
     post({ type: 'progress', id, phase: 'reading', loaded: 0, total });
@@ -187,12 +202,16 @@ async function run({ id, source, options }) {
     post({ type: 'progress', id, phase: 'finishing', loaded: total, total });
     const out = reader.finish();
     const summary = plain(out.summary);
-    last = new LastLog(callCore, id, summary, out.series, { kind: source.kind, file: source.file, params: source.params, options });
+    last = new LastLog(callCore, id, summary, out.series, { kind: source.kind, file: source.file, params: source.params, options, truth });
     const { series, transfer } = packSeries(out.series, SERIES_KEYS);
     const epochs = pack(out.epochs, transfer);
+    const track = out.track ? pack(out.track, transfer) : null;
     post({
-      type: 'result', id, summary, series, epochs,
-      meta: { name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids: last.gridFacts() },
+      type: 'result', id, summary, series, epochs, track,
+      meta: {
+        name, bytes: total, kind: source.kind, ms: performance.now() - started, version: safeVersion(wasm), log_id: id, grids: last.gridFacts(),
+        truth: truth ? { name: source.truth.file.name, bytes: source.truth.file.size, ...plain(truth.describe()) } : null,
+      },
     }, transfer);
   } finally {
     // finish() leaves the reader alive (it takes &mut self): always release its wasm memory.
@@ -235,8 +254,9 @@ async function perAxis(msg, fn) {
 
 /**
  * A job on the bytes of the last log (its File read again, or the cached sample): the reply is
- * `display(bytes, options)`, options being the run's reading options (reference, checksums) and
- * then the view's. `what` names the result in the stale message.
+ * `display(bytes, options, core)`, options being the run's reading options (reference, checksums) and
+ * then the view's, `core` the core's functions (against the log's truth when it has one). `what`
+ * names the result in the stale message.
  */
 async function onLogBytes(msg, what, display) {
   const logId = msg.log_id;
@@ -245,7 +265,7 @@ async function onLogBytes(msg, what, display) {
   const bytes = src.kind === 'file' ? new Uint8Array(await src.file.arrayBuffer()) : sampleBytes(msg.id, src.params);
   if (last?.logId !== logId) { stale(msg, what); return; }
   if (!newest(msg)) return;
-  reply(msg, display(bytes, { ...clean(src.options), ...clean(msg.options) }));
+  reply(msg, display(bytes, { ...clean(src.options), ...clean(msg.options) }, againstTruth(callCore, src.truth)));
 }
 
 function reply(msg, value) {

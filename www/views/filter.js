@@ -16,6 +16,7 @@
 // (work/kalman.js) decimates the per-epoch columns for the charts and leaves the rest as it is.
 
 import { h, clear } from '../ui/dom.js';
+import { aboutWhat, againstTruth } from '../ui/truth.js';
 import { formatSci, formatInt, formatLength, outCell, DASH } from '../ui/format.js';
 import { card, emptyState, numberField, warningItem, scroller } from '../ui/widgets.js';
 import { math } from '../ui/math.js';
@@ -136,7 +137,7 @@ export function createFilterView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         els.exports,
-        h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
+        h('h2', { class: 'result-title', text: `Kalman filter of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${againstTruth(result.summary)}` }),
         h('p', { class: 'result-meta', text: 'Per axis: the position error is the identified Gauss\u2013Markov process (first or second order, with its white-noise floor), the velocity error white; the exact augmented filter (for a first order without a white floor the hybrid, augmentation plus differencing, the paper\u2019s method derived right) and the RTS smoother over the whole log, with the naive filter beside them. Computed by the gpsnoise core\u2019s filterLog() in the background worker.' })),
       els.verdict,
       card('The model', 'What each axis is filtered with. Leave a field empty to keep the identified (or default) value; fill it to override.', els.model, els.form, els.warnings),
@@ -335,7 +336,7 @@ export function createFilterView(panel, ctx) {
         ax.restarts != null ? `${formatInt(ax.restarts)} restart${ax.restarts === 1 ? '' : 's'} after gaps` : null,
       ].filter(Boolean).join(', ');
       const rms = ax.rms && typeof ax.rms === 'object' ? Object.entries(ax.rms) : [];
-      els.axes.append(card(`${label} position`, `${formatInt(ax.epochs ?? ax.n)} grid epochs${counts ? ` (${counts})` : ''}. Raw error about the reference, the filtered and smoothed estimates with \u00b1\u03c3 bands, and the naive filter (error treated as white).`,
+      els.axes.append(card(`${label} position${againstTruth(result.summary)}`, `${formatInt(ax.epochs ?? ax.n)} grid epochs${counts ? ` (${counts})` : ''}. Raw error ${aboutWhat(result.summary, 'about the reference')}, the filtered and smoothed estimates with \u00b1\u03c3 bands, and the naive filter (error treated as white).`,
         host,
         h('div', { dataset: { out: `filter.${a}.epochs`, value: String(ax.epochs ?? ax.n) }, hidden: true }),
         noVelocity(ax) ? h('p', { class: 'fv-explain', dataset: { out: `filter.${a}.no_velocity`, code: 'no_velocity' }, text: `No ${a === 'up' ? 'vertical' : 'horizontal'} velocity in this log: ${label.toLowerCase()} is filtered from its positions alone. Only q (how little the receiver may accelerate) then tells its motion from a slowly varying error, so unless q is small the filtered positions follow the raw ones.` }) : null,

@@ -11,6 +11,7 @@
 // each axis' card), identify/charts.js (PSD and fits, simulation, Bode), identify/export.js.
 
 import { h, clear } from '../ui/dom.js';
+import { againstTruth } from '../ui/truth.js';
 import { card, emptyState, selectField, numberField, warningItem } from '../ui/widgets.js';
 import { formatInt, formatSci } from '../ui/format.js';
 import { countFinite } from '../charts/series.js';
@@ -96,7 +97,7 @@ export function createIdentifyView(panel, ctx) {
 
     panel.append(
       h('div', { class: 'result-head' },
-        h('h2', { class: 'result-title', text: `Error models of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
+        h('h2', { class: 'result-title', text: `Error models of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${againstTruth(result.summary)}` }),
         h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, keyed.map(([k, l]) => [k, `${l.toLowerCase()} position`]))} \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
       card('Fit options', 'The spectrum is Welch\u2019s (Hann, 50 % overlap, mean removed per segment); longer segments resolve lower frequencies, which a small \u03b2 needs, at the cost of fewer segments to average.',
         els.form, els.formError, els.status),

@@ -6,6 +6,9 @@ import { formatInt, formatBytes, formatDuration, formatFixed } from '../ui/forma
 import { renderHealth } from './log/health.js';
 import { renderStats } from './log/stats.js';
 import { renderReceiver, renderQualityTable, renderCalibration, renderExport } from './log/quality.js';
+import { renderTruth } from './log/truth.js';
+import { trackChart } from './log/track.js';
+import { aboutWhat, againstTruth } from '../ui/truth.js';
 import { TimeChart, ZoomGroup, timeOfDay } from '../charts/time-chart.js';
 import { ScatterChart } from '../charts/scatter-chart.js';
 import { CdfChart } from '../charts/distribution-chart.js';
@@ -17,10 +20,11 @@ function describeSource(meta, summary) {
   if (meta.kind === 'sample') {
     return `Synthetic sample log \u00b7 ${formatBytes(meta.bytes)} generated in this browser`;
   }
-  return `${meta.name} \u00b7 ${formatBytes(meta.bytes)}`;
+  const truth = meta.truth ? ` against truth ${meta.truth.name}` : '';
+  return `${meta.name} \u00b7 ${formatBytes(meta.bytes)}${truth}`;
 }
 
-export function createLogView(panel) {
+export function createLogView(panel, ctx = {}) {
   let result = null;
   let charts = [];
   let chartHosts = null;
@@ -45,9 +49,13 @@ export function createLogView(panel) {
         `${formatInt(summary.fixed_epochs)} fixed of ${formatInt(summary.epochs)} epochs`,
         summary.duration_s != null ? ` over ${formatDuration(summary.duration_s)}` : '',
         ` \u00b7 analysed in ${formatFixed(meta.ms / 1000, 2)} s by the gpsnoise core ${meta.version}, in this browser`)));
-    const receiver = renderReceiver(summary);
+    const receiver = renderReceiver(summary, { addTruth: ctx.addTruth });
     if (receiver) panel.append(receiver);
 
+    const vs = againstTruth(summary);
+    if (summary.truth) {
+      panel.append(card('Ground truth', 'What the errors are against: the truth, how the log\u2019s fixes were matched to it, and what was taken out before anything else.', renderTruth(summary)));
+    }
     panel.append(h('div', { class: 'cards-2' },
       card('Log health', 'Every line is accounted for: used, valid but not used, or rejected (with the reason).', renderHealth(summary)),
       card('Statistics', 'Errors are North/East/Up metres about the reference; velocities in metres per second.', renderStats(summary))));
@@ -58,15 +66,17 @@ export function createLogView(panel) {
       cdf: h('div', { class: 'chart-host' }),
       velocity: h('div', { class: 'chart-host' }),
       quality: h('div', { class: 'chart-host' }),
+      track: h('div', { class: 'chart-host track-host' }),
     };
     for (const [key, el] of Object.entries(chartHosts)) el.dataset.chart = key; // names the PNG exports
     const hasFix = summary.fixed_epochs > 0;
     if (hasFix) {
-      panel.append(card('Position error against time', 'North, east and up errors about the reference, in metres.', chartHosts.position));
+      if (result.track) panel.append(card('Track against truth', 'The log\u2019s matched fixes in local East/North metres, coloured by their horizontal error against the truth, over the truth\u2019s path.', chartHosts.track));
+      panel.append(card(`Position error${vs || ' against time'}`, `North, east and up errors ${aboutWhat(summary, 'about the reference')} against time, in metres.`, chartHosts.position));
       panel.append(h('div', { class: 'cards-2 even' },
-        card('Horizontal scatter', 'North against east error, with the CEP50 and CEP95 circles about the reference (+).', chartHosts.scatter),
+        card(`Horizontal scatter${vs}`, `North against east error, with the CEP50 and CEP95 circles about the ${summary.truth ? 'truth' : 'reference'} (+).`, chartHosts.scatter),
         card('Horizontal error distribution', 'Share of fixed epochs whose horizontal error is within a distance: it crosses 50 % at CEP50 and 95 % at CEP95.', chartHosts.cdf)));
-      panel.append(card('Velocity against time', 'North, east and up velocity, in metres per second.', chartHosts.velocity));
+      panel.append(card(summary.truth ? 'Velocity error against truth' : 'Velocity against time', `North, east and up velocity${summary.truth ? ' errors against the truth\u2019s velocity' : ''}, in metres per second.`, chartHosts.velocity));
       panel.append(card('What the log says about its quality', 'As the receiver reported it: satellites used, dilution of precision, signal strength.', renderQualityTable(summary)));
       panel.append(card('Is the receiver\u2019s own \u03c3 honest?', 'GST: the receiver\u2019s standard deviation of its errors, held against the errors observed.', renderCalibration(summary)));
       panel.append(card('Quality against time', 'Satellites used, HDOP/VDOP/PDOP and the mean C/N0 of the satellites used, per fixed epoch.', chartHosts.quality));
@@ -82,6 +92,7 @@ export function createLogView(panel) {
     if (!result || !chartHosts || !(result.summary.fixed_epochs > 0)) return;
     for (const host of Object.values(chartHosts)) clear(host);
     const { summary, series } = result;
+    const vs = againstTruth(summary);
     const theme = chartTheme();
     const interval = summary.rate_hz > 0 ? 1 / summary.rate_hz : NaN;
     const startTod = timeOfDay(summary.start_utc);
@@ -106,7 +117,7 @@ export function createLogView(panel) {
       }));
     };
 
-    timeChart(chartHosts.position, [series.north_m, series.east_m, series.up_m], 'Position error', 'Error', 'm', 3, 'position errors');
+    timeChart(chartHosts.position, [series.north_m, series.east_m, series.up_m], `Position error${vs}`, 'Error', 'm', 3, `position errors${vs}`);
     const sc = prepareScatter(series.east_m, series.north_m);
     if (sc.count) {
       const pos = summary.position || {};
@@ -123,7 +134,14 @@ export function createLogView(panel) {
       chartHosts.scatter.append(h('p', { class: 'missing', text: 'No horizontal positions to plot.' }));
       chartHosts.cdf.append(h('p', { class: 'missing', text: 'No horizontal positions.' }));
     }
-    timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], 'Velocity', 'Velocity', 'm/s', 3, 'velocity');
+    timeChart(chartHosts.velocity, [series.vel_north_mps, series.vel_east_mps, series.vel_up_mps], summary.truth ? 'Velocity error against truth' : 'Velocity', 'Velocity', 'm/s', 3, summary.truth ? 'velocity errors against truth' : 'velocity');
+    if (result.track && result.track.north_m?.length) {
+      const pos = summary.position || {};
+      charts.push(trackChart(chartHosts.track, {
+        track: result.track, scaleMax_m: pos.cep95_m > 0 ? pos.cep95_m : 1, theme,
+        describe: `Map of ${formatInt(result.track.north_m.length)} matched fixes in local East/North metres over the truth\u2019s path, coloured by horizontal error against truth from 0 to ${formatFixed(pos.cep95_m, 2)} m (CEP95). The numbers are in the statistics table.`,
+      }));
+    }
     qualityCharts(result.epochs, theme, group, startTod, interval, span);
   }
 

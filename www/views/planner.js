@@ -7,6 +7,7 @@
 // (the core's planLog on each axis' grid).
 
 import { h, clear } from '../ui/dom.js';
+import { againstTruth } from '../ui/truth.js';
 import { card, selectField, numberField, kv, kvTable, scroller } from '../ui/widgets.js';
 import { formatInt, formatSci, formatSpan, outCell } from '../ui/format.js';
 import { XYChart } from '../charts/xy-chart.js';
@@ -470,7 +471,7 @@ export function createPlannerView(panel, ctx) {
   }
 
   return {
-    update(r) { result = r; logCard.hidden = false; job.changed('plans'); },
+    update(r) { result = r; logCard.hidden = false; logCard.querySelector('h2').textContent = `This log${againstTruth(r.summary) ? ': its errors against truth' : ''}`; job.changed('plans'); },
     clear() { result = null; logCard.hidden = true; clear(logOut); },
     refresh() { if (job.shown && figure) drawFigure(); },
     visible: (on) => job.visible(on),

@@ -11,6 +11,7 @@ import { XYChart, withAlpha } from '../charts/xy-chart.js';
 import { f64, countFinite } from '../charts/series.js';
 import { KINDS, bridgeGapsInput, densityLabel, gridsText, inConvention, psdTable, segmentLengths } from './spectra/psd.js';
 import { chartTheme } from '../ui/theme.js';
+import { againstTruth } from '../ui/truth.js';
 import { Computing } from '../ui/compute.js';
 import { exportBar, fileStem, csvText, downloadCsvText, downloadJsonDoc, downloadChartPngs } from '../ui/export.js';
 
@@ -116,7 +117,7 @@ export function createSpectraView(panel, ctx) {
     panel.append(
       h('div', { class: 'result-head' },
         els.exports,
-        h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}` }),
+        h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${againstTruth(result.summary)}` }),
         h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated unless you bridge short gaps, and then the table counts every sample filled)` })),
       card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
         els.form, els.formError, els.status, hosts.stats, hosts.psd),
@@ -270,7 +271,7 @@ export function createSpectraView(panel, ctx) {
       const label = densityLabel(kind, one);
       const host = h('div', { class: 'chart-host' });
       hosts.psd.append(h('div', { class: 'chart-block' },
-        h('h3', { class: 'chart-title' }, `${KINDS[kind].title}: `,
+        h('h3', { class: 'chart-title' }, `${KINDS[kind].title}${againstTruth(result.summary)}: `,
           h('span', { class: 'density-label', dataset: { out: `psd.${kind}.density`, value: one ? 'one_sided_per_hz' : 'two_sided_per_rad_s' }, text: label })),
         host));
       if (!traces.length) { host.append(h('p', { class: 'missing', text: 'No spectrum for this quantity.' })); continue; }
@@ -333,7 +334,7 @@ export function createSpectraView(panel, ctx) {
   const last = (v) => (v?.length ? v[v.length - 1] : null);
 
   const buildAllan = () => buildPerKind('allan', {
-    title: (k) => `${k.title}: \u03c3_A(\u03c4), ${k.unit}`,
+    title: (k) => `${k.title}${againstTruth(result.summary)}: \u03c3_A(\u03c4), ${k.unit}`,
     missing: 'No Allan deviation for this quantity.',
     trace: (a, r, theme) => ({
       label: a.label, group: a.group, color: theme[a.group], x: f64(r.tau_s), y: f64(r.adev), lo: f64(r.ci_low), hi: f64(r.ci_high),
@@ -355,7 +356,7 @@ export function createSpectraView(panel, ctx) {
   });
 
   const buildAcf = () => buildPerKind('acf', {
-    title: (k) => `${k.title}: autocorrelation`,
+    title: (k) => `${k.title}${againstTruth(result.summary)}: autocorrelation`,
     missing: 'No autocorrelation for this quantity.',
     trace: (a, r, theme) => {
       const x = f64(r.lag_s);

@@ -139,17 +139,22 @@ export function renderHealth(summary) {
   const diags = summary.diagnostics || [];
   if (diags.length) {
     root.append(h('h3', { class: 'subhead', text: 'Diagnostics' }));
-    root.append(h('ul', { class: 'diagnostics' }, diags.map((d, i) => renderDiagnostic(summary, d, i))));
+    root.append(renderDiagnostics(summary.diagnostics, 'diagnostics'));
   }
   return root;
 }
 
-function renderDiagnostic(summary, d, i) {
+/** Diagnostics with their examples; `base` is their Summary path (`diagnostics`, `truth.diagnostics`). */
+export function renderDiagnostics(diags, base) {
+  return h('ul', { class: 'diagnostics' }, diags.map((d, i) => renderDiagnostic(d, `${base}.${i}`)));
+}
+
+function renderDiagnostic(d, path) {
   const examples = d.examples || [];
   const head = h('summary', {},
     h('span', { class: `badge badge-${d.kind}`, text: KIND_LABEL[d.kind] ?? d.kind }),
     h('span', { class: 'diag-reason', text: reasonLabel(d.reason) }),
-    h('span', { class: 'diag-count num', dataset: { field: `diagnostics.${i}.count`, value: String(d.count) }, text: `\u00d7 ${formatInt(d.count)}` }),
+    h('span', { class: 'diag-count num', dataset: { field: `${path}.count`, value: String(d.count) }, text: `\u00d7 ${formatInt(d.count)}` }),
     h('span', { class: 'diag-message', text: d.message || REASONS[d.reason]?.[1] || '' }),
   );
   const body = examples.length

@@ -14,15 +14,26 @@ const STATE_TEXT = {
   held: ['The receiver held its position', 'It repeated its position for most epochs (a static-navigation mode): the error is piecewise constant, and a Gauss\u2013Markov fit describes only its steps.'],
   unknown: ['Receiver state unknown', 'Too few fixed epochs to tell whether it moved.'],
 };
+// Against a ground truth (issue 12) the errors are the receiver's whatever it did.
+const MOVED_AGAINST_TRUTH = 'Its errors are against the ground truth: the statistics, spectra, fits and filters below are of those errors, not of the track.';
 
 const num = (v, d) => (Number.isFinite(v) ? formatFixed(v, d) : '\u2013');
 
-/** The receiver's state at the top of the view: prominent (an alert) when it moved or held. */
-export function renderReceiver(summary) {
+/**
+ * The receiver's state at the top of the view: prominent (an alert) when it moved or held; a
+ * moving log without a truth offers to add one (`addTruth`, the truth input's chooser).
+ */
+export function renderReceiver(summary, { addTruth } = {}) {
   const r = summary.receiver;
   if (!r) return null;
-  const [title, text] = STATE_TEXT[r.state] || [r.state, ''];
-  const loud = r.state === 'moving' || r.state === 'held';
+  const truth = Boolean(summary.truth);
+  const [title, stateText] = STATE_TEXT[r.state] || [r.state, ''];
+  const text = truth && r.state === 'moving' ? MOVED_AGAINST_TRUTH : stateText;
+  const loud = !truth && (r.state === 'moving' || r.state === 'held');
+  const offer = !truth && r.state === 'moving' && addTruth
+    ? h('p', { class: 'alert-actions' }, h('button', { type: 'button', class: 'btn btn-small', dataset: { out: 'add-truth' }, text: 'Add a ground truth\u2026', on: { click: addTruth } }),
+      ' Its true path (a reference receiver\u2019s NMEA, an RTKLIB .pos or a CSV) makes the errors real ones.')
+    : null;
   const speed = r.median_speed_mps == null ? '\u2013' : `${num(r.median_speed_mps, 2)} m/s (${r.speed_source === 'log' ? 'the log\u2019s speeds' : 'from position differences over 10 s'})`;
   const facts = `Extent (95 % of fixes within) ${num(r.extent_m, 1)} m \u00b7 median speed ${speed} \u00b7 position repeated at ${r.held_fraction == null ? '\u2013' : formatFixed(100 * r.held_fraction, 1) + ' %'} of epochs`;
   return h('div', {
@@ -33,6 +44,7 @@ export function renderReceiver(summary) {
     h('p', { class: 'alert-title', text: title }),
     h('p', { text }),
     h('p', { class: 'alert-details', text: facts }),
+    offer,
     summary.warnings?.length ? h('ul', { class: 'warnings' }, summary.warnings.map((w) => warningItem(w))) : null));
 }
 

@@ -3,6 +3,7 @@
 import { h } from '../../ui/dom.js';
 import { fieldCell, formatFixed, getPath, lengthUnit } from '../../ui/format.js';
 import { kv, kvTable, scroller } from '../../ui/widgets.js';
+import { aboutWhat } from '../../ui/truth.js';
 
 const AXES = [['north', 'North'], ['east', 'East'], ['up', 'Up']];
 
@@ -10,6 +11,7 @@ export const REFERENCE_KIND = {
   mean: 'mean of fixed positions',
   mean_horizontal: 'mean of fixed horizontal positions (no heights in the log; height 0)',
   user: 'given',
+  truth: 'the ground truth (errors against it; here the mean of its matched positions)',
 };
 
 /** "2019-03-12T10:51:53.710Z" -> "2019-03-12 10:51:53.710 UTC" (breakable at the space). */
@@ -61,8 +63,8 @@ export function renderStats(summary) {
   const root = h('div', { class: 'stats' });
   const pos = summary.position;
   // Numbers in axis tables carry their unit in the header; show bare numbers there.
-  const posTable = axisTable(summary, 'position', 'm', 'Position error about the reference', 'm');
-  const velTable = axisTable(summary, 'velocity', 'mps', 'Velocity', 'm/s');
+  const posTable = axisTable(summary, 'position', 'm', `Position error ${aboutWhat(summary, 'about the reference')}`, 'm');
+  const velTable = axisTable(summary, 'velocity', 'mps', summary.truth ? 'Velocity error against truth' : 'Velocity', 'm/s');
   root.append(
     h('div', { class: 'stats-grid' },
       posTable,
