@@ -20,6 +20,7 @@ const els = {
   refError: $('#ref-error'),
   refClear: $('#ref-clear'),
   refFieldset: $('#ref-fieldset'),
+  refTruthNote: $('#ref-truth-note'),
   ignore: $('#ignore-checksums'),
   estimated: $('#include-estimated'),
   winFrom: $('#win-from'),
@@ -200,6 +201,7 @@ async function analyse(src) {
   const truthRun = runTruth(src);
   // Against a truth the errors are about it: no reference position.
   els.refFieldset.disabled = Boolean(truthRun);
+  els.refTruthNote.hidden = !truthRun;
   if (truthRun) delete opts.options.reference;
   lastRunKey = runKey(src, opts.options);
   const seq = ++runSeq;

@@ -60,7 +60,7 @@ export function createTruthInput({ engine, onChange }) {
         return h('span', { class: 'role-choice' }, input, h('label', { htmlFor: `${name}-${value}`, text: label }));
       };
       els.roles.append(h('div', { class: 'role-row', dataset: { file: f.name } },
-        h('span', { class: 'role-name', text: f.name }), radio('log', 'log'), radio('truth', 'truth')));
+        h('span', { class: 'role-name', text: f.name }), h('span', { class: 'role-choices' }, radio('log', 'log'), radio('truth', 'truth'))));
     });
     els.roles.hidden = false;
   }

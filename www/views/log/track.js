@@ -4,7 +4,7 @@
 // log's CEP95, with the truth's path drawn under them; equal scales, no map tiles, no request.
 
 import { h } from '../../ui/dom.js';
-import { formatInt, formatLength } from '../../ui/format.js';
+import { formatFixed, formatInt, lengthUnit } from '../../ui/format.js';
 import { watchWidth } from '../../charts/common.js';
 
 // Viridis (matplotlib), its darkest tenth left out so that the points stay visible on a dark page.
@@ -47,12 +47,14 @@ function extent(xs, ys) {
 export function trackChart(host, { track, scaleMax_m, theme, describe }) {
   const canvas = h('canvas', { class: 'track-canvas', attrs: { role: 'img', 'aria-label': describe } });
   const ticks = Array.from({ length: 5 }, (_, i) => (i / 4) * scaleMax_m);
+  const { k: inUnit, unit } = lengthUnit(scaleMax_m, 'm');
+  const tickDecimals = Math.max(0, 2 - Math.floor(Math.log10(scaleMax_m * inUnit)));
   const bar = h('span', { class: 'track-scale-bar' });
   bar.style.backgroundImage = `linear-gradient(to right, ${Array.from({ length: 11 }, (_, i) => colourAt(i / 10)).join(', ')})`;
   const legend = h('div', { class: 'track-legend', dataset: { out: 'track.scale_max_m', value: String(scaleMax_m) } },
-    h('span', { class: 'track-legend-title', text: 'Horizontal error against truth' }),
+    h('span', { class: 'track-legend-title', text: `Horizontal error against truth (${unit}; the top is the CEP95)` }),
     h('span', { class: 'track-scale' }, bar,
-      h('span', { class: 'track-scale-ticks' }, ticks.map((v, i) => h('span', { text: i === 4 ? `\u2265 ${formatLength(v)} (CEP95)` : formatLength(v) })))),
+      h('span', { class: 'track-scale-ticks' }, ticks.map((v, i) => h('span', { text: `${i === 4 ? '\u2265 ' : ''}${formatFixed(v * inUnit, i === 0 ? 0 : tickDecimals)}` })))),
     h('span', { class: 'track-truth-key' }, h('span', { class: 'key track-truth-swatch' }), 'the truth\u2019s path'));
   host.append(canvas, legend, h('p', { class: 'chart-note', dataset: { out: 'track.points', value: String(track.north_m.length) },
     text: `${formatInt(track.north_m.length)} matched fixes over ${formatInt(track.truth_north_m.length)} truth epochs; East/North metres from the reference (the mean of the truth\u2019s matched positions).` }));

@@ -10,11 +10,11 @@ import { renderDiagnostics } from './health.js';
 
 const FORMAT = { nmea: 'NMEA 0183', rtklib_pos: 'RTKLIB .pos', csv: 'CSV (t_utc, lat_deg, lon_deg, height_m)' };
 const INTERPOLATION = {
-  matched: 'none: every matched epoch has a truth epoch at its time',
-  linear: 'linear, between the two truth epochs around each log epoch',
-  cubic: 'cubic, through the four truth epochs around each log epoch',
+  matched: 'none (the epochs coincide)',
+  linear: 'linear (two neighbours)',
+  cubic: 'cubic (four neighbours)',
 };
-const VELOCITY = { rmc: 'its own (RMC)', differences: 'from differences of its positions' };
+const VELOCITY = { rmc: 'its own (RMC)', differences: 'position differences' };
 const FIX_KIND = { rtk_fixed: 'RTK fixed', rtk_float: 'RTK float', dgps: 'DGPS', gps: 'GPS', pps: 'PPS', estimated: 'Estimated' };
 export const fixKindLabel = (k) => FIX_KIND[k] ?? k.replace(/_/g, ' ');
 
@@ -31,7 +31,7 @@ export function renderTruth(summary) {
     row(summary, 'Format', 'format', 'text', { display: FORMAT[t.format] ?? t.format }),
     row(summary, 'Epochs', 'epochs', 'count'),
     row(summary, 'Rate', 'rate_hz', 'hz'),
-    row(summary, 'Dates', 'date_known', 'bool', { display: t.date_known ? 'its own' : 'none: its times of day take the log\u2019s date' }),
+    row(summary, 'Dates', 'date_known', 'bool', { display: t.date_known ? 'its own' : 'the log\u2019s (it has none)' }),
     row(summary, 'Matched log epochs', 'matched', 'count', { hint: 'fixes with a truth on both sides within two truth intervals' }),
     row(summary, 'Unmatched log epochs', 'unmatched', 'count', { hint: 'left out, never guessed' }),
     row(summary, 'Interpolation', 'interpolation', 'text', { display: INTERPOLATION[t.interpolation] ?? t.interpolation }),
