@@ -12,6 +12,7 @@ import { spawn, spawnSync } from 'node:child_process';
 import { cpSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
 import { chromium } from 'playwright-core';
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -172,3 +173,16 @@ export async function canvasStats(page, root = '') {
 
 /** Choose an option of the <select> with this id. */
 export const selectIn = (page, id, value) => page.locator(`#${id}`).selectOption(String(value));
+
+/**
+ * Serious or critical WCAG 2 A/AA violations axe-core finds inside `selector` (the page's context
+ * must bypass the CSP for the injected script: `browser.newContext({ bypassCSP: true })`).
+ */
+export async function axeViolations(page, selector) {
+  await page.addScriptTag({ path: createRequire(import.meta.url).resolve('axe-core/axe.min.js', { paths: [ROOT] }) });
+  return page.evaluate(async (sel) => {
+    // eslint-disable-next-line no-undef
+    const r = await axe.run(sel, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa'] } });
+    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
+  }, selector);
+}

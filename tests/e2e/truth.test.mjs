@@ -13,10 +13,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, browser, baseUrl } from './harness.mjs';
+import { ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, axeViolations, browser, baseUrl } from './harness.mjs';
 
 startSiteAndBrowser();
 
@@ -171,8 +170,6 @@ test('two files at once: an NMEA truth marked in the role choice, a CSV truth to
   }
 });
 
-const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js', { paths: [ROOT] });
-
 for (const width of [1400, 390]) {
   test(`a log with its truth at ${width} px: no sideways scroll, no serious accessibility violation`, { timeout: 600000 }, async () => {
     // axe-core is injected by Playwright, which needs the CSP bypassed for that one script (tour.test.mjs).
@@ -186,14 +183,8 @@ for (const width of [1400, 390]) {
       assert.ok(await trackPixels(page) > 500, 'the track canvas is drawn');
       const { sw, cw } = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, cw: document.documentElement.clientWidth }));
       assert.ok(sw <= cw, `the page scrolls sideways (${sw} > ${cw})`);
-      await page.addScriptTag({ path: AXE });
       // The input (the truth's chip, options and roles), the alerts and the Log view with its truth.
-      const violations = await page.evaluate(async () => {
-        // eslint-disable-next-line no-undef
-        const r = await axe.run('#main', { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa'] } });
-        return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
-      });
-      assert.deepEqual(violations, []);
+      assert.deepEqual(await axeViolations(page, '#main'), []);
     } finally {
       await context.close();
     }
