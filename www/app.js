@@ -227,6 +227,7 @@ async function analyse(src) {
     showReference(res.summary.reference);
     els.srStatus.textContent = `Analysed ${name}: ${formatInt(res.summary.fixed_epochs)} fixed epochs of ${formatInt(res.summary.epochs)}.`;
     reportProblems(res, name);
+    if (src.kind === 'sample' && truth.current()) alerts.show({ kind: 'info', id: 'truth', title: 'The ground truth is not used with the sample', message: 'The synthetic sample is a static receiver with its own errors; choose or drop the log the truth belongs to.' });
     document.body.dataset.state = 'done';
   } catch (err) {
     if (seq !== runSeq) return;
