@@ -251,15 +251,18 @@ impl LogReader {
         Ok(())
     }
 
-    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series; epochs: EpochColumns }")]
+    #[wasm_bindgen(unchecked_return_type = "{ summary: Summary; series: Series; epochs: EpochColumns; track?: TruthTrack }")]
     pub fn finish(&mut self) -> Result<JsValue, JsError> {
         let reader = self.reader.take().ok_or_else(|| JsError::new("LogReader already finished"))?;
         let log = reader.finish();
         let (summary, s, aligned) = crate::truth::summarize_log(&log, self.opts.reference, self.truth.as_ref()).map_err(JsError::new)?;
         let keep = |k: &str| self.epoch_columns.as_ref().is_none_or(|c| c.iter().any(|n| n == k));
         let table = epoch_table(&log, &s, aligned.as_ref(), keep);
-        drop((log, aligned));
         let o = Object::new();
+        if let (Some(a), Some(t), Some(r)) = (&aligned, &self.truth, &summary.reference) {
+            set(&o, "track", &truth::track_js(a, &t.truth, r).into());
+        }
+        drop((log, aligned));
         set(&o, "summary", &to_js(&summary)?);
         set(&o, "series", &series_js(&s).into());
         set(&o, "epochs", &epochs_js(&table).into());

@@ -6,7 +6,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{options, to_js};
+use js_sys::{Float64Array, Object};
+
+use super::{options, set, to_js};
 use crate::kalman::log::FilterLogOptions;
 use crate::series::{Series, Summary};
 use crate::truth::{self, TruthInput, TruthOptions};
@@ -37,6 +39,12 @@ export interface TruthSummary {
   fix_kinds: Record<string, { n: number; cep50_m: number; cep95_m: number; rms_north_m: number; rms_east_m: number; rms_up_m: number | null }>;
   truth_fix_kinds: Record<string, number>;
   diagnostics: Diagnostic[];
+}
+/** `LogReader.finish().track` against a truth: North/East metres from `summary.reference`; rows
+ * of `north_m`, `east_m`, `horizontal_error_m` are those of `epochs`, rows of `truth_*` the truth's epochs. */
+export interface TruthTrack {
+  north_m: Float64Array; east_m: Float64Array; horizontal_error_m: Float64Array;
+  truth_north_m: Float64Array; truth_east_m: Float64Array;
 }
 "#;
 
@@ -97,6 +105,13 @@ impl Truth {
     fn against(&self, bytes: &[u8], opts: &crate::LogOptions) -> Result<(Summary, Series), JsError> {
         self.aligned(bytes, opts).map(|(s, ser, _)| (s, ser))
     }
+    /// The per-epoch table of a log against this truth (`gpsnoise series --truth FILE`).
+    fn table(&self, bytes: &[u8], options_js: JsValue) -> Result<crate::export::EpochTable, JsError> {
+        let opts: crate::LogOptions = options(options_js)?;
+        opts.validate().map_err(|e| JsError::new(&e))?;
+        let (_, ser, a) = self.aligned(bytes, &opts)?;
+        Ok(super::epoch_table(&a.log, &ser, Some(&a), |_| true))
+    }
     /// The vehicle of a log filtered against this truth (`gpsnoise filter --truth FILE`; q
     /// from the truth's motion unless the options give `q`).
     fn filtered(&self, bytes: &[u8], options_js: JsValue) -> Result<crate::kalman::log::FilterLog, JsError> {
@@ -132,9 +147,32 @@ impl Truth {
         super::kalman::filter_js(self.filtered(bytes, options_js)?)
     }
 
+    /// `seriesCsv` against this truth (`gpsnoise series --truth FILE --csv`: the matched epochs'
+    /// errors and `truth_bound_m`).
+    #[wasm_bindgen(js_name = seriesCsv)]
+    pub fn series_csv(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
+        Ok(self.table(bytes, options_js)?.to_csv())
+    }
+
+    /// `seriesJson` against this truth (`gpsnoise series --truth FILE --json`).
+    #[wasm_bindgen(js_name = seriesJson)]
+    pub fn series_json(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
+        serde_json::to_string(&self.table(bytes, options_js)?).map_err(|e| JsError::new(&e.to_string()))
+    }
+
     /// `filterLogCsv` against this truth (`gpsnoise filter --truth FILE --csv`).
     #[wasm_bindgen(js_name = filterLogCsv)]
     pub fn filter_log_csv(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "FilterLogOptions")] options_js: JsValue) -> Result<String, JsError> {
         super::kalman::filter_csv(&self.filtered(bytes, options_js)?)
     }
+}
+
+/// The `track` of `LogReader.finish()` against a truth (`truth::track` at the summary's reference).
+pub(crate) fn track_js(a: &truth::Aligned, t: &truth::Truth, r: &crate::series::Reference) -> Object {
+    let tr = truth::track(a, t, crate::geodesy::Geodetic { lat_deg: r.lat_deg, lon_deg: r.lon_deg, height_m: r.height_m });
+    let o = Object::new();
+    for (k, v) in [("north_m", &tr.north_m), ("east_m", &tr.east_m), ("horizontal_error_m", &tr.horizontal_error_m), ("truth_north_m", &tr.truth_north_m), ("truth_east_m", &tr.truth_east_m)] {
+        set(&o, k, &Float64Array::from(v.as_slice()).into());
+    }
+    o
 }
