@@ -18,6 +18,10 @@
 //                 last log's bytes, with the real and simulated series; work/identify.js)
 //               { type: 'compare', id, channel, files: [File, …], options } (Compare view: the core's compare()
 //                 of several logs, with each log's PSD and Allan deviation per position axis; work/compare.js)
+//               { type: 'rateGroups', id, channel, files: [File, …], options } (the chosen logs grouped by sampling
+//                 interval: [{ logs: [index, …], interval_s }]; work/ensemble.js)
+//               { type: 'ensemble', id, channel, files: [File, …], options } (Identification of several logs of one
+//                 rate group pooled: the core's analyzeEnsemble with the run's reading options and the view's)
 // Messages out: { type: 'ready', version, table2 } (table2: the core's table2()) | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'truth'|'reading'|'finishing', loaded, total }
 //               { type: 'result', id, summary, series, epochs, track?, meta } (run; meta.log_id = the run's id;
@@ -30,6 +34,7 @@
 import { teachingCsv, teachingSim, filterLogDisplay } from './work/kalman.js';
 import { identifyDisplay } from './work/identify.js';
 import { compareDisplay } from './work/compare.js';
+import { ensembleGroups, ensembleDisplay } from './work/ensemble.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 import { TruthCache, againstTruth, formats } from './work/truth.js';
@@ -103,11 +108,9 @@ const HANDLERS = {
   // Jobs on the last log's bytes (Filter, Identification).
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => filterLogDisplay(core, bytes, options)),
   filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => core('filterLogCsv', bytes, options)),
-  compare: async (msg) => {
-    (msg.files || []).forEach(refuseTooLarge);
-    const value = await compareDisplay(callCore, readLog, msg.files || [], clean(msg.options), () => newest(msg));
-    if (value && newest(msg)) reply(msg, value);
-  },
+  compare: (msg) => onFiles(msg, (files, options, current) => compareDisplay(callCore, readLog, files, options, current)),
+  rateGroups: (msg) => onFiles(msg, (files, options, current) => ensembleGroups(callCore, (b, o) => readLog(b, o).summary, files, options, current)),
+  ensemble: (msg) => onFiles(msg, (files, options, current) => ensembleDisplay(callCore, files, options, current)),
   seriesCsv: (msg) => onLogBytes(msg, 'export', (bytes, options, core) => core('seriesCsv', bytes, options)),
   seriesJson: (msg) => onLogBytes(msg, 'export', (bytes, options, core) => core('seriesJson', bytes, options)),
   // Never sent by the page: tests/e2e/memory.test.mjs posts it to check that a failure of the
@@ -302,6 +305,14 @@ async function onLogBytes(msg, what, display) {
   if (last?.logId !== logId) { stale(msg, what); return; }
   if (!newest(msg)) return;
   reply(msg, display(bytes, { ...clean(src.options), ...clean(msg.options) }, againstTruth(callCore, src.truth)));
+}
+
+/** A job on several chosen Files (each refused when too large): the reply is `job(files, options, stillCurrent)`. */
+async function onFiles(msg, job) {
+  const files = msg.files || [];
+  files.forEach(refuseTooLarge);
+  const value = await job(files, clean(msg.options), () => newest(msg));
+  if (value && newest(msg)) reply(msg, value);
 }
 
 function reply(msg, value) {
