@@ -5,8 +5,9 @@ import { Engine } from './engine.js';
 import { mountViews } from './views/tabs.js';
 import { createAlerts } from './ui/alerts.js';
 import { onThemeChange } from './ui/theme.js';
-import { $ } from './ui/dom.js';
-import { formatBytes, formatInt } from './ui/format.js';
+import { $, h, clear } from './ui/dom.js';
+import { formatBytes, formatHz, formatInt } from './ui/format.js';
+import { selectField } from './ui/widgets.js';
 import { lineBreakdown } from './views/log/health.js';
 import { createTruthInput } from './truth-input.js';
 
@@ -29,6 +30,7 @@ const els = {
   progress: $('#progress'), progressBar: $('#progress-bar'), progressLabel: $('#progress-label'),
   alerts: $('#alerts'),
   tabs: $('#tabs'),
+  ensemblePick: $('#ensemble-pick'),
   views: $('#views'),
   overlay: $('#drop-overlay'),
   engineStatus: $('#engine-status'),
@@ -230,6 +232,7 @@ async function analyse(src) {
     hideProgress();
     views.update(res);
     compareLogs(src, opts.options, seq);
+    poolLogs(res, src, opts.options, seq);
     showReference(res.summary.reference);
     els.srStatus.textContent = `Analysed ${name}: ${formatInt(res.summary.fixed_epochs)} fixed epochs of ${formatInt(res.summary.epochs)}.`;
     reportProblems(res, name);
@@ -239,6 +242,7 @@ async function analyse(src) {
     if (seq !== runSeq) return;
     hideProgress();
     views.clear();
+    els.ensemblePick.hidden = true;
     showReference(null);
     document.body.dataset.state = 'error';
     if (!err.fatal) alerts.show({ kind: 'error', title: `Could not analyse ${name}`, message: err.message });
@@ -254,7 +258,7 @@ function compareLogs(src, options, seq) {
   const cmp = views.view('compare');
   views.available('compare', files.length > 1);
   if (files.length < 2) { cmp.show(null); return; }
-  alerts.show({ kind: 'info', id: 'several', title: `${files.length} logs loaded`, message: `The Compare view shows them side by side; the other views show the first, ${files[0].name}.` });
+  alerts.show({ kind: 'info', id: 'several', title: `${files.length} logs loaded`, message: `The Compare view shows them side by side, and the Identification view pools the logs of one sampling rate as an ensemble; the Log and Spectra views show the first, ${files[0].name}.` });
   cmp.computing(files.length);
   engine.request('compare', { files, options }).then((v) => {
     if (seq === runSeq && !v?.cancelled) cmp.show(v);
@@ -263,6 +267,34 @@ function compareLogs(src, options, seq) {
     cmp.failed();
     alerts.show({ kind: 'error', title: 'Could not compare the logs', message: err.message });
   });
+}
+
+// Several logs of one receiver (issue 13): the core groups them by sampling interval and the
+// Identification view pools one group, the first log's unless the user picks another.
+function poolLogs(res, src, options, seq) {
+  const files = src.files || [];
+  clear(els.ensemblePick);
+  els.ensemblePick.hidden = true;
+  if (files.length < 2) return;
+  const pool = (group) => views.view('identify').update({ ...res, ensemble: { files: group.logs.map((i) => files[i]), options } });
+  engine.request('rateGroups', { files, options }, { channel: 'rateGroups' }).then((groups) => {
+    if (seq !== runSeq || groups?.cancelled) return;
+    if (groups.length > 1) showGroups(groups, files, pool);
+    pool(groups[0]);
+  }, (err) => {
+    if (seq !== runSeq) return;
+    alerts.show({ kind: 'error', title: 'Could not group the logs by rate', message: err.message });
+  });
+}
+
+/** The rate groups as a select (logs at different rates are not pooled): the chosen one is pooled. */
+function showGroups(groups, files, pool) {
+  const label = (g) => `${g.interval_s > 0 ? `${formatHz(1 / g.interval_s)} (every ${g.interval_s} s)` : 'no sampling interval'}: ${g.logs.map((i) => files[i].name).join(', ')}`;
+  const field = selectField('ensemble-group', 'Logs pooled in the Identification view', groups.map((g, k) => [k, label(g)]), 0,
+    `These ${formatInt(files.length)} logs were recorded at ${formatInt(groups.length)} different rates; only logs of one rate are pooled.`);
+  field.querySelector('select').addEventListener('change', (e) => pool(groups[Number(e.target.value)]));
+  els.ensemblePick.append(h('form', { attrs: { 'aria-label': 'Ensemble' } }, field));
+  els.ensemblePick.hidden = false;
 }
 
 function reportProblems({ summary }, name) {

@@ -19,6 +19,7 @@ import { Computing } from '../ui/compute.js';
 import { AXES, renderParams, renderMethods, axisCard, renderVelocity } from './identify/tables.js';
 import { psdCharts, simulationCharts, bodeCharts } from './identify/charts.js';
 import { downloadCsv, downloadJson } from './identify/export.js';
+import { ensembleBlock } from './identify/ensemble.js';
 import { exportBar, fileStem, downloadChartPngs } from '../ui/export.js';
 import { bridgeGapsInput, gridsText, segmentLengths } from './spectra/psd.js';
 
@@ -92,13 +93,18 @@ export function createIdentifyView(panel, ctx) {
       axes: h('div', { class: 'id-axes' }),
       bode: h('div', { class: 'cards-2 even inner' }),
       velocity: h('div', {}),
+      ensemble: h('div', {}),
     };
+    // Several logs of one rate (issue 13): the core pools them (app.js puts them in result.ensemble).
+    const pool = result.ensemble;
+    const subject = pool ? `an ensemble of ${pool.files.length} logs` : result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name;
     els.exports = exportBar({ label: 'Export the fits', csv: () => exportCsv(), json: () => exportJson(), png: () => downloadChartPngs(fileStem(result.meta, 'identify'), panel) });
 
     panel.append(
       h('div', { class: 'result-head' },
-        h('h2', { class: 'result-title', text: `Error models of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${againstTruth(result.summary)}` }),
-        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, keyed.map(([k, l]) => [k, `${l.toLowerCase()} position`]))} \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
+        h('h2', { class: 'result-title', dataset: { out: 'ensemble.logs', value: pool ? String(pool.files.length) : '' }, text: `Error models of ${subject}${pool ? '' : againstTruth(result.summary)}` }),
+        h('p', { class: 'result-meta', text: `${pool ? `${pool.files.map((f) => f.name).join(', ')}, every log\u2019s segments in one Welch average (never straddling two logs)` : gridsText(result.meta.grids, keyed.map(([k, l]) => [k, `${l.toLowerCase()} position`]))} \u00b7 fitted by the gpsnoise core in the background worker: Levenberg\u2013Marquardt on the log-binned, bias-corrected ln S of the sampled (aliased) model spectra, standard errors from the curvature, the model chosen by AICc` })),
+      ...(pool ? [card(`The ensemble of ${pool.files.length} logs`, 'The logs are pooled: the fits below are the ensemble\u2019s. Before trusting them, see whether each log\u2019s spectrum lies within the others\u2019 and whether the sessions\u2019 mean positions agree.', hosts.ensemble)] : []),
       card('Fit options', 'The spectrum is Welch\u2019s (Hann, 50 % overlap, mean removed per segment); longer segments resolve lower frequencies, which a small \u03b2 needs, at the cost of fewer segments to average.',
         els.form, els.formError, els.status),
       card('PSD fit and maximum likelihood', 'Beside the paper\u2019s PSD fit, exact maximum likelihood of the same models on every sample of the same grid (gaps kept as gaps, the mean estimated inside the likelihood), each choosing its model by AICc. \u03c4_e, the lag where the autocorrelation falls to 1/e, compares models of either order. An axis uses the PSD fit when its \u03b2 is determined, else the ML model when that is determined.', hosts.methods),
@@ -151,7 +157,10 @@ export function createIdentifyView(panel, ctx) {
     requestedKey = key;
     els.status.textContent = 'Identifying in the background worker\u2026';
     const options = r.options;
-    job.track(engine.request('identify', { log_id: result.meta.log_id, options }, { channel: 'identify' }),
+    const asked = result.ensemble
+      ? engine.request('ensemble', { files: result.ensemble.files, options: { ...result.ensemble.options, ...options } }, { channel: 'identify' })
+      : engine.request('identify', { log_id: result.meta.log_id, options }, { channel: 'identify' });
+    job.track(asked,
       (v) => { data = v; error = null; usedOptions = options; draw(); },
       (message) => { requestedKey = null; error = message; data = null; draw(); });
     return true;
@@ -184,6 +193,7 @@ export function createIdentifyView(panel, ctx) {
     drawPsd();
     charts = [...simulationCharts(hosts.axes, data, axes), ...bodeCharts(hosts.bode, data, axes)];
     renderVelocity(hosts.velocity, data);
+    if (data.ensemble) hosts.ensemble.append(...ensembleBlock(data.ensemble, axes).filter(Boolean));
   }
 
   /** The PSD charts alone (again, when the density convention changes). */

@@ -247,7 +247,7 @@ function modelTables(axis, f) {
   out.ml = mlTable(axis, f);
   out.record = kvTable('id-kv', 'Record and spectrum', [
     kv('Record length T', outCell(`fit.${axis}.record_s`, f.record_s, `${formatSpan(f.record_s)}`)),
-    kv('Segments \u00d7 length', h('td', { class: 'num', text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
+    kv('Segments \u00d7 length', h('td', { class: 'num', dataset: { out: `fit.${axis}.n_segments`, value: String(f.spectrum?.n_segments ?? '') }, text: `${formatInt(f.spectrum?.n_segments)} \u00d7 ${formatInt(f.spectrum?.nperseg)} samples` }), `${formatInt(f.bins?.y?.length)} log-spaced bins fitted`),
     kv('Lowest frequency', h('td', { class: 'num', text: `${sci(f.spectrum?.resolution_rad_s)} rad/s` }), 'the resolution 2\u03c0/(segment length)'),
   ]);
   return out;
