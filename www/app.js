@@ -258,7 +258,7 @@ function compareLogs(src, options, seq) {
   const cmp = views.view('compare');
   views.available('compare', files.length > 1);
   if (files.length < 2) { cmp.show(null); return; }
-  alerts.show({ kind: 'info', id: 'several', title: `${files.length} logs loaded`, message: `The Compare view shows them side by side, and the Identification view pools the logs of one sampling rate as an ensemble; the Log and Spectra views show the first, ${files[0].name}.` });
+  alerts.show({ kind: 'info', id: 'several', title: `${files.length} logs loaded`, message: `The Compare view shows them side by side, and the Spectra and Identification views pool the logs of one sampling rate as an ensemble; the other views show the first, ${files[0].name}.` });
   cmp.computing(files.length);
   engine.request('compare', { files, options }).then((v) => {
     if (seq === runSeq && !v?.cancelled) cmp.show(v);
@@ -270,13 +270,16 @@ function compareLogs(src, options, seq) {
 }
 
 // Several logs of one receiver (issue 13): the core groups them by sampling interval and the
-// Identification view pools one group, the first log's unless the user picks another.
+// Spectra and Identification views pool one group, the first log's unless the user picks another.
 function poolLogs(res, src, options, seq) {
   const files = src.files || [];
   clear(els.ensemblePick);
   els.ensemblePick.hidden = true;
   if (files.length < 2) return;
-  const pool = (group) => views.view('identify').update({ ...res, ensemble: { files: group.logs.map((i) => files[i]), options } });
+  const pool = (group) => {
+    const ensemble = { files: group.logs.map((i) => files[i]), options };
+    for (const id of ['spectra', 'identify']) views.view(id).update({ ...res, ensemble });
+  };
   engine.request('rateGroups', { files, options }, { channel: 'rateGroups' }).then((groups) => {
     if (seq !== runSeq || groups?.cancelled) return;
     if (groups.length > 1) showGroups(groups, files, pool);
@@ -290,7 +293,7 @@ function poolLogs(res, src, options, seq) {
 /** The rate groups as a select (logs at different rates are not pooled): the chosen one is pooled. */
 function showGroups(groups, files, pool) {
   const label = (g) => `${g.interval_s > 0 ? `${formatHz(1 / g.interval_s)} (every ${g.interval_s} s)` : 'no sampling interval'}: ${g.logs.map((i) => files[i].name).join(', ')}`;
-  const field = selectField('ensemble-group', 'Logs pooled in the Identification view', groups.map((g, k) => [k, label(g)]), 0,
+  const field = selectField('ensemble-group', 'Logs pooled in the Spectra and Identification views', groups.map((g, k) => [k, label(g)]), 0,
     `These ${formatInt(files.length)} logs were recorded at ${formatInt(groups.length)} different rates; only logs of one rate are pooled.`);
   field.querySelector('select').addEventListener('change', (e) => pool(groups[Number(e.target.value)]));
   els.ensemblePick.append(h('form', { attrs: { 'aria-label': 'Ensemble' } }, field));

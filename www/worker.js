@@ -9,6 +9,7 @@
 //                 (truth: a ground truth the errors are against, read once by work/truth.js)
 //               { type: 'truthFormats', id, channel, files: [File, …] } (the core's format of each: 'nmea' | 'rtklib_pos' | 'csv')
 //               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
+//                 (or, for several logs pooled, files: [File, …] and read: the reading options instead of log_id)
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
 //               { type: 'paperSim'|'paperSimCsv', id, channel, options } (Teaching view and its CSV export; work/kalman.js)
@@ -34,7 +35,7 @@
 import { teachingCsv, teachingSim, filterLogDisplay } from './work/kalman.js';
 import { identifyDisplay } from './work/identify.js';
 import { compareDisplay } from './work/compare.js';
-import { ensembleGroups, ensembleDisplay } from './work/ensemble.js';
+import { ensembleGroups, ensembleDisplay, ensembleSpectra } from './work/ensemble.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 import { TruthCache, againstTruth, formats } from './work/truth.js';
@@ -94,9 +95,9 @@ function safeVersion(mod) {
 
 const HANDLERS = {
   run: (msg) => run(msg),
-  psd: (msg) => perAxis(msg, 'psd'),
-  allan: (msg) => perAxis(msg, 'allan'),
-  acf: (msg) => perAxis(msg, 'acf'),
+  psd: (msg) => spectra(msg, 'psd'),
+  allan: (msg) => spectra(msg, 'allan'),
+  acf: (msg) => spectra(msg, 'acf'),
   plan: (msg) => reply(msg, Array.isArray(msg.options)
     ? msg.options.map((o) => { try { return callCore('plan', clean(o)); } catch (e) { return { error: errorText(e) }; } })
     : callCore('plan', clean(msg.options))),
@@ -262,6 +263,11 @@ function refuseTooLarge(file) {
 
 /** Reply that the log `msg` was about is no longer the last one (the page drops it). */
 const stale = (msg, what) => post({ type: 'error', id: msg.id, message: `The log has changed; its ${what} is no longer current.`, stale: true });
+
+/** psd, allan or acf of the last log, or of several chosen logs pooled (`files`, read with `read`). */
+const spectra = (msg, fn) => (msg.files
+  ? onFiles(msg, (files, options, current) => ensembleSpectra(callCore, files, clean(msg.read), fn, msg.axes, options, current))
+  : perAxis(msg, fn));
 
 /** psd, allan or acf of each of the last log's axes on its own grid: { log_id, dt_s, reordered, results: { axis: … } }. */
 async function perAxis(msg, fn) {

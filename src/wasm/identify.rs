@@ -135,18 +135,25 @@ pub fn analyze_ensemble(
     #[wasm_bindgen(unchecked_optional_param_type = "AnalyzeOptions")] options_js: JsValue,
 ) -> Result<JsValue, JsError> {
     let o: AnalyzeOptions = options(options_js)?;
-    if logs.length() != names.length() || logs.length() == 0 {
-        return Err(JsError::new("analyzeEnsemble wants one name per log, and at least one log"));
-    }
-    let mut read = Vec::new();
-    for (bytes, name) in logs.iter().zip(names.iter()) {
-        let bytes = bytes.dyn_into::<js_sys::Uint8Array>().map_err(|_| JsError::new("analyzeEnsemble: every log must be a Uint8Array"))?.to_vec();
-        let name = name.as_string().ok_or_else(|| JsError::new("analyzeEnsemble: every name must be a string"))?;
-        let (summary, series) = crate::summarize_bytes(&bytes, &o.log_options());
-        read.push((name, summary, series));
-    }
+    let read = read_logs(&logs, &names, &o.log_options())?;
     let members: Vec<Member> = read.iter().map(|(file, summary, series)| Member { file, summary, series }).collect();
     to_js(&crate::ensemble::analyze_logs(&members, &o).map_err(|e| JsError::new(&e))?)
+}
+
+/// The logs of an ensemble read: `(name, summary, series)` of each of `logs` (bytes) with its name.
+pub(super) fn read_logs(logs: &js_sys::Array, names: &js_sys::Array, o: &crate::LogOptions) -> Result<Vec<(String, crate::series::Summary, crate::series::Series)>, JsError> {
+    if logs.length() != names.length() || logs.length() == 0 {
+        return Err(JsError::new("an ensemble wants one name per log, and at least one log"));
+    }
+    logs.iter()
+        .zip(names.iter())
+        .map(|(bytes, name)| {
+            let bytes = bytes.dyn_into::<js_sys::Uint8Array>().map_err(|_| JsError::new("every log must be a Uint8Array"))?.to_vec();
+            let name = name.as_string().ok_or_else(|| JsError::new("every name must be a string"))?;
+            let (summary, series) = crate::summarize_bytes(&bytes, o);
+            Ok((name, summary, series))
+        })
+        .collect()
 }
 
 /// Several logs grouped by sampling interval (`intervals_s`: each log's summary `interval_s`,

@@ -1,11 +1,12 @@
 //! Binding of gridding, spectra, Allan deviation, autocorrelation and the planner: `onGrid`,
-//! `axisOnGrid`, `psd`, `allan`, `acf`, `plan`, `planLog`, `planMonteCarlo`, `planFigure`. Columns come back as
+//! `axisOnGrid`, `psd`, `allan`, `acf`, `spectraEnsemble`, `plan`, `planLog`, `planMonteCarlo`, `planFigure`. Columns come back as
 //! `Float64Array`s; everything else is the object `gpsnoise … --json` prints.
 
 use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
 use super::{options, set, to_js};
+use crate::ensemble::Member;
 use crate::series::Axis;
 use crate::{allan, grid, plan, psd};
 
@@ -126,7 +127,11 @@ pub fn axis_on_grid(t_s: &[f64], values: &[f64], interval_s: Option<f64>, #[wasm
 #[wasm_bindgen(unchecked_return_type = "Psd")]
 pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "PsdOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: psd::PsdOptions = options(options_js)?;
-    let mut p = psd::welch(series, dt_s, &o).map_err(err)?;
+    psd_js(psd::welch(series, dt_s, &o).map_err(err)?)
+}
+
+/// A PSD with its columns as `Float64Array`s.
+fn psd_js(mut p: psd::Psd) -> Result<JsValue, JsError> {
     let t = std::mem::take;
     let (om, f, s, s1, lo, hi) = (t(&mut p.omega_rad_s), t(&mut p.freq_hz), t(&mut p.psd), t(&mut p.psd_one_sided_per_hz), t(&mut p.ci_low), t(&mut p.ci_high));
     let b = std::mem::take(&mut p.bins);
@@ -153,7 +158,10 @@ pub fn psd(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_ty
 #[wasm_bindgen(unchecked_return_type = "Allan")]
 pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "AllanOptions")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AllanOptions = options(options_js)?;
-    let mut a = allan::allan(series, dt_s, &o).map_err(err)?;
+    allan_js(allan::allan(series, dt_s, &o).map_err(err)?)
+}
+
+fn allan_js(mut a: allan::Allan) -> Result<JsValue, JsError> {
     let t = std::mem::take;
     let (tau, ad, lo, hi, edf) = (t(&mut a.tau_s), t(&mut a.adev), t(&mut a.ci_low), t(&mut a.ci_high), t(&mut a.edf));
     let n = std::mem::take(&mut a.n);
@@ -165,9 +173,75 @@ pub fn allan(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_
 #[wasm_bindgen(unchecked_return_type = "Acf")]
 pub fn acf(series: &[f64], dt_s: f64, #[wasm_bindgen(unchecked_optional_param_type = "{ max_lag_s?: number }")] options_js: JsValue) -> Result<JsValue, JsError> {
     let o: allan::AcfOptions = options(options_js)?;
-    let mut a = allan::acf(series, dt_s, &o).map_err(err)?;
+    acf_js(allan::acf(series, dt_s, &o).map_err(err)?)
+}
+
+fn acf_js(mut a: allan::Acf) -> Result<JsValue, JsError> {
     let (lag, r) = (std::mem::take(&mut a.lag_s), std::mem::take(&mut a.acf));
     columnar(&a, &[("lag_s", &lag), ("acf", &r)], None)
+}
+
+/// One estimate of `spectraEnsemble`.
+enum Estimate {
+    Psd(Box<psd::Psd>),
+    Allan(allan::Allan),
+    Acf(allan::Acf),
+}
+
+/// How `spectraEnsemble` estimates from the logs' records at their interval.
+type Estimator = Box<dyn Fn(&[&[f64]], f64) -> Result<Estimate, String>>;
+
+/// Several logs of one receiver pooled (issue 13): `kind` ("psd", "allan" or "acf") of each of
+/// `axes`, with every log's segments (runs, lags) in one estimate, never straddling two logs, as
+/// `gpsnoise psd|allan LOG1 LOG2 …` (`logs` the files' bytes, `names` theirs, for messages;
+/// `read_js` the reading options). Each axis' result is that of `psd`/`allan`/`acf`, or
+/// `{error}` (e.g. an axis sampled at different intervals in different logs).
+#[wasm_bindgen(js_name = spectraEnsemble, unchecked_return_type = "Record<string, Psd | Allan | Acf | { error: string }>")]
+pub fn spectra_ensemble(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array[]")] logs: js_sys::Array,
+    #[wasm_bindgen(unchecked_param_type = "string[]")] names: js_sys::Array,
+    #[wasm_bindgen(unchecked_param_type = "LogOptions | undefined")] read_js: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "\"psd\" | \"allan\" | \"acf\"")] kind: &str,
+    #[wasm_bindgen(unchecked_param_type = "AxisName[]")] axes: js_sys::Array,
+    #[wasm_bindgen(unchecked_optional_param_type = "PsdOptions | AllanOptions | { max_lag_s?: number }")] options_js: JsValue,
+) -> Result<JsValue, JsError> {
+    let read: crate::LogOptions = options(read_js)?;
+    read.validate().map_err(|e| JsError::new(&e))?;
+    let logs = super::identify::read_logs(&logs, &names, &read)?;
+    let members: Vec<Member> = logs.iter().map(|(file, summary, series)| Member { file, summary, series }).collect();
+    let estimate: Estimator = match kind {
+        "psd" => {
+            let o: psd::PsdOptions = options(options_js)?;
+            Box::new(move |r, dt| psd::welch_records(r, dt, &o).map(|p| Estimate::Psd(Box::new(p))).map_err(|e| e.to_string()))
+        }
+        "allan" => {
+            let o: allan::AllanOptions = options(options_js)?;
+            Box::new(move |r, dt| allan::allan_records(r, dt, &o).map(Estimate::Allan).map_err(|e| e.to_string()))
+        }
+        "acf" => {
+            let o: allan::AcfOptions = options(options_js)?;
+            Box::new(move |r, dt| allan::acf_records(r, dt, &o).map(Estimate::Acf).map_err(|e| e.to_string()))
+        }
+        _ => return Err(JsError::new(&format!("unknown kind {kind:?}: psd, allan or acf"))),
+    };
+    crate::ensemble::common_interval(&members).map_err(|e| JsError::new(&e))?;
+    let out = Object::new();
+    for name in axes.iter() {
+        let name = name.as_string().ok_or_else(|| JsError::new("spectraEnsemble: every axis must be a string"))?;
+        let axis = Axis::parse(&name).ok_or_else(|| JsError::new(&format!("unknown axis {name:?}")))?;
+        let value = match crate::ensemble::axis_grids(&members, axis).and_then(|g| estimate(&crate::ensemble::records(&g), g[0].dt_s)) {
+            Ok(Estimate::Psd(p)) => psd_js(*p)?,
+            Ok(Estimate::Allan(a)) => allan_js(a)?,
+            Ok(Estimate::Acf(a)) => acf_js(a)?,
+            Err(e) => {
+                let o = Object::new();
+                set(&o, "error", &JsValue::from_str(&e));
+                o.into()
+            }
+        };
+        set(&out, &name, &value);
+    }
+    Ok(out.into())
 }
 
 /// The PSD planner (eq. 4–6) or, with `beta_accuracy`, the β planner: the object of

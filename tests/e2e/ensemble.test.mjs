@@ -46,7 +46,7 @@ const close = (got, want, what) => {
 async function poolOneHz(page) {
   await page.setInputFiles('#file-input', files);
   await page.locator('#ensemble-group').waitFor({ timeout: 120000 });
-  const select = page.getByLabel('Logs pooled in the Identification view');
+  const select = page.getByLabel('Logs pooled in the Spectra and Identification views');
   const labels = await select.locator('option').allTextContents();
   const oneHz = labels.findIndex((t) => /^1 Hz.*: session-1\.nmea, session-2\.nmea$/.test(t));
   assert.ok(oneHz >= 0, `a 1 Hz group of both sessions among ${labels.join(' | ')}`);
@@ -86,6 +86,18 @@ test('three logs at once: the rate groups are offered, the 1 Hz group pooled is 
     assert.equal(out.get('ensemble.mean_agreement.agree'), String(want.ensemble.mean_agreement.agree));
     const codes = await page.$$eval('#view-identify [data-out^="ensemble.warnings."]', (els) => els.map((e) => e.dataset.code));
     assert.deepEqual(codes, want.ensemble.warnings.map((w) => w.code));
+
+    // The Spectra view pools the same logs: its PSD table is the CLI's `psd A B --axis …`.
+    await page.getByRole('tab', { name: 'Spectra' }).click();
+    assert.equal(await waitForView(page, 'spectra', 300000), 'done', (await page.locator('#view-spectra').innerText()).slice(0, 600));
+    assert.match(await page.locator('#view-spectra .result-title').innerText(), /ensemble of 2 logs/);
+    const sp = await outputs(page, 'spectra');
+    for (const axis of ['north', 'up']) {
+      const p = JSON.parse(cli(['psd', files[0], files[1], '--axis', axis, '--json']).toString());
+      assert.equal(p.n_runs, 2, 'a run per log');
+      for (const k of ['n_segments', 'nperseg', 'dof', 'eps_r', 'variance', 'n_samples_used']) close(sp.get(`psd.${axis}_m.${k}`), p[k], `psd ${axis} ${k}`);
+      assert.equal(p.n_segments, p.ensemble.per_log.reduce((a, l) => a + l.n_segments[axis], 0), `${axis}: the logs' segments sum to the ensemble's`);
+    }
     assertClean(s);
   } finally {
     await s.context.close();

@@ -113,12 +113,13 @@ export function createSpectraView(panel, ctx) {
     };
     const maxLag = selectField('sp-maxlag', 'Largest lag', [['auto', 'auto'], [600, '10 min'], [3600, '1 h'], [10800, '3 h'], [43200, '12 h']], 'auto');
 
+    const pool = result.ensemble;
     els.exports = exportBar({ label: 'Export the spectra', csv: exportCsv, json: exportJson, png: () => downloadChartPngs(fileStem(result.meta, 'spectra'), panel) });
     panel.append(
       h('div', { class: 'result-head' },
         els.exports,
-        h('h2', { class: 'result-title', text: `Spectra of ${result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${againstTruth(result.summary)}` }),
-        h('p', { class: 'result-meta', text: `${gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated unless you bridge short gaps, and then the table counts every sample filled)` })),
+        h('h2', { class: 'result-title', dataset: { out: 'ensemble.logs', value: pool ? String(pool.files.length) : '' }, text: `Spectra of ${pool ? `an ensemble of ${pool.files.length} logs` : result.meta.kind === 'sample' ? 'the synthetic sample' : result.meta.name}${pool ? '' : againstTruth(result.summary)}` }),
+        h('p', { class: 'result-meta', text: `${pool ? `${pool.files.map((f) => f.name).join(', ')}: every log\u2019s segments (runs between gaps, lags) in one estimate, never straddling two logs, so that the segments, degrees of freedom and bands count all of them` : gridsText(result.meta.grids, axes.map((a) => [a.key, `${a.label.toLowerCase()} ${a.kind}`]))}, gaps kept as gaps (segments never straddle one; nothing is interpolated unless you bridge short gaps, and then the table counts every sample filled)` })),
       card('Power spectral density', 'Welch\u2019s method: the series is cut into segments (never across a gap), each detrended, windowed and transformed; their periodograms are averaged. With n_d independent segments the relative random error is \u03b5_r = 1/\u221an_d.',
         els.form, els.formError, els.status, hosts.stats, hosts.psd),
       card('Allan deviation', 'Overlapping Allan deviation \u03c3_A(\u03c4) at octave-spaced \u03c4, each series taken as rate data, with its confidence interval. White noise falls as \u03c4^\u2212\u00bd; a Gauss\u2013Markov error rises, peaks near its time constant, then falls.', hosts.allan),
@@ -207,7 +208,9 @@ export function createSpectraView(panel, ctx) {
     if (asked.some(([, r]) => r.ok)) els.status.textContent = 'Computing in the background worker\u2026';
     for (const [part, { ok, options }] of asked) {
       if (!ok) continue;
-      const ask = engine.request(part, { log_id: result.meta.log_id, axes: axes.map((a) => a.key), options }, { channel: `spectra-${part}` });
+      // Several logs of one rate (issue 13, app.js): the core pools them.
+      const of = result.ensemble ? { files: result.ensemble.files, read: result.ensemble.options } : { log_id: result.meta.log_id };
+      const ask = engine.request(part, { ...of, axes: axes.map((a) => a.key), options }, { channel: `spectra-${part}` });
       job.track(ask,
         (r) => { data[part] = r; delete errors[part]; draw(part); els.exports.enable(true); },
         (message) => { errors[part] = message; draw(part); });
