@@ -6,7 +6,7 @@
 mod spectra_checks;
 use spectra_checks as c;
 
-use wasm_bindgen::JsValue;
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 #[wasm_bindgen_test]
@@ -107,4 +107,49 @@ fn binding_axis_on_grid_equals_the_core_on_the_mixed_rate_log() {
         }
     }
     assert!(gpsnoise::wasm::axis_on_grid(&t_s, &t_s, summary.interval_s, "height").is_err(), "an unknown axis is refused");
+}
+
+/// A simulated log (`opts` JSON) as a Uint8Array, and its bytes.
+fn simulated(opts: &str) -> (js_sys::Uint8Array, Vec<u8>) {
+    let bytes = gpsnoise::wasm::simulate_log(js_sys::JSON::parse(opts).unwrap()).unwrap().to_vec();
+    (js_sys::Uint8Array::from(bytes.as_slice()), bytes)
+}
+
+fn array(items: &[JsValue]) -> js_sys::Array {
+    items.iter().collect()
+}
+
+#[wasm_bindgen_test]
+fn rate_groups_group_logs_by_interval() {
+    let dt = array(&[1.0.into(), 1.0.into(), 0.2.into(), JsValue::NULL, 0.2.into()]);
+    let groups: String = js_sys::JSON::stringify(&gpsnoise::wasm::rate_groups(dt).unwrap()).unwrap().into();
+    assert_eq!(groups, "[[0,1],[2,4],[3]]");
+}
+
+#[wasm_bindgen_test]
+fn spectra_ensemble_pools_every_logs_segments() {
+    // A log pooled with itself: the same spectrum as its own at the same segment length, with
+    // twice the segments (independent of the pooling code: the one-log Welch of the core).
+    let (a, bytes) = simulated(r#"{"hours": 0.5, "seed": 4}"#);
+    let names = array(&["a.nmea".into(), "a-again.nmea".into()]);
+    let axes = array(&["north".into(), "vel-north".into()]);
+    let out = gpsnoise::wasm::spectra_ensemble(array(&[a.clone().into(), a.clone().into()]), names, JsValue::UNDEFINED, "psd", axes, JsValue::UNDEFINED).unwrap();
+    let (summary, series) = gpsnoise::summarize_bytes(&bytes, &Default::default());
+    let g = gpsnoise::grid::axis_on_grid(&summary, &series, gpsnoise::series::Axis::parse("north").unwrap()).unwrap();
+    let pooled = get(&out, "north");
+    let nperseg = get(&pooled, "nperseg").as_f64().unwrap() as usize;
+    let own = gpsnoise::psd::welch(&g.values, g.dt_s, &gpsnoise::psd::PsdOptions { nperseg: Some(nperseg), ..Default::default() }).unwrap();
+    assert_eq!(get(&pooled, "n_segments").as_f64(), Some(2.0 * own.n_segments as f64));
+    let s = floats(&get(&pooled, "psd"));
+    assert_eq!(s.len(), own.psd.len());
+    for (x, y) in s.iter().zip(&own.psd) {
+        assert!((x - y).abs() <= 1e-9 * y.abs(), "pooled {x} against own {y}");
+    }
+    assert!(get(&get(&out, "vel-north"), "n_segments").as_f64().unwrap() > 0.0);
+
+    // Logs at two rates are refused, each named with its rate.
+    let (fast, _) = simulated(r#"{"hours": 0.1, "rate_hz": 5, "seed": 5}"#);
+    let two = gpsnoise::wasm::spectra_ensemble(array(&[a.into(), fast.into()]), array(&["a.nmea".into(), "fast.nmea".into()]), JsValue::UNDEFINED, "allan", array(&["up".into()]), JsValue::UNDEFINED);
+    let message: String = JsValue::from(two.err().expect("two rates refused")).unchecked_into::<js_sys::Error>().message().into();
+    assert!(message.contains("a.nmea 1 Hz") && message.contains("fast.nmea 5 Hz"), "{message}");
 }
