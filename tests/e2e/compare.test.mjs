@@ -8,21 +8,13 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean, browser, baseUrl } from './harness.mjs';
+import { ROOT, cli, startSiteAndBrowser, openPage, assertClean, browser, baseUrl } from './harness.mjs';
 
 startSiteAndBrowser();
-
-const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
-const cli = (args) => {
-  const r = spawnSync(CLI, args, { maxBuffer: 1 << 30 });
-  if (r.status !== 0) throw new Error(`gpsnoise ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
-  return r.stdout;
-};
 
 const dir = mkdtempSync(path.join(os.tmpdir(), 'gpsnoise-compare-'));
 const SHARED = ['--shared', '7:2,0.01'];

@@ -8,20 +8,12 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean, browser, baseUrl, waitForView, outputs, axeViolations } from './harness.mjs';
+import { cli, startSiteAndBrowser, openPage, assertClean, browser, baseUrl, waitForView, outputs, axeViolations } from './harness.mjs';
 
 startSiteAndBrowser();
-
-const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
-const cli = (args) => {
-  const r = spawnSync(CLI, args, { maxBuffer: 1 << 30 });
-  if (r.status !== 0) throw new Error(`gpsnoise ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
-  return r.stdout;
-};
 
 const dir = mkdtempSync(path.join(os.tmpdir(), 'gpsnoise-ensemble-'));
 const MODEL = ['--north', '2,0.01', '--east', '2,0.01', '--up', '3,0.01'];

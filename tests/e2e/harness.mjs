@@ -17,6 +17,13 @@ import { chromium } from 'playwright-core';
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 
+/** The native CLI (target/release/gpsnoise, built from the same sources as pkg/): its stdout of `args`, or an error with its stderr. */
+export function cli(args) {
+  const r = spawnSync(path.join(ROOT, 'target', 'release', 'gpsnoise'), args, { maxBuffer: 1 << 30 });
+  if (r.status !== 0) throw new Error(`gpsnoise ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
+  return r.stdout;
+}
+
 /** The served site's URL and the browser: set by the `before` hook that startSiteAndBrowser() registers. */
 export let baseUrl;
 export let browser;

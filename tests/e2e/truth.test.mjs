@@ -11,20 +11,13 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startSiteAndBrowser, openPage, assertClean, waitForView, axeViolations, browser, baseUrl } from './harness.mjs';
+import { ROOT, cli, startSiteAndBrowser, openPage, assertClean, waitForView, axeViolations, browser, baseUrl } from './harness.mjs';
 
 startSiteAndBrowser();
 
-const CLI = path.join(ROOT, 'target', 'release', 'gpsnoise');
-const cli = (args) => {
-  const r = spawnSync(CLI, args, { maxBuffer: 1 << 30 });
-  if (r.status !== 0) throw new Error(`gpsnoise ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
-  return r.stdout;
-};
 const summary = (...args) => JSON.parse(cli(['summary', ...args, '--json']).toString());
 
 const DATA = path.join(ROOT, 'tests', 'data', 'logs');

@@ -52,7 +52,7 @@ export function createCompareView(panel, ctx) {
     exports.enable(true);
     panel.append(card('Logs side by side', null,
       h('p', { class: 'card-sub', dataset: { out: 'compare.first_note' } },
-        `${c.logs.length} logs, compared and not pooled. The other views (Log, Spectra, Planner, Identification, Filter) show the first, ${first}, until pooling several logs of one receiver is available there.`),
+        `${c.logs.length} logs, compared and not pooled here. The Spectra and Identification views pool the logs of one rate as an ensemble of one receiver; the Log, Planner and Filter views show the first, ${first}.`),
       exports,
       h('h3', { class: 'chart-title', text: 'Receivers' }), receiversTable(c),
       h('h3', { class: 'chart-title', text: 'Error models' }),
