@@ -51,6 +51,6 @@ export async function ensembleDisplay(core, files, options, stillCurrent) {
     velocity_noise: a.velocity_noise || {},
     errors: a.errors || {},
     ensemble: a.ensemble,
-    series: {},
+    series: Object.fromEntries(Object.keys(a.fits || {}).map((axis) => [axis, { error: 'the simulation beside the data is drawn for one log, and an ensemble is several' }])),
   };
 }
