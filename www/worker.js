@@ -9,6 +9,7 @@
 //                 (truth: a ground truth the errors are against, read once by work/truth.js)
 //               { type: 'truthFormats', id, channel, files: [File, …] } (the core's format of each: 'nmea' | 'rtklib_pos' | 'csv')
 //               { type: 'psd'|'allan'|'acf', id, channel, log_id, axes: ['north_m', …], options }
+//                 (or, for several logs pooled, files: [File, …] and read: the reading options instead of log_id)
 //               { type: 'plan', id, channel, options (object or array of objects) }
 //               { type: 'planFigure'|'planMonteCarlo', id, channel, options }
 //               { type: 'paperSim'|'paperSimCsv', id, channel, options } (Teaching view and its CSV export; work/kalman.js)
@@ -18,6 +19,10 @@
 //                 last log's bytes, with the real and simulated series; work/identify.js)
 //               { type: 'compare', id, channel, files: [File, …], options } (Compare view: the core's compare()
 //                 of several logs, with each log's PSD and Allan deviation per position axis; work/compare.js)
+//               { type: 'rateGroups', id, channel, files: [File, …], options } (the chosen logs grouped by sampling
+//                 interval: [{ logs: [index, …], interval_s }]; work/ensemble.js)
+//               { type: 'ensemble', id, channel, files: [File, …], options } (Identification of several logs of one
+//                 rate group pooled: the core's analyzeEnsemble with the run's reading options and the view's)
 // Messages out: { type: 'ready', version, table2 } (table2: the core's table2()) | { type: 'fatal', message }
 //               { type: 'progress', id, phase: 'generating'|'truth'|'reading'|'finishing', loaded, total }
 //               { type: 'result', id, summary, series, epochs, track?, meta } (run; meta.log_id = the run's id;
@@ -30,6 +35,7 @@
 import { teachingCsv, teachingSim, filterLogDisplay } from './work/kalman.js';
 import { identifyDisplay } from './work/identify.js';
 import { compareDisplay } from './work/compare.js';
+import { ensembleGroups, ensembleDisplay, ensembleSpectra } from './work/ensemble.js';
 import { LastLog, SERIES_KEYS, AXIS_KEYS } from './work/log.js';
 import { plain, pack, packSeries } from './work/transfer.js';
 import { TruthCache, againstTruth, formats } from './work/truth.js';
@@ -89,9 +95,9 @@ function safeVersion(mod) {
 
 const HANDLERS = {
   run: (msg) => run(msg),
-  psd: (msg) => perAxis(msg, 'psd'),
-  allan: (msg) => perAxis(msg, 'allan'),
-  acf: (msg) => perAxis(msg, 'acf'),
+  psd: (msg) => spectra(msg, 'psd'),
+  allan: (msg) => spectra(msg, 'allan'),
+  acf: (msg) => spectra(msg, 'acf'),
   plan: (msg) => reply(msg, Array.isArray(msg.options)
     ? msg.options.map((o) => { try { return callCore('plan', clean(o)); } catch (e) { return { error: errorText(e) }; } })
     : callCore('plan', clean(msg.options))),
@@ -103,11 +109,9 @@ const HANDLERS = {
   // Jobs on the last log's bytes (Filter, Identification).
   filterLog: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => filterLogDisplay(core, bytes, options)),
   filterLogCsv: (msg) => onLogBytes(msg, 'filter', (bytes, options, core) => core('filterLogCsv', bytes, options)),
-  compare: async (msg) => {
-    (msg.files || []).forEach(refuseTooLarge);
-    const value = await compareDisplay(callCore, readLog, msg.files || [], clean(msg.options), () => newest(msg));
-    if (value && newest(msg)) reply(msg, value);
-  },
+  compare: (msg) => onFiles(msg, (files, options, current) => compareDisplay(callCore, readLog, files, options, current)),
+  rateGroups: (msg) => onFiles(msg, (files, options, current) => ensembleGroups(callCore, (b, o) => readLog(b, o).summary, files, options, current)),
+  ensemble: (msg) => onFiles(msg, (files, options, current) => ensembleDisplay(callCore, files, options, current)),
   seriesCsv: (msg) => onLogBytes(msg, 'export', (bytes, options, core) => core('seriesCsv', bytes, options)),
   seriesJson: (msg) => onLogBytes(msg, 'export', (bytes, options, core) => core('seriesJson', bytes, options)),
   // Never sent by the page: tests/e2e/memory.test.mjs posts it to check that a failure of the
@@ -260,6 +264,11 @@ function refuseTooLarge(file) {
 /** Reply that the log `msg` was about is no longer the last one (the page drops it). */
 const stale = (msg, what) => post({ type: 'error', id: msg.id, message: `The log has changed; its ${what} is no longer current.`, stale: true });
 
+/** psd, allan or acf of the last log, or of several chosen logs pooled (`files`, read with `read`). */
+const spectra = (msg, fn) => (msg.files
+  ? onFiles(msg, (files, options, current) => ensembleSpectra(callCore, files, clean(msg.read), fn, msg.axes, options, current))
+  : perAxis(msg, fn));
+
 /** psd, allan or acf of each of the last log's axes on its own grid: { log_id, dt_s, reordered, results: { axis: … } }. */
 async function perAxis(msg, fn) {
   const { id, log_id: logId, axes, options } = msg;
@@ -302,6 +311,14 @@ async function onLogBytes(msg, what, display) {
   if (last?.logId !== logId) { stale(msg, what); return; }
   if (!newest(msg)) return;
   reply(msg, display(bytes, { ...clean(src.options), ...clean(msg.options) }, againstTruth(callCore, src.truth)));
+}
+
+/** A job on several chosen Files (each refused when too large): the reply is `job(files, options, stillCurrent)`. */
+async function onFiles(msg, job) {
+  const files = msg.files || [];
+  files.forEach(refuseTooLarge);
+  const value = await job(files, clean(msg.options), () => newest(msg));
+  if (value && newest(msg)) reply(msg, value);
 }
 
 function reply(msg, value) {
