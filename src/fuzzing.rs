@@ -18,15 +18,15 @@ pub const MAX_STEPS: usize = 4096;
 pub const MAX_SIM_EPOCHS: f64 = 20_000.0;
 
 /// A small deterministic generator (SplitMix64) seeded by the input itself, so that a corpus
-/// file always replays the same way.
-struct Mix(u64);
+/// file always replays the same way (and tests/cli_args.rs's cases by their seed).
+pub struct Mix(u64);
 
 impl Mix {
-    fn of(data: &[u8]) -> Mix {
+    pub fn of(data: &[u8]) -> Mix {
         // FNV-1a of the input.
         Mix(data.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)))
     }
-    fn next(&mut self) -> u64 {
+    pub fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);

@@ -8,6 +8,7 @@
 //! child), so this is a property test: `GPSNOISE_CLI_CASES` (default 24 per command) and
 //! `GPSNOISE_CLI_SEED` widen it; docs/fuzzing.md has the longer runs.
 
+use gpsnoise::fuzzing::Mix;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -15,17 +16,14 @@ use std::time::{Duration, Instant};
 /// Longest a command may take on the small inputs below.
 const LIMIT: Duration = Duration::from_secs(60);
 
-/// SplitMix64: a seeded generator, so that a failure names the case that reproduces it.
-struct Mix(u64);
+/// Draws from the fuzz targets' seeded generator, so that a failure names the case that
+/// reproduces it.
+trait Draw {
+    fn below(&mut self, n: usize) -> usize;
+    fn pick<'a>(&mut self, xs: &[&'a str]) -> &'a str;
+}
 
-impl Mix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
+impl Draw for Mix {
     fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
@@ -160,7 +158,7 @@ fn fuzz(command: &str) {
     let seed: u64 = std::env::var("GPSNOISE_CLI_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
     let dir = scratch();
     let own = own_flags(command, &dir);
-    let mut mix = Mix(seed ^ command.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)));
+    let mut mix = Mix::of(format!("{seed}:{command}").as_bytes());
     let mut tally = [0usize; 3];
     for i in 0..cases {
         let args = case(command, &own, &mut mix);
