@@ -283,21 +283,23 @@ pub fn simulate_log(#[wasm_bindgen(unchecked_optional_param_type = "SimOptions")
 /// The per-epoch table of a log as `gpsnoise series --csv` writes it (the Log view's export).
 #[wasm_bindgen(js_name = seriesCsv)]
 pub fn series_csv(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
-    Ok(series_table(bytes, options_js)?.to_csv())
+    Ok(series_table(bytes, options_js, None)?.to_csv())
 }
 
 /// The per-epoch table of a log as `gpsnoise series --json` writes it (without its newline).
 #[wasm_bindgen(js_name = seriesJson)]
 pub fn series_json(bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
-    serde_json::to_string(&series_table(bytes, options_js)?).map_err(|e| JsError::new(&e.to_string()))
+    serde_json::to_string(&series_table(bytes, options_js, None)?).map_err(|e| JsError::new(&e.to_string()))
 }
 
-fn series_table(bytes: &[u8], options_js: JsValue) -> Result<crate::export::EpochTable, JsError> {
+/// The per-epoch table of a log read from bytes (`gpsnoise series`), against `truth` when given
+/// (`Truth.seriesCsv`/`seriesJson`: the matched epochs' errors and `truth_bound_m`).
+fn series_table(bytes: &[u8], options_js: JsValue, truth: Option<&crate::truth::TruthInput>) -> Result<crate::export::EpochTable, JsError> {
     let opts: LogOptions = options(options_js)?;
     opts.validate().map_err(|e| JsError::new(&e))?;
     let log = epochs::read(bytes, opts.read_options());
-    let (_, s) = series::summarize(&log, opts.reference);
-    Ok(epoch_table(&log, &s, None, |_| true))
+    let (_, s, aligned) = crate::truth::summarize_log(&log, opts.reference, truth).map_err(JsError::new)?;
+    Ok(epoch_table(&log, &s, aligned.as_ref(), |_| true))
 }
 
 /// Fails on purpose, as a bug or an exhausted memory would, so that the page's recovery can be

@@ -105,13 +105,6 @@ impl Truth {
     fn against(&self, bytes: &[u8], opts: &crate::LogOptions) -> Result<(Summary, Series), JsError> {
         self.aligned(bytes, opts).map(|(s, ser, _)| (s, ser))
     }
-    /// The per-epoch table of a log against this truth (`gpsnoise series --truth FILE`).
-    fn table(&self, bytes: &[u8], options_js: JsValue) -> Result<crate::export::EpochTable, JsError> {
-        let opts: crate::LogOptions = options(options_js)?;
-        opts.validate().map_err(|e| JsError::new(&e))?;
-        let (_, ser, a) = self.aligned(bytes, &opts)?;
-        Ok(super::epoch_table(&a.log, &ser, Some(&a), |_| true))
-    }
     /// The vehicle of a log filtered against this truth (`gpsnoise filter --truth FILE`; q
     /// from the truth's motion unless the options give `q`).
     fn filtered(&self, bytes: &[u8], options_js: JsValue) -> Result<crate::kalman::log::FilterLog, JsError> {
@@ -151,13 +144,13 @@ impl Truth {
     /// errors and `truth_bound_m`).
     #[wasm_bindgen(js_name = seriesCsv)]
     pub fn series_csv(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
-        Ok(self.table(bytes, options_js)?.to_csv())
+        Ok(super::series_table(bytes, options_js, Some(&self.input))?.to_csv())
     }
 
     /// `seriesJson` against this truth (`gpsnoise series --truth FILE --json`).
     #[wasm_bindgen(js_name = seriesJson)]
     pub fn series_json(&self, bytes: &[u8], #[wasm_bindgen(unchecked_optional_param_type = "LogOptions")] options_js: JsValue) -> Result<String, JsError> {
-        serde_json::to_string(&self.table(bytes, options_js)?).map_err(|e| JsError::new(&e.to_string()))
+        serde_json::to_string(&super::series_table(bytes, options_js, Some(&self.input))?).map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// `filterLogCsv` against this truth (`gpsnoise filter --truth FILE --csv`).
